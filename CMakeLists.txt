@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.25)
+project(bedwave VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BEDWAVE_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(BEDWAVE_TESTS "Build the test suite" ON)
+option(BEDWAVE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(BEDWAVE_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+
+# Warnings for our own targets only (dependencies' headers are SYSTEM).
+add_library(bedwave_warnings INTERFACE)
+target_compile_options(bedwave_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wunused
+                       -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
+                       -Wimplicit-fallthrough)
+if(BEDWAVE_WERROR)
+  target_compile_options(bedwave_warnings INTERFACE -Werror)
+endif()
+if(BEDWAVE_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+# ---- dependencies: Debian packages only, found, never fetched -------------------------------
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(GSL REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(MPI REQUIRED COMPONENTS C CXX)
+find_package(CLI11 REQUIRED CONFIG)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
+find_package(SUNDIALS 6 REQUIRED CONFIG)
+
+# HDF5's C++ API as one imported target.
+add_library(bedwave_hdf5 INTERFACE)
+target_include_directories(bedwave_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(bedwave_hdf5 INTERFACE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
+target_compile_definitions(bedwave_hdf5 INTERFACE ${HDF5_DEFINITIONS})
+
+# Version string of this build (git describe when available).
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE BEDWAVE_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT BEDWAVE_GIT)
+  set(BEDWAVE_GIT "unknown")
+endif()
+set(BEDWAVE_VERSION_STRING "${PROJECT_VERSION}+${BEDWAVE_GIT}")
+
+include(cmake/BedwaveTargets.cmake)
+
+# ---- one library per folder; dependencies point one way ------------------------------------
+# closures <- dem, continuum <- compare <- app ; core is used by all.
+add_subdirectory(closures)
+add_subdirectory(core)
+add_subdirectory(dem)
+add_subdirectory(continuum)
+add_subdirectory(compare)
+add_subdirectory(app)
+
+if(BEDWAVE_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(BEDWAVE_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,140 @@
+#include "app/cli.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "app/report_cmd.hpp"
+#include "app/stages.hpp"
+#include "closures/registry.hpp"
+#include "core/errors.hpp"
+#include "core/json.hpp"
+#include "core/progress.hpp"
+#include "core/version.hpp"
+
+namespace bedwave::app {
+
+namespace {
+
+int closures_command(double phi, double T, double e, const std::string& g0_name,
+                     double phi_max, double stokes, bool as_json) {
+    closures::KtgmParams p;
+    p.restitution = e;
+    const closures::G0Model* model = nullptr;
+    try {
+        model = &closures::g0_model(g0_name);
+    } catch (const closures::DomainError&) {
+        throw InputError("--g0", '"' + g0_name + '"', "one of " + closures::g0_names());
+    }
+    p.g0 = model->kind;
+    p.phi_max = phi_max > 0 ? phi_max : model->phi_max_default;
+    if (!(e >= 0.0 && e <= 1.0)) throw InputError("--restitution", std::to_string(e), "[0, 1]");
+    if (!(phi >= 0.0 && phi < 1.0)) throw InputError("--phi", std::to_string(phi), "[0, 1)");
+    if (!(T >= 0.0)) throw InputError("--temperature", std::to_string(T), "[0, inf)");
+    if (!(p.phi_max > 0.0 && p.phi_max < 1.0)) {
+        throw InputError("--phi-max", std::to_string(p.phi_max), "(0, 1)");
+    }
+    std::optional<double> st;
+    if (stokes >= 0.0) {
+        if (!(stokes > 0.0)) throw InputError("--stokes", std::to_string(stokes), "(0, inf)");
+        st = stokes;
+    }
+    closures::ClosureValues v;
+    try {
+        v = closures::evaluate_all(phi, T, p, st);
+    } catch (const closures::DomainError& ex) {
+        throw InputError("--phi", std::to_string(phi),
+                         std::string("[0, phi_max) for g0 model '") + g0_name + "': " + ex.what());
+    }
+    json::Value out = json::Value::object();
+    out["phi"] = phi;
+    out["temperature"] = T;
+    out["restitution"] = e;
+    out["g0_model"] = g0_name;
+    out["phi_max"] = p.phi_max;
+    out["g0"] = v.g0;
+    out["pressure"] = v.pressure;
+    out["shear_viscosity"] = v.shear_viscosity;
+    out["bulk_viscosity"] = v.bulk_viscosity;
+    out["conductivity"] = v.conductivity;
+    out["dissipation"] = v.dissipation;
+    if (v.drag_beta) {
+        out["stokes"] = *st;
+        out["drag_beta"] = *v.drag_beta;
+    }
+    if (as_json) {
+        std::cout << json::dump(out) << "\n";
+    } else {
+        for (const auto& [k, val] : out.as_object()) {
+            std::cout << k << " = " << (val.is_string() ? val.as_string() : json::dump(val, 0))
+                      << "\n";
+        }
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"bedwave: DEM and two-fluid models of the 1D travelling wave in a fluidized bed"};
+    app.set_version_flag("--version", std::string("bedwave ") + version());
+    app.require_subcommand(1);
+    bool quiet = false;
+    app.add_flag("--quiet,-q", quiet, "no progress on stderr");
+
+    auto* run = app.add_subcommand("run", "run a scene (all its stages, or every sweep point)");
+    std::string scene_path, out_dir;
+    std::vector<std::string> sets;
+    bool resume = false;
+    run->add_option("scene", scene_path, "scene TOML file")->required();
+    run->add_option("--out,-o", out_dir, "output directory (default: runs/<scene name>)");
+    run->add_option("--set", sets, "override a key: section.key=value (repeatable)");
+    run->add_flag("--resume", resume, "continue from OUT/checkpoint.bin");
+
+    auto* clo = app.add_subcommand("closures", "evaluate the KTGM closures at one state");
+    double phi = 0, T = 0, e = 0.9, phi_max = -1, stokes = -1;
+    std::string g0_name = "carnahan-starling";
+    bool as_json = false;
+    clo->add_option("--phi", phi, "solid volume fraction")->required();
+    clo->add_option("--temperature", T, "granular temperature (dimensionless)")->required();
+    clo->add_option("--restitution", e, "coefficient of restitution")->required();
+    clo->add_option("--g0", g0_name, "g0 model: " + closures::g0_names());
+    clo->add_option("--phi-max", phi_max, "packing limit of diverging g0 forms");
+    clo->add_option("--stokes", stokes, "Stokes number: also print the drag coefficient");
+    clo->add_flag("--json", as_json, "print JSON");
+
+    auto* rep = app.add_subcommand("report", "write the report of a finished run directory");
+    std::string rep_dir;
+    rep->add_option("dir", rep_dir, "run directory (with results.h5 and summary.json)")->required();
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& ex) {
+        const int code = app.exit(ex);
+        return code == 0 ? 0 : 2;
+    }
+    Progress::set_global_quiet(quiet);
+    try {
+        if (*clo) return closures_command(phi, T, e, g0_name, phi_max, stokes, as_json);
+        if (*rep) return report_command(rep_dir);
+        if (*run) {
+            std::vector<Override> ov;
+            for (const auto& s : sets) ov.push_back(parse_override(s));
+            RunOptions opt{out_dir, resume, quiet};
+            const int failed = run_scene_file(scene_path, ov, opt);
+            return failed == 0 ? 0 : 1;
+        }
+    } catch (const InputError& ex) {
+        std::fprintf(stderr, "bedwave: error: %s\n", ex.what());
+        return 2;
+    } catch (const RunError& ex) {
+        std::fprintf(stderr, "bedwave: run failed: %s\n", ex.what());
+        return 1;
+    } catch (const std::exception& ex) {
+        std::fprintf(stderr, "bedwave: run failed: %s\n", ex.what());
+        return 1;
+    }
+    return 0;
+}
+
+}  // namespace bedwave::app

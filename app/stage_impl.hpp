@@ -1,0 +1,37 @@
+// Internal to app/: the state shared by the stages of one scene run, and the stage table.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "app/stages.hpp"
+#include "core/h5.hpp"
+#include "core/json.hpp"
+#include "core/scene.hpp"
+
+namespace bedwave::app {
+
+struct StageContext {
+    const Scene& scene;
+    RunOptions opt;
+    std::filesystem::path out;
+    json::Value summary;  // summary.json, flushed after every stage
+    H5Out results;        // OUT/results.h5
+
+    // Opens OUT/results.h5 (truncating unless resuming) and stores the scene and version.
+    void open_results();
+};
+
+// How to add a stage: write `void stage_<name>(StageContext&)` in app/stage_<name>.cpp,
+// declare it here and add a row to kStageTable in app/stage_table.cpp; list the name in
+// core/scene.cpp kStages (the order there is the run order).
+void stage_dem(StageContext& ctx);
+void stage_tfm(StageContext& ctx);
+void stage_stability(StageContext& ctx);
+void stage_continuation(StageContext& ctx);
+void stage_compare(StageContext& ctx);
+void stage_report(StageContext& ctx);
+
+void run_stage(const std::string& name, StageContext& ctx);
+
+}  // namespace bedwave::app

@@ -1,0 +1,42 @@
+#include <string_view>
+
+#include "app/stage_impl.hpp"
+#include "core/errors.hpp"
+#include "core/version.hpp"
+
+namespace bedwave::app {
+
+namespace {
+struct StageRow {
+    std::string_view name;
+    void (*run)(StageContext&);
+};
+// The stage registry (names as in core/scene.cpp kStages).
+constexpr StageRow kStageTable[] = {
+    {"dem", stage_dem},           {"tfm", stage_tfm},         {"stability", stage_stability},
+    {"continuation", stage_continuation}, {"compare", stage_compare}, {"report", stage_report},
+};
+}  // namespace
+
+void run_stage(const std::string& name, StageContext& ctx) {
+    for (const auto& row : kStageTable) {
+        if (row.name == name) {
+            row.run(ctx);
+            return;
+        }
+    }
+    throw InputError("scene.stages", '"' + name + '"', "a known stage");
+}
+
+void StageContext::open_results() {
+    const auto path = (out / "results.h5").string();
+    results.open(path, opt.resume ? H5Mode::ReadWrite : H5Mode::Truncate);
+    results.set_attribute("/", "scene", write_scene_toml(scene));
+    results.set_attribute("/", "version", version());
+    results.set_attribute("/", "units",
+                          "dimensionless: length d_p, time sqrt(d_p/g), velocity sqrt(g d_p), "
+                          "density rho_s, stress rho_s g d_p");
+    results.flush();
+}
+
+}  // namespace bedwave::app

@@ -1,0 +1,778 @@
+// Scene parsing, validation and derived values (SPEC section 6). One reader per section; each
+// key is read once, range-checked, and marked as consumed; whatever is left over in a section
+// is an unknown key. All messages name the key, the value and the allowed range.
+#include "core/scene.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#define TOML_EXCEPTIONS 1
+#include <toml++/toml.h>
+
+#include "closures/drag.hpp"
+#include "closures/g0.hpp"
+#include "core/errors.hpp"
+#include "core/version.hpp"
+
+namespace bedwave {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+const std::vector<std::string> kStages = {"dem", "tfm", "stability", "continuation", "compare",
+                                          "report"};
+const std::vector<std::string> kSections = {"scene",     "particles",    "gas",     "box",
+                                            "dem",       "coarse",       "tfm",     "stability",
+                                            "continuation", "compare",   "report",  "sweep",
+                                            "derived"};
+const std::vector<std::string> kObservables = {"phi", "velocity", "temperature_tensor", "stress",
+                                               "rdf"};
+
+std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
+    std::string s;
+    for (const auto& x : v) {
+        if (!s.empty()) s += sep;
+        s += x;
+    }
+    return s;
+}
+
+// Shortest decimal form that reads back to the same double ("0.36", "2e+05", "inf").
+std::string num(double x) {
+    if (std::isnan(x)) return "nan";
+    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+    char buf[64];
+    auto r = std::to_chars(buf, buf + sizeof buf, x);
+    return std::string(buf, r.ptr);
+}
+
+// The same, always a TOML float (so an integral value reads back as a float).
+std::string fmt(double x) {
+    std::string s = num(x);
+    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+    return s;
+}
+
+// Text of a node for messages: the TOML form of the value, with its type for non-scalars.
+std::string show(const toml::node& n) {
+    std::ostringstream o;
+    if (auto s = n.as_string()) {
+        o << '"' << s->get() << '"';
+    } else if (auto f = n.as_floating_point()) {
+        o << num(f->get());
+    } else if (auto a = n.as_array()) {
+        o << '[';
+        for (std::size_t i = 0; i < a->size(); ++i) o << (i ? ", " : "") << show(*a->get(i));
+        o << ']';
+    } else if (n.is_table()) {
+        o << "a table";
+    } else {
+        n.visit([&](auto&& x) { o << x; });
+    }
+    return o.str();
+}
+
+std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+        case toml::node_type::string: return "a string";
+        case toml::node_type::integer: return "an integer";
+        case toml::node_type::floating_point: return "a float";
+        case toml::node_type::boolean: return "a boolean";
+        case toml::node_type::array: return "an array";
+        case toml::node_type::table: return "a table";
+        default: return "a date/time";
+    }
+}
+
+// Reads the keys of one section, remembering which were used.
+class SectionReader {
+public:
+    SectionReader(const toml::table* tbl, std::string section)
+        : tbl_(tbl), section_(std::move(section)) {}
+
+    // Number in a range. lo/hi inclusive unless the *_open flags say otherwise.
+    void number(const std::string& key, double& out, double lo, double hi, bool lo_open = false,
+                bool hi_open = false) {
+        const toml::node* n = take(key);
+        if (!n) return;
+        if (!n->is_number()) wrong_type(key, *n, "a number");
+        const double v = n->value<double>().value();
+        check_range(key, v, lo, hi, lo_open, hi_open);
+        out = v;
+    }
+    void integer(const std::string& key, long long& out, long long lo, long long hi) {
+        const toml::node* n = take(key);
+        if (!n) return;
+        if (!n->is_integer()) wrong_type(key, *n, "an integer");
+        const long long v = n->value<long long>().value();
+        if (v < lo || v > hi) {
+            throw InputError(full(key), std::to_string(v),
+                             "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                                 "]");
+        }
+        out = v;
+    }
+    void integer(const std::string& key, int& out, int lo, int hi) {
+        long long v = out;
+        integer(key, v, lo, hi);
+        out = static_cast<int>(v);
+    }
+    void boolean(const std::string& key, bool& out) {
+        const toml::node* n = take(key);
+        if (!n) return;
+        if (!n->is_boolean()) wrong_type(key, *n, "true or false");
+        out = n->value<bool>().value();
+    }
+    // A string, one of `allowed` unless that is empty.
+    void string(const std::string& key, std::string& out,
+                const std::vector<std::string>& allowed = {}) {
+        const toml::node* n = take(key);
+        if (!n) return;
+        if (!n->is_string()) wrong_type(key, *n, allowed.empty() ? "a string" : one_of(allowed));
+        const std::string v = n->value<std::string>().value();
+        if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+            throw InputError(full(key), '"' + v + '"', one_of(allowed));
+        }
+        out = v;
+    }
+    // A list of strings, each one of `allowed`, no repeats.
+    void string_list(const std::string& key, std::vector<std::string>& out,
+                     const std::vector<std::string>& allowed, bool allow_empty) {
+        const toml::node* n = take(key);
+        if (!n) return;
+        const std::string want = "a list of " + one_of(allowed);
+        const toml::array* a = n->as_array();
+        if (!a) wrong_type(key, *n, want);
+        std::vector<std::string> v;
+        for (const auto& e : *a) {
+            if (!e.is_string()) throw InputError(full(key), show(*n), want);
+            const std::string s = e.value<std::string>().value();
+            if (std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
+                throw InputError(full(key), '"' + s + '"', want);
+            }
+            if (std::find(v.begin(), v.end(), s) != v.end()) {
+                throw InputError(full(key), show(*n), want + " without repeats");
+            }
+            v.push_back(s);
+        }
+        if (v.empty() && !allow_empty) throw InputError(full(key), "[]", "a non-empty " + want);
+        out = v;
+    }
+    void number3(const std::string& key, std::array<double, 3>& out, double lo) {
+        const toml::node* n = take(key);
+        if (!n) return;
+        const std::string want = "an array of 3 numbers, each >= " + num(lo);
+        const toml::array* a = n->as_array();
+        if (!a || a->size() != 3) throw InputError(full(key), show(*n), want);
+        for (std::size_t i = 0; i < 3; ++i) {
+            const toml::node* e = a->get(i);
+            if (!e || !e->is_number()) throw InputError(full(key), show(*n), want);
+            const double v = e->value<double>().value();
+            if (!(v >= lo) || !std::isfinite(v)) throw InputError(full(key), show(*n), want);
+            out[i] = v;
+        }
+    }
+    // A number, or the string `word` (e.g. "auto").
+    bool number_or_word(const std::string& key, double& out, const std::string& word, double lo,
+                        double hi) {
+        const toml::node* n = take(key);
+        if (!n) return false;
+        if (n->is_string()) {
+            if (n->value<std::string>().value() == word) return true;
+            throw InputError(full(key), show(*n), "a number in [" + num(lo) + ", " + num(hi) +
+                                                      "] or \"" + word + "\"");
+        }
+        if (!n->is_number()) wrong_type(key, *n, "a number or \"" + word + "\"");
+        const double v = n->value<double>().value();
+        check_range(key, v, lo, hi, false, false);
+        out = v;
+        return false;
+    }
+    bool has(const std::string& key) const { return tbl_ && tbl_->get(key); }
+
+    // Every key of the section must have been read.
+    void finish(const std::vector<std::string>& known_hint = {}) const {
+        if (!tbl_) return;
+        for (auto&& [k, v] : *tbl_) {
+            const std::string key(k.str());
+            if (!used_.count(key)) {
+                std::vector<std::string> known(used_all_.begin(), used_all_.end());
+                known.insert(known.end(), known_hint.begin(), known_hint.end());
+                throw InputError(full(key), show(v),
+                                 "no such key in [" + section_ + "]; known keys: " + join(known));
+            }
+        }
+    }
+
+private:
+    const toml::node* take(const std::string& key) {
+        used_all_.insert(key);
+        if (!tbl_) return nullptr;
+        const toml::node* n = tbl_->get(key);
+        if (n) used_.insert(key);
+        return n;
+    }
+    std::string full(const std::string& key) const { return section_ + "." + key; }
+    static std::string one_of(const std::vector<std::string>& allowed) {
+        std::vector<std::string> q;
+        for (const auto& a : allowed) q.push_back('"' + a + '"');
+        return "one of " + join(q);
+    }
+    [[noreturn]] void wrong_type(const std::string& key, const toml::node& n,
+                                 const std::string& want) const {
+        throw InputError(full(key), show(n) + " (" + type_name(n) + ")", want);
+    }
+    void check_range(const std::string& key, double v, double lo, double hi, bool lo_open,
+                     bool hi_open) const {
+        const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) &&
+                        (hi_open ? v < hi : v <= hi);
+        if (!ok) {
+            std::string range = std::string(lo_open ? "(" : "[") + num(lo) + ", " +
+                                (hi == kInf ? std::string("inf") : num(hi)) +
+                                (hi_open || hi == kInf ? ")" : "]");
+            throw InputError(full(key), num(v), range);
+        }
+    }
+
+    const toml::table* tbl_;
+    std::string section_;
+    std::set<std::string> used_, used_all_;
+};
+
+const toml::table* section(const toml::table& root, const std::string& name) {
+    const toml::node* n = root.get(name);
+    if (!n) return nullptr;
+    if (!n->is_table()) {
+        throw InputError(name, show(*n) + " (" + type_name(*n) + ")", "a table [" + name + "]");
+    }
+    return n->as_table();
+}
+
+std::vector<std::string> g0_name_list() {
+    std::vector<std::string> v;
+    for (const auto& m : closures::g0_models()) v.emplace_back(m.name);
+    return v;
+}
+
+void read_sections(const toml::table& root, Scene& s) {
+    for (auto&& [k, v] : root) {
+        const std::string key(k.str());
+        if (std::find(kSections.begin(), kSections.end(), key) == kSections.end()) {
+            throw InputError(key, show(v), "a section, one of [" + join(kSections, "], [") + "]");
+        }
+    }
+    {
+        SectionReader r(section(root, "scene"), "scene");
+        r.string("name", s.scene.name);
+        std::string ignored_version;  // written by write_scene_toml; informational
+        r.string("version", ignored_version);
+        std::vector<std::string> stages = s.scene.stages;
+        r.string_list("stages", stages, kStages, false);
+        // Canonical run order, whatever order the user wrote.
+        s.scene.stages.clear();
+        for (const auto& st : kStages) {
+            if (std::find(stages.begin(), stages.end(), st) != stages.end()) {
+                s.scene.stages.push_back(st);
+            }
+        }
+        r.finish();
+    }
+    // [derived] (written by write_scene_toml) is recomputed, never read: only its type is checked.
+    section(root, "derived");
+    {
+        auto& p = s.particles;
+        SectionReader r(section(root, "particles"), "particles");
+        r.number("restitution", p.restitution, 0.0, 1.0, true, false);
+        r.number("friction", p.friction, 0.0, 10.0);
+        r.number("poisson", p.poisson, 0.0, 0.5, false, true);
+        r.number("stiffness", p.stiffness, 0.0, 1e12, true, false);
+        r.number("bond_number", p.bond_number, 0.0, 1e4);
+        r.number("min_separation", p.min_separation, 0.0, 0.01, true, false);
+        r.boolean("clamp_normal", p.clamp_normal);
+        r.finish();
+    }
+    {
+        auto& g = s.gas;
+        SectionReader r(section(root, "gas"), "gas");
+        r.boolean("enabled", g.enabled);
+        r.number("stokes", g.stokes, 0.0, 1e8, true, false);
+        r.number("density_ratio", g.density_ratio, 0.0, 1.0, true, true);
+        r.string("drag", g.drag, {"wen-yu-stokes", "wen-yu"});
+        r.finish();
+    }
+    {
+        auto& b = s.box;
+        SectionReader r(section(root, "box"), "box");
+        r.number3("size", b.size, 2.0);
+        r.number("phi_avg", b.phi_avg, 0.0, 0.64, true, true);
+        r.number("gravity", b.gravity, 0.0, 1e3);
+        r.number("shear_rate", b.shear_rate, -10.0, 10.0);
+        r.finish();
+    }
+    {
+        auto& d = s.dem;
+        SectionReader r(section(root, "dem"), "dem");
+        r.number("dt_factor", d.dt_factor, 0.0, 0.2, true, false);
+        d.t_spinup_auto = r.number_or_word("t_spinup", d.t_spinup, "auto", 0.0, 1e7);
+        r.number("t_spinup_max", d.t_spinup_max, 0.0, 1e7, true, false);
+        r.number("t_average", d.t_average, 0.0, 1e7);
+        r.number("snapshot_interval", d.snapshot_interval, 0.0, 1e6, true, false);
+        long long seed = static_cast<long long>(d.seed);
+        r.integer("seed", seed, 0, std::numeric_limits<long long>::max());
+        d.seed = static_cast<unsigned long long>(seed);
+        r.number("initial_temperature", d.initial_temperature, 0.0, 1e4);
+        r.number("coupling_dz", d.coupling_dz, 0.0, 1e4, true, false);
+        r.string("coupling_filter", d.coupling_filter, {"hat", "gaussian"});
+        r.number("coupling_width", d.coupling_width, 0.0, 1e4, true, false);
+        r.integer("threads", d.threads, 0, 1024);
+        r.string("initial_state", d.initial_state, {"random", "plug", "wave"});
+        r.integer("realizations", d.realizations, 1, 100000);
+        r.string("backend", d.backend, {"native", "lammps"});
+        r.number("checkpoint_interval", d.checkpoint_interval, 0.0, 1e7);
+        r.number("particle_snapshot_interval", d.particle_snapshot_interval, 0.0, 1e7);
+        r.finish();
+    }
+    {
+        auto& c = s.coarse;
+        SectionReader r(section(root, "coarse"), "coarse");
+        r.number("dz", c.dz, 0.0, 1e4, true, false);
+        r.integer("subgrid", c.subgrid, 1, 1000);
+        r.string_list("observables", c.observables, kObservables, true);
+        r.string("stress_weighting", c.stress_weighting, {"line", "point"});
+        r.finish();
+    }
+    {
+        auto& t = s.tfm;
+        SectionReader r(section(root, "tfm"), "tfm");
+        r.string("model", t.model, {"ktgm", "isothermal"});
+        r.number("temperature", t.temperature, 0.0, 1e6, true, false);
+        r.string("g0", t.g0, g0_name_list());
+        r.number("phi_max", t.phi_max, 0.0, 1.0, true, true);
+        r.boolean("frictional", t.frictional);
+        r.boolean("gas_production", t.gas_production);
+        r.integer("cells", t.cells, 8, 1 << 20);
+        r.string("integrator", t.integrator, {"ida", "petsc"});
+        r.string("petsc_scheme", t.petsc_scheme, {"bdf", "arkimex"});
+        r.number("rtol", t.rtol, 0.0, 1.0, true, true);
+        r.number("atol", t.atol, 0.0, 1.0, true, true);
+        r.number("t_end", t.t_end, 0.0, 1e9, true, false);
+        r.number("output_interval", t.output_interval, 0.0, 1e9, true, false);
+        r.string("initial_profile", t.initial_profile);
+        r.number("perturbation", t.perturbation, 0.0, 1.0, false, true);
+        long long seed = static_cast<long long>(t.seed);
+        r.integer("seed", seed, 0, std::numeric_limits<long long>::max());
+        t.seed = static_cast<unsigned long long>(seed);
+        r.finish();
+    }
+    {
+        auto& t = s.stability;
+        SectionReader r(section(root, "stability"), "stability");
+        r.number("k_min", t.k_min, 0.0, 1e4, true, false);
+        r.number("k_max", t.k_max, 0.0, 1e4, true, false);
+        r.integer("points", t.points, 2, 1000000);
+        r.finish();
+    }
+    {
+        auto& c = s.continuation;
+        SectionReader r(section(root, "continuation"), "continuation");
+        r.number("lambda_min", c.lambda_min, 0.0, 1e6, true, false);
+        r.number("lambda_max", c.lambda_max, 0.0, 1e6, true, false);
+        r.integer("max_points", c.max_points, 1, 100000);
+        r.number("step", c.step, 0.0, 1e6, true, false);
+        r.finish();
+    }
+    {
+        auto& c = s.compare;
+        SectionReader r(section(root, "compare"), "compare");
+        r.string_list("g0_models", c.g0_models, g0_name_list(), false);
+        r.boolean("fits", c.fits);
+        r.boolean("closed_loop", c.closed_loop);
+        r.string("input", c.input);
+        r.finish();
+    }
+    {
+        auto& c = s.report;
+        SectionReader r(section(root, "report"), "report");
+        r.string_list("formats", c.formats, {"html", "md"}, false);
+        r.boolean("png", c.png);
+        r.finish();
+    }
+}
+
+// Cross-key checks: combinations that are each in range but contradict each other.
+void check_consistency(const Scene& s) {
+    const auto& b = s.box;
+    const auto& d = s.dem;
+    if (s.scene.has_stage("dem")) {
+        if (d.backend == "lammps") {
+            throw InputError("dem.backend", "\"lammps\"",
+                             "\"native\" (the LAMMPS backend is not implemented in this build)");
+        }
+        if (d.coupling_dz > b.size[2] / 3.0) {
+            throw InputError("dem.coupling_dz", num(d.coupling_dz),
+                             "(0, box.size[2]/3 = " + num(b.size[2] / 3.0) +
+                                 "] (at least 3 coupling cells)");
+        }
+        if (s.coarse.dz > b.size[2] / 2.0) {
+            throw InputError("coarse.dz", num(s.coarse.dz),
+                             "(0, box.size[2]/2 = " + num(b.size[2] / 2.0) + "]");
+        }
+        if (d.coupling_filter == "gaussian" && d.coupling_width > b.size[2] / 4.0) {
+            throw InputError("dem.coupling_width", num(d.coupling_width),
+                             "(0, box.size[2]/4 = " + num(b.size[2] / 4.0) + "]");
+        }
+        if (d.t_average > 0 && d.snapshot_interval > d.t_average) {
+            throw InputError("dem.snapshot_interval", num(d.snapshot_interval),
+                             "(0, dem.t_average = " + num(d.t_average) + "]");
+        }
+        if (d.t_spinup_auto && d.t_spinup_max < 150.0) {
+            throw InputError("dem.t_spinup_max", num(d.t_spinup_max),
+                             "[150, inf) with t_spinup = \"auto\" (three 50-unit windows)");
+        }
+        if (d.initial_state == "plug" && b.phi_avg >= 0.6) {
+            throw InputError("box.phi_avg", num(b.phi_avg),
+                             "(0, 0.6) with dem.initial_state = \"plug\" (the plug is at 0.60)");
+        }
+        if (b.phi_avg > 0.62 && d.initial_state == "random") {
+            // The relaxation protocol reaches ~0.62 at best; beyond it the start jams.
+            throw InputError("box.phi_avg", num(b.phi_avg),
+                             "(0, 0.62] for a random start (denser packings jam)");
+        }
+        if (b.shear_rate != 0.0 && s.gas.enabled && s.box.gravity == 0.0) {
+            // Allowed: a sheared gas-fluidized bed without gravity is odd but well defined.
+        }
+    }
+    const bool tfm_stage = s.scene.has_stage("tfm") || s.scene.has_stage("stability") ||
+                           s.scene.has_stage("continuation");
+    if (tfm_stage) {
+        if (s.tfm.phi_max <= b.phi_avg) {
+            throw InputError("tfm.phi_max", num(s.tfm.phi_max),
+                             "(box.phi_avg = " + num(b.phi_avg) + ", 1)");
+        }
+        const auto& m = closures::g0_model(s.tfm.g0);
+        if (!m.diverges && !s.tfm.frictional && s.tfm.model == "ktgm") {
+            // Carnahan-Starling does not bound phi: allowed, but the integrator checks phi.
+        }
+        if (s.tfm.output_interval > s.tfm.t_end) {
+            throw InputError("tfm.output_interval", num(s.tfm.output_interval),
+                             "(0, tfm.t_end = " + num(s.tfm.t_end) + "]");
+        }
+    }
+    if (s.stability.k_max <= s.stability.k_min) {
+        throw InputError("stability.k_max", num(s.stability.k_max),
+                         "(stability.k_min = " + num(s.stability.k_min) + ", inf)");
+    }
+    if (s.continuation.lambda_max <= s.continuation.lambda_min) {
+        throw InputError("continuation.lambda_max", num(s.continuation.lambda_max),
+                         "(continuation.lambda_min = " + num(s.continuation.lambda_min) +
+                             ", inf)");
+    }
+    if (s.scene.has_stage("compare") && !s.scene.has_stage("dem") && s.compare.input.empty()) {
+        throw InputError("compare.input", "\"\"",
+                         "a results.h5 path when stage \"compare\" runs without stage \"dem\"");
+    }
+    if (s.scene.has_stage("report") && s.scene.stages.size() == 1 && s.compare.input.empty()) {
+        throw InputError("scene.stages", "[\"report\"]",
+                         "\"report\" together with the stages it reports on, or compare.input "
+                         "set (or use `bedwave report DIR` for a finished run)");
+    }
+}
+
+// Parse an override value as TOML; a bare word that is not TOML is taken as a string.
+toml::table parse_value_table(const Override& o) {
+    try {
+        return toml::parse("v = " + o.value);
+    } catch (const toml::parse_error&) {
+        toml::table t;
+        t.insert("v", o.value);
+        return t;
+    }
+}
+
+void apply_override(toml::table& root, const std::string& key, const toml::node& value) {
+    const auto dot = key.find('.');
+    const std::string sec = key.substr(0, dot);
+    const std::string name = key.substr(dot + 1);
+    const std::vector<std::string> settable(kSections.begin(), kSections.end() - 2);
+    if (std::find(settable.begin(), settable.end(), sec) == settable.end()) {
+        throw InputError("--set " + key, "", "a key section.key with section one of [" +
+                                                  join(settable, "], [") + "]");
+    }
+    toml::node* n = root.get(sec);
+    if (!n) {
+        root.insert(sec, toml::table{});
+        n = root.get(sec);
+    }
+    if (!n->is_table()) throw InputError(sec, show(*n), "a table [" + sec + "]");
+    n->as_table()->insert_or_assign(name, value);
+}
+
+toml::table parse_toml(const std::string& text, const std::string& source_name) {
+    try {
+        return toml::parse(text, source_name);
+    } catch (const toml::parse_error& e) {
+        std::ostringstream o;
+        o << source_name << ":" << e.source().begin.line << ":" << e.source().begin.column
+          << ": TOML syntax error: " << e.description();
+        throw InputError(o.str());
+    }
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError("scene file", '"' + path + '"', "an existing, readable TOML file");
+    std::ostringstream o;
+    o << in.rdbuf();
+    return o.str();
+}
+
+Scene scene_from_table(const toml::table& root, const std::string& source_name) {
+    Scene s;
+    s.source_path = source_name;
+    read_sections(root, s);
+    derive(s);
+    check_consistency(s);
+    return s;
+}
+
+// Flatten [sweep] into (dotted key, array) pairs: both "box.phi_avg" = [...] (quoted) and
+// box.phi_avg = [...] (a dotted key, i.e. a nested table) are accepted.
+void flatten_sweep(const toml::table& t, const std::string& prefix,
+                   std::vector<std::pair<std::string, const toml::array*>>& out) {
+    for (auto&& [k, v] : t) {
+        const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+        if (v.is_table()) {
+            flatten_sweep(*v.as_table(), key, out);
+        } else if (const toml::array* a = v.as_array()) {
+            if (a->empty()) throw InputError("sweep." + key, "[]", "a non-empty list of values");
+            if (key.find('.') == std::string::npos) {
+                throw InputError("sweep." + key, show(v), "a key of the form section.key");
+            }
+            out.emplace_back(key, a);
+        } else {
+            throw InputError("sweep." + key, show(v), "a list of values");
+        }
+    }
+}
+
+std::vector<SweepPoint> expand(const std::string& text, const std::vector<Override>& overrides,
+                               const std::string& source_name) {
+    toml::table root = parse_toml(text, source_name);
+    for (const auto& o : overrides) {
+        toml::table vt = parse_value_table(o);
+        apply_override(root, o.key, *vt.get("v"));
+    }
+    std::vector<std::pair<std::string, const toml::array*>> axes;
+    toml::table sweep_tbl;
+    if (const toml::node* sw = root.get("sweep")) {
+        if (!sw->is_table()) throw InputError("sweep", show(*sw), "a table [sweep]");
+        sweep_tbl = *sw->as_table();
+        root.erase("sweep");
+        flatten_sweep(sweep_tbl, "", axes);
+    }
+    std::vector<SweepPoint> points;
+    std::vector<std::size_t> idx(axes.size(), 0);
+    while (true) {
+        toml::table point = root;
+        SweepPoint p;
+        for (std::size_t a = 0; a < axes.size(); ++a) {
+            const toml::node& v = *axes[a].second->get(idx[a]);
+            apply_override(point, axes[a].first, v);
+            const std::string val = show(v);
+            p.overrides.push_back({axes[a].first, val});
+            if (!p.label.empty()) p.label += ",";
+            p.label += axes[a].first + "=" + val;
+        }
+        try {
+            p.scene = scene_from_table(point, source_name);
+        } catch (const InputError& e) {
+            if (p.label.empty()) throw;
+            throw InputError(std::string(e.what()) + " [sweep point " + p.label + "]");
+        }
+        if (!p.label.empty()) p.scene.scene.name += "[" + p.label + "]";
+        points.push_back(std::move(p));
+        // Next index (last axis fastest).
+        std::size_t a = axes.size();
+        while (a > 0) {
+            --a;
+            if (++idx[a] < axes[a].second->size()) break;
+            idx[a] = 0;
+            if (a == 0) return points;
+        }
+        if (axes.empty()) return points;
+    }
+}
+
+}  // namespace
+
+bool SceneSection::has_stage(const std::string& st) const {
+    return std::find(stages.begin(), stages.end(), st) != stages.end();
+}
+
+bool CoarseConfig::wants(const std::string& o) const {
+    return std::find(observables.begin(), observables.end(), o) != observables.end();
+}
+
+Override parse_override(const std::string& text) {
+    const auto eq = text.find('=');
+    const std::string want = "section.key=value (e.g. box.phi_avg=0.5)";
+    if (eq == std::string::npos || eq == 0) throw InputError("--set", '"' + text + '"', want);
+    Override o{text.substr(0, eq), text.substr(eq + 1)};
+    const auto dot = o.key.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == o.key.size()) {
+        throw InputError("--set", '"' + text + '"', want);
+    }
+    if (o.value.empty()) throw InputError("--set " + o.key, "(empty)", "a value: " + want);
+    return o;
+}
+
+void derive(Scene& s) {
+    auto& d = s.derived;
+    const auto& p = s.particles;
+    d.mass = kPi / 6.0;
+    d.m_eff = d.mass / 2.0;
+    d.inertia = d.mass / 10.0;
+    const double lne = std::log(p.restitution);
+    d.gamma_n = (p.restitution >= 1.0)
+                    ? 0.0
+                    : 2.0 * std::sqrt(d.m_eff * p.stiffness) * (-lne) / std::sqrt(kPi * kPi + lne * lne);
+    d.k_t = 2.0 * p.stiffness * (1.0 - p.poisson) / (2.0 - p.poisson);
+    const double w0sq = p.stiffness / d.m_eff;
+    const double damp = d.gamma_n / (2.0 * d.m_eff);
+    const double omega_d = std::sqrt(w0sq - damp * damp);
+    d.t_collision = kPi / omega_d;
+    d.dt = s.dem.dt_factor * d.t_collision;
+    const double V = s.box.volume();
+    d.particles = std::llround(s.box.phi_avg * V / d.mass);
+    if (d.particles < 2 && s.scene.has_stage("dem")) {
+        throw InputError("box.phi_avg", num(s.box.phi_avg),
+                         "a value giving at least 2 particles in the box (N = " +
+                             std::to_string(d.particles) + ")");
+    }
+    d.phi_actual = static_cast<double>(d.particles) * d.mass / V;
+    const double t_run = (s.dem.t_spinup_auto ? s.dem.t_spinup_max : s.dem.t_spinup) +
+                         s.dem.t_average;
+    d.steps = static_cast<long long>(std::ceil(t_run / d.dt - 1e-9));
+    d.superficial_velocity_uniform =
+        closures::uniform_superficial_velocity(d.phi_actual, s.gas.stokes);
+    d.cohesion_cutoff = p.bond_number > 0.0 ? 100.0 * p.min_separation : 0.0;
+}
+
+Scene parse_scene_string(const std::string& toml_text, const std::vector<Override>& overrides,
+                         const std::string& source_name) {
+    toml::table root = parse_toml(toml_text, source_name);
+    if (root.get("sweep")) {
+        throw InputError("sweep", "a [sweep] table",
+                         "no [sweep] here: this scene describes several runs (expand_sweep)");
+    }
+    for (const auto& o : overrides) {
+        toml::table vt = parse_value_table(o);
+        apply_override(root, o.key, *vt.get("v"));
+    }
+    return scene_from_table(root, source_name);
+}
+
+Scene parse_scene_file(const std::string& path, const std::vector<Override>& overrides) {
+    return parse_scene_string(read_file(path), overrides, path);
+}
+
+std::vector<SweepPoint> expand_sweep_string(const std::string& toml_text,
+                                            const std::vector<Override>& overrides,
+                                            const std::string& source_name) {
+    return expand(toml_text, overrides, source_name);
+}
+
+std::vector<SweepPoint> expand_sweep_file(const std::string& path,
+                                          const std::vector<Override>& overrides) {
+    return expand(read_file(path), overrides, path);
+}
+
+std::string write_scene_toml(const Scene& s) {
+    std::ostringstream o;
+    auto q = [](const std::string& x) {
+        std::string r = "\"";
+        for (char c : x) {
+            if (c == '"' || c == '\\') r += '\\';
+            r += c;
+        }
+        return r + "\"";
+    };
+    auto list = [&](const std::vector<std::string>& v) {
+        std::string r = "[";
+        for (std::size_t i = 0; i < v.size(); ++i) r += (i ? ", " : "") + q(v[i]);
+        return r + "]";
+    };
+    auto b = [](bool x) { return x ? "true" : "false"; };
+    o << "# Effective scene written by bedwave " << version() << "\n";
+    o << "# (every key with its value in force; [derived] is computed, not read)\n\n";
+    o << "[scene]\nname = " << q(s.scene.name) << "\nstages = " << list(s.scene.stages)
+      << "\nversion = " << q(version()) << "\n\n";
+    const auto& p = s.particles;
+    o << "[particles]\nrestitution = " << fmt(p.restitution) << "\nfriction = " << fmt(p.friction)
+      << "\npoisson = " << fmt(p.poisson) << "\nstiffness = " << fmt(p.stiffness)
+      << "\nbond_number = " << fmt(p.bond_number) << "\nmin_separation = "
+      << fmt(p.min_separation) << "\nclamp_normal = " << b(p.clamp_normal) << "\n\n";
+    const auto& g = s.gas;
+    o << "[gas]\nenabled = " << b(g.enabled) << "\nstokes = " << fmt(g.stokes)
+      << "\ndensity_ratio = " << fmt(g.density_ratio) << "\ndrag = " << q(g.drag) << "\n\n";
+    const auto& bx = s.box;
+    o << "[box]\nsize = [" << fmt(bx.size[0]) << ", " << fmt(bx.size[1]) << ", "
+      << fmt(bx.size[2]) << "]\nphi_avg = " << fmt(bx.phi_avg) << "\ngravity = "
+      << fmt(bx.gravity) << "\nshear_rate = " << fmt(bx.shear_rate) << "\n\n";
+    const auto& d = s.dem;
+    o << "[dem]\ndt_factor = " << fmt(d.dt_factor) << "\nt_spinup = "
+      << (d.t_spinup_auto ? std::string("\"auto\"") : fmt(d.t_spinup))
+      << "\nt_spinup_max = " << fmt(d.t_spinup_max) << "\nt_average = " << fmt(d.t_average)
+      << "\nsnapshot_interval = " << fmt(d.snapshot_interval) << "\nseed = " << d.seed
+      << "\ninitial_temperature = " << fmt(d.initial_temperature)
+      << "\ncoupling_dz = " << fmt(d.coupling_dz) << "\ncoupling_filter = "
+      << q(d.coupling_filter) << "\ncoupling_width = " << fmt(d.coupling_width)
+      << "\nthreads = " << d.threads << "\ninitial_state = " << q(d.initial_state)
+      << "\nrealizations = " << d.realizations << "\nbackend = " << q(d.backend)
+      << "\ncheckpoint_interval = " << fmt(d.checkpoint_interval)
+      << "\nparticle_snapshot_interval = " << fmt(d.particle_snapshot_interval) << "\n\n";
+    const auto& c = s.coarse;
+    o << "[coarse]\ndz = " << fmt(c.dz) << "\nsubgrid = " << c.subgrid
+      << "\nobservables = " << list(c.observables) << "\nstress_weighting = "
+      << q(c.stress_weighting) << "\n\n";
+    const auto& t = s.tfm;
+    o << "[tfm]\nmodel = " << q(t.model) << "\ntemperature = " << fmt(t.temperature)
+      << "\ng0 = " << q(t.g0) << "\nphi_max = " << fmt(t.phi_max) << "\nfrictional = "
+      << b(t.frictional) << "\ngas_production = " << b(t.gas_production)
+      << "\ncells = " << t.cells << "\nintegrator = " << q(t.integrator)
+      << "\npetsc_scheme = " << q(t.petsc_scheme) << "\nrtol = " << fmt(t.rtol)
+      << "\natol = " << fmt(t.atol) << "\nt_end = " << fmt(t.t_end)
+      << "\noutput_interval = " << fmt(t.output_interval) << "\ninitial_profile = "
+      << q(t.initial_profile) << "\nperturbation = " << fmt(t.perturbation)
+      << "\nseed = " << t.seed << "\n\n";
+    const auto& st = s.stability;
+    o << "[stability]\nk_min = " << fmt(st.k_min) << "\nk_max = " << fmt(st.k_max)
+      << "\npoints = " << st.points << "\n\n";
+    const auto& ct = s.continuation;
+    o << "[continuation]\nlambda_min = " << fmt(ct.lambda_min) << "\nlambda_max = "
+      << fmt(ct.lambda_max) << "\nmax_points = " << ct.max_points << "\nstep = " << fmt(ct.step)
+      << "\n\n";
+    const auto& cm = s.compare;
+    o << "[compare]\ng0_models = " << list(cm.g0_models) << "\nfits = " << b(cm.fits)
+      << "\nclosed_loop = " << b(cm.closed_loop) << "\ninput = " << q(cm.input) << "\n\n";
+    o << "[report]\nformats = " << list(s.report.formats) << "\npng = " << b(s.report.png)
+      << "\n\n";
+    const auto& dv = s.derived;
+    o << "# Computed by bedwave from the keys above; ignored (recomputed) when read back.\n";
+    o << "[derived]\nmass = " << fmt(dv.mass) << "\nm_eff = " << fmt(dv.m_eff)
+      << "\ninertia = " << fmt(dv.inertia) << "\ngamma_n = " << fmt(dv.gamma_n)
+      << "\nk_t = " << fmt(dv.k_t) << "\nt_collision = " << fmt(dv.t_collision)
+      << "\ndt = " << fmt(dv.dt) << "\nparticles = " << dv.particles
+      << "\nphi_actual = " << fmt(dv.phi_actual) << "\nsteps = " << dv.steps
+      << "\nsuperficial_velocity_uniform = " << fmt(dv.superficial_velocity_uniform)
+      << "\ncohesion_cutoff = " << fmt(dv.cohesion_cutoff) << "\n";
+    return o.str();
+}
+
+}  // namespace bedwave

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages bedwave needs, only those missing (run as root).
+# Everything comes from Debian's archive: nothing is downloaded or vendored at build time.
+set -euo pipefail
+PKGS=(build-essential cmake pkg-config git
+      libeigen3-dev libsundials-dev petsc-dev libhdf5-dev libgsl-dev
+      libgtest-dev libtomlplusplus-dev libcli11-dev gnuplot-nox openmpi-bin)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}" >&2
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,39 @@
+# Every tests/<kind>/<area>_<name>.cpp is one GoogleTest executable, labelled with its kind
+# (unit, verification, regression) and linked to the library of its area (closures, core, dem,
+# continuum, compare; anything else links the whole app library). Areas with extra needs (MPI runs, data files) add them in
+# tests/<area>.cmake, included at the end.
+include(GoogleTest)
+set(BEDWAVE_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+foreach(kind unit verification regression)
+  file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/*.cpp)
+  foreach(src ${_tests})
+    get_filename_component(name ${src} NAME_WE)
+    set(target test_${name})
+    add_executable(${target} ${src})
+    # Link only the library the test is about (file prefix), so areas build independently.
+    string(REGEX MATCH "^[a-z]+" area ${name})
+    if(area STREQUAL "closures")
+      set(lib bedwave_closures)
+    elseif(area STREQUAL "core")
+      set(lib bedwave_core)
+    elseif(area STREQUAL "dem")
+      set(lib bedwave_dem)
+    elseif(area STREQUAL "continuum")
+      set(lib bedwave_continuum)
+    elseif(area STREQUAL "compare")
+      set(lib bedwave_compare)
+    else()
+      set(lib bedwave_app_lib)
+    endif()
+    target_link_libraries(${target} PRIVATE ${lib} GTest::gtest GTest::gtest_main
+                          bedwave_warnings)
+    target_compile_definitions(${target} PRIVATE
+      BEDWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      BEDWAVE_BINARY="$<TARGET_FILE:bedwave>")
+    gtest_discover_tests(${target} PROPERTIES LABELS ${kind} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endforeach()
+file(GLOB _extra CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(f ${_extra})
+  include(${f})
+endforeach()

@@ -1,0 +1,142 @@
+// `bedwave closures --json` against an independent implementation of SPEC section 3 written
+// here from the formulas (not from closures/), to 1e-12 relative; and the command's exit codes.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "core/json.hpp"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Out {
+    int code;
+    std::string text;
+};
+
+Out run(const std::string& args) {
+    const std::string cmd = std::string(BEDWAVE_BINARY) + " " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string text;
+    std::array<char, 4096> buf{};
+    while (p && fgets(buf.data(), buf.size(), p)) text += buf.data();
+    const int status = p ? pclose(p) : -1;
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
+// Independent formulas.
+double g0_ref(const std::string& m, double phi, double pm) {
+    if (m == "carnahan-starling") return (2 - phi) / (2 * std::pow(1 - phi, 3));
+    if (m == "bagnold") return 1 / (1 - std::cbrt(phi / pm));
+    if (m == "lun-savage") return std::pow(1 - phi / pm, -2.5 * pm);
+    if (m == "ma-ahmadi") {
+        return (1 + 2.5 * phi + 4.5904 * phi * phi + 4.515439 * phi * phi * phi) /
+               std::pow(1 - std::pow(phi / pm, 3), 0.678021);
+    }
+    // torquato
+    if (phi < 0.49) return g0_ref("carnahan-starling", phi, pm);
+    return g0_ref("carnahan-starling", 0.49, pm) * (pm - 0.49) / (pm - phi);
+}
+
+void expect_rel(double got, double want, const char* what) {
+    EXPECT_NEAR(got, want, 1e-12 * std::abs(want)) << what;
+}
+
+}  // namespace
+
+TEST(ClosuresCli, AgreesWithIndependentFormulas) {
+    struct Case {
+        const char* g0;
+        double phi, T, e, pm;
+    };
+    const Case cases[] = {{"carnahan-starling", 0.05, 0.3, 0.9, 0.63},
+                          {"carnahan-starling", 0.45, 1e-3, 0.7, 0.63},
+                          {"bagnold", 0.3, 0.01, 0.9, 0.63},
+                          {"bagnold", 0.6, 2.0, 1.0, 0.63},
+                          {"lun-savage", 0.52, 0.05, 0.9, 0.63},
+                          {"ma-ahmadi", 0.4, 0.02, 0.8, 0.64356},
+                          {"torquato", 0.3, 0.1, 0.9, 0.63},
+                          {"torquato", 0.58, 0.1, 0.9, 0.63}};
+    for (const auto& c : cases) {
+        char args[256];
+        std::snprintf(args, sizeof args,
+                      "closures --phi %.17g --temperature %.17g --restitution %.17g --g0 %s "
+                      "--phi-max %.17g --stokes 55 --json",
+                      c.phi, c.T, c.e, c.g0, c.pm);
+        const Out o = run(args);
+        ASSERT_EQ(o.code, 0) << o.text;
+        const auto v = bedwave::json::parse(o.text);
+        const double phi = c.phi, T = c.T, e = c.e;
+        const double g = g0_ref(c.g0, phi, c.pm);
+        expect_rel(v.at("g0").as_number(), g, "g0");
+        expect_rel(v.at("pressure").as_number(), phi * T * (1 + 2 * (1 + e) * phi * g), "p_s");
+        const double mus = 5 * std::sqrt(kPi) / (48 * (1 + e) * g) * std::sqrt(T) *
+                               std::pow(1 + 0.8 * (1 + e) * phi * g, 2) +
+                           0.8 * phi * phi * g * (1 + e) * std::sqrt(T / kPi);
+        expect_rel(v.at("shear_viscosity").as_number(), mus, "mu_s");
+        expect_rel(v.at("bulk_viscosity").as_number(),
+                   4.0 / 3 * phi * phi * g * (1 + e) * std::sqrt(T / kPi), "mu_b");
+        const double kappa = 150 * std::sqrt(kPi * T) / (384 * (1 + e) * g) *
+                                 std::pow(1 + 1.2 * phi * g * (1 + e), 2) +
+                             2 * phi * phi * (1 + e) * g * std::sqrt(T / kPi);
+        expect_rel(v.at("conductivity").as_number(), kappa, "kappa");
+        const double gam = 12 * (1 - e * e) * g * phi * phi * std::pow(T, 1.5) / std::sqrt(kPi);
+        if (e == 1.0) {
+            EXPECT_EQ(v.at("dissipation").as_number(), 0.0);
+        } else {
+            expect_rel(v.at("dissipation").as_number(), gam, "Gamma");
+        }
+        expect_rel(v.at("drag_beta").as_number(), 18 * phi * std::pow(1 - phi, -2.65) / 55,
+                   "beta");
+    }
+}
+
+TEST(ClosuresCli, DivergingModelRefusesPhiMaxWithExitCode2) {
+    const Out o = run("closures --phi 0.63 --temperature 1 --restitution 0.9 --g0 bagnold --json");
+    EXPECT_EQ(o.code, 2) << o.text;
+    EXPECT_NE(o.text.find("--phi"), std::string::npos) << o.text;
+    EXPECT_NE(o.text.find("0.63"), std::string::npos) << o.text;
+}
+
+TEST(ClosuresCli, UnknownModelAndBadRestitution) {
+    Out o = run("closures --phi 0.3 --temperature 1 --restitution 0.9 --g0 nonsense");
+    EXPECT_EQ(o.code, 2);
+    EXPECT_NE(o.text.find("--g0"), std::string::npos) << o.text;
+    EXPECT_NE(o.text.find("carnahan-starling"), std::string::npos) << o.text;
+    o = run("closures --phi 0.3 --temperature 1 --restitution 1.5");
+    EXPECT_EQ(o.code, 2);
+    EXPECT_NE(o.text.find("--restitution"), std::string::npos) << o.text;
+    o = run("closures --phi 0.3 --restitution 0.9");  // missing --temperature
+    EXPECT_EQ(o.code, 2);
+}
+
+TEST(Cli, VersionAndUsage) {
+    Out o = run("--version");
+    EXPECT_EQ(o.code, 0);
+    EXPECT_NE(o.text.find("bedwave "), std::string::npos);
+    o = run("");
+    EXPECT_EQ(o.code, 2);  // a subcommand is required
+    o = run("frobnicate");
+    EXPECT_EQ(o.code, 2);
+}
+
+TEST(Cli, BadSceneExitsWithCode2AndNamesTheKey) {
+    const std::string dir = ::testing::TempDir();
+    const std::string path = dir + "/bad_scene.toml";
+    FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_TRUE(f);
+    std::fputs("[particles]\nrestitution = 1.5\n", f);
+    std::fclose(f);
+    Out o = run("run " + path + " --out " + dir + "/bad_out");
+    EXPECT_EQ(o.code, 2) << o.text;
+    EXPECT_NE(o.text.find("particles.restitution"), std::string::npos) << o.text;
+    o = run("run /no/such/scene.toml");
+    EXPECT_EQ(o.code, 2) << o.text;
+    o = run("run " + path + " --set particles.restitution=0.5 --set bogus");
+    EXPECT_EQ(o.code, 2) << o.text;
+    EXPECT_NE(o.text.find("--set"), std::string::npos) << o.text;
+}
