@@ -74,8 +74,8 @@ S g0(G0Kind kind, const S& phi, double phi_max) {
         case G0Kind::Torquato: {
             // Torquato (1995): Carnahan-Starling below the freezing point phi_f = 0.49,
             // g0_CS(phi_f) (phi_max - phi_f) / (phi_max - phi) above (continuous at phi_f).
+            refuse_at_max();  // also below the freezing point when phi_max <= 0.49
             if (p < kTorquatoPhiFreeze) return g0(G0Kind::CarnahanStarling, phi, phi_max);
-            refuse_at_max();
             const double pf = kTorquatoPhiFreeze;
             const double gf = (2.0 - pf) / (2.0 * (1.0 - pf) * (1.0 - pf) * (1.0 - pf));
             return gf * (phi_max - pf) / (phi_max - phi);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -90,6 +91,13 @@ std::string type_name(const toml::node& n) {
     }
 }
 
+// A TOML number as a double. Integers too large for an exact double are converted (rounded)
+// rather than refused by toml++'s value<double>(), so the range check names them.
+double as_double(const toml::node& n) {
+    if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+    return n.value<double>().value();
+}
+
 // Reads the keys of one section, remembering which were used.
 class SectionReader {
 public:
@@ -102,7 +110,7 @@ public:
         const toml::node* n = take(key);
         if (!n) return;
         if (!n->is_number()) wrong_type(key, *n, "a number");
-        const double v = n->value<double>().value();
+        const double v = as_double(*n);
         check_range(key, v, lo, hi, lo_open, hi_open);
         out = v;
     }
@@ -173,7 +181,7 @@ public:
         for (std::size_t i = 0; i < 3; ++i) {
             const toml::node* e = a->get(i);
             if (!e || !e->is_number()) throw InputError(full(key), show(*n), want);
-            const double v = e->value<double>().value();
+            const double v = as_double(*e);
             if (!(v >= lo) || !std::isfinite(v)) throw InputError(full(key), show(*n), want);
             out[i] = v;
         }
@@ -189,7 +197,7 @@ public:
                                                       "] or \"" + word + "\"");
         }
         if (!n->is_number()) wrong_type(key, *n, "a number or \"" + word + "\"");
-        const double v = n->value<double>().value();
+        const double v = as_double(*n);
         check_range(key, v, lo, hi, false, false);
         out = v;
         return false;
@@ -547,6 +555,7 @@ void flatten_sweep(const toml::table& t, const std::string& prefix,
                    std::vector<std::pair<std::string, const toml::array*>>& out) {
     for (auto&& [k, v] : t) {
         const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+        if (prefix.empty() && key == "mode") continue;  // read by expand()
         if (v.is_table()) {
             flatten_sweep(*v.as_table(), key, out);
         } else if (const toml::array* a = v.as_array()) {
@@ -570,11 +579,29 @@ std::vector<SweepPoint> expand(const std::string& text, const std::vector<Overri
     }
     std::vector<std::pair<std::string, const toml::array*>> axes;
     toml::table sweep_tbl;
+    bool zip = false;  // mode = "zip": the i-th values of every list together
     if (const toml::node* sw = root.get("sweep")) {
         if (!sw->is_table()) throw InputError("sweep", show(*sw), "a table [sweep]");
         sweep_tbl = *sw->as_table();
         root.erase("sweep");
         flatten_sweep(sweep_tbl, "", axes);
+        if (const toml::node* m = sweep_tbl.get("mode")) {
+            const auto mode = m->value<std::string>();
+            if (!mode || (*mode != "product" && *mode != "zip")) {
+                throw InputError("sweep.mode", show(*m), "\"product\" or \"zip\"");
+            }
+            zip = *mode == "zip";
+        }
+        if (zip) {
+            for (const auto& ax : axes) {
+                if (ax.second->size() != axes.front().second->size()) {
+                    throw InputError("sweep." + ax.first, show(*ax.second),
+                                     "a list as long as sweep." + axes.front().first + " (" +
+                                         std::to_string(axes.front().second->size()) +
+                                         " values) with mode = \"zip\"");
+                }
+            }
+        }
     }
     std::vector<SweepPoint> points;
     std::vector<std::size_t> idx(axes.size(), 0);
@@ -597,6 +624,11 @@ std::vector<SweepPoint> expand(const std::string& text, const std::vector<Overri
         }
         if (!p.label.empty()) p.scene.scene.name += "[" + p.label + "]";
         points.push_back(std::move(p));
+        if (zip) {
+            if (axes.empty() || ++idx[0] == axes[0].second->size()) return points;
+            for (auto& i : idx) i = idx[0];
+            continue;
+        }
         // Next index (last axis fastest).
         std::size_t a = axes.size();
         while (a > 0) {
@@ -698,8 +730,17 @@ std::string write_scene_toml(const Scene& s) {
     auto q = [](const std::string& x) {
         std::string r = "\"";
         for (char c : x) {
-            if (c == '"' || c == '\\') r += '\\';
-            r += c;
+            const auto u = static_cast<unsigned char>(c);
+            if (c == '"' || c == '\\') {
+                r += '\\';
+                r += c;
+            } else if (u < 0x20 || u == 0x7F) {  // control characters: TOML needs escapes
+                char buf[8];
+                std::snprintf(buf, sizeof buf, "\\u%04x", u);
+                r += buf;
+            } else {
+                r += c;
+            }
         }
         return r + "\"";
     };

@@ -171,6 +171,21 @@ TEST(Scene, SweepIsTheCartesianProduct) {
     EXPECT_TRUE(one[0].label.empty());
 }
 
+TEST(Scene, ZipSweepPairsTheLists) {
+    const auto pts = expand_sweep_string(
+        "[sweep]\nmode = \"zip\"\n\"particles.restitution\" = [0.9, 1.0]\n"
+        "\"particles.friction\" = [0.1, 0.0]\n");
+    ASSERT_EQ(pts.size(), 2u);
+    EXPECT_DOUBLE_EQ(pts[0].scene.particles.friction, 0.1);
+    EXPECT_DOUBLE_EQ(pts[1].scene.particles.restitution, 1.0);
+    EXPECT_DOUBLE_EQ(pts[1].scene.particles.friction, 0.0);
+    EXPECT_THROW(expand_sweep_string("[sweep]\nmode = \"zip\"\n\"box.phi_avg\" = [0.3, 0.4]\n"
+                                     "\"gas.stokes\" = [55.0]\n"),
+                 InputError);
+    EXPECT_THROW(expand_sweep_string("[sweep]\nmode = \"diagonal\"\n\"box.phi_avg\" = [0.3]\n"),
+                 InputError);
+}
+
 TEST(Scene, SweepErrorsNameThePoint) {
     try {
         expand_sweep_string("[sweep]\n\"box.phi_avg\" = [0.4, 0.9]\n");
@@ -296,4 +311,17 @@ TEST(SceneErrors, BadBoolean) {
 }
 TEST(SceneErrors, NaNRejected) {
     expect_error("[box]\ngravity = nan\n", {"box.gravity", "nan"});
+}
+
+// Found by the fuzzer: an integer too large for an exact double escaped as bad_optional_access.
+TEST(SceneErrors, HugeIntegerIsARangeError) {
+    expect_error("[particles]\nrestitution = 888888888888888888\n", {"particles.restitution"});
+    expect_error("", {"particles.restitution"}, {{"particles.restitution", "888888888888888888"}});
+}
+
+// Found by the fuzzer: a control character in a string made the effective scene unreadable.
+TEST(Scene, ControlCharactersSurviveTheEffectiveScene) {
+    const Scene a = parse_scene_string("[scene]\nname = \"a\\rb\\u0001c\"\n");
+    const Scene b = parse_scene_string(write_scene_toml(a));
+    EXPECT_EQ(b.scene.name, "a\rb\x01" "c");
 }
