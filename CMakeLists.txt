@@ -14,11 +14,12 @@ option(BEDWAVE_TESTS "Build the test suite" ON)
 option(BEDWAVE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(BEDWAVE_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 
-# Warnings for our own targets only (dependencies' headers are SYSTEM).
+# Warnings for our own targets only (dependencies' headers are SYSTEM). -Wnull-dereference is
+# left out: GCC 12 reports it falsely inside libstdc++ containers (vector::data after resize).
 add_library(bedwave_warnings INTERFACE)
 target_compile_options(bedwave_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wunused
-                       -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
+                       -Woverloaded-virtual -Wdouble-promotion
                        -Wimplicit-fallthrough)
 if(BEDWAVE_WERROR)
   target_compile_options(bedwave_warnings INTERFACE -Werror)
@@ -72,4 +73,13 @@ if(BEDWAVE_TESTS)
 endif()
 if(BEDWAVE_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+# Benchmarks (not tests): bench/CMakeLists.txt (DEM vs LAMMPS) and bench/tfm.cmake (two-fluid
+# work-precision), each present once its benchmark exists.
+if(EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+if(EXISTS ${PROJECT_SOURCE_DIR}/bench/tfm.cmake)
+  include(bench/tfm.cmake)
 endif()

@@ -10,6 +10,7 @@
 #include "core/errors.hpp"
 #include "core/json.hpp"
 #include "core/progress.hpp"
+#include "core/units.hpp"
 #include "core/version.hpp"
 
 namespace bedwave::app {
@@ -73,6 +74,36 @@ int closures_command(double phi, double T, double e, const std::string& g0_name,
     return 0;
 }
 
+// Dimensional inputs -> the scene's dimensionless groups (or back with --to-dimensional).
+int units_command(const units::Dimensional& d, const units::Dimensionless& q, bool back,
+                  double e) {
+    json::Value out = json::Value::object();
+    if (!back) {
+        const auto r = units::to_dimensionless(d);
+        out["particles.stiffness"] = r.stiffness;
+        out["gas.stokes"] = r.stokes;
+        out["particles.bond_number"] = r.bond_number;
+        out["particles.min_separation"] = r.min_separation;
+        out["t_collision_s"] = units::collision_time_seconds(d, e);
+    } else {
+        const auto r = units::to_dimensional(q, d.d_p, d.rho_s, d.g);
+        out["d_p"] = r.d_p;
+        out["rho_s"] = r.rho_s;
+        out["mu_g"] = r.mu_g;
+        out["k_n"] = r.k_n;
+        out["hamaker"] = r.hamaker;
+        out["delta_star"] = r.delta_star;
+        out["g"] = r.g;
+    }
+    const auto sc = units::scales(d.d_p, d.rho_s, d.g);
+    out["scales"]["length_m"] = sc.length;
+    out["scales"]["time_s"] = sc.time;
+    out["scales"]["velocity_m_per_s"] = sc.velocity;
+    out["scales"]["stress_Pa"] = sc.stress;
+    std::cout << json::dump(out) << "\n";
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -103,6 +134,27 @@ int main(int argc, char** argv) {
     clo->add_option("--stokes", stokes, "Stokes number: also print the drag coefficient");
     clo->add_flag("--json", as_json, "print JSON");
 
+    auto* uni = app.add_subcommand(
+        "units", "convert dimensional inputs (SI) to the scene's dimensionless groups, or back");
+    units::Dimensional dim;
+    units::Dimensionless dl;
+    bool to_dim = false;
+    double e_units = 0.9;
+    uni->add_option("--d-p", dim.d_p, "particle diameter [m]")->required();
+    uni->add_option("--rho-s", dim.rho_s, "particle density [kg/m^3]")->required();
+    uni->add_option("--g", dim.g, "gravity [m/s^2] (default 9.81)");
+    uni->add_option("--mu-g", dim.mu_g, "gas viscosity [Pa s]");
+    uni->add_option("--k-n", dim.k_n, "normal stiffness [N/m]");
+    uni->add_option("--hamaker", dim.hamaker, "Hamaker constant [J]");
+    uni->add_option("--delta-star", dim.delta_star, "minimum separation [m]");
+    uni->add_option("--restitution", e_units, "for the collision time in seconds");
+    uni->add_flag("--to-dimensional", to_dim,
+                  "convert --stiffness/--stokes/--bond-number/--min-separation back to SI");
+    uni->add_option("--stiffness", dl.stiffness, "k_n* (with --to-dimensional)");
+    uni->add_option("--stokes", dl.stokes, "St (with --to-dimensional)");
+    uni->add_option("--bond-number", dl.bond_number, "Bo (with --to-dimensional)");
+    uni->add_option("--min-separation", dl.min_separation, "delta (with --to-dimensional)");
+
     auto* rep = app.add_subcommand("report", "write the report of a finished run directory");
     std::string rep_dir;
     rep->add_option("dir", rep_dir, "run directory (with results.h5 and summary.json)")->required();
@@ -117,6 +169,7 @@ int main(int argc, char** argv) {
     try {
         if (*clo) return closures_command(phi, T, e, g0_name, phi_max, stokes, as_json);
         if (*rep) return report_command(rep_dir);
+        if (*uni) return units_command(dim, dl, to_dim, e_units);
         if (*run) {
             std::vector<Override> ov;
             for (const auto& s : sets) ov.push_back(parse_override(s));

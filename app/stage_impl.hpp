@@ -2,6 +2,8 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
+#include <vector>
 #include <string>
 
 #include "app/stages.hpp"
@@ -11,12 +13,21 @@
 
 namespace bedwave::app {
 
+// The last state of the "tfm" stage, for the continuation stage to start from when there is
+// no Hopf point (a finite-amplitude wave found by time integration).
+struct TfmFinal {
+    std::vector<double> phi, v, T;
+    double j = 0.0, speed = 0.0;
+    bool present = false;
+};
+
 struct StageContext {
     const Scene& scene;
     RunOptions opt;
     std::filesystem::path out;
     json::Value summary;  // summary.json, flushed after every stage
     H5Out results;        // OUT/results.h5
+    std::optional<TfmFinal> tfm_final;
 
     // Opens OUT/results.h5 (truncating unless resuming) and stores the scene and version.
     void open_results();

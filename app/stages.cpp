@@ -43,7 +43,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     fs::create_directories(out);
     write_text_atomic(out / "scene.toml", write_scene_toml(scene));
 
-    StageContext ctx{scene, opt, out, json::Value::object(), {}};
+    StageContext ctx{scene, opt, out, json::Value::object(), {}, {}};
     ctx.summary["scene"] = scene.scene.name;
     ctx.summary["version"] = version();
     ctx.summary["stages"] = json::Value::array();

@@ -166,7 +166,7 @@ Scene parse_scene_string(const std::string& toml, const std::vector<Override>& o
                          const std::string& source_name = "<string>");
 
 // A [sweep] section maps keys to lists of values; the points are the Cartesian product, in
-// the order the keys appear. Each point becomes a full Scene with a name suffix and the
+// table order (last key fastest), or with mode = "zip" the i-th values of all lists together. Each point becomes a full Scene with a name suffix and the
 // overrides it applied. Without [sweep], one point with no overrides.
 struct SweepPoint {
     std::string label;               // e.g. "box.phi_avg=0.36,gas.stokes=28"

@@ -14,9 +14,15 @@ struct ParticleState {
     std::vector<double> x, y, z;
     std::vector<double> vx, vy, vz;
     std::vector<double> wx, wy, wz;
+    // Permanent label of each particle: the engine reorders particles in space (for cache
+    // locality and thread locality) at neighbour-list rebuilds, so index k is not the same
+    // particle over time; id[k] is. Filled 0..n-1 by resize().
+    std::vector<std::uint32_t> id;
     std::size_t size() const { return x.size(); }
     void resize(std::size_t n) {
         for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz}) v->assign(n, 0.0);
+        id.resize(n);
+        for (std::size_t k = 0; k < n; ++k) id[k] = static_cast<std::uint32_t>(k);
     }
 };
 

@@ -140,3 +140,34 @@ TEST(Cli, BadSceneExitsWithCode2AndNamesTheKey) {
     EXPECT_EQ(o.code, 2) << o.text;
     EXPECT_NE(o.text.find("--set"), std::string::npos) << o.text;
 }
+
+// `bedwave units`: the paper's own numbers (t_c = 8.2e-6 s at k_n* = 2e5 for d_p ~ 51 um) and
+// the way back to SI.
+TEST(UnitsCli, PaperCollisionTimeAndRoundTrip) {
+    // k_n [N/m] that gives k_n* = 2e5 for d_p = 51 um, rho_s = 2500: k_n* rho_s g d_p^2.
+    const double dp = 5.1e-5, rho = 2500, g = 9.81, kn = 2e5 * rho * g * dp * dp;
+    char args[512];
+    std::snprintf(args, sizeof args,
+                  "units --d-p %.17g --rho-s %.17g --mu-g 1.8e-5 --k-n %.17g --hamaker 1e-20 "
+                  "--delta-star 4e-10",
+                  dp, rho, kn);
+    Out o = run(args);
+    ASSERT_EQ(o.code, 0) << o.text;
+    auto v = bedwave::json::parse(o.text);
+    EXPECT_NEAR(v.at("particles.stiffness").as_number(), 2e5, 1e-7);
+    EXPECT_NEAR(v.at("t_collision_s").as_number(), 8.2e-6, 0.05e-6);  // paper: 8.2e-6 s
+    EXPECT_NEAR(v.at("gas.stokes").as_number(), rho * std::sqrt(g) * std::pow(dp, 1.5) / 1.8e-5,
+                1e-9);
+    std::snprintf(args, sizeof args,
+                  "units --d-p %.17g --rho-s %.17g --to-dimensional --stiffness 2e5 --stokes 55 "
+                  "--bond-number 2 --min-separation 8e-6",
+                  dp, rho);
+    o = run(args);
+    ASSERT_EQ(o.code, 0) << o.text;
+    v = bedwave::json::parse(o.text);
+    EXPECT_NEAR(v.at("k_n").as_number(), kn, 1e-12 * kn);
+    EXPECT_NEAR(v.at("delta_star").as_number(), 8e-6 * dp, 1e-22);
+    o = run("units --d-p 5e-5 --rho-s 2500 --mu-g -1");
+    EXPECT_EQ(o.code, 2) << o.text;
+    EXPECT_NE(o.text.find("mu_g"), std::string::npos) << o.text;
+}

@@ -1,0 +1,276 @@
+#include "dem/gas_coupling.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "core/errors.hpp"
+#include "dem/contact_law.hpp"
+
+namespace bedwave::dem {
+
+namespace {
+std::string num(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+}  // namespace
+
+void GasCoupling::configure(const Scene& scene, const PeriodicBox& box, std::size_t particles,
+                            int threads) {
+    const auto& g = scene.gas;
+    const auto& d = scene.dem;
+    if (!(g.stokes > 0.0))
+        throw InputError("gas.stokes", num(g.stokes), "> 0 (St -> 0 is infinite drag)");
+    if (!(g.density_ratio > 0.0))
+        throw InputError("gas.density_ratio", num(g.density_ratio), "> 0");
+    try {
+        drag_ = closures::drag_kind(g.drag);
+    } catch (const std::exception&) {
+        throw InputError("gas.drag", g.drag, "\"wen-yu-stokes\" | \"wen-yu\"");
+    }
+    stokes_ = g.stokes;
+    density_ratio_ = g.density_ratio;
+    gravity_ = scene.box.gravity;
+    lz_ = box.lz;
+    area_ = box.lx * box.ly;
+    phi_avg_ = static_cast<double>(particles) * kMass / box.volume();
+    if (d.coupling_filter == "hat") {
+        filter_ = Filter::Hat;
+        if (!(d.coupling_dz > 0.0 && d.coupling_dz <= box.lz))
+            throw InputError("dem.coupling_dz", num(d.coupling_dz), "(0, L_z]");
+        k_ = std::max(1, static_cast<int>(std::lround(box.lz / d.coupling_dz)));
+        h_ = box.lz / k_;
+        nw_ = 2;
+    } else if (d.coupling_filter == "gaussian") {
+        filter_ = Filter::Gaussian;
+        if (!(d.coupling_width > 0.0 && d.coupling_width <= box.lz))
+            throw InputError("dem.coupling_width", num(d.coupling_width), "(0, L_z]");
+        sigma_ = d.coupling_width;
+        k_ = std::max(4, static_cast<int>(std::lround(box.lz / (0.25 * sigma_))));
+        h_ = box.lz / k_;
+        // Nodes within 4 standard deviations (weight > 3e-4 of the peak).
+        const int half = static_cast<int>(std::ceil(4.0 * sigma_ / h_));
+        nw_ = 2 * half + 1;
+    } else {
+        throw InputError("dem.coupling_filter", d.coupling_filter, "\"hat\" | \"gaussian\"");
+    }
+    k0_.assign(particles, 0);
+    w_.assign(particles * static_cast<std::size_t>(nw_), 0.0);
+    buf_.assign(static_cast<std::size_t>(threads) * 4 * k_, 0.0);
+    nodes_.assign(static_cast<std::size_t>(threads) * 4 * k_, 0.0);
+    u_thread_.assign(static_cast<std::size_t>(threads), {0.0, 0.0, 0.0});
+    for (auto* v : {&phi_p_, &ux_p_, &uy_p_, &uz_p_, &c_p_, &q_p_}) v->assign(particles, 0.0);
+    partial_.assign(static_cast<std::size_t>(threads) * 8, 0.0);
+    if (tab_g_.empty()) build_table();
+    // Start the lagged finite-Re drag from the homogeneous value.
+    u_sup_ = {0.0, 0.0, gravity_ * closures::uniform_superficial_velocity(phi_avg_, stokes_)};
+    u_grid_ = u_sup_[2];
+}
+
+namespace {
+constexpr int kTableIntervals = 8192;  // on phi in [0, kTableMax]
+constexpr double kTableMax = 0.98;
+}  // namespace
+
+void GasCoupling::build_table() {
+    // g(phi) = (1 - phi)^(-2.65) and g' = 2.65 (1 - phi)^(-3.65) at the nodes, for cubic Hermite
+    // interpolation: error h^4/384 max|g''''| < 1e-12 relative for phi < 0.8 (it replaces one
+    // pow() per particle per step, a fifth of the time of a gas step).
+    const double a = closures::kWenYuExponent;
+    tab_h_ = kTableMax / kTableIntervals;
+    tab_g_.resize(kTableIntervals + 1);
+    tab_dg_.resize(kTableIntervals + 1);
+    for (int k = 0; k <= kTableIntervals; ++k) {
+        const double phi = k * tab_h_;
+        tab_g_[k] = std::pow(1.0 - phi, -a);
+        tab_dg_[k] = a * std::pow(1.0 - phi, -a - 1.0) * tab_h_;  // scaled by h
+    }
+}
+
+double GasCoupling::wen_yu_factor(double phi) const {
+    const double s = phi / tab_h_;
+    const int k = static_cast<int>(s);
+    if (k >= kTableIntervals || k < 0) return std::pow(1.0 - phi, -closures::kWenYuExponent);
+    const double t = s - k, t2 = t * t, t3 = t2 * t;
+    const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2,
+                 h11 = t3 - t2;
+    return h00 * tab_g_[k] + h10 * tab_dg_[k] + h01 * tab_g_[k + 1] + h11 * tab_dg_[k + 1];
+}
+
+double GasCoupling::beta_over_phi(double phi, double slip) const {
+    if (drag_ == closures::DragKind::WenYuStokes) {
+        // 18 (1 - phi)^(-2.65) / St: no 1/phi singularity in the dilute limit.
+        return 18.0 * wen_yu_factor(phi) / stokes_;
+    }
+    return closures::beta_wen_yu(phi, slip, stokes_, density_ratio_) / phi;
+}
+
+void GasCoupling::deposit(std::size_t b, std::size_t e, int tid, const double* z, const double* vx,
+                          const double* vy, const double* vz) {
+    double* buf = buf_.data() + static_cast<std::size_t>(tid) * 4 * k_;
+    std::fill(buf, buf + 4 * k_, 0.0);
+    const std::size_t nw = static_cast<std::size_t>(nw_);
+    for (std::size_t p = b; p < e; ++p) {
+        double* w = &w_[p * nw];
+        const double s = z[p] / h_;
+        int k0;
+        if (filter_ == Filter::Hat) {
+            // Cloud-in-cell: the hat of width h on the two nodes around z_p.
+            k0 = std::min(static_cast<int>(s), k_ - 1);
+            const double f = s - k0;
+            w[0] = 1.0 - f;
+            w[1] = f;
+        } else {
+            // Periodic Gaussian sampled on the nodes (unwrapped node positions, so images
+            // within 4 sigma are all counted), normalised to exactly one particle.
+            const int half = nw_ / 2;
+            const int kc = static_cast<int>(std::lround(s));
+            k0 = kc - half;
+            // exp(-d_m^2/(2 s^2)) with d_m = d_0 + m h by the recurrence w_{m+1} = w_m r_m,
+            // r_{m+1} = r_m exp(-h^2/s^2): three exponentials per particle instead of nw.
+            double sum = 0.0;
+            const double inv2s2 = 0.5 / (sigma_ * sigma_);
+            const double d0 = k0 * h_ - z[p];
+            double wm = std::exp(-d0 * d0 * inv2s2);
+            double ratio = std::exp(-(2.0 * d0 * h_ + h_ * h_) * inv2s2);
+            const double ratio_step = std::exp(-2.0 * h_ * h_ * inv2s2);
+            for (int m = 0; m < nw_; ++m) {
+                w[m] = wm;
+                sum += wm;
+                wm *= ratio;
+                ratio *= ratio_step;
+            }
+            const double inv = 1.0 / sum;
+            for (int m = 0; m < nw_; ++m) w[m] *= inv;
+            k0 = ((k0 % k_) + k_) % k_;
+        }
+        k0_[p] = k0;
+        int k = k0;
+        for (std::size_t m = 0; m < nw; ++m) {
+            buf[4 * k] += w[m];
+            buf[4 * k + 1] += w[m] * vx[p];
+            buf[4 * k + 2] += w[m] * vy[p];
+            buf[4 * k + 3] += w[m] * vz[p];
+            if (++k == k_) k = 0;
+        }
+    }
+}
+
+void GasCoupling::finish_grid(int threads, int tid) {
+    // Every thread forms the same node fields in its own copy (identical arithmetic, so the
+    // copies are equal): this saves a barrier per step over one thread doing it for all.
+    double* phi_k = nodes_.data() + static_cast<std::size_t>(tid) * 4 * k_;
+    double* ux_k = phi_k + k_;
+    double* uy_k = phi_k + 2 * k_;
+    double* uz_k = phi_k + 3 * k_;
+    // phi_k = V_p Sum w / (A h): each particle deposits exactly one particle's volume.
+    const double vol = kMass / (area_ * h_);
+    double num_sum = 0.0, den_sum = 0.0;
+    for (int k = 0; k < k_; ++k) {
+        double w = 0, wx = 0, wy = 0, wz = 0;
+        for (int t = 0; t < threads; ++t) {
+            const double* buf = buf_.data() + static_cast<std::size_t>(t) * 4 * k_;
+            w += buf[4 * k];
+            wx += buf[4 * k + 1];
+            wy += buf[4 * k + 2];
+            wz += buf[4 * k + 3];
+        }
+        phi_k[k] = vol * w;
+        const double inv = w > 0.0 ? 1.0 / w : 0.0;
+        ux_k[k] = wx * inv;
+        uy_k[k] = wy * inv;
+        uz_k[k] = wz * inv;
+        const double phi = phi_k[k];
+        if (tid == 0 && phi > 0.0 && phi < 1.0) {
+            const double slip = std::fabs(u_sup_[2] - uz_k[k]) / (1.0 - phi);
+            const double q = beta_over_phi(phi, slip) * phi / ((1.0 - phi) * (1.0 - phi));
+            num_sum += q * uz_k[k];
+            den_sum += q;
+        }
+    }
+    if (tid != 0) return;
+    // Grid form of eq. [3dperiodic]: (g phi_avg L + Int beta u_z/(1-phi)^2) / Int beta/(1-phi)^2.
+    u_grid_ = den_sum > 0.0 ? (gravity_ * phi_avg_ * lz_ + h_ * num_sum) / (h_ * den_sum) : 0.0;
+}
+
+bool GasCoupling::particle_pass(std::size_t b, std::size_t e, int tid, const double* vx,
+                                const double* vy, const double* vz) {
+    // Partial sums: Sum c (u - v) [3], Sum q u [3], Sum q.
+    double s[7] = {0, 0, 0, 0, 0, 0, 0};
+    bool ok = true;
+    const std::size_t nw = static_cast<std::size_t>(nw_);
+    const double* phi_k = nodes_.data() + static_cast<std::size_t>(tid) * 4 * k_;
+    const double* ux_k = phi_k + k_;
+    const double* uy_k = phi_k + 2 * k_;
+    const double* uz_k = phi_k + 3 * k_;
+    for (std::size_t p = b; p < e; ++p) {
+        const double* w = &w_[p * nw];
+        int k = k0_[p];
+        double phi = 0, ux = 0, uy = 0, uz = 0;
+        for (std::size_t m = 0; m < nw; ++m) {
+            phi += w[m] * phi_k[k];
+            ux += w[m] * ux_k[k];
+            uy += w[m] * uy_k[k];
+            uz += w[m] * uz_k[k];
+            if (++k == k_) k = 0;
+        }
+        if (!(phi < 1.0)) {
+            ok = false;
+            phi = 0.99;
+        }
+        double slip = 0.0;
+        if (drag_ == closures::DragKind::WenYu) {
+            // Finite-Re drag needs |u_g - u_s| = |U_s - u_s|/(1 - phi): U_s of the previous step
+            // (lagged; the balance below stays exact for the c_p used).
+            const double sx = u_sup_[0] - ux, sy = u_sup_[1] - uy, sz = u_sup_[2] - uz;
+            slip = std::sqrt(sx * sx + sy * sy + sz * sz) / (1.0 - phi);
+        }
+        const double c = kMass * beta_over_phi(phi, slip);
+        const double q = c / ((1.0 - phi) * (1.0 - phi));
+        phi_p_[p] = phi;
+        ux_p_[p] = ux;
+        uy_p_[p] = uy;
+        uz_p_[p] = uz;
+        c_p_[p] = c;
+        q_p_[p] = q;
+        s[0] += c * (ux - vx[p]);
+        s[1] += c * (uy - vy[p]);
+        s[2] += c * (uz - vz[p]);
+        s[3] += q * ux;
+        s[4] += q * uy;
+        s[5] += q * uz;
+        s[6] += q;
+    }
+    std::copy(s, s + 7, partial_.begin() + static_cast<std::ptrdiff_t>(8 * tid));
+    return ok;
+}
+
+void GasCoupling::solve_superficial_velocity(int threads, int tid, double n_weight) {
+    // Every thread sums the partials in the same order (equal results in every copy).
+    double s[7] = {0, 0, 0, 0, 0, 0, 0};
+    for (int t = 0; t < threads; ++t)
+        for (int m = 0; m < 7; ++m) s[m] += partial_[static_cast<std::size_t>(8 * t + m)];
+    // Total gas force Sum c[(u - v) - (u - U)/(1-phi)^2] = target: (0, 0, N m g).
+    std::array<double, 3>& u = u_thread_[static_cast<std::size_t>(tid)];
+    u[0] = (-s[0] + s[3]) / s[6];
+    u[1] = (-s[1] + s[4]) / s[6];
+    u[2] = (n_weight - s[2] + s[5]) / s[6];
+    if (tid == 0) u_sup_ = u;  // read by others only after the next barrier
+}
+
+void GasCoupling::add_forces(std::size_t b, std::size_t e, int tid, const double* vx,
+                             const double* vy, const double* vz, double* fx, double* fy,
+                             double* fz) const {
+    const std::array<double, 3>& u = u_thread_[static_cast<std::size_t>(tid)];
+    for (std::size_t p = b; p < e; ++p) {
+        const double c = c_p_[p], q = q_p_[p];
+        fx[p] += c * (ux_p_[p] - vx[p]) - q * (ux_p_[p] - u[0]);
+        fy[p] += c * (uy_p_[p] - vy[p]) - q * (uy_p_[p] - u[1]);
+        fz[p] += c * (uz_p_[p] - vz[p]) - q * (uz_p_[p] - u[2]);
+    }
+}
+
+}  // namespace bedwave::dem

@@ -1,0 +1,100 @@
+// One-dimensional, incompressible, inertialess gas coupled to the particles (SPEC 2.3, paper
+// eqs. [oneDeq], [1Dcont], [simpleNS], [3dperiodic]). The force on particle p is
+//
+//   F_p = c_p [ (u_s(z_p) - v_p) - (u_s(z_p) - U_s)/(1 - phi_p)^2 ],
+//   c_p = (V_p/phi_p) beta(phi_p),
+//
+// with phi and the coarse-grained solid velocity u_s (a 3-vector) deposited on a 1D coupling
+// grid with a filter ("hat": cloud-in-cell on nodes dem.coupling_dz apart, the paper's;
+// "gaussian": standard deviation dem.coupling_width on nodes width/4 apart) and interpolated
+// back to z_p with the same filter. U_s (a vector) comes from the discrete balance
+//
+//   U_s,z = [ N m g - Sum_p c_p (u_s,z - v_p,z) + Sum_p q_p u_s,z ] / Sum_p q_p,
+//   q_p = c_p/(1-phi_p)^2,
+//
+// (horizontal components with a zero target), so the total gas force is exactly (0, 0, N m g)
+// and the total solid momentum is conserved to round-off. The grid (continuum) form
+//   U_grid = ( g phi_avg L + Int beta u_s,z/(1-phi)^2 dz ) / Int beta/(1-phi)^2 dz
+// is computed alongside for the report (SPEC 2.3 explains why it is not used).
+//
+// The work is split into passes over particle ranges so the engine can run them inside its
+// OpenMP region; partial sums go to per-thread slots reduced in a fixed order (deterministic
+// for a given thread count).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "closures/drag.hpp"
+#include "core/scene.hpp"
+#include "dem/periodic_box.hpp"
+#include "dem/state.hpp"
+
+namespace bedwave::dem {
+
+class GasCoupling {
+  public:
+    enum class Filter { Hat, Gaussian };
+
+    // Reads gas.*, dem.coupling_*; box for L_z and the area. threads: number of partial slots.
+    void configure(const Scene& scene, const PeriodicBox& box, std::size_t particles, int threads);
+
+    bool finite_re() const { return drag_ == closures::DragKind::WenYu; }
+    int nodes() const { return k_; }
+    double spacing() const { return h_; }
+    Filter filter() const { return filter_; }
+
+    // Pass 1 (per thread, particle range [b, e)): filter weights of each particle and its
+    // deposit into this thread's grid buffer. vx is the velocity used (peculiar with shear).
+    void deposit(std::size_t b, std::size_t e, int tid, const double* z, const double* vx,
+                 const double* vy, const double* vz);
+    // Pass 2 (every thread, after a barrier): reduces the grid buffers in thread order into
+    // this thread's copy of phi_k and u_k; thread 0 also forms the grid form of U_s.
+    void finish_grid(int threads, int tid);
+    // Pass 3 (per thread): phi_p, u_s(z_p), c_p, q_p and the partial sums of the balance.
+    // Returns false if some phi_p >= 1 (the caller reports the blow-up).
+    bool particle_pass(std::size_t b, std::size_t e, int tid, const double* vx, const double* vy,
+                       const double* vz);
+    // Pass 4 (every thread, after a barrier): U_s from the discrete balance into this thread's
+    // copy (thread 0 publishes it). n_weight = N m g.
+    void solve_superficial_velocity(int threads, int tid, double n_weight);
+    // Pass 5 (per thread): adds the gas force to f.
+    void add_forces(std::size_t b, std::size_t e, int tid, const double* vx, const double* vy,
+                    const double* vz, double* fx, double* fy, double* fz) const;
+
+    const std::array<double, 3>& superficial_velocity() const { return u_sup_; }
+    double superficial_velocity_grid() const { return u_grid_; }
+    // Sets U_s (used to lag the finite-Re drag; restored from checkpoints).
+    void set_superficial_velocity(const std::array<double, 3>& u) { u_sup_ = u; }
+    // phi on the coupling nodes at the last force evaluation.
+    std::vector<double> phi_nodes() const {
+        return std::vector<double>(nodes_.begin(), nodes_.begin() + k_);
+    }
+    double phi_at_particle(std::size_t p) const { return phi_p_[p]; }
+
+  private:
+    double beta_over_phi(double phi, double slip) const;  // beta(phi)/phi
+    double wen_yu_factor(double phi) const;  // (1 - phi)^(-2.65), tabulated (Stokes drag)
+    void build_table();
+    std::vector<double> tab_g_, tab_dg_;
+    double tab_h_ = 0.0;
+
+    Filter filter_ = Filter::Hat;
+    closures::DragKind drag_ = closures::DragKind::WenYuStokes;
+    double stokes_ = 55.0, density_ratio_ = 1.4e-3, gravity_ = 1.0;
+    double lz_ = 18.0, area_ = 100.0, sigma_ = 0.75, phi_avg_ = 0.0;
+    int k_ = 12;                 // nodes
+    double h_ = 1.5;             // node spacing
+    int nw_ = 2;                 // filter nodes per particle
+    std::vector<int> k0_;        // first node of each particle's stencil
+    std::vector<double> w_;      // nw_ weights per particle (they sum to 1)
+    std::vector<double> buf_;    // per thread: 4 K (weight, weight * v)
+    std::vector<double> nodes_;  // per thread: phi_k, u_x,k, u_y,k, u_z,k (K each)
+    std::vector<std::array<double, 3>> u_thread_;  // per thread: U_s of this step
+    std::vector<double> phi_p_, ux_p_, uy_p_, uz_p_, c_p_, q_p_;
+    std::vector<double> partial_;  // per thread: 7 sums
+    std::array<double, 3> u_sup_ = {0, 0, 0};
+    double u_grid_ = 0.0;
+};
+
+}  // namespace bedwave::dem

@@ -1,0 +1,60 @@
+// The DEM run driver: spin-up (fixed dem.t_spinup, or "auto" via the sink), averaging window
+// dem.t_average, a snapshot for the observers and one time-series record every
+// dem.snapshot_interval, checkpoints every dem.checkpoint_interval and on SIGINT/SIGTERM, and
+// bit-exact resume from OUT/checkpoint.bin (same build, same thread count).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/scene.hpp"
+#include "dem/snapshot_sink.hpp"
+
+namespace bedwave::dem {
+
+struct DemRunIo {
+    std::string output_dir;  // where checkpoint.bin goes; "" = no checkpoints
+    bool resume = false;     // continue from output_dir/checkpoint.bin
+    int realization = 0;     // seed = dem.seed + realization (independent realizations)
+    bool quiet = false;      // no progress on stderr
+};
+
+// Box time series, one entry per snapshot from t = snapshot_interval on.
+struct DemTimeSeries {
+    std::vector<double> t;
+    std::vector<double> temperature;           // fluctuation about the box mean (peculiar velocity)
+    std::vector<double> kinetic_energy;        // translational + rotational, lab frame
+    std::vector<double> superficial_velocity;  // discrete form (the one used)
+    std::vector<double> superficial_velocity_grid;  // grid (continuum) form
+    std::vector<double> pressure;  // Tr(sigma)/3 of the whole box, kinetic + contact
+};
+
+struct DemBoxAverage {
+    double phi = 0.0;          // actual N (pi/6) / V
+    double temperature = 0.0;  // mean over the averaging window
+    double pressure = 0.0;
+};
+
+struct DemRunResult {
+    long long particles = 0;
+    long long steps = 0;  // steps taken in total (including before a resume)
+    double dt = 0.0;
+    double t_collision = 0.0;
+    double wall_s = 0.0;                     // wall time of this invocation
+    double particle_steps_per_s = 0.0;       // of this invocation's stepping
+    double superficial_velocity = 0.0;       // discrete form, mean over the averaging window
+    double superficial_velocity_grid = 0.0;  // grid form, mean over the averaging window
+    DemBoxAverage box_average;
+    DemTimeSeries timeseries;
+    double t_spinup_used = 0.0;
+    bool spinup_converged = true;  // false: "auto" hit dem.t_spinup_max (or had no sink)
+    bool completed = false;
+    std::string stop_reason;  // why it stopped early ("" when completed)
+};
+
+// Runs the DEM stage of a scene. sink may be null (no observers; "auto" spin-up then falls
+// back to the fixed dem.t_spinup and says so in spinup_converged). Throws InputError for a bad
+// scene, RunError on a blow-up or an unusable checkpoint.
+DemRunResult run_dem(const Scene& scene, const DemRunIo& io, SnapshotSink* sink);
+
+}  // namespace bedwave::dem

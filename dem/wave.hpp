@@ -1,0 +1,177 @@
+// The travelling-wave frame and the ensemble averages in it (SPEC 2.6).
+//
+// Dominant mode. c_n = (1/M) Sum_k phi(z_k) exp(-2 pi i n z_k/Lz) on the M-point coarse grid
+// (the SPEC's sum divided by M, so |c_n| is the half-amplitude of mode n, independent of the
+// grid). k* = argmax_{n>=1} of the time-averaged |c_n|, confirmed by counting voids: regions of
+// a snapshot profile that dip below mean - (max - min)/4, i.e. the mean minus half the
+// semi-amplitude (entered there, left above the mean, a hysteresis so noise cannot split a
+// void). A sharp void has strong harmonics, so where the
+// most frequent count (>= 1) differs from the Fourier argmax the count is trusted and
+// count_disagrees is set.
+//
+// Phase and fold. theta = arg c_k* (a wave at z_w has theta = -2 pi z_w/lambda), lambda =
+// Lz/k*; a snapshot's fields are shifted by z_w = -theta lambda/(2 pi) and the k* copies in the
+// box averaged onto one wavelength (periodic linear interpolation on the fine grid, spacing
+// dz/subgrid). xi = 0 is the crest of the fundamental (the plug), the void sits near lambda/2.
+// Speed c = -(lambda/2 pi) d theta/dt, least squares on the unwrapped phase (positive =
+// rising). Gravity is -z in the DEM and a rising wave travels to +xi, so the profile needs no
+// flip.
+//
+// Windows. The snapshots are split into windows of `window` time units. In the averaging
+// window a change of the dominant mode between windows (coarsening) sets mode_changed, and only
+// the trailing run of windows with the final mode is averaged (it is not averaged across).
+// Spin-up "auto": the spin-up ends when the mode and its window-mean |c_k*| change by less than
+// `tolerance` (relative) between consecutive windows `stable_windows` times in a row.
+//
+// Statistics. Mean and (n-1) standard deviation over snapshots, per point of the folded
+// profile; undefined values (NaN: no particle under the hat) are skipped. Several realizations
+// pool all their snapshots (each folded with its own phase); realizations whose dominant mode
+// differs from the majority are excluded and counted. The RDF mean is the ratio of the pooled
+// shell counts to the pooled normalisation (less biased than a mean of noisy ratios).
+#pragma once
+
+#include <complex>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dem/coarse.hpp"
+#include "dem/snapshot_sink.hpp"
+
+namespace bedwave::dem {
+
+struct WaveOptions {
+    double window = 50.0;            // time units per mode window (SPEC: 50)
+    double snapshot_interval = 0.5;  // dem.snapshot_interval (to size the windows)
+    double tolerance = 0.05;         // relative change of mean |c_k*| for "stationary"
+    int stable_windows = 3;          // consecutive stationary comparisons to end spin-up
+    int max_mode = 0;                // spectrum n = 1..max_mode; 0 = all modes with lambda > dz
+    RdfParams rdf;                   // shell geometry of the grainer's RDF (for the means)
+    int snapshots_per_window() const;
+};
+
+// c_n for n = 1..nmax of a periodic profile sampled at z_k = k Lz/M.
+std::vector<std::complex<double>> mode_coefficients(std::span<const double> phi, int nmax);
+std::complex<double> mode_coefficient(std::span<const double> phi, int n);
+// Number of voids of one profile (see the file comment); 0 for a flat profile.
+int count_voids(std::span<const double> phi);
+
+// The mode decision of one window of snapshots.
+struct ModeWindow {
+    double t_begin = 0.0, t_end = 0.0;
+    int fourier_mode = 0;    // argmax of the window-mean |c_n|
+    int void_count = 0;      // most frequent per-snapshot count (0: no voids seen)
+    int mode = 0;            // the decision: void_count if >= 1, else fourier_mode
+    double amplitude = 0.0;  // window-mean |c_mode|
+    bool count_disagrees = false;
+};
+
+struct FieldStats {
+    std::vector<double> mean, std;
+    bool empty() const { return mean.empty(); }
+};
+
+// Averaged profiles in the co-travelling frame, on one wavelength. Empty vectors for fields
+// whose observable was not requested. Names as in results.h5 /dem/profiles (SPEC 6).
+struct WaveProfiles {
+    std::vector<double> z;  // co-travelling coordinate xi in [0, lambda)
+    FieldStats phi, u_x, u_y, u_z, upec_x;
+    FieldStats T, T_xx, T_yy, T_zz, T_xy, T_xz, T_yz;
+    FieldStats sigma_xx, sigma_yy, sigma_zz, sigma_xy, sigma_xz, sigma_yz, pressure;
+    FieldStats g_contact;
+    std::vector<std::vector<double>> g_shells;  // mean g_n, n = 1..shells (pooled counts)
+    FieldStats dudz, dudz_over_sqrtT;           // central differences, per snapshot for std
+    std::vector<int> branch;                    // -1 compaction, +1 dilation, 0 neither
+    std::size_t snapshots = 0;
+    // (name, stats) of every non-empty field, for output writers.
+    std::vector<std::pair<std::string, const FieldStats*>> fields() const;
+};
+
+struct WaveSummary {
+    bool present = false;      // amplitude >= 3 z-mean(phi_std)
+    double speed = 0.0;        // c, positive = rising
+    double amplitude = 0.0;    // max - min of the mean phi
+    double phi_plateau = 0.0;  // mean phi where phi >= max - 0.01
+    double phi_min = 0.0;
+    double phi_max = 0.0;
+    int waves_in_box = 0;               // k*
+    double wavelength = 0.0;            // Lz/k*
+    std::vector<double> mode_spectrum;  // time-mean |c_n|, n = 1..nmax, over the used snapshots
+    bool mode_changed = false;          // some realization changed mode during its averaging window
+    bool count_disagrees = false;       // void count overruled the Fourier argmax
+    std::size_t snapshots_used = 0;
+    int realizations_used = 0;
+    int realizations_excluded = 0;                // their dominant mode differed from the majority
+    double t_used_begin = 0.0, t_used_end = 0.0;  // span of the averaged snapshots
+    // Time means of the z-mean of the coarse-grained profiles (NaN when not requested).
+    double box_phi = 0.0, box_temperature = 0.0, box_pressure = 0.0;
+};
+
+struct PhasePoint {
+    double t;
+    double theta;            // arg c_k*, in (-pi, pi]
+    double theta_unwrapped;  // continuous over the used segment
+};
+
+struct WaveResult {
+    WaveProfiles profiles;
+    WaveSummary summary;
+    std::vector<std::vector<PhasePoint>> phases;  // one series per used realization
+};
+
+// Accumulates coarse-grained snapshots and produces the wave frame averages.
+class WaveAnalyzer {
+  public:
+    WaveAnalyzer(const CoarseGrid& grid, std::uint32_t mask, const WaveOptions& options);
+
+    // Snapshots must come in time order; the profile must be on this grid with this mask.
+    void add(Phase phase, double t, const CoarseProfile& profile);
+    bool spinup_complete() const;
+
+    const CoarseGrid& grid() const { return grid_; }
+    std::uint32_t mask() const { return mask_; }
+    int max_mode() const { return nmax_; }
+    const WaveOptions& options() const { return options_; }
+    std::size_t average_snapshots() const { return avg_.size(); }
+    const std::vector<ModeWindow>& spinup_windows() const { return spin_windows_; }
+    // Mode windows of the averaging phase.
+    std::vector<ModeWindow> average_windows() const;
+
+    WaveResult result() const;
+
+    std::vector<std::uint8_t> save_state() const;
+    void restore_state(const std::vector<std::uint8_t>& bytes);
+
+    // One stored snapshot (internal to the wave code; public for combine_wave_results).
+    struct Record {
+        double t = 0.0;
+        int voids = 0;
+        std::vector<double> spectrum;  // |c_n|, n = 1..nmax
+        std::vector<double> fields;    // active fields (slot order), averaging phase only
+    };
+    const std::vector<Record>& average_records() const { return avg_; }
+    const std::vector<int>& slots() const { return slots_; }
+
+  private:
+    Record make_record(double t, const CoarseProfile& p, bool keep_fields) const;
+    void rebuild_spin_windows();
+
+    CoarseGrid grid_;
+    std::uint32_t mask_;
+    WaveOptions options_;
+    int nmax_;
+    std::vector<int> slots_;  // CoarseField indices present in mask_, ascending
+    std::vector<Record> spin_, avg_;
+    std::vector<ModeWindow> spin_windows_;  // derived from spin_ (rebuilt on restore)
+};
+
+// The mode decision over records [first, last).
+ModeWindow decide_mode(const std::vector<WaveAnalyzer::Record>& r, std::size_t first,
+                       std::size_t last);
+
+// Pools several realizations (each folded with its own phase) into one result.
+WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizations);
+
+}  // namespace bedwave::dem

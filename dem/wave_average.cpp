@@ -1,0 +1,383 @@
+// The ensemble average in the co-travelling frame (wave.hpp): choose each realization's
+// segment and mode, fold every used snapshot onto one wavelength with its own phase, pool the
+// statistics, then derive du_z/dz, the branches and the summary.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+
+#include "core/errors.hpp"
+#include "dem/wave.hpp"
+
+namespace bedwave::dem {
+
+namespace {
+
+using F = CoarseField;
+constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
+constexpr double two_pi = 2.0 * std::numbers::pi;
+
+// Welford running mean/variance per point, skipping non-finite values (one pass, and
+// deterministic, so a restored run reproduces the same bits).
+struct RunningStats {
+    std::vector<double> mean, m2;
+    std::vector<std::size_t> count;
+    explicit RunningStats(std::size_t n = 0) : mean(n, 0.0), m2(n, 0.0), count(n, 0) {}
+    void add(const std::vector<double>& x) {
+        for (std::size_t m = 0; m < x.size(); ++m) {
+            if (!std::isfinite(x[m])) continue;
+            ++count[m];
+            const double d = x[m] - mean[m];
+            mean[m] += d / static_cast<double>(count[m]);
+            m2[m] += d * (x[m] - mean[m]);
+        }
+    }
+    FieldStats stats() const {
+        FieldStats s;
+        s.mean.assign(mean.size(), nan_value);
+        s.std.assign(mean.size(), nan_value);
+        for (std::size_t m = 0; m < mean.size(); ++m) {
+            if (count[m] > 0) s.mean[m] = mean[m];
+            if (count[m] > 1) s.std[m] = std::sqrt(m2[m] / static_cast<double>(count[m] - 1));
+        }
+        return s;
+    }
+};
+
+// Periodic linear interpolation of a fine-grid field at any position x.
+double interp_periodic(const double* f, const CoarseGrid& g, double x) {
+    double u = std::fmod(x, g.length);
+    if (u < 0.0) u += g.length;
+    u /= g.spacing;
+    int k0 = static_cast<int>(std::floor(u));
+    const double a = u - k0;
+    k0 %= g.points;
+    if (a == 0.0) return f[k0];
+    return (1.0 - a) * f[k0] + a * f[(k0 + 1) % g.points];
+}
+
+// Central differences on a periodic profile of spacing h.
+std::vector<double> periodic_derivative(const std::vector<double>& u, double h) {
+    const std::size_t n = u.size();
+    std::vector<double> d(n);
+    for (std::size_t m = 0; m < n; ++m) d[m] = (u[(m + 1) % n] - u[(m + n - 1) % n]) / (2.0 * h);
+    return d;
+}
+
+// The snapshots [first, last) of one realization that are averaged, and their mode.
+struct Segment {
+    std::size_t first = 0, last = 0;
+    int mode = 0;
+    bool mode_changed = false;
+    bool count_disagrees = false;
+    bool empty() const { return last <= first; }
+};
+
+// All snapshots when every window has the same mode; otherwise (coarsening) only the trailing
+// windows with the final mode, so the average never mixes two wave trains.
+Segment choose_segment(const WaveAnalyzer& a) {
+    Segment seg;
+    const auto windows = a.average_windows();
+    seg.last = a.average_records().size();
+    if (windows.empty()) return seg;
+    std::size_t w = windows.size();
+    while (w > 0 && windows[w - 1].mode == windows.back().mode) --w;
+    seg.mode_changed = w > 0;
+    seg.first = w * static_cast<std::size_t>(a.options().snapshots_per_window());
+    const ModeWindow d = decide_mode(a.average_records(), seg.first, seg.last);
+    seg.mode = d.mode;
+    seg.count_disagrees = d.count_disagrees;
+    return seg;
+}
+
+// The mode most realizations chose (ties: the first seen), 0 if none has snapshots.
+int majority_mode(const std::vector<Segment>& segs) {
+    std::map<int, int> votes;
+    for (const auto& s : segs)
+        if (!s.empty()) ++votes[s.mode];
+    int k = 0, best = 0;
+    for (const auto& s : segs)
+        if (!s.empty() && votes[s.mode] > best) {
+            best = votes[s.mode];
+            k = s.mode;
+        }
+    return k;
+}
+
+// The co-travelling grid: Ml points on one wavelength, spacing close to the fine grid's.
+struct FoldGrid {
+    int k = 1;
+    double lambda = 0.0;
+    int points = 0;
+    double h = 0.0;
+};
+
+FoldGrid fold_grid(const CoarseGrid& g, int k) {
+    FoldGrid f;
+    f.k = k;
+    f.lambda = g.length / k;
+    f.points = std::max(2, static_cast<int>(std::lround(f.lambda / g.spacing)));
+    f.h = f.lambda / f.points;
+    return f;
+}
+
+// Phase theta = arg c_k of each snapshot in the segment, unwrapped along time.
+std::vector<PhasePoint> phase_series(const WaveAnalyzer& a, const Segment& seg, int slot_phi,
+                                     int k) {
+    const auto M = static_cast<std::size_t>(a.grid().points);
+    const auto& rec = a.average_records();
+    std::vector<PhasePoint> out;
+    for (std::size_t q = seg.first; q < seg.last; ++q) {
+        const std::span<const double> phi(rec[q].fields.data() + slot_phi * M, M);
+        const double th = std::arg(mode_coefficient(phi, k));
+        double un = th;
+        if (!out.empty()) {
+            const double d = th - out.back().theta;
+            un = out.back().theta_unwrapped + d - two_pi * std::nearbyint(d / two_pi);
+        }
+        out.push_back({rec[q].t, th, un});
+    }
+    return out;
+}
+
+// Everything pooled over the used snapshots of all realizations.
+struct Pool {
+    Pool(const WaveAnalyzer& ref, const FoldGrid& fg)
+        : grid(ref.grid()),
+          fold(fg),
+          slots(ref.slots()),
+          stats(slots.size(), RunningStats(static_cast<std::size_t>(fg.points))),
+          dudz(static_cast<std::size_t>(fg.points)),
+          ratio(static_cast<std::size_t>(fg.points)),
+          spectrum(static_cast<std::size_t>(ref.max_mode()), 0.0),
+          snap(slots.size(), std::vector<double>(static_cast<std::size_t>(fg.points))) {}
+
+    int slot_of(F f) const {
+        const auto it = std::find(slots.begin(), slots.end(), static_cast<int>(f));
+        return it == slots.end() ? -1 : static_cast<int>(it - slots.begin());
+    }
+
+    // Regression of the unwrapped phase on t with an own intercept per realization, so the
+    // pooled slope is the common d theta/dt.
+    void add_phase(const std::vector<PhasePoint>& p) {
+        double tm = 0.0, thm = 0.0;
+        for (const auto& x : p) {
+            tm += x.t;
+            thm += x.theta_unwrapped;
+        }
+        tm /= static_cast<double>(p.size());
+        thm /= static_cast<double>(p.size());
+        for (const auto& x : p) {
+            sxy += (x.t - tm) * (x.theta_unwrapped - thm);
+            sxx += (x.t - tm) * (x.t - tm);
+        }
+    }
+
+    // Folds one snapshot: the field at xi is the mean over the k copies at
+    // xi + z_w + j lambda, with z_w = -theta lambda/(2 pi).
+    void add_snapshot(const WaveAnalyzer::Record& r, double theta) {
+        const auto M = static_cast<std::size_t>(grid.points);
+        const double zw = -theta * fold.lambda / two_pi;
+        for (std::size_t sl = 0; sl < slots.size(); ++sl) {
+            const double* f = r.fields.data() + sl * M;
+            for (int m = 0; m < fold.points; ++m) {
+                double v = 0.0;
+                for (int j = 0; j < fold.k; ++j)
+                    v += interp_periodic(f, grid, m * fold.h + zw + j * fold.lambda);
+                snap[sl][static_cast<std::size_t>(m)] = v / fold.k;
+            }
+            stats[sl].add(snap[sl]);
+        }
+        const int s_uz = slot_of(F::u_z), s_T = slot_of(F::T);
+        if (s_uz >= 0) {
+            const auto d = periodic_derivative(snap[static_cast<std::size_t>(s_uz)], fold.h);
+            dudz.add(d);
+            if (s_T >= 0) {
+                const auto& T = snap[static_cast<std::size_t>(s_T)];
+                std::vector<double> q(d.size());
+                for (std::size_t m = 0; m < d.size(); ++m)
+                    q[m] = T[m] > 0.0 ? d[m] / std::sqrt(T[m]) : nan_value;
+                ratio.add(q);
+            }
+        }
+        for (std::size_t n = 0; n < spectrum.size(); ++n) spectrum[n] += r.spectrum[n];
+        // Box means of this snapshot: the z-mean of the lab-frame profiles.
+        const F box_fields[3] = {F::phi, F::T, F::pressure};
+        for (int b = 0; b < 3; ++b) {
+            const int sl = slot_of(box_fields[b]);
+            if (sl < 0) continue;
+            double acc = 0.0;
+            std::size_t cnt = 0;
+            for (std::size_t k = 0; k < M; ++k) {
+                const double v = r.fields[static_cast<std::size_t>(sl) * M + k];
+                if (std::isfinite(v)) {
+                    acc += v;
+                    ++cnt;
+                }
+            }
+            if (cnt > 0) {
+                box_sum[b] += acc / static_cast<double>(cnt);
+                ++box_count[b];
+            }
+        }
+        ++snapshots;
+        t_begin = std::min(t_begin, r.t);
+        t_end = std::max(t_end, r.t);
+    }
+
+    CoarseGrid grid;
+    FoldGrid fold;
+    std::vector<int> slots;
+    std::vector<RunningStats> stats;
+    RunningStats dudz, ratio;
+    std::vector<double> spectrum;
+    std::vector<std::vector<double>> snap;  // the current folded snapshot, per slot
+    double sxy = 0.0, sxx = 0.0;
+    double box_sum[3] = {0, 0, 0};
+    std::size_t box_count[3] = {0, 0, 0};
+    std::size_t snapshots = 0;
+    double t_begin = std::numeric_limits<double>::infinity();
+    double t_end = -std::numeric_limits<double>::infinity();
+};
+
+void fill_profiles(const Pool& pool, const RdfParams& rp, WaveProfiles& prof) {
+    prof.snapshots = pool.snapshots;
+    prof.z.resize(static_cast<std::size_t>(pool.fold.points));
+    for (std::size_t m = 0; m < prof.z.size(); ++m)
+        prof.z[m] = static_cast<double>(m) * pool.fold.h;
+    const std::pair<F, FieldStats*> table[] = {
+        {F::phi, &prof.phi},           {F::u_x, &prof.u_x},
+        {F::u_y, &prof.u_y},           {F::u_z, &prof.u_z},
+        {F::upec_x, &prof.upec_x},     {F::T, &prof.T},
+        {F::T_xx, &prof.T_xx},         {F::T_yy, &prof.T_yy},
+        {F::T_zz, &prof.T_zz},         {F::T_xy, &prof.T_xy},
+        {F::T_xz, &prof.T_xz},         {F::T_yz, &prof.T_yz},
+        {F::sigma_xx, &prof.sigma_xx}, {F::sigma_yy, &prof.sigma_yy},
+        {F::sigma_zz, &prof.sigma_zz}, {F::sigma_xy, &prof.sigma_xy},
+        {F::sigma_xz, &prof.sigma_xz}, {F::sigma_yz, &prof.sigma_yz},
+        {F::pressure, &prof.pressure}, {F::g_contact, &prof.g_contact}};
+    for (const auto& [f, dst] : table) {
+        const int sl = pool.slot_of(f);
+        if (sl >= 0) *dst = pool.stats[static_cast<std::size_t>(sl)].stats();
+    }
+    const int s_norm = pool.slot_of(F::rdf_norm);
+    if (s_norm >= 0) {
+        // Mean RDF = pooled shell counts / pooled normalisation (the mean of per-snapshot
+        // ratios is biased where counts are small); its std stays the per-snapshot one.
+        const F shell_fields[rdf_max_shells] = {F::rdf_s1, F::rdf_s2, F::rdf_s3, F::rdf_s4,
+                                                F::rdf_s5};
+        const auto& norm = pool.stats[static_cast<std::size_t>(s_norm)].mean;
+        const auto S = static_cast<std::size_t>(rp.shells);
+        prof.g_shells.assign(S, std::vector<double>(prof.z.size(), nan_value));
+        for (std::size_t m = 0; m < prof.z.size(); ++m) {
+            std::array<double, rdf_max_shells> gn{};
+            gn.fill(nan_value);
+            for (std::size_t sh = 0; sh < S; ++sh) {
+                const auto& cnt =
+                    pool.stats[static_cast<std::size_t>(pool.slot_of(shell_fields[sh]))].mean;
+                if (norm[m] > 0.0)
+                    gn[sh] = cnt[m] / (norm[m] * rp.shell_volume(static_cast<int>(sh) + 1));
+                prof.g_shells[sh][m] = gn[sh];
+            }
+            prof.g_contact.mean[m] = rdf_extrapolate_to_contact(gn, rp);
+        }
+    }
+}
+
+// du_z/dz by central differences on the averaged profile (its std from the snapshots), the
+// rate (du_z/dz)/sqrt(T) and the branches: compaction where du_z/dz < 0, dilation where > 0,
+// neither where |du_z/dz| < 0.02 sqrt(T) (SPEC 2.6).
+void fill_derived(const Pool& pool, WaveProfiles& prof) {
+    if (prof.u_z.empty()) return;
+    prof.dudz = pool.dudz.stats();
+    prof.dudz.mean = periodic_derivative(prof.u_z.mean, pool.fold.h);
+    if (prof.T.empty()) return;
+    prof.dudz_over_sqrtT = pool.ratio.stats();
+    prof.branch.assign(prof.z.size(), 0);
+    for (std::size_t m = 0; m < prof.z.size(); ++m) {
+        const double T = prof.T.mean[m], d = prof.dudz.mean[m];
+        prof.dudz_over_sqrtT.mean[m] = T > 0.0 ? d / std::sqrt(T) : nan_value;
+        const double band = 0.02 * std::sqrt(std::max(T, 0.0));
+        if (std::isfinite(d) && std::abs(d) >= band) prof.branch[m] = d < 0.0 ? -1 : 1;
+    }
+}
+
+void fill_summary(const Pool& pool, const WaveProfiles& prof, WaveSummary& sum) {
+    sum.snapshots_used = pool.snapshots;
+    sum.t_used_begin = pool.t_begin;
+    sum.t_used_end = pool.t_end;
+    sum.waves_in_box = pool.fold.k;
+    sum.wavelength = pool.fold.lambda;
+    // c = -(lambda/2 pi) d theta/dt, positive = rising.
+    sum.speed = pool.sxx > 0.0 ? -(pool.fold.lambda / two_pi) * (pool.sxy / pool.sxx) : nan_value;
+    sum.mode_spectrum = pool.spectrum;
+    for (double& v : sum.mode_spectrum) v /= static_cast<double>(pool.snapshots);
+    const auto& pm = prof.phi.mean;
+    sum.phi_max = *std::max_element(pm.begin(), pm.end());
+    sum.phi_min = *std::min_element(pm.begin(), pm.end());
+    sum.amplitude = sum.phi_max - sum.phi_min;
+    double plateau = 0.0;
+    int np = 0;
+    for (double v : pm)
+        if (v >= sum.phi_max - 0.01) {
+            plateau += v;
+            ++np;
+        }
+    sum.phi_plateau = plateau / np;
+    double std_mean = 0.0;
+    for (double s : prof.phi.std) std_mean += s;
+    std_mean /= static_cast<double>(prof.phi.std.size());
+    // "No wave" when the amplitude is below three times the z-mean of phi_std; a single
+    // snapshot has no std (NaN) and so never counts as a wave.
+    sum.present = std::isfinite(std_mean) && sum.amplitude >= 3.0 * std_mean;
+    double* box_out[3] = {&sum.box_phi, &sum.box_temperature, &sum.box_pressure};
+    for (int b = 0; b < 3; ++b)
+        *box_out[b] = pool.box_count[b] > 0
+                          ? pool.box_sum[b] / static_cast<double>(pool.box_count[b])
+                          : nan_value;
+}
+
+}  // namespace
+
+WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizations) {
+    WaveResult out;
+    if (realizations.empty()) return out;
+    const WaveAnalyzer& ref = *realizations.front();
+    for (const auto* a : realizations)
+        if (a->grid().points != ref.grid().points || a->mask() != ref.mask() ||
+            a->max_mode() != ref.max_mode())
+            throw RunError("combine_wave_results: realizations differ in grid or fields");
+
+    std::vector<Segment> segs;
+    for (const auto* a : realizations) segs.push_back(choose_segment(*a));
+    const int k = majority_mode(segs);
+    if (k == 0) return out;
+
+    Pool pool(ref, fold_grid(ref.grid(), k));
+    const int s_phi = pool.slot_of(F::phi);
+    WaveSummary& sum = out.summary;
+    for (std::size_t r = 0; r < realizations.size(); ++r) {
+        const Segment& seg = segs[r];
+        if (seg.empty()) continue;
+        if (seg.mode != k) {
+            ++sum.realizations_excluded;
+            continue;
+        }
+        ++sum.realizations_used;
+        sum.mode_changed = sum.mode_changed || seg.mode_changed;
+        sum.count_disagrees = sum.count_disagrees || seg.count_disagrees;
+        auto phase = phase_series(*realizations[r], seg, s_phi, k);
+        pool.add_phase(phase);
+        const auto& rec = realizations[r]->average_records();
+        for (std::size_t q = seg.first; q < seg.last; ++q)
+            pool.add_snapshot(rec[q], phase[q - seg.first].theta);
+        out.phases.push_back(std::move(phase));
+    }
+    fill_profiles(pool, ref.options().rdf, out.profiles);
+    fill_derived(pool, out.profiles);
+    fill_summary(pool, out.profiles, sum);
+    return out;
+}
+
+}  // namespace bedwave::dem

@@ -1,0 +1,249 @@
+// Invariances of the engine and the driver: deterministic per thread count, 1 vs 2 threads
+// equal to round-off, restart (engine snapshot and run_dem checkpoint after SIGINT) bit-equal
+// to a continuous run, and blow-up detection that names the step, particle and cause.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "core/errors.hpp"
+#include "dem/run.hpp"
+#include "dem_test_util.hpp"
+
+namespace bedwave::dem {
+namespace {
+
+// A small fluidized bed with everything on: friction, cohesion, gas, gravity. The large
+// variant (~600 particles) is above the size where the engine renumbers particles in space.
+Scene full_scene(int threads, bool large = false) {
+    Scene s;
+    s.box.size =
+        large ? std::array<double, 3>{8.0, 8.0, 11.0} : std::array<double, 3>{5.0, 5.0, 9.0};
+    s.box.phi_avg = 0.4;
+    s.dem.threads = threads;
+    s.dem.initial_temperature = 1.0;
+    s.particles.bond_number = 0.5;  // cohesion too
+    return s;
+}
+
+// Particle arrays reordered by id (the engine renumbers particles in space at list rebuilds).
+std::vector<double> by_id(const ParticleState& s, const std::vector<double>& v) {
+    std::vector<double> out(v.size());
+    for (std::size_t k = 0; k < v.size(); ++k) out[s.id[k]] = v[k];
+    return out;
+}
+
+double max_abs_diff(const ParticleState& a, const ParticleState& b,
+                    std::vector<double> ParticleState::*field) {
+    const auto va = by_id(a, a.*field), vb = by_id(b, b.*field);
+    double m = 0.0;
+    for (std::size_t i = 0; i < va.size(); ++i) m = std::max(m, std::fabs(va[i] - vb[i]));
+    return m;
+}
+
+bool bit_equal(const ParticleState& a, const ParticleState& b) {
+    return a.id == b.id && a.x == b.x && a.y == b.y && a.z == b.z && a.vx == b.vx && a.vy == b.vy &&
+           a.vz == b.vz && a.wx == b.wx && a.wy == b.wy && a.wz == b.wz;
+}
+
+TEST(DemInvariance, TwoThreadsDeterministicAndEqualToOneThreadToRoundOff) {
+    for (bool large : {false, true}) {
+        Engine one(full_scene(1, large), 0), two_a(full_scene(2, large), 0),
+            two_b(full_scene(2, large), 0);
+        ASSERT_TRUE(bit_equal(one.state(), two_a.state()));  // same initial state
+        for (auto* e : {&one, &two_a, &two_b}) e->step(500);
+        EXPECT_TRUE(bit_equal(two_a.state(), two_b.state()));
+        // Different summation order only: differences at round-off, amplified a little by the
+        // chaotic dynamics over 500 steps.
+        EXPECT_LT(max_abs_diff(one.state(), two_a.state(), &ParticleState::x), 1e-9);
+        EXPECT_LT(max_abs_diff(one.state(), two_a.state(), &ParticleState::vz), 1e-7);
+        EXPECT_NEAR(one.superficial_velocity(), two_a.superficial_velocity(), 1e-9);
+    }
+}
+
+TEST(DemInvariance, EngineRestartIsBitExact) {
+    for (int threads : {1, 2}) {
+        // Large: the restart must also reproduce the spatial renumbering at later rebuilds.
+        Scene scene = full_scene(threads, true);
+        scene.box.shear_rate = 0.3;
+        scene.dem.initial_temperature = 3.0;  // several rebuilds (and renumberings) in the run
+        Engine cont(scene, 0), first(scene, 0);
+        cont.step(800);
+        first.step(300);
+        const Engine::Snapshot snap = first.save();
+        Engine second(scene, 5);  // another initial state, overwritten by the snapshot
+        second.restore(snap);
+        second.step(500);
+        EXPECT_TRUE(bit_equal(cont.state(), second.state())) << threads << " threads";
+        EXPECT_GT(cont.neighbors().builds(), first.neighbors().builds() + 1);
+        // The particles were renumbered (so the restart reproduced the renumbering too).
+        const auto& ids = cont.state().id;
+        EXPECT_FALSE(std::is_sorted(ids.begin(), ids.end()));
+        EXPECT_EQ(cont.superficial_velocity(), second.superficial_velocity());
+    }
+}
+
+// A sink that stops the run with SIGINT at a chosen snapshot (as a user's Ctrl-C would).
+class InterruptingSink : public SnapshotSink {
+  public:
+    explicit InterruptingSink(int stop_at) : stop_at_(stop_at) {}
+    bool wants_pair_forces() const override { return true; }
+    void on_snapshot(Phase, double, const ParticleState&, const BoxGeometry&,
+                     const std::vector<PairForce>* pairs) override {
+        ++count_;
+        if (pairs) pair_total_ += static_cast<double>(pairs->size());
+        if (count_ == stop_at_) std::raise(SIGINT);
+    }
+    bool spinup_complete(double) override { return false; }
+    std::vector<std::uint8_t> save_state() const override {
+        return {static_cast<std::uint8_t>(count_)};
+    }
+    void restore_state(const std::vector<std::uint8_t>& b) override { count_ = b.at(0); }
+    int count_ = 0;
+    double pair_total_ = 0.0;
+
+  private:
+    int stop_at_;
+};
+
+TEST(DemInvariance, RunDemCheckpointOnSigintAndResumeIsBitExact) {
+    Scene scene = full_scene(1);
+    scene.dem.t_spinup = 0.02;
+    scene.dem.t_average = 0.04;
+    scene.dem.snapshot_interval = 0.005;
+    scene.dem.checkpoint_interval = 0.0;
+    const auto dir = std::filesystem::temp_directory_path() / "bedwave_dem_restart_test";
+    std::filesystem::remove_all(dir);
+
+    InterruptingSink never(-1);
+    const DemRunResult cont = run_dem(scene, DemRunIo{"", false, 0, true}, &never);
+    ASSERT_TRUE(cont.completed);
+    EXPECT_EQ(cont.timeseries.t.size(), 12u);  // 4 spin-up + 8 averaging snapshots
+    EXPECT_GT(never.pair_total_, 0.0);
+
+    InterruptingSink stop(6);
+    const DemRunResult part = run_dem(scene, DemRunIo{dir.string(), false, 0, true}, &stop);
+    EXPECT_FALSE(part.completed);
+    EXPECT_NE(part.stop_reason.find("SIGINT"), std::string::npos) << part.stop_reason;
+    EXPECT_EQ(part.timeseries.t.size(), 6u);
+    ASSERT_TRUE(std::filesystem::exists(dir / "checkpoint.bin"));
+
+    InterruptingSink rest(-1);
+    const DemRunResult resumed = run_dem(scene, DemRunIo{dir.string(), true, 0, true}, &rest);
+    ASSERT_TRUE(resumed.completed);
+    EXPECT_EQ(rest.count_, 12);  // the sink's state came back with the checkpoint
+    EXPECT_EQ(resumed.timeseries.t, cont.timeseries.t);
+    EXPECT_EQ(resumed.timeseries.temperature, cont.timeseries.temperature);
+    EXPECT_EQ(resumed.timeseries.pressure, cont.timeseries.pressure);
+    EXPECT_EQ(resumed.timeseries.superficial_velocity, cont.timeseries.superficial_velocity);
+    EXPECT_EQ(resumed.superficial_velocity, cont.superficial_velocity);
+    EXPECT_EQ(resumed.box_average.temperature, cont.box_average.temperature);
+    EXPECT_EQ(resumed.steps, cont.steps);
+    std::filesystem::remove_all(dir);
+}
+
+// A sink whose spin-up criterion is met at a fixed time.
+class TimedSpinupSink : public SnapshotSink {
+  public:
+    explicit TimedSpinupSink(double t_done) : t_done_(t_done) {}
+    bool wants_pair_forces() const override { return false; }
+    void on_snapshot(Phase phase, double, const ParticleState&, const BoxGeometry&,
+                     const std::vector<PairForce>* pairs) override {
+        EXPECT_EQ(pairs, nullptr);
+        (phase == Phase::Spinup ? spinup_ : average_) += 1;
+    }
+    bool spinup_complete(double t) override { return t >= t_done_ - 1e-12; }
+    std::vector<std::uint8_t> save_state() const override { return {}; }
+    void restore_state(const std::vector<std::uint8_t>&) override {}
+    int spinup_ = 0, average_ = 0;
+
+  private:
+    double t_done_;
+};
+
+TEST(DemInvariance, AutoSpinupEndsWhenTheSinkSaysSoAndIsBounded) {
+    Scene scene = full_scene(1);
+    scene.dem.t_spinup_auto = true;
+    scene.dem.t_spinup_max = 0.05;
+    scene.dem.t_average = 0.02;
+    scene.dem.snapshot_interval = 0.005;
+    TimedSpinupSink early(0.015);
+    const DemRunResult r = run_dem(scene, DemRunIo{"", false, 0, true}, &early);
+    EXPECT_TRUE(r.completed);
+    EXPECT_TRUE(r.spinup_converged);
+    EXPECT_EQ(early.spinup_, 3);
+    EXPECT_EQ(early.average_, 4);
+    ASSERT_EQ(r.timeseries.t.size(), 7u);
+    EXPECT_EQ(r.t_spinup_used, r.timeseries.t[2]);  // the snapshot that met the criterion
+    EXPECT_EQ(r.timeseries.t.size(), 7u);
+    TimedSpinupSink never(1e9);
+    const DemRunResult capped = run_dem(scene, DemRunIo{"", false, 0, true}, &never);
+    EXPECT_FALSE(capped.spinup_converged);  // hit dem.t_spinup_max
+    EXPECT_NEAR(capped.t_spinup_used, 0.05, 0.01);
+    EXPECT_GT(capped.particle_steps_per_s, 0.0);
+    EXPECT_NEAR(capped.box_average.phi, 0.4, 0.01);
+}
+
+TEST(DemInvariance, ResumeRefusesAnotherRunsCheckpoint) {
+    Scene scene = full_scene(1);
+    scene.dem.t_spinup = 0.0;
+    scene.dem.t_average = 0.01;
+    scene.dem.snapshot_interval = 0.005;
+    const auto dir = std::filesystem::temp_directory_path() / "bedwave_dem_refuse_test";
+    std::filesystem::remove_all(dir);
+    scene.dem.checkpoint_interval = 0.0;
+    run_dem(scene, DemRunIo{dir.string(), false, 0, true}, nullptr);
+    scene.dem.seed = 99;
+    EXPECT_THROW(run_dem(scene, DemRunIo{dir.string(), true, 0, true}, nullptr), RunError);
+    std::filesystem::remove_all(dir);
+}
+
+TEST(DemInvariance, BlowUpNamesStepParticleAndCause) {
+    Scene scene = test::dry_scene(6.0, 0.9, 0.1);
+    scene.box.phi_avg = 0.4;
+    scene.dem.dt_factor = 0.2;
+    scene.dem.initial_temperature = 1e8;  // |v| ~ 1e4: a particle crosses 0.1 d_p per step
+    Engine eng(scene, 0);
+    try {
+        eng.step(100);
+        FAIL() << "no blow-up detected";
+    } catch (const RunError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("step 1"), std::string::npos) << m;
+        EXPECT_NE(m.find("particle"), std::string::npos) << m;
+        EXPECT_NE(m.find("dem.dt_factor"), std::string::npos) << m;
+    }
+}
+
+TEST(DemInvariance, OverlapBlowUpNamesThePair) {
+    // Soft spheres rammed together: the overlap exceeds 0.5 d_p before any speed bound.
+    Scene scene = test::dry_scene(10.0, 0.9, 0.0, 10.0);
+    scene.dem.dt_factor = 0.01;
+    Engine eng(scene, test::pair_state(10.0, 0.01, 10.0, 0.0));
+    try {
+        eng.step(200000);
+        FAIL() << "no blow-up detected";
+    } catch (const RunError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("particles 1 and 0 overlap"), std::string::npos) << m;
+        EXPECT_NE(m.find("particles.stiffness"), std::string::npos) << m;
+    }
+}
+
+TEST(DemInvariance, DtFactorAboveLimitIsRefused) {
+    Scene scene = test::dry_scene();
+    scene.dem.dt_factor = 0.25;
+    try {
+        Engine eng(scene, 0);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.key(), "dem.dt_factor");
+    }
+}
+
+}  // namespace
+}  // namespace bedwave::dem

@@ -1,0 +1,289 @@
+// The travelling-wave frame (SPEC 2.6) on synthetic coarse profiles: speed and profile of a
+// translated wave, dominant mode and void count, mode change, automatic spin-up, branches,
+// "no wave", and the pooling of realizations.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <random>
+
+#include "dem/wave.hpp"
+
+using namespace bedwave::dem;
+using F = CoarseField;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+constexpr double Lz = 18.0;
+
+CoarseGrid grid18() {
+    BoxGeometry b;
+    b.L = {10, 10, Lz};
+    return make_coarse_grid(1.5, 10, b);
+}
+
+constexpr std::uint32_t wave_mask =
+    field_bit(F::n) | field_bit(F::phi) | field_bit(F::u_z) | field_bit(F::T);
+
+using Profile1D = std::function<double(double)>;
+
+// A snapshot whose fields are the given functions of z - shift.
+CoarseProfile snapshot(const CoarseGrid& g, double shift, const Profile1D& phi,
+                       const Profile1D& uz = nullptr, const Profile1D& T = nullptr) {
+    auto p = CoarseProfile::zeros(g, wave_mask);
+    for (int k = 0; k < g.points; ++k) {
+        const double z = g.z(k) - shift;
+        p.field(F::phi)[k] = phi(z);
+        p.field(F::n)[k] = phi(z) * 6 / pi;
+        p.field(F::u_z)[k] = uz ? uz(z) : 0.0;
+        p.field(F::T)[k] = T ? T(z) : 0.01;
+    }
+    return p;
+}
+
+// A plug-and-void profile with a harmonic, crest (of the fundamental) at z = 0.
+double wave1(double z) {
+    return 0.4 + 0.15 * std::cos(2 * pi * z / Lz) + 0.05 * std::cos(4 * pi * z / Lz + 0.3);
+}
+
+WaveOptions opts(double window = 50.0) {
+    WaveOptions o;
+    o.window = window;
+    o.snapshot_interval = 0.5;
+    return o;
+}
+
+}  // namespace
+
+TEST(WaveModes, VoidCountAndSpectrum) {
+    const auto g = grid18();
+    std::vector<double> phi(static_cast<std::size_t>(g.points));
+    auto fill = [&](const Profile1D& f) {
+        for (int k = 0; k < g.points; ++k) phi[static_cast<std::size_t>(k)] = f(g.z(k));
+    };
+    // Two voids 10 % apart in depth are two voids.
+    fill([](double z) {
+        return 0.4 - 0.2 * std::cos(4 * pi * z / Lz) - 0.02 * std::cos(2 * pi * z / Lz);
+    });
+    EXPECT_EQ(count_voids(phi), 2);
+    const auto c = mode_coefficients(phi, 6);
+    EXPECT_NEAR(std::abs(c[1]), 0.1, 1e-12);  // |c_n| is the half-amplitude of mode n
+    EXPECT_NEAR(std::abs(c[0]), 0.01, 1e-12);
+    // One deep void plus a shallow dip, with the second harmonic dominant in |c_n|.
+    fill([](double z) {
+        return 0.4 - 0.03 * std::cos(2 * pi * z / Lz) - 0.05 * std::cos(4 * pi * z / Lz);
+    });
+    EXPECT_EQ(count_voids(phi), 1);
+    fill([](double) { return 0.4; });
+    EXPECT_EQ(count_voids(phi), 0);
+}
+
+TEST(WaveFrame, TranslatedProfileGivesItsSpeedAndProfile) {
+    // phi(z, t) = P(z - c t): the phase of c_1 is exactly linear in t (P is band-limited far
+    // below the grid's Nyquist mode), so the speed is exact to round-off; the folded mean is P
+    // up to the linear interpolation of the fold, |P''| s^2/8 ~ 1.2e-4.
+    const auto g = grid18();
+    for (double c : {0.36, -0.2}) {
+        WaveAnalyzer a(g, wave_mask, opts());
+        for (int q = 0; q < 200; ++q) {
+            const double t = 100.0 + 0.5 * q;
+            a.add(Phase::Average, t, snapshot(g, c * t, wave1));
+        }
+        const auto r = a.result();
+        EXPECT_NEAR(r.summary.speed, c, 1e-10);
+        EXPECT_EQ(r.summary.waves_in_box, 1);
+        EXPECT_NEAR(r.summary.wavelength, Lz, 1e-12);
+        EXPECT_FALSE(r.summary.mode_changed);
+        EXPECT_FALSE(r.summary.count_disagrees);
+        EXPECT_TRUE(r.summary.present);
+        EXPECT_EQ(r.summary.snapshots_used, 200u);
+        ASSERT_EQ(r.profiles.z.size(), static_cast<std::size_t>(g.points));
+        for (std::size_t m = 0; m < r.profiles.z.size(); ++m) {
+            EXPECT_NEAR(r.profiles.phi.mean[m], wave1(r.profiles.z[m]), 3e-4);
+            EXPECT_LT(r.profiles.phi.std[m], 3e-4);
+        }
+        ASSERT_EQ(r.phases.size(), 1u);
+        EXPECT_EQ(r.phases[0].size(), 200u);
+        // theta = -2 pi z_w / lambda with z_w = c t.
+        const auto& p0 = r.phases[0].front();
+        EXPECT_NEAR(std::remainder(p0.theta + 2 * pi * c * p0.t / Lz, 2 * pi), 0.0, 1e-10);
+        double mx = 0, mn = 1;
+        for (double z = 0; z < Lz; z += 0.001) {
+            mx = std::max(mx, wave1(z));
+            mn = std::min(mn, wave1(z));
+        }
+        EXPECT_NEAR(r.summary.amplitude, mx - mn, 1e-3);
+        EXPECT_NEAR(r.summary.phi_min, mn, 5e-4);
+    }
+}
+
+TEST(WaveFrame, TwoVoidProfileGivesTwoWavesAndFoldsOntoOneWavelength) {
+    const auto g = grid18();
+    auto two = [](double z) {
+        return 0.4 + 0.15 * std::cos(4 * pi * z / Lz) + 0.01 * std::cos(2 * pi * z / Lz);
+    };
+    WaveAnalyzer a(g, wave_mask, opts());
+    for (int q = 0; q < 100; ++q) a.add(Phase::Average, 0.5 * q, snapshot(g, 0.3 * 0.5 * q, two));
+    const auto r = a.result();
+    EXPECT_EQ(r.summary.waves_in_box, 2);
+    EXPECT_NEAR(r.summary.wavelength, 9.0, 1e-12);
+    EXPECT_EQ(r.profiles.z.size(), static_cast<std::size_t>(g.points / 2));
+    EXPECT_NEAR(r.summary.speed, 0.3, 1e-10);
+    // The fold averages the two copies: the k = 1 part (0.01) cancels.
+    for (std::size_t m = 0; m < r.profiles.z.size(); ++m)
+        EXPECT_NEAR(r.profiles.phi.mean[m], 0.4 + 0.15 * std::cos(4 * pi * r.profiles.z[m] / Lz),
+                    5e-4);
+    ASSERT_EQ(r.summary.mode_spectrum.size(), 11u);  // the modes with lambda > dz = 1.5
+    EXPECT_NEAR(r.summary.mode_spectrum[1], 0.075, 1e-12);
+}
+
+TEST(WaveFrame, VoidCountOverrulesAHarmonicDominatedSpectrum) {
+    // One void whose second harmonic is larger in |c_n| than the fundamental.
+    const auto g = grid18();
+    auto one = [](double z) {
+        return 0.4 - 0.03 * std::cos(2 * pi * z / Lz) - 0.05 * std::cos(4 * pi * z / Lz);
+    };
+    WaveAnalyzer a(g, wave_mask, opts());
+    for (int q = 0; q < 100; ++q) a.add(Phase::Average, 0.5 * q, snapshot(g, 0.2 * 0.5 * q, one));
+    const auto r = a.result();
+    EXPECT_GT(r.summary.mode_spectrum[1], r.summary.mode_spectrum[0]);
+    EXPECT_EQ(r.summary.waves_in_box, 1);
+    EXPECT_TRUE(r.summary.count_disagrees);
+    EXPECT_NEAR(r.summary.speed, 0.2, 1e-10);
+}
+
+TEST(WaveFrame, ModeChangeIsReportedAndNotAveragedAcross) {
+    // 100 time units with three voids, then 100 with one: the fold uses only the final mode.
+    const auto g = grid18();
+    auto three = [](double z) { return 0.4 + 0.1 * std::cos(6 * pi * z / Lz); };
+    WaveAnalyzer a(g, wave_mask, opts());
+    for (int q = 0; q < 400; ++q) {
+        const double t = 0.5 * q;
+        a.add(Phase::Average, t,
+              t < 100 ? snapshot(g, 0.5 * t, three) : snapshot(g, 0.3 * t, wave1));
+    }
+    const auto w = a.average_windows();
+    ASSERT_EQ(w.size(), 4u);
+    EXPECT_EQ(w[0].mode, 3);
+    EXPECT_EQ(w[3].mode, 1);
+    const auto r = a.result();
+    EXPECT_TRUE(r.summary.mode_changed);
+    EXPECT_EQ(r.summary.waves_in_box, 1);
+    EXPECT_EQ(r.summary.snapshots_used, 200u);
+    EXPECT_NEAR(r.summary.t_used_begin, 100.0, 1e-12);
+    EXPECT_NEAR(r.summary.speed, 0.3, 1e-10);
+    for (std::size_t m = 0; m < r.profiles.z.size(); ++m)
+        EXPECT_NEAR(r.profiles.phi.mean[m], wave1(r.profiles.z[m]), 3e-4);
+}
+
+TEST(WaveFrame, AutomaticSpinupEndsAfterThreeStationaryWindows) {
+    // Windows of 5 time units (10 snapshots). The amplitude grows by e^0.5 per window up to
+    // t = 20, then stays: comparisons 5/4, 6/5, 7/6 are stationary, so the spin-up ends with
+    // the last snapshot of window 7 (t = 39.5), not before.
+    const auto g = grid18();
+    WaveAnalyzer a(g, wave_mask, opts(5.0));
+    for (int q = 0; q < 100; ++q) {
+        const double t = 0.5 * q;
+        const double amp = 0.01 * std::exp(std::min(t, 20.0) / 10.0);
+        a.add(Phase::Spinup, t, snapshot(g, 0.3 * t, [amp](double z) {
+                  return 0.4 + amp * std::cos(2 * pi * z / Lz);
+              }));
+        if (t < 39.25) {
+            EXPECT_FALSE(a.spinup_complete()) << t;
+        } else {
+            EXPECT_TRUE(a.spinup_complete()) << t;
+        }
+    }
+    // A mode switch restarts the count.
+    WaveAnalyzer b(g, wave_mask, opts(5.0));
+    for (int q = 0; q < 80; ++q) {
+        const double t = 0.5 * q;
+        const int n = t < 20 ? 2 : 1;
+        b.add(Phase::Spinup, t, snapshot(g, 0.3 * t, [n](double z) {
+                  return 0.4 + 0.1 * std::cos(2 * pi * n * z / Lz);
+              }));
+    }
+    EXPECT_TRUE(b.spinup_complete());  // windows 4..7 all mode 1
+    ASSERT_EQ(b.spinup_windows().size(), 8u);
+    EXPECT_EQ(b.spinup_windows()[3].mode, 2);
+    EXPECT_EQ(b.spinup_windows()[4].mode, 1);
+}
+
+TEST(WaveFrame, BranchesFollowTheSignOfDuDz) {
+    // u_z = U sin(2 pi xi/L) on the crest-at-zero wave: du_z/dz = U k cos(k xi) (central
+    // differences scale it by sin(kh)/(kh), 1 - 2e-4 here). T = 0.01: the "neither" band is
+    // |U k cos| < 0.02 sqrt(T) = 0.002, i.e. |cos| < 0.573.
+    const auto g = grid18();
+    const double U = 0.01, kw = 2 * pi / Lz;
+    WaveAnalyzer a(g, wave_mask, opts());
+    for (int q = 0; q < 50; ++q) {
+        const double t = 0.5 * q;
+        a.add(Phase::Average, t,
+              snapshot(g, 0.36 * t, wave1, [&](double z) { return U * std::sin(kw * z); }));
+    }
+    const auto r = a.result();
+    const double h = r.profiles.z[1] - r.profiles.z[0];
+    const double cd = std::sin(kw * h) / (kw * h);
+    int counts[3] = {0, 0, 0};
+    for (std::size_t m = 0; m < r.profiles.z.size(); ++m) {
+        const double d = U * kw * cd * std::cos(kw * r.profiles.z[m]);
+        EXPECT_NEAR(r.profiles.dudz.mean[m], d, 1e-6);
+        EXPECT_NEAR(r.profiles.dudz_over_sqrtT.mean[m], d / 0.1, 1e-5);
+        if (std::abs(std::abs(d) - 0.002) < 1e-5) continue;  // too close to the threshold
+        const int expect = std::abs(d) < 0.002 ? 0 : (d < 0 ? -1 : 1);
+        EXPECT_EQ(r.profiles.branch[m], expect) << r.profiles.z[m];
+        ++counts[expect + 1];
+    }
+    EXPECT_GT(counts[0], 10);
+    EXPECT_GT(counts[1], 10);
+    EXPECT_GT(counts[2], 10);
+}
+
+TEST(WaveFrame, NoiseWithoutAWaveIsNotAWave) {
+    // Independent noise of std 0.02 per point: the mean's max - min (~0.01 for 200 snapshots)
+    // stays far below 3 * 0.02.
+    const auto g = grid18();
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> noise(0.0, 0.02);
+    WaveAnalyzer a(g, wave_mask, opts());
+    for (int q = 0; q < 200; ++q) {
+        auto p = snapshot(g, 0.0, [](double) { return 0.44; });
+        for (double& v : p.field(F::phi)) v += noise(rng);
+        a.add(Phase::Average, 0.5 * q, p);
+    }
+    const auto r = a.result();
+    EXPECT_FALSE(r.summary.present);
+    EXPECT_LT(r.summary.amplitude, 0.03);
+}
+
+TEST(WaveFrame, RealizationsArePooledEachWithItsOwnPhase) {
+    // Two realizations of the same wave with different phases and opposite offsets +-0.01:
+    // the pooled mean is the wave and the pooled std is 0.01 sqrt(N/(N-1)). A third
+    // realization with two voids is excluded.
+    const auto g = grid18();
+    WaveAnalyzer a(g, wave_mask, opts()), b(g, wave_mask, opts()), c(g, wave_mask, opts());
+    const int S = 100;
+    for (int q = 0; q < S; ++q) {
+        const double t = 0.5 * q;
+        a.add(Phase::Average, t,
+              snapshot(g, 0.3 * t + 2.0, [](double z) { return wave1(z) + 0.01; }));
+        b.add(Phase::Average, t,
+              snapshot(g, 0.3 * t + 11.0, [](double z) { return wave1(z) - 0.01; }));
+        c.add(Phase::Average, t, snapshot(g, 0.3 * t, [](double z) {
+                  return 0.4 + 0.15 * std::cos(4 * pi * z / Lz);
+              }));
+    }
+    const auto r = combine_wave_results({&a, &b, &c});
+    EXPECT_EQ(r.summary.realizations_used, 2);
+    EXPECT_EQ(r.summary.realizations_excluded, 1);
+    EXPECT_EQ(r.summary.snapshots_used, 2u * S);
+    EXPECT_EQ(r.phases.size(), 2u);
+    EXPECT_NEAR(r.summary.speed, 0.3, 1e-10);
+    const double n = 2.0 * S;
+    for (std::size_t m = 0; m < r.profiles.z.size(); ++m) {
+        EXPECT_NEAR(r.profiles.phi.mean[m], wave1(r.profiles.z[m]), 3e-4);
+        EXPECT_NEAR(r.profiles.phi.std[m], 0.01 * std::sqrt(n / (n - 1)), 2e-4);
+    }
+}
