@@ -66,6 +66,15 @@ add_subdirectory(continuum)
 add_subdirectory(compare)
 add_subdirectory(app)
 
+# Benchmarks (not tests): bench/CMakeLists.txt (DEM vs LAMMPS) and bench/tfm.cmake (two-fluid
+# work-precision), each present once its benchmark exists.
+if(EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+if(EXISTS ${PROJECT_SOURCE_DIR}/bench/tfm.cmake)
+  include(bench/tfm.cmake)
+endif()
+
 if(BEDWAVE_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -75,11 +84,3 @@ if(BEDWAVE_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# Benchmarks (not tests): bench/CMakeLists.txt (DEM vs LAMMPS) and bench/tfm.cmake (two-fluid
-# work-precision), each present once its benchmark exists.
-if(EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
-  add_subdirectory(bench)
-endif()
-if(EXISTS ${PROJECT_SOURCE_DIR}/bench/tfm.cmake)
-  include(bench/tfm.cmake)
-endif()

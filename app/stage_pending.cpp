@@ -5,9 +5,6 @@
 
 namespace bedwave::app {
 
-void stage_compare(StageContext&) {
-    throw RunError("NOT IMPLEMENTED YET: the comparison layer (issue 6) is not in this build");
-}
 void stage_report(StageContext&) {
     throw RunError("NOT IMPLEMENTED YET: the report (issue 6) is not in this build");
 }

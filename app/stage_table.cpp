@@ -30,7 +30,12 @@ void run_stage(const std::string& name, StageContext& ctx) {
 
 void StageContext::open_results() {
     const auto path = (out / "results.h5").string();
-    results.open(path, opt.resume ? H5Mode::ReadWrite : H5Mode::Truncate);
+    // Never truncate the file a compare stage is about to read (compare.input in the same dir).
+    const bool keep = opt.resume || (!scene.compare.input.empty() &&
+                                     std::filesystem::exists(scene.compare.input) &&
+                                     std::filesystem::exists(path) &&
+                                     std::filesystem::equivalent(scene.compare.input, path));
+    results.open(path, keep ? H5Mode::ReadWrite : H5Mode::Truncate);
     results.set_attribute("/", "scene", write_scene_toml(scene));
     results.set_attribute("/", "version", version());
     results.set_attribute("/", "units",

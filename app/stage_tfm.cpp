@@ -54,7 +54,8 @@ void stage_tfm(StageContext& ctx) {
     ctx.results.flush();
     json::Value& js = ctx.summary["tfm"];
     const double wall_before = js.contains("wall_s") ? js.at("wall_s").as_number() : 0.0;
-    for (const auto& [k, v] : continuum::tfm_summary(r).as_object()) js[k] = v;
+    const json::Value run_summary = continuum::tfm_summary(r);  // owned: iterated below
+    for (const auto& [k, v] : run_summary.as_object()) js[k] = v;
     js["wall_s"] = wall_before + r.wall_s;
     js["integrator"] = r.integrator;
     js["completed"] = r.completed;

@@ -176,8 +176,21 @@ WaveSummary analyse_wave(const std::vector<TfmSnapshot>& snaps, double length,
         }
         const double slope = den > 0.0 ? num / den : 0.0;
         w.speed = -length / (2.0 * closures::kPi * w.mode) * slope;
+        // The phase is sampled once per output interval: a change of more than ~0.8 pi per
+        // interval cannot be told from its alias (the speed may even come out with the wrong
+        // sign). Flag it rather than report a wrong speed silently.
+        const double dt_out = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+        w.speed_resolved = std::abs(slope) * dt_out < 0.8 * closures::kPi;
+        // A wave that persists: amplitude not decaying over the window (subcritical search
+        // from a large disturbance, where growth by 10x is impossible).
+        const auto amp_of = [](const std::vector<double>& phi) {
+            const auto [lo, hi] = std::minmax_element(phi.begin(), phi.end());
+            return *hi - *lo;
+        };
+        const double a0 = amp_of(snaps[k0].phi);
+        w.persisting = w.amplitude >= 0.01 && w.amplitude >= 0.95 * a0;
     }
-    w.present = w.amplitude > w.threshold;
+    w.present = w.amplitude > w.threshold || w.persisting;
     return w;
 }
 
@@ -306,6 +319,8 @@ json::Value tfm_summary(const TfmRunResult& r) {
     o["wave"]["phi_min"] = w.phi_min;
     o["wave"]["wavelength"] = w.wavelength;
     o["wave"]["threshold"] = w.threshold;
+    o["wave"]["persisting"] = w.persisting;
+    o["wave"]["speed_resolved"] = w.speed_resolved;
     const SolverStats& st = r.stats;
     o["solver"]["integrator"] = r.integrator;
     o["solver"]["steps"] = st.steps;

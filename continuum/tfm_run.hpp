@@ -13,8 +13,10 @@
 // last snapshot, c_n = Sum phi_i exp(-2 pi i n z_i/L) dz; speed c = -(L/(2 pi n*)) d arg c_n*/dt
 // (least squares on the unwrapped phase; positive = rising, lab frame); amplitude max - min
 // of the last phi profile; plateau = mean phi where phi >= max - 0.01; phi_min. The wave is
-// "present" when the amplitude exceeds max(0.01, 10 x the initial amplitude): it has grown by
-// an order of magnitude and is visible on a plot (a decaying disturbance never passes).
+// "present" when the amplitude exceeds max(0.01, 10 x the initial amplitude) (grown by an
+// order of magnitude) or when it persists: amplitude >= 0.01 and at least 95 % of its value at
+// the start of the last 20 % (a finite-amplitude wave from a large disturbance that does not
+// decay; a decaying disturbance fails both). speed_resolved flags phase aliasing.
 #pragma once
 
 #include <complex>
@@ -54,7 +56,10 @@ struct WaveSummary {
     double phi_min = 0.0;
     double wavelength = 0.0;  // L / n*
     int mode = 0;             // n*
-    double threshold = 0.0;   // amplitude needed for "present"
+    double threshold = 0.0;   // amplitude that counts as grown ("present")
+    bool persisting = false;  // amplitude >= 0.01 and not decaying over the last 20 %
+    bool speed_resolved = true;  // false: phase moved > 0.8 pi per output interval (aliasing:
+                                 // the speed is unreliable; lower tfm.output_interval)
 };
 
 struct TfmRunResult {

@@ -129,6 +129,14 @@ void Engine::setup(const Scene& scene, std::size_t n) {
     gas_on_ = scene.gas.enabled;
     threads_ = scene.dem.threads > 0 ? scene.dem.threads : omp_get_max_threads();
     threads_ = std::max(1, threads_);
+    // dem.threads = 0 (auto): below kAutoParticlesPerThread particles per thread the per-step
+    // fork/join and reduction cost more than the pair work saves (measured: 504 particles ran
+    // 3x slower on 2 threads than on 1), so small boxes run on one thread.
+    constexpr std::size_t kAutoParticlesPerThread = 2000;
+    if (scene.dem.threads == 0) {
+        const auto fit = std::max<std::size_t>(1, n / kAutoParticlesPerThread);
+        threads_ = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), fit));
+    }
     // One particle may move 0.1 d_p per step at most: beyond that contacts are missed.
     v_bound2_ = (0.1 / dt_) * (0.1 / dt_);
     StepTable::select(*this, cp_.friction(), cp_.cohesion(), gas_on_, box_.shear_rate != 0.0);

@@ -1,0 +1,308 @@
+#include "compare/analysis.hpp"
+
+#include <cmath>
+#include <cstdint>
+
+#include "closures/g0.hpp"
+#include "core/h5.hpp"
+#include "core/scene.hpp"
+
+namespace bedwave::compare {
+
+CompareOptions options_from_scene(const Scene& scene) {
+    CompareOptions o;
+    o.restitution = scene.particles.restitution;
+    o.g0_models = scene.compare.g0_models;
+    o.fits = scene.compare.fits;
+    return o;
+}
+
+CompareOptions options_from_results(const std::string& results_h5) {
+    const std::string text = read_scene_text(results_h5);
+    if (text.empty()) return CompareOptions{};
+    return options_from_scene(parse_scene_string(text, {}, results_h5 + ":/scene"));
+}
+
+namespace {
+
+ModelComparison compare_model(const BranchComparison& b, const std::string& name,
+                              const CompareOptions& o) {
+    ModelComparison m;
+    m.ktgm = evaluate_ktgm(b.data, name, o.restitution, o.phi_max);
+    m.rel_pressure = relative_errors(m.ktgm.pressure, b.data.pressure);
+    m.rel_mu_s = relative_errors(m.ktgm.shear_viscosity, b.shear.mu_s);
+    m.pressure = error_stats(m.rel_pressure);
+    m.mu_s = error_stats(m.rel_mu_s);
+    if (b.bulk) {
+        m.rel_mu_b = relative_errors(m.ktgm.bulk_viscosity, b.bulk->mu_b);
+        m.rel_mu_b2 = relative_errors(m.ktgm.bulk_viscosity, b.bulk->mu_b2);
+        m.mu_b = error_stats(m.rel_mu_b);
+        m.mu_b2 = error_stats(m.rel_mu_b2);
+    }
+    if (o.fits) {
+        const auto& d = b.data;
+        m.fit_pressure =
+            fit_rate_correction(d.phi, d.rate, d.pressure, d.pressure_std, m.ktgm.pressure);
+        m.fit_mu_s = fit_rate_correction(d.phi, d.rate, b.shear.mu_s, b.shear.mu_s_std,
+                                         m.ktgm.shear_viscosity);
+        if (b.bulk) {
+            m.fit_mu_b = fit_rate_correction(d.phi, d.rate, b.bulk->mu_b, b.bulk->mu_b_std,
+                                             m.ktgm.bulk_viscosity);
+        }
+    }
+    return m;
+}
+
+void append(std::vector<double>& a, const std::vector<double>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+}
+
+}  // namespace
+
+CompareResult analyse(const DemProfiles& profiles, const CompareOptions& o) {
+    CompareResult r;
+    r.options = o;
+    BranchSplit split = split_branches(profiles, o.rate_threshold);
+    r.labels_recomputed = split.labels_recomputed;
+    r.compaction.data = std::move(split.compaction);
+    r.dilation.data = std::move(split.dilation);
+    for (auto* b : {&r.compaction, &r.dilation}) {
+        b->shear = estimate_shear_viscosity(b->data, o.rate_threshold);
+        b->mean_rate = finite_mean(b->data.rate);
+    }
+    r.compaction.bulk =
+        estimate_bulk_viscosity(r.compaction.data, r.dilation.data, o.interp, o.rate_threshold);
+    r.compaction.ratios = compaction_dilation_ratios(r.compaction.data, *r.compaction.bulk);
+    for (auto* b : {&r.compaction, &r.dilation}) {
+        for (const auto& name : o.g0_models) b->models.push_back(compare_model(*b, name, o));
+    }
+    if (o.fits) {
+        std::vector<double> phi_all = r.compaction.data.phi, g_all = r.compaction.data.g_contact,
+                            sg_all = r.compaction.data.g_contact_std;
+        append(phi_all, r.dilation.data.phi);
+        append(g_all, r.dilation.data.g_contact);
+        append(sg_all, r.dilation.data.g_contact_std);
+        for (const auto& name : o.g0_models) {
+            const auto& model = closures::g0_model(name);
+            if (!model.diverges) continue;
+            const double pm0 = o.phi_max.value_or(model.phi_max_default);
+            const auto& dl = r.dilation.data;
+            r.phi_max_dilation.push_back(
+                fit_phi_max(dl.phi, dl.g_contact, dl.g_contact_std, o.restitution, name, pm0));
+            r.phi_max_all.push_back(fit_phi_max(phi_all, g_all, sg_all, o.restitution, name, pm0));
+        }
+    }
+    return r;
+}
+
+// ---------------------------------------------------------------- HDF5 output
+
+namespace {
+
+void write_fit(H5Out& out, const std::string& path, const FitResult& f) {
+    out.write(path + "/params", f.params);
+    out.write(path + "/errors", f.errors);
+    if (!f.covariance.empty()) {
+        out.write_2d(path + "/covariance", f.covariance, f.params.size(), f.params.size());
+    }
+    std::string names;
+    for (const auto& n : f.names) names += (names.empty() ? "" : ",") + n;
+    out.set_attribute(path, "names", names);
+    out.set_attribute(path, "chi2_dof", f.chi2_dof);
+    out.set_attribute(path, "r2", f.r2);
+    out.set_attribute(path, "n", static_cast<std::int64_t>(f.n));
+    out.set_attribute(path, "converged", f.converged ? 1 : 0);
+    out.set_attribute(path, "weighted", f.weighted ? 1 : 0);
+    out.set_attribute(path, "status", f.status);
+}
+
+void write_branch(H5Out& out, const std::string& g, const BranchComparison& b) {
+    const Branch& d = b.data;
+    std::vector<std::int64_t> idx(d.index.begin(), d.index.end());
+    out.write(g + "/index", idx);
+    const std::pair<const char*, const std::vector<double>*> fields[] = {
+        {"phi", &d.phi},
+        {"phi_std", &d.phi_std},
+        {"T", &d.T},
+        {"T_std", &d.T_std},
+        {"pressure", &d.pressure},
+        {"pressure_std", &d.pressure_std},
+        {"reduced_pressure", &d.reduced_pressure},
+        {"reduced_pressure_std", &d.reduced_pressure_std},
+        {"sigma_zz_minus_p", &d.sigma_zz_minus_p},
+        {"sigma_zz_minus_p_std", &d.sigma_zz_minus_p_std},
+        {"normal_difference", &d.normal_difference},
+        {"normal_difference_std", &d.normal_difference_std},
+        {"g_contact", &d.g_contact},
+        {"g_contact_std", &d.g_contact_std},
+        {"dudz", &d.dudz},
+        {"dudz_std", &d.dudz_std},
+        {"dudz_over_sqrtT", &d.rate},
+        {"dudz_over_sqrtT_std", &d.rate_std},
+        {"mu_s", &b.shear.mu_s},
+        {"mu_s_std", &b.shear.mu_s_std},
+        {"mu_s_over_sqrtT", &b.shear.mu_s_over_sqrtT},
+        {"mu_s_over_sqrtT_std", &b.shear.mu_s_over_sqrtT_std}};
+    for (const auto& [name, v] : fields) out.write(g + "/" + name, *v);
+    if (b.bulk) {
+        const BulkEstimate& e = *b.bulk;
+        const std::pair<const char*, const std::vector<double>*> bulk[] = {
+            {"pressure_dil", &e.pressure_dil},
+            {"T_dil", &e.T_dil},
+            {"mu_b", &e.mu_b},
+            {"mu_b_std", &e.mu_b_std},
+            {"mu_b_over_sqrtT", &e.mu_b_over_sqrtT},
+            {"mu_b_over_sqrtT_std", &e.mu_b_over_sqrtT_std},
+            {"mu_b2", &e.mu_b2},
+            {"mu_b2_std", &e.mu_b2_std},
+            {"mu_b2_over_sqrtT", &e.mu_b2_over_sqrtT},
+            {"mu_b2_over_sqrtT_std", &e.mu_b2_over_sqrtT_std}};
+        for (const auto& [name, v] : bulk) out.write(g + "/" + name, *v);
+        out.write(g + "/in_dilation_range", e.in_range);
+    }
+    if (b.ratios) {
+        out.write(g + "/T_ratio", b.ratios->T_ratio);
+        out.write(g + "/pressure_ratio", b.ratios->pressure_ratio);
+    }
+    for (const auto& m : b.models) {
+        const std::string k = g + "/ktgm/" + m.ktgm.g0_model;
+        out.write(k + "/g0", m.ktgm.g0);
+        out.write(k + "/p_s", m.ktgm.pressure);
+        out.write(k + "/mu_s", m.ktgm.shear_viscosity);
+        out.write(k + "/mu_b", m.ktgm.bulk_viscosity);
+        out.write(k + "/eos_factor", m.ktgm.eos_factor);
+        out.write(k + "/eos_factor_measured", m.ktgm.eos_factor_measured);
+        out.write(k + "/eos_factor_measured_std", m.ktgm.eos_factor_measured_std);
+        out.write(k + "/valid", m.ktgm.valid);
+        out.write(k + "/rel_error_pressure", m.rel_pressure);
+        out.write(k + "/rel_error_mu_s", m.rel_mu_s);
+        if (b.bulk) {
+            out.write(k + "/rel_error_mu_b", m.rel_mu_b);
+            out.write(k + "/rel_error_mu_b2", m.rel_mu_b2);
+        }
+        out.set_attribute(k, "phi_max", m.ktgm.phi_max);
+        if (m.fit_pressure) write_fit(out, k + "/fits/pressure", *m.fit_pressure);
+        if (m.fit_mu_s) write_fit(out, k + "/fits/mu_s", *m.fit_mu_s);
+        if (m.fit_mu_b) write_fit(out, k + "/fits/mu_b", *m.fit_mu_b);
+    }
+}
+
+}  // namespace
+
+void write_compare(H5Out& out, const CompareResult& r) {
+    out.create_group("/compare");
+    out.set_attribute("/compare", "restitution", r.options.restitution);
+    out.set_attribute("/compare", "rate_threshold", r.options.rate_threshold);
+    out.set_attribute("/compare", "labels_recomputed", r.labels_recomputed ? 1 : 0);
+    write_branch(out, "/compare/compaction", r.compaction);
+    write_branch(out, "/compare/dilation", r.dilation);
+    for (const auto& [scope, fits] :
+         {std::pair{"dilation", &r.phi_max_dilation}, std::pair{"all", &r.phi_max_all}}) {
+        for (const auto& f : *fits) {
+            const std::string p = std::string("/compare/phi_max_fits/") + scope + "/" + f.g0_model;
+            write_fit(out, p, f.fit);
+            out.write_scalar(p + "/phi_max", f.phi_max);
+            out.write_scalar(p + "/phi_max_std", f.phi_max_std);
+        }
+    }
+}
+
+// ---------------------------------------------------------------- summary.json
+
+namespace {
+
+json::Value stats_json(const ErrorStats& s) {
+    json::Value v = json::Value::object();
+    v["median_abs_rel_error"] = s.median_abs;
+    v["mean_abs_rel_error"] = s.mean_abs;
+    v["mean_rel_error"] = s.mean_signed;
+    v["count"] = s.count;
+    return v;
+}
+
+json::Value fit_json(const FitResult& f) {
+    json::Value v = json::Value::object();
+    json::Value p = json::Value::object(), e = json::Value::object();
+    for (std::size_t k = 0; k < f.params.size(); ++k) {
+        p[f.names[k]] = f.params[k];
+        e[f.names[k]] = f.errors[k];
+    }
+    v["params"] = std::move(p);
+    v["errors"] = std::move(e);
+    v["chi2_dof"] = f.chi2_dof;
+    v["r2"] = f.r2;
+    v["n"] = f.n;
+    v["converged"] = f.converged;
+    v["weighted"] = f.weighted;
+    v["status"] = f.status;
+    return v;
+}
+
+json::Value branch_json(const BranchComparison& b) {
+    json::Value v = json::Value::object();
+    v["points"] = b.data.size();
+    v["mean_rate"] = b.mean_rate;
+    std::size_t mu_s_points = 0;
+    for (double x : b.shear.mu_s) mu_s_points += std::isfinite(x) ? 1 : 0;
+    v["mu_s_points"] = mu_s_points;
+    v["mean_mu_s_over_sqrtT"] = finite_mean(b.shear.mu_s_over_sqrtT);
+    if (b.bulk) {
+        v["mean_mu_b_over_sqrtT"] = finite_mean(b.bulk->mu_b_over_sqrtT);
+        v["mean_mu_b2_over_sqrtT"] = finite_mean(b.bulk->mu_b2_over_sqrtT);
+    }
+    if (b.ratios) {
+        json::Value r = json::Value::object();
+        r["count"] = b.ratios->count;
+        r["T_median"] = b.ratios->T_median;
+        r["T_mean"] = b.ratios->T_mean;
+        r["pressure_median"] = b.ratios->pressure_median;
+        r["pressure_mean"] = b.ratios->pressure_mean;
+        v["compaction_over_dilation"] = std::move(r);
+    }
+    json::Value models = json::Value::object();
+    for (const auto& m : b.models) {
+        json::Value mv = json::Value::object();
+        mv["phi_max"] = m.ktgm.phi_max;
+        std::size_t masked = 0;
+        for (int ok : m.ktgm.valid) masked += ok ? 0 : 1;
+        mv["masked_points"] = masked;
+        mv["pressure"] = stats_json(m.pressure);
+        mv["mu_s"] = stats_json(m.mu_s);
+        if (b.bulk) {
+            mv["mu_b_compute"] = stats_json(m.mu_b);
+            mv["mu_b_compute2"] = stats_json(m.mu_b2);
+        }
+        json::Value fits = json::Value::object();
+        if (m.fit_pressure) fits["pressure"] = fit_json(*m.fit_pressure);
+        if (m.fit_mu_s) fits["mu_s"] = fit_json(*m.fit_mu_s);
+        if (m.fit_mu_b) fits["mu_b"] = fit_json(*m.fit_mu_b);
+        if (!fits.as_object().empty()) mv["rate_correction_fits"] = std::move(fits);
+        models[m.ktgm.g0_model] = std::move(mv);
+    }
+    v["g0_models"] = std::move(models);
+    return v;
+}
+
+}  // namespace
+
+json::Value compare_summary(const CompareResult& r) {
+    json::Value v = json::Value::object();
+    v["restitution"] = r.options.restitution;
+    v["labels_recomputed"] = r.labels_recomputed;
+    v["branches"]["compaction"] = branch_json(r.compaction);
+    v["branches"]["dilation"] = branch_json(r.dilation);
+    if (!r.phi_max_dilation.empty()) {
+        for (const auto& [scope, fits] :
+             {std::pair{"dilation", &r.phi_max_dilation}, std::pair{"all", &r.phi_max_all}}) {
+            for (const auto& f : *fits) {
+                json::Value fv = fit_json(f.fit);
+                fv["phi_max"] = f.phi_max;
+                fv["phi_max_std"] = f.phi_max_std;
+                v["phi_max_fits"][scope][f.g0_model] = std::move(fv);
+            }
+        }
+    }
+    return v;
+}
+
+}  // namespace bedwave::compare

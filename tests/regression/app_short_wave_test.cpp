@@ -1,0 +1,100 @@
+// A short DEM wave run through the command line (about a minute on one core): checks the
+// output contract of SPEC section 6 (summary.json and results.h5 keys other tools rely on) and
+// that a rising wave with one void forms, with speed and amplitude inside a tolerance band.
+//
+// The band: this scene (10 x 10 x 6, phi 0.44, St 55, 60 + 20 time units, dt_factor 0.04,
+// i.e. 25 steps per contact) gave speed 0.445, amplitude 0.31 and plateau 0.58; the quickstart
+// (dt_factor 0.02, 60 + 150) gave 0.41, 0.37, 0.61. At t = 30 the wave is still growing
+// (amplitude 0.14), so the band is wide around the developed values: speed 0.2 ... 0.8,
+// amplitude 0.2 ... 0.5, plateau > 0.54. A drifting bed, a missing wave, several voids or a sign error in the
+// frame (speed < 0) all fall outside it. To regenerate the reference numbers, run the scene
+// below with `bedwave run` and read summary.json.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/h5.hpp"
+#include "core/json.hpp"
+
+namespace fs = std::filesystem;
+
+TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
+    const fs::path dir = fs::path(::testing::TempDir()) / "bedwave_short_wave";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path scene = dir / "scene_in.toml";
+    {
+        std::ofstream o(scene);
+        o << "[scene]\nname = \"short-wave\"\nstages = [\"dem\"]\n"
+             "[box]\nsize = [10.0, 10.0, 6.0]\nphi_avg = 0.44\n"
+             "[dem]\ndt_factor = 0.04\nt_spinup = 60.0\nt_average = 20.0\n"
+             "snapshot_interval = 0.5\nthreads = 1\nseed = 3\n";
+    }
+    const fs::path out = dir / "out";
+    const std::string cmd = std::string(BEDWAVE_BINARY) + " --quiet run " + scene.string() +
+                            " --out " + out.string() + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+
+    const auto s = bedwave::json::parse_file((out / "summary.json").string());
+    EXPECT_EQ(s.at("scene").as_string(), "short-wave");
+    EXPECT_TRUE(s.contains("version"));
+    const auto& d = s.at("dem");
+    for (const char* k : {"particles", "steps", "dt", "t_collision", "wall_s",
+                          "particle_steps_per_s", "superficial_velocity",
+                          "superficial_velocity_grid"}) {
+        EXPECT_TRUE(d.contains(k)) << k;
+    }
+    EXPECT_EQ(d.at("particles").as_int(), 504);  // round(0.44 * 600 / (pi/6))
+    for (const char* k : {"phi", "temperature", "pressure"}) {
+        EXPECT_TRUE(d.at("box_average").contains(k)) << k;
+    }
+    const auto& w = d.at("wave");
+    for (const char* k : {"present", "speed", "amplitude", "phi_plateau", "phi_min",
+                          "waves_in_box", "wavelength", "mode_spectrum", "mode_changed"}) {
+        EXPECT_TRUE(w.contains(k)) << k;
+    }
+    EXPECT_TRUE(w.at("present").as_bool());
+    EXPECT_EQ(w.at("waves_in_box").as_int(), 1);
+    EXPECT_NEAR(w.at("wavelength").as_number(), 6.0, 1e-9);
+    const double speed = w.at("speed").as_number();
+    const double amp = w.at("amplitude").as_number();
+    EXPECT_GT(speed, 0.2);
+    EXPECT_LT(speed, 0.8);
+    EXPECT_GT(amp, 0.2);
+    EXPECT_LT(amp, 0.5);
+    EXPECT_GT(w.at("phi_plateau").as_number(), 0.54);  // a dense plug
+    EXPECT_GT(w.at("branches").at("compaction_points").as_int(), 0);
+    EXPECT_GT(w.at("branches").at("dilation_points").as_int(), 0);
+    // The discrete U_s balance keeps the bed from drifting: its time mean stays near the
+    // homogeneous value (the wave changes it by tens of per cent, not by factors).
+    const double us = d.at("superficial_velocity").as_number();
+    const double us0 = d.at("superficial_velocity_uniform").as_number();
+    EXPECT_GT(us, 0.3 * us0);
+    EXPECT_LT(us, 3.0 * us0);
+
+    bedwave::H5In h5((out / "results.h5").string());
+    EXPECT_TRUE(h5.has_attribute("/", "scene"));
+    for (const char* p : {"/dem/timeseries/t", "/dem/timeseries/temperature",
+                          "/dem/timeseries/kinetic_energy", "/dem/timeseries/superficial_velocity",
+                          "/dem/timeseries/phase"}) {
+        EXPECT_TRUE(h5.exists(p)) << p;
+    }
+    const auto z = h5.read("/dem/profiles/z");
+    for (const char* f : {"phi", "u_z", "T", "T_xx", "T_yy", "T_zz", "sigma_xx", "sigma_yy",
+                          "sigma_zz", "pressure", "g_contact", "dudz"}) {
+        const std::string p = std::string("/dem/profiles/") + f;
+        ASSERT_TRUE(h5.exists(p)) << p;
+        ASSERT_TRUE(h5.exists(p + "_std")) << p;
+        EXPECT_EQ(h5.read(p).size(), z.size()) << p;
+    }
+    // Mass in the co-travelling profile: the mean of phi over one wavelength is phi_avg.
+    const auto phi = h5.read("/dem/profiles/phi");
+    double mean = 0;
+    for (double x : phi) mean += x / static_cast<double>(phi.size());
+    EXPECT_NEAR(mean, d.at("box_average").at("phi").as_number(), 2e-3);
+    EXPECT_TRUE(fs::exists(out / "scene.toml"));
+}

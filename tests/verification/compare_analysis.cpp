@@ -1,0 +1,155 @@
+// End to end: analyse() on a synthetic wave whose DEM "measurements" are KTGM (Carnahan-
+// Starling, e = 0.9) times known rate corrections, then write_compare() and compare_summary().
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include <unistd.h>
+
+#include "closures/registry.hpp"
+#include "compare/analysis.hpp"
+#include "core/h5.hpp"
+#include "tests/unit/compare_synthetic.hpp"
+
+using namespace bedwave;
+using namespace bedwave::compare;
+
+namespace {
+
+// Tr(sigma)/3 = p_KTGM (1 + 0.3|r| - 0.1 r^2), mu_s = mu_s_KTGM (1 + 0.5 |r|) on both branches,
+// g_contact = g0 of Carnahan-Starling.
+DemProfiles ktgm_wave() {
+    const int n = 300;
+    const double L = 12.0, A = 0.04, k = 2.0 * std::numbers::pi / L, dz = L / n;
+    closures::KtgmParams kp;
+    kp.restitution = 0.9;
+    std::vector<double> z, phi, u, T, sxx, syy, szz, g;
+    for (int i = 0; i < n; ++i) {
+        const double zi = i * dz;
+        const double ph = 0.45 + 0.08 * std::sin(k * zi);
+        const double d = A * std::sin(k * dz) / dz * std::cos(k * zi);
+        const double Ti = 0.004 + 0.01 * ph;
+        const double r = d / std::sqrt(Ti);
+        const auto v = closures::evaluate_all(ph, Ti, kp);
+        const double tr3 = v.pressure * (1.0 + 0.3 * std::fabs(r) - 0.1 * r * r);
+        const double ms = v.shear_viscosity * (1.0 + 0.5 * std::fabs(r));
+        z.push_back(zi);
+        phi.push_back(ph);
+        u.push_back(A * std::sin(k * zi));
+        T.push_back(Ti);
+        szz.push_back(tr3 - 4.0 / 3.0 * ms * d);
+        sxx.push_back(tr3 + 2.0 / 3.0 * ms * d);
+        syy.push_back(tr3 + 2.0 / 3.0 * ms * d);
+        g.push_back(v.g0);
+    }
+    return DemProfiles::from_fields(z, phi, u, T, sxx, syy, szz, g);
+}
+
+}  // namespace
+
+TEST(CompareAnalysis, FitsAndMetricsOnKtgmWave) {
+    CompareOptions o;
+    o.g0_models = {"carnahan-starling", "bagnold"};
+    const CompareResult r = analyse(ktgm_wave(), o);
+    ASSERT_GT(r.compaction.data.size(), 100u);
+    ASSERT_GT(r.dilation.data.size(), 100u);
+    EXPECT_LT(r.compaction.mean_rate, 0.0);
+    EXPECT_GT(r.dilation.mean_rate, 0.0);
+    ASSERT_EQ(r.dilation.models.size(), 2u);
+    for (const BranchComparison* b : {&r.compaction, &r.dilation}) {
+        const ModelComparison& cs = b->models[0];
+        ASSERT_TRUE(cs.fit_pressure && cs.fit_mu_s);
+        // Noise-free data: exact recovery up to the solver tolerance.
+        EXPECT_NEAR(cs.fit_pressure->params[0], 0.3, 1e-6);
+        EXPECT_NEAR(cs.fit_pressure->params[1], -0.1, 1e-6);
+        EXPECT_NEAR(cs.fit_mu_s->params[0], 0.5, 1e-6);
+        EXPECT_NEAR(cs.fit_mu_s->params[1], 0.0, 1e-6);
+        // Relative error of KTGM vs DEM is -c/(1+c) with c the known correction.
+        for (std::size_t j = 0; j < b->data.size(); ++j) {
+            const double x = std::fabs(b->data.rate[j]);
+            const double c = 0.3 * x - 0.1 * x * x;
+            EXPECT_NEAR(cs.rel_pressure[j], -c / (1.0 + c), 1e-9);
+            EXPECT_NEAR(cs.rel_mu_s[j], -0.5 * x / (1.0 + 0.5 * x), 1e-9);
+        }
+        EXPECT_EQ(cs.mu_s.count, b->data.size());
+        EXPECT_GT(cs.mu_s.median_abs, 0.0);
+        EXPECT_LE(cs.mu_s.median_abs, 0.5 * 1.6 / 1.8);  // |r| <= ~1.6 on this wave
+    }
+    // Bagnold diverges: its phi_max fit to the CS contact values exists on both scopes.
+    ASSERT_EQ(r.phi_max_dilation.size(), 1u);
+    EXPECT_TRUE(r.phi_max_dilation[0].fit.converged) << r.phi_max_dilation[0].fit.status;
+    EXPECT_GT(r.phi_max_dilation[0].phi_max, 0.53);
+    // Same T and p_s at equal phi on both branches up to the rate correction: ratio near 1.
+    ASSERT_TRUE(r.compaction.ratios);
+    EXPECT_NEAR(r.compaction.ratios->T_median, 1.0, 1e-9);
+}
+
+TEST(CompareAnalysis, WriteAndSummary) {
+    CompareOptions o;
+    o.g0_models = {"lun-savage"};
+    const CompareResult r = analyse(ktgm_wave(), o);
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("bedwave_compare_an_" + std::to_string(::getpid()) + ".h5"))
+                                 .string();
+    {
+        H5Out out(path);
+        write_compare(out, r);
+    }
+    {
+        const H5In in(path);
+        const auto mu_b = in.read("/compare/compaction/mu_b");
+        ASSERT_EQ(mu_b.size(), r.compaction.data.size());
+        for (std::size_t j = 0; j < mu_b.size(); ++j) {
+            if (std::isfinite(r.compaction.bulk->mu_b[j])) {
+                EXPECT_DOUBLE_EQ(mu_b[j], r.compaction.bulk->mu_b[j]);
+            }
+        }
+        EXPECT_EQ(in.read("/compare/dilation/ktgm/lun-savage/p_s").size(), r.dilation.data.size());
+        EXPECT_EQ(in.read("/compare/dilation/ktgm/lun-savage/fits/pressure/params").size(), 2u);
+        EXPECT_TRUE(in.is_dataset("/compare/phi_max_fits/all/lun-savage/phi_max"));
+    }
+    std::filesystem::remove(path);
+
+    const json::Value s = compare_summary(r);
+    const auto& c = s.at("branches").at("compaction");
+    EXPECT_EQ(c.at("points").as_int(), static_cast<std::int64_t>(r.compaction.data.size()));
+    EXPECT_DOUBLE_EQ(c.at("mean_rate").as_number(), r.compaction.mean_rate);
+    const auto& m = c.at("g0_models").at("lun-savage");
+    EXPECT_EQ(m.at("mu_s").at("count").as_int(),
+              static_cast<std::int64_t>(r.compaction.models[0].mu_s.count));
+    EXPECT_NEAR(m.at("rate_correction_fits").at("pressure").at("params").at("a").as_number(),
+                r.compaction.models[0].fit_pressure->params[0], 1e-15);
+    EXPECT_TRUE(s.at("phi_max_fits").at("dilation").at("lun-savage").at("phi_max").is_number());
+    EXPECT_FALSE(
+        s.at("branches").at("dilation").at("g0_models").at("lun-savage").find("mu_b_compute"));
+}
+
+// No wave (u_z uniform): every point is "neither"; the analysis reports empty branches and
+// unfitted fits instead of failing, and the output still writes.
+TEST(CompareAnalysis, NoWaveDegradesGracefully) {
+    const int n = 50;
+    std::vector<double> z, phi, u(n, 0.1), T(n, 0.01), s(n, 0.05), g(n, 2.0);
+    for (int i = 0; i < n; ++i) {
+        z.push_back(0.2 * i);
+        phi.push_back(0.45);
+    }
+    const CompareResult r =
+        analyse(DemProfiles::from_fields(z, phi, u, T, s, s, s, g), CompareOptions{});
+    EXPECT_EQ(r.compaction.data.size(), 0u);
+    EXPECT_EQ(r.dilation.data.size(), 0u);
+    ASSERT_FALSE(r.phi_max_all.empty());
+    EXPECT_TRUE(std::isnan(r.phi_max_all[0].phi_max));
+    EXPECT_FALSE(r.dilation.models[0].fit_pressure->converged);
+    const json::Value sum = compare_summary(r);
+    EXPECT_EQ(sum.at("branches").at("dilation").at("points").as_int(), 0);
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("bedwave_compare_nw_" + std::to_string(::getpid()) + ".h5"))
+                                 .string();
+    {
+        H5Out out(path);
+        EXPECT_NO_THROW(write_compare(out, r));
+    }
+    std::filesystem::remove(path);
+}
