@@ -1,6 +1,9 @@
 #include "app/stages.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -69,8 +72,26 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     }
 }
 
+// Rank of this process when started by mpirun (OpenMPI or MPICH/PMI), 0 otherwise.
+static int launcher_rank() {
+    for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"}) {
+        if (const char* r = std::getenv(v)) return std::atoi(r);
+    }
+    return 0;
+}
+
 int run_scene_file(const std::string& path, const std::vector<Override>& overrides,
-                   const RunOptions& opt) {
+                   const RunOptions& opt_in) {
+    RunOptions opt = opt_in;
+    // Under mpirun every rank runs the scene (the PETSc integrator shares the work); only rank 0
+    // writes OUT. The other ranks write to a scratch directory, so no file is written twice.
+    // PARTIAL (issue 7): sweeps and DEM realizations are not distributed over ranks yet.
+    if (const int rank = launcher_rank(); rank > 0) {
+        opt.out_dir = (fs::temp_directory_path() /
+                       ("bedwave_rank" + std::to_string(rank) + "_" + std::to_string(::getpid())))
+                          .string();
+        opt.quiet = true;
+    }
     const auto points = expand_sweep_file(path, overrides);  // validates every point first
     const std::string base = opt.out_dir.empty()
                                  ? (fs::path("runs") / sanitize(points.front().scene.scene.name.substr(
