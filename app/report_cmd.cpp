@@ -1,23 +1,18 @@
 #include "app/report_cmd.hpp"
 
 #include <cstdio>
-#include <filesystem>
 
-#include "core/errors.hpp"
+#include "compare/report.hpp"
 
 namespace bedwave::app {
 
 int report_command(const std::string& dir) {
-    if (!std::filesystem::exists(std::filesystem::path(dir) / "summary.json")) {
-        throw InputError("report dir", '"' + dir + '"',
-                         "a finished run directory containing summary.json");
-    }
-    // NOT IMPLEMENTED (issue 6): the comparison layer and the HTML report do not exist yet.
-    std::fprintf(stderr,
-                 "bedwave report: NOT IMPLEMENTED YET - the comparison report (issue 6) is not "
-                 "part of this build; %s/summary.json and results.h5 hold the data\n",
-                 dir.c_str());
-    return 1;
+    // InputError (no summary.json) propagates to the command line: exit 2.
+    const compare::ReportResult r = compare::write_report(dir);
+    std::fprintf(stderr, "bedwave report: wrote %s/report.md and %s/report.html (%zu figures%s)\n",
+                 dir.c_str(), dir.c_str(), r.figures.size(),
+                 r.gnuplot_found ? "" : "; gnuplot not found on PATH");
+    return 0;
 }
 
 }  // namespace bedwave::app

@@ -4,6 +4,7 @@
 #include <string>
 
 namespace bedwave::app {
-// PARTIAL: the comparison report (issue 6) is not implemented yet; this says so and exits 1.
+// Writes DIR/report.md, DIR/report.html and DIR/figures (compare/report.hpp). Returns 0;
+// InputError (exit 2) if DIR has no summary.json.
 int report_command(const std::string& dir);
 }  // namespace bedwave::app
