@@ -47,22 +47,7 @@ bool tangent(const WaveSystem& sys, const Vec& y, const Vec& t_prev, const Vec& 
     try {
         sys.residual(y.data(), L, F);
         const Eigen::SparseMatrix<double> J = sys.jacobian(y.data(), L, F, &dFdL, fd_step);
-        std::vector<Eigen::Triplet<double>> tr;
-        tr.reserve(static_cast<size_t>(J.nonZeros() + 2 * n + 8));
-        for (int k = 0; k < J.outerSize(); ++k) {
-            for (Eigen::SparseMatrix<double>::InnerIterator e(J, k); e; ++e) {
-                tr.emplace_back(static_cast<int>(e.row()), static_cast<int>(e.col()), e.value());
-            }
-        }
-        for (int i = 0; i < n + 2; ++i) {
-            if (dFdL[i] != 0.0) tr.emplace_back(i, n + 2, dFdL[i]);
-        }
-        const Vec a = d2.cwiseProduct(t_prev);
-        for (int i = 0; i < n + 3; ++i) {
-            if (a[i] != 0.0) tr.emplace_back(n + 2, i, a[i]);
-        }
-        Eigen::SparseMatrix<double> B(n + 3, n + 3);
-        B.setFromTriplets(tr.begin(), tr.end());
+        Eigen::SparseMatrix<double> B = bordered_jacobian(J, dFdL, d2.cwiseProduct(t_prev));
         B.makeCompressed();
         Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu(B);
         if (lu.info() != Eigen::Success) return false;

@@ -248,6 +248,28 @@ bool evaluate(const WaveSystem& sys, const Eigen::VectorXd& y, double L_fixed,
 
 }  // namespace
 
+Eigen::SparseMatrix<double> bordered_jacobian(const Eigen::SparseMatrix<double>& J,
+                                              const Eigen::VectorXd& dFdL,
+                                              const Eigen::VectorXd& row) {
+    const int n = static_cast<int>(J.rows()) - 2;
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(static_cast<size_t>(J.nonZeros() + 2 * n + 8));
+    for (int k = 0; k < J.outerSize(); ++k) {
+        for (Eigen::SparseMatrix<double>::InnerIterator e(J, k); e; ++e) {
+            t.emplace_back(static_cast<int>(e.row()), static_cast<int>(e.col()), e.value());
+        }
+    }
+    for (int i = 0; i < n + 2; ++i) {
+        if (dFdL[i] != 0.0) t.emplace_back(i, n + 2, dFdL[i]);
+    }
+    for (int i = 0; i < n + 3; ++i) {
+        if (row[i] != 0.0) t.emplace_back(n + 2, i, row[i]);
+    }
+    Eigen::SparseMatrix<double> B(n + 3, n + 3);
+    B.setFromTriplets(t.begin(), t.end());
+    return B;
+}
+
 NewtonReport newton_solve(const WaveSystem& sys, Eigen::VectorXd& y, double L_fixed,
                           const ExtraRow* extra, const TravellingWaveOptions& opt) {
     const int n = sys.state_size();
@@ -286,22 +308,7 @@ NewtonReport newton_solve(const WaveSystem& sys, Eigen::VectorXd& y, double L_fi
         }
         if (extra) {
             // Border the matrix with the L column and the extra row.
-            std::vector<Eigen::Triplet<double>> t;
-            t.reserve(static_cast<size_t>(J.nonZeros() + 2 * n + 8));
-            for (int k = 0; k < J.outerSize(); ++k) {
-                for (Eigen::SparseMatrix<double>::InnerIterator e(J, k); e; ++e) {
-                    t.emplace_back(static_cast<int>(e.row()), static_cast<int>(e.col()), e.value());
-                }
-            }
-            for (int i = 0; i < n + 2; ++i) {
-                if (dFdL[i] != 0.0) t.emplace_back(i, n + 2, dFdL[i]);
-            }
-            for (int i = 0; i < n + 3; ++i) {
-                if (extra->a[i] != 0.0) t.emplace_back(n + 2, i, extra->a[i]);
-            }
-            Eigen::SparseMatrix<double> Jb(n + 3, n + 3);
-            Jb.setFromTriplets(t.begin(), t.end());
-            J = std::move(Jb);
+            J = bordered_jacobian(J, dFdL, extra->a);
         }
         J.makeCompressed();
         lu.compute(J);

@@ -131,6 +131,13 @@ struct NewtonReport {
 NewtonReport newton_solve(const WaveSystem& sys, Eigen::VectorXd& y, double L_fixed,
                           const ExtraRow* extra, const TravellingWaveOptions& opt);
 
+// The (n + 3) x (n + 3) bordered matrix of the extended system: J (n + 2 square), the column
+// dF/dL appended as column n + 2, and `row` (size n + 3) as row n + 2. Used by the Newton
+// solver (with an ExtraRow) and by continuation (tangent computation).
+Eigen::SparseMatrix<double> bordered_jacobian(const Eigen::SparseMatrix<double>& J,
+                                              const Eigen::VectorXd& dFdL,
+                                              const Eigen::VectorXd& row);
+
 // Solve at fixed wavelength params.length from a guess (u, j, c); the phase reference is the
 // guess's phi. Does not throw for a failed solve: converged = false with the reason.
 TravellingWave solve_travelling_wave(const TfmParams& params, int cells,
