@@ -191,6 +191,15 @@ Branch continue_from_hopf(const TfmParams& params, int cells, const Continuation
     br.k_critical = st.k_critical;
     br.lambda_critical = st.lambda_critical;
     br.linear_phase_speed = st.phase_speed_critical;
+    if (*st.lambda_critical < opt.lambda_min || *st.lambda_critical > opt.lambda_max) {
+        // The branch starts at the Hopf point: outside the range there is nothing to march.
+        std::ostringstream m;
+        m << "Hopf point lambda_c = " << *st.lambda_critical << " is outside [lambda_min, "
+          << "lambda_max] = [" << opt.lambda_min << ", " << opt.lambda_max
+          << "]: widen continuation.lambda_min / lambda_max to follow the branch";
+        br.stop_reason = m.str();
+        return br;
+    }
 
     TfmParams p = params;
     p.length = *st.lambda_critical;

@@ -113,9 +113,14 @@ void Engine::setup(const Scene& scene, std::size_t n) {
     dt_ = time_step(scene, cp_);
     const auto& b = scene.box;
     for (int d = 0; d < 3; ++d) {
-        if (!(b.size[d] > 2.0 * cp_.cutoff() + 0.02)) {
+        // The parser only bounds the edges by 2; the real bound needs the interaction range,
+        // which grows with the cohesion cut-off (Bo > 0).
+        const double bound = 2.0 * cp_.cutoff() + 0.02;
+        if (!(b.size[d] > bound)) {
             throw InputError("box.size", num(b.size[d]),
-                             "every edge > 2.02 (twice the interaction range, minimum image)");
+                             "every edge > " + num(bound) +
+                                 " (twice the interaction range " + num(cp_.cutoff()) +
+                                 " plus 0.02, for the minimum image)");
         }
     }
     if (!(b.gravity >= 0.0)) throw InputError("box.gravity", num(b.gravity), ">= 0");

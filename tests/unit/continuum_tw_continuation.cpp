@@ -98,6 +98,20 @@ TEST(Continuation, StopsAtLambdaMax) {
     EXPECT_LT(static_cast<int>(b.points.size()), 200);
 }
 
+// A Hopf point outside [lambda_min, lambda_max] gives no point and a reason that names it
+// (not "left the range", which would blame the march).
+TEST(Continuation, HopfPointOutsideTheRangeIsNamed) {
+    ContinuationOptions o = options(20);
+    const Branch full = continue_from_hopf(iso(), 64, o);
+    ASSERT_TRUE(full.lambda_critical.has_value());
+    o.lambda_max = 0.5 * *full.lambda_critical;
+    o.lambda_min = 0.1;
+    const Branch b = continue_from_hopf(iso(), 64, o);
+    EXPECT_TRUE(b.points.empty());
+    EXPECT_NE(b.stop_reason.find("is outside [lambda_min, lambda_max]"), std::string::npos)
+        << b.stop_reason;
+}
+
 TEST(Continuation, FromAGivenWaveStaysOnTheBranch) {
     const int cells = 64;
     const Branch b = continue_from_hopf(iso(), cells, options(8));
