@@ -418,10 +418,8 @@ void check_consistency(const Scene& s) {
     const auto& b = s.box;
     const auto& d = s.dem;
     if (s.scene.has_stage("dem")) {
-        if (d.backend == "lammps") {
-            throw InputError("dem.backend", "\"lammps\"",
-                             "\"native\" (the LAMMPS backend is not implemented in this build)");
-        }
+        // dem.backend = "lammps": what that backend cannot run is refused when the run starts
+        // (dem_lammps/lammps_scene_check.cpp), where it is known whether LAMMPS was built in.
         if (d.coupling_dz > b.size[2] / 3.0) {
             throw InputError("dem.coupling_dz", num(d.coupling_dz),
                              "(0, box.size[2]/3 = " + num(b.size[2] / 3.0) +

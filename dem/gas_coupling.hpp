@@ -72,6 +72,22 @@ class GasCoupling {
     }
     double phi_at_particle(std::size_t p) const { return phi_p_[p]; }
 
+    // For callers that own the particles elsewhere (the LAMMPS backend, dem_lammps/): the
+    // per-particle scratch sized for n particles (a rank's local atoms, which change as atoms
+    // migrate; phi_avg keeps the total N given to configure), and the raw sums that a caller
+    // combining several processes reduces between the passes (MPI_Allreduce with MPI_SUM):
+    // after deposit, this thread's grid buffer (4 K values: weight, weight v_x, v_y, v_z per
+    // node), and after particle_pass, its 7 balance sums (Sum c(u - v) [3], Sum q u [3],
+    // Sum q). The native engine does not use these.
+    void resize_particles(std::size_t n) {
+        k0_.resize(n);
+        w_.resize(n * static_cast<std::size_t>(nw_));
+        for (auto* v : {&phi_p_, &ux_p_, &uy_p_, &uz_p_, &c_p_, &q_p_}) v->resize(n);
+    }
+    double* grid_buffer(int tid) { return buf_.data() + static_cast<std::size_t>(tid) * 4 * k_; }
+    double* balance_sums(int tid) { return partial_.data() + static_cast<std::size_t>(8 * tid); }
+    static constexpr int kBalanceSums = 7;
+
   private:
     double beta_over_phi(double phi, double slip) const;  // beta(phi)/phi
     double wen_yu_factor(double phi) const;  // (1 - phi)^(-2.65), tabulated (Stokes drag)

@@ -302,8 +302,11 @@ TEST(SceneErrors, SnapshotIntervalLongerThanWindow) {
     expect_error("[dem]\nt_average = 10\nsnapshot_interval = 20\n",
                  {"dem.snapshot_interval", "20", "t_average"});
 }
-TEST(SceneErrors, LammpsBackendRefusedNamed) {
-    expect_error("[dem]\nbackend = \"lammps\"\n", {"dem.backend", "lammps", "not implemented"});
+TEST(SceneErrors, LammpsBackendParsesUnknownBackendRefused) {
+    // "lammps" is a valid name; what that backend cannot run is refused when the run starts
+    // (dem_lammps/lammps_scene_check.cpp, tests/unit/app_lammps_backend_test.cpp).
+    EXPECT_EQ(parse_scene_string("[dem]\nbackend = \"lammps\"\n").dem.backend, "lammps");
+    expect_error("[dem]\nbackend = \"gromacs\"\n", {"dem.backend", "gromacs"});
 }
 TEST(SceneErrors, SectionIsNotATable) { expect_error("box = 3\n", {"box", "table"}); }
 TEST(SceneErrors, BadBoolean) {

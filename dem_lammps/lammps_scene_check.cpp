@@ -1,0 +1,59 @@
+// What the LAMMPS backend cannot express, refused before any MPI or LAMMPS work (so every rank
+// refuses the same scene identically). Built with and without LAMMPS.
+#include <cstdio>
+#include <string>
+
+#include "core/errors.hpp"
+#include "dem_lammps/lammps_backend.hpp"
+
+namespace bedwave::dem {
+
+namespace {
+std::string num(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+}  // namespace
+
+bool lammps_backend_available() {
+#if defined(BEDWAVE_HAVE_LAMMPS)
+    return true;
+#else
+    return false;
+#endif
+}
+
+void check_lammps_scene(const Scene& scene, const DemRunIo& io) {
+    if (!lammps_backend_available()) {
+        throw InputError("dem.backend", "\"lammps\"",
+                         "\"native\" (this bedwave was built without LAMMPS: install the Debian "
+                         "package liblammps-dev and reconfigure)");
+    }
+    if (scene.particles.bond_number > 0.0) {
+        // Cohesion would need a tabulated pair added to gran/hooke/history (pair_style hybrid
+        // /overlay): not implemented.
+        throw InputError("particles.bond_number", num(scene.particles.bond_number),
+                         "0 with dem.backend = \"lammps\" (cohesion is not implemented in the "
+                         "LAMMPS backend; use dem.backend = \"native\")");
+    }
+    if (scene.box.shear_rate != 0.0) {
+        // Lees-Edwards would need fix deform with remap v and the gas drag on the peculiar
+        // velocity: not implemented.
+        throw InputError("box.shear_rate", num(scene.box.shear_rate),
+                         "0 with dem.backend = \"lammps\" (Lees-Edwards shear is not implemented "
+                         "in the LAMMPS backend; use dem.backend = \"native\")");
+    }
+    if (io.resume) {
+        throw InputError("--resume", "set",
+                         "not with dem.backend = \"lammps\" (the LAMMPS backend writes no "
+                         "checkpoints)");
+    }
+    if (scene.dem.checkpoint_interval > 0.0 && !io.output_dir.empty()) {
+        throw InputError("dem.checkpoint_interval", num(scene.dem.checkpoint_interval),
+                         "0 with dem.backend = \"lammps\" (checkpoints are not implemented in the "
+                         "LAMMPS backend)");
+    }
+}
+
+}  // namespace bedwave::dem

@@ -1,0 +1,188 @@
+// The LAMMPS backend's contract (dem_lammps/lammps_backend.hpp) and the backend dispatch
+// (app/dem_backend.hpp): named refusals, the native path unchanged, and a short LAMMPS run that
+// conserves momentum (the discrete U_s balance of SPEC 2.3 is exact only if the total gas force
+// is N m g: any error would accelerate the whole bed).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "app/dem_backend.hpp"
+#include "app_lammps_test_util.hpp"
+#include "core/errors.hpp"
+#include "dem/observers.hpp"
+#include "dem/run.hpp"
+#include "dem_lammps/lammps_backend.hpp"
+
+using namespace bedwave;
+using bedwave::lammps_test::RecordingSink;
+using bedwave::lammps_test::small_tw_scene;
+
+namespace {
+
+void expect_refused(const Scene& s, const dem::DemRunIo& io, const std::string& key,
+                    const std::string& fragment) {
+    try {
+        dem::check_lammps_scene(s, io);
+        FAIL() << "no refusal for " << key;
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.key(), key) << e.what();
+        EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+
+TEST(LammpsBackend, AvailabilityMatchesTheBuild) {
+#if defined(BEDWAVE_HAVE_LAMMPS)
+    EXPECT_TRUE(dem::lammps_backend_available());
+#else
+    EXPECT_FALSE(dem::lammps_backend_available());
+    expect_refused(small_tw_scene(0, 1), {}, "dem.backend", "liblammps-dev");
+#endif
+}
+
+TEST(LammpsBackend, RefusesWhatItCannotExpressByName) {
+    if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
+    Scene s = small_tw_scene(0, 1);
+    dem::DemRunIo io;
+    EXPECT_NO_THROW(dem::check_lammps_scene(s, io));
+    Scene coh = s;
+    coh.particles.bond_number = 1.0;
+    expect_refused(coh, io, "particles.bond_number", "cohesion");
+    Scene sh = s;
+    sh.box.shear_rate = 0.2;
+    expect_refused(sh, io, "box.shear_rate", "Lees-Edwards");
+    dem::DemRunIo resume;
+    resume.resume = true;
+    expect_refused(s, resume, "--resume", "checkpoints");
+    Scene ck = s;
+    ck.dem.checkpoint_interval = 100.0;
+    dem::DemRunIo out;
+    out.output_dir = "/tmp/unused";
+    expect_refused(ck, out, "dem.checkpoint_interval", "checkpoints");
+    // Without an output directory no checkpoint would be written: nothing to refuse.
+    EXPECT_NO_THROW(dem::check_lammps_scene(ck, io));
+    // The same refusals through the dispatcher (before any MPI or LAMMPS work).
+    coh.dem.backend = "lammps";
+    EXPECT_THROW(app::run_dem_backend(coh, io, nullptr), InputError);
+}
+
+TEST(LammpsBackend, DispatchUnknownBackendIsNamed) {
+    Scene s = small_tw_scene(0, 1);
+    s.dem.backend = "gromacs";
+    try {
+        app::run_dem_backend(s, {}, nullptr);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.key(), "dem.backend");
+    }
+}
+
+TEST(LammpsBackend, DispatchNativeIsTheNativeEngine) {
+    // The dispatcher adds nothing on the native path: bit-identical results.
+    Scene s = small_tw_scene(0.0, 1.0);
+    s.dem.threads = 1;
+    dem::DemRunIo io;
+    io.quiet = true;
+    const auto a = app::run_dem_backend(s, io, nullptr);
+    const auto b = dem::run_dem(s, io, nullptr);
+    ASSERT_EQ(a.timeseries.t.size(), b.timeseries.t.size());
+    EXPECT_EQ(a.steps, b.steps);
+    for (std::size_t k = 0; k < a.timeseries.t.size(); ++k) {
+        EXPECT_EQ(a.timeseries.temperature[k], b.timeseries.temperature[k]);
+        EXPECT_EQ(a.timeseries.superficial_velocity[k], b.timeseries.superficial_velocity[k]);
+    }
+}
+
+TEST(LammpsBackend, ShortRunConservesMomentumWithGasAndGravity) {
+    if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
+    Scene s = small_tw_scene(0.0, 5.0);
+    s.dem.backend = "lammps";
+    dem::DemRunIo io;
+    io.quiet = true;
+    RecordingSink sink;
+    const auto r = app::run_dem_backend(s, io, &sink);
+    const auto native = dem::run_dem(s, io, nullptr);
+    // Same N, dt, t_c, step count and snapshot times as the native engine.
+    EXPECT_EQ(r.particles, native.particles);
+    EXPECT_EQ(r.dt, native.dt);
+    EXPECT_EQ(r.t_collision, native.t_collision);
+    EXPECT_EQ(r.steps, native.steps);
+    ASSERT_EQ(r.timeseries.t.size(), 10u);
+    ASSERT_EQ(sink.t_.size(), 10u);
+    EXPECT_TRUE(r.completed);
+    EXPECT_TRUE(sink.ok_pairs_);
+    EXPECT_EQ(sink.duplicates_, 0);
+    std::size_t pairs = 0;
+    for (std::size_t k = 0; k < sink.t_.size(); ++k) {
+        pairs += sink.pairs_[k];
+        EXPECT_DOUBLE_EQ(sink.t_[k], r.timeseries.t[k]);
+        // Initial momentum is zero; gravity, pair forces and the gas (total exactly N m g up)
+        // cancel, so the mean velocity stays at round-off. A 1 % error of the balance would
+        // give |<v>| ~ 0.01 g t, i.e. 1e-2 here.
+        EXPECT_LT(sink.mean_v_[k], 1e-9) << "t = " << sink.t_[k];
+        EXPECT_GT(r.timeseries.superficial_velocity[k], 0.0);
+        EXPECT_GT(r.timeseries.pressure[k], 0.0);
+    }
+    // A fluidized bed at phi 0.44 has a few contacts at any instant (0 at some snapshots).
+    EXPECT_GT(pairs, 0u);
+    // Same initial particles and the same forces: at the first snapshot (t = 0.5, a few
+    // collisions per particle) the trajectories have not yet decorrelated. Measured: T 1.5e-3
+    // and U_s 3e-5 relative apart (the contact arm r/2 vs R, and the force re-evaluation at
+    // the segment start: dem_lammps/lammps_run.cpp); a wrong drag or damping constant would
+    // be off by tens of per cent.
+    EXPECT_NEAR(r.timeseries.temperature[0], native.timeseries.temperature[0],
+                2e-2 * native.timeseries.temperature[0]);
+    EXPECT_NEAR(r.timeseries.superficial_velocity[0], native.timeseries.superficial_velocity[0],
+                1e-3 * native.timeseries.superficial_velocity[0]);
+}
+
+TEST(LammpsBackend, FeedsTheWaveObserversLikeTheNativeDriver) {
+    // Stage "dem" hands a WaveObserver to the backend: the LAMMPS snapshots must coarse-grain
+    // like native ones. The hat coarse graining conserves mass exactly, so the z-mean of every
+    // snapshot's phi profile is N (pi/6)/V: the co-travelling mean profile too.
+    if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
+    Scene s = small_tw_scene(1.0, 4.0);
+    s.dem.backend = "lammps";
+    dem::DemRunIo io;
+    io.quiet = true;
+    dem::WaveObserver obs(s, 0);
+    const auto r = app::run_dem_backend(s, io, &obs);
+    const dem::WaveResult w = dem::combine_realizations({&obs});
+    ASSERT_FALSE(w.profiles.phi.mean.empty());
+    double mean = 0.0;
+    for (double v : w.profiles.phi.mean) mean += v / static_cast<double>(w.profiles.phi.mean.size());
+    EXPECT_NEAR(mean, r.box_average.phi, 1e-9);
+    EXPECT_EQ(w.profiles.snapshots, 8u);  // t_average / snapshot_interval
+    for (double T : w.profiles.T.mean) EXPECT_GT(T, 0.0);
+}
+
+TEST(LammpsBackend, GaussianFilterAndClampedNormalForceFollowNative) {
+    // Options the backend maps rather than refuses: the Gaussian coupling filter (the native
+    // GasCoupling runs inside the callback) and particles.clamp_normal (LAMMPS limit_damping).
+    // Same initial particles, so the first snapshot agrees as in the test above.
+    if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
+    for (const std::string extra : {"gaussian", "clamp_normal"}) {
+        Scene s = small_tw_scene(0.0, 1.0);
+        if (extra == "gaussian") {
+            s.dem.coupling_filter = "gaussian";
+            s.dem.coupling_width = 0.75;
+        } else {
+            s.particles.clamp_normal = true;
+        }
+        dem::DemRunIo io;
+        io.quiet = true;
+        const auto native = dem::run_dem(s, io, nullptr);
+        s.dem.backend = "lammps";
+        RecordingSink sink;
+        const auto r = app::run_dem_backend(s, io, &sink);
+        ASSERT_EQ(r.timeseries.t.size(), 2u) << extra;
+        for (double v : sink.mean_v_) EXPECT_LT(v, 1e-9) << extra;
+        EXPECT_NEAR(r.timeseries.temperature[0], native.timeseries.temperature[0],
+                    2e-2 * native.timeseries.temperature[0])
+            << extra;
+        EXPECT_NEAR(r.timeseries.superficial_velocity[0], native.timeseries.superficial_velocity[0],
+                    1e-3 * native.timeseries.superficial_velocity[0])
+            << extra;
+    }
+}

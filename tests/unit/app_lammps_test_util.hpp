@@ -1,0 +1,89 @@
+// Shared by the LAMMPS backend tests: small scenes and a sink that records what the observers
+// would see (box mean velocity, pair counts, snapshot times).
+#pragma once
+
+#include <cmath>
+#include <numeric>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/scene.hpp"
+#include "dem/contact_law.hpp"
+#include "dem/snapshot_sink.hpp"
+
+namespace bedwave::lammps_test {
+
+// A 1D-TW scene in a small box: gas (St 55) and gravity on, friction on, k_n 2e4 (a softer
+// spring: 3x fewer steps than 2e5, the backends' equivalence does not depend on it).
+inline Scene small_tw_scene(double t_spinup, double t_average, const std::string& extra = "") {
+    return parse_scene_string(
+        "[scene]\nname = \"lammps-small\"\nstages = [\"dem\"]\n"
+        "[box]\nsize = [4.0, 4.0, 6.0]\nphi_avg = 0.44\n"
+        "[particles]\nstiffness = 2e4\n"
+        "[gas]\nstokes = 55.0\n"
+        "[dem]\ndt_factor = 0.02\nsnapshot_interval = 0.5\ncheckpoint_interval = 0\n"
+        "coupling_dz = 1.5\ninitial_temperature = 0.1\nseed = 7\n"
+        "t_spinup = " + std::to_string(t_spinup) + "\nt_average = " + std::to_string(t_average) +
+        "\n" + extra);
+}
+
+class RecordingSink : public dem::SnapshotSink {
+  public:
+    bool wants_pair_forces() const override { return true; }
+    void on_snapshot(dem::Phase, double t, const dem::ParticleState& s, const dem::BoxGeometry&,
+                     const std::vector<dem::PairForce>* pairs) override {
+        double m[3] = {0, 0, 0};
+        for (std::size_t p = 0; p < s.size(); ++p) {
+            m[0] += s.vx[p];
+            m[1] += s.vy[p];
+            m[2] += s.vz[p];
+        }
+        const double inv = s.size() ? 1.0 / static_cast<double>(s.size()) : 0.0;
+        t_.push_back(t);
+        mean_v_.push_back(std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]) * inv);
+        pairs_.push_back(pairs ? pairs->size() : 0);
+        ok_pairs_ = ok_pairs_ && pairs != nullptr;
+        if (pairs) {
+            std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
+            for (const auto& pf : *pairs) {
+                if (!(pf.i < pf.j) || pf.j >= s.size()) ok_pairs_ = false;
+                // Each pair once (a periodic image pair counted from both sides would double
+                // its contribution to the stress).
+                if (!seen.insert({pf.i, pf.j}).second) ++duplicates_;
+            }
+        }
+    }
+    bool spinup_complete(double) override { return false; }
+    std::vector<std::uint8_t> save_state() const override { return {}; }
+    void restore_state(const std::vector<std::uint8_t>&) override {}
+
+    std::vector<double> t_, mean_v_;
+    std::vector<std::size_t> pairs_;
+    bool ok_pairs_ = true;
+    int duplicates_ = 0;
+};
+
+// Mean and standard error of the mean of a correlated series by block averaging (blocks
+// longer than the correlation time make the block means nearly independent).
+struct MeanError {
+    double mean = 0.0, error = 0.0;
+};
+inline MeanError block_mean(const std::vector<double>& x, std::size_t first, int blocks) {
+    const std::size_t n = x.size() - first;
+    const std::size_t len = n / static_cast<std::size_t>(blocks);
+    std::vector<double> bm;
+    for (int b = 0; b < blocks; ++b) {
+        double s = 0;
+        for (std::size_t k = 0; k < len; ++k) s += x[first + static_cast<std::size_t>(b) * len + k];
+        bm.push_back(s / static_cast<double>(len));
+    }
+    MeanError r;
+    r.mean = std::accumulate(bm.begin(), bm.end(), 0.0) / blocks;
+    double v = 0;
+    for (double m : bm) v += (m - r.mean) * (m - r.mean);
+    r.error = std::sqrt(v / (blocks - 1) / blocks);
+    return r;
+}
+
+}  // namespace bedwave::lammps_test
