@@ -120,7 +120,18 @@ int main(int argc, char** argv) {
     run->add_option("scene", scene_path, "scene TOML file")->required();
     run->add_option("--out,-o", out_dir, "output directory (default: runs/<scene name>)");
     run->add_option("--set", sets, "override a key: section.key=value (repeatable)");
-    run->add_flag("--resume", resume, "continue from OUT/checkpoint.bin");
+    run->add_flag("--resume", resume,
+                  "continue from OUT/checkpoint.bin (sweeps, ensembles: every one that exists)");
+    int jobs = 1;
+    run->add_option("--jobs,-j", jobs,
+                    "local worker processes for the sweep points (or, for one scene, its DEM "
+                    "realizations); not with mpirun, where the ranks are the workers")
+        ->check(CLI::Range(1, 4096));
+    // Hidden: how a --jobs parent starts its workers (app/sweep_workers.hpp).
+    WorkerRole role;
+    run->add_option("--worker-point", role.point)->group("");
+    run->add_option("--worker-realization", role.realization)->group("");
+    run->add_option("--worker-record", role.record)->group("");
 
     auto* clo = app.add_subcommand("closures", "evaluate the KTGM closures at one state");
     double phi = 0, T = 0, e = 0.9, phi_max = -1, stokes = -1;
@@ -173,7 +184,17 @@ int main(int argc, char** argv) {
         if (*run) {
             std::vector<Override> ov;
             for (const auto& s : sets) ov.push_back(parse_override(s));
-            RunOptions opt{out_dir, resume, quiet};
+            RunOptions opt;
+            opt.out_dir = out_dir;
+            opt.resume = resume;
+            opt.quiet = quiet;
+            opt.jobs = jobs;
+            opt.worker.scene_path = scene_path;
+            opt.worker.sets = sets;
+            if (role.point >= 0 || role.realization >= 0) {
+                if (out_dir.empty()) throw InputError("--out", "(missing)", "a directory (worker)");
+                return run_worker(scene_path, ov, opt, role);
+            }
             const int failed = run_scene_file(scene_path, ov, opt);
             return failed == 0 ? 0 : 1;
         }

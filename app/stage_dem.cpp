@@ -2,10 +2,14 @@
 // pools them in the co-travelling frame and writes /dem/... to results.h5 and "dem" to
 // summary.json (SPEC section 6).
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 
+#include "app/dem_backend.hpp"
 #include "app/stage_impl.hpp"
+#include "app/sweep_realizations.hpp"
 #include "core/errors.hpp"
 #include "dem/observers.hpp"
 #include "dem/run.hpp"
@@ -152,24 +156,55 @@ private:
 
 }  // namespace
 
+RealizationOutcome run_realization(const Scene& scene, int r,
+                                   const std::filesystem::path& point_out, const RunOptions& opt) {
+    RealizationOutcome o;
+    o.index = r;
+    try {
+        o.observer = std::make_shared<dem::WaveObserver>(scene, r);
+        dem::DemRunIo io;
+        io.output_dir = realization_dir(point_out, scene.dem.realizations, r).string();
+        std::filesystem::create_directories(io.output_dir);
+        // A sweep or ensemble resumed with --resume continues every realization that has a
+        // checkpoint and starts the others (interrupted before they began) from scratch.
+        io.resume = opt.resume && std::filesystem::exists(io.output_dir + "/checkpoint.bin");
+        if (opt.resume && !io.resume) {
+            std::fprintf(stderr, "bedwave: no checkpoint in %s: realization %d starts from t = 0\n",
+                         io.output_dir.c_str(), r);
+        }
+        io.realization = r;
+        io.quiet = opt.quiet;
+        RunSink sink(*o.observer, scene, io.output_dir + "/particles", io.resume);
+        o.run = run_dem_backend(scene, io, &sink);  // dem.backend: native or LAMMPS
+    } catch (const InputError& e) {
+        o.error = e.what();
+        o.input_error = true;
+    } catch (const std::exception& e) {
+        o.error = e.what();
+    }
+    return o;
+}
+
 void stage_dem(StageContext& ctx) {
     const Scene& scene = ctx.scene;
     const int R = scene.dem.realizations;
-    std::vector<std::unique_ptr<dem::WaveObserver>> observers;
-    std::vector<dem::DemRunResult> runs;
     json::Value& js = ctx.summary["dem"];
-    for (int r = 0; r < R; ++r) {
-        observers.push_back(std::make_unique<dem::WaveObserver>(scene, r));
-        dem::DemRunIo io;
-        io.output_dir = (R == 1 ? ctx.out : ctx.out / ("realization_" + std::to_string(r))).string();
-        std::filesystem::create_directories(io.output_dir);
-        io.resume = ctx.opt.resume;
-        io.realization = r;
-        io.quiet = ctx.opt.quiet;
-        RunSink sink(*observers.back(), scene, io.output_dir + "/particles", io.resume);
-        runs.push_back(dem::run_dem(scene, io, &sink));
+    // Serial, over MPI ranks or local workers (ctx.opt.realizations); in index order, each
+    // with its observer restored, so everything below is the serial path's.
+    std::vector<RealizationOutcome> outcomes = run_realizations(scene, ctx.out, ctx.opt);
+    std::vector<const dem::WaveObserver*> obs;
+    std::vector<dem::DemRunResult> runs;
+    for (auto& o : outcomes) {
+        const int r = o.index;
+        if (!o.error.empty()) {
+            if (o.input_error) throw InputError(o.error);
+            throw RunError(R == 1 ? o.error
+                                  : "DEM realization " + std::to_string(r) + ": " + o.error);
+        }
+        runs.push_back(std::move(o.run));
         const auto& run = runs.back();
-        const std::string g = R == 1 ? "/dem/timeseries" : "/dem/realizations/" + std::to_string(r) + "/timeseries";
+        const std::string g = R == 1 ? "/dem/timeseries"
+                                     : "/dem/realizations/" + std::to_string(r) + "/timeseries";
         write_timeseries(ctx.results, g, run.timeseries);
         if (R > 1 && r == 0) write_timeseries(ctx.results, "/dem/timeseries", run.timeseries);
         ctx.results.flush();
@@ -178,12 +213,15 @@ void stage_dem(StageContext& ctx) {
             js["stop_reason"] = run.stop_reason;
             throw RunError("DEM realization " + std::to_string(r) + " stopped at t = " +
                            std::to_string(run.timeseries.t.empty() ? 0.0 : run.timeseries.t.back()) +
-                           ": " + run.stop_reason + " (checkpoint kept in " + io.output_dir +
-                           "; continue with --resume)");
+                           ": " + run.stop_reason + " (checkpoint kept in " +
+                           realization_dir(ctx.out, R, r).string() + "; continue with --resume)");
         }
+        obs.push_back(o.observer.get());
     }
-    std::vector<const dem::WaveObserver*> obs;
-    for (const auto& o : observers) obs.push_back(o.get());
+    if (static_cast<int>(obs.size()) != R) {
+        throw RunError("DEM: " + std::to_string(obs.size()) + " of " + std::to_string(R) +
+                       " realizations came back");
+    }
     const dem::WaveResult wave = dem::combine_realizations(obs);
     write_wave(ctx.results, wave);
     ctx.results.flush();

@@ -2,13 +2,17 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
-#include <fstream>
 
+#include "app/mpi_env.hpp"
 #include "app/stage_impl.hpp"
+#include "app/sweep_realizations.hpp"
+#include "app/sweep_runner.hpp"
+#include "continuum/petsc_integrator.hpp"
 #include "core/errors.hpp"
 #include "core/version.hpp"
 
@@ -18,28 +22,84 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void write_text_atomic(const fs::path& p, const std::string& text) {
-    const fs::path tmp = p.string() + ".tmp";
-    {
-        std::ofstream o(tmp, std::ios::binary);
-        if (!o) throw RunError("cannot write " + tmp.string());
-        o << text;
-        if (!o) throw RunError("cannot write " + tmp.string());
-    }
-    fs::rename(tmp, p);
+bool has_stage(const Scene& s, const std::string& name) {
+    return std::find(s.scene.stages.begin(), s.scene.stages.end(), name) != s.scene.stages.end();
 }
 
-std::string sanitize(const std::string& s) {
-    std::string r;
-    for (char c : s) {
-        r += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_')
-                 ? c
-                 : '_';
+bool distributes_realizations(const Scene& s) {
+    return has_stage(s, "dem") && s.dem.realizations > 1;
+}
+
+// OUT: --out, or runs/<scene name without the sweep suffix>.
+std::string output_root(const std::vector<SweepPoint>& points, const RunOptions& opt) {
+    if (!opt.out_dir.empty()) return opt.out_dir;
+    const std::string& name = points.front().scene.scene.name;
+    return (fs::path("runs") / sanitize_name(name.substr(0, name.find('[')))).string();
+}
+
+// Runs the scene and returns 1 on a failure (reported on stderr), 0 otherwise.
+int run_reporting(const Scene& scene, const RunOptions& o) {
+    try {
+        run_scene(scene, o);
+        return 0;
+    } catch (const RunError& e) {
+        std::fprintf(stderr, "bedwave: run failed (%s): %s\n", o.out_dir.c_str(), e.what());
+        return 1;
     }
-    return r;
+}
+
+// A single-point scene under mpirun with more than one rank.
+int run_single_mpi(const Scene& scene, RunOptions opt, const MpiWorld& w) {
+    if (scene_uses_parallel_engine(scene)) {
+        // The engine shares the work over all ranks; only rank 0 writes OUT. The others write
+        // to a scratch directory, so no file is written twice.
+        if (w.rank == 0) return run_reporting(scene, opt);
+        const fs::path scratch =
+            fs::temp_directory_path() /
+            ("bedwave_rank" + std::to_string(w.rank) + "_" + std::to_string(::getpid()));
+        opt.out_dir = scratch.string();
+        const int failed = run_reporting(scene, opt);
+        std::error_code ec;
+        fs::remove_all(scratch, ec);  // rank 0 has the outputs
+        return failed;
+    }
+    // Rank 0's exception is rethrown only after the collectives, so no rank waits forever.
+    int failed = 0;
+    std::exception_ptr err;
+    if (distributes_realizations(scene)) {
+        // Realization r on rank r % size, gathered to rank 0, which writes as the serial path.
+        opt.realizations = Distribution::Mpi;
+        if (w.rank == 0) {
+            try {
+                failed = run_reporting(scene, opt);
+            } catch (...) {
+                err = std::current_exception();
+                failed = 1;
+            }
+            join_mpi_realizations_if_missed();
+        } else {
+            (void)run_realizations(scene, opt.out_dir, opt);
+        }
+    } else if (w.rank == 0) {
+        // Nothing to share: rank 0 runs the scene, the other ranks wait for its exit status.
+        try {
+            failed = run_reporting(scene, opt);
+        } catch (...) {
+            err = std::current_exception();
+            failed = 1;
+        }
+    }
+    failed = mpi_broadcast_int(failed);
+    if (err) std::rethrow_exception(err);
+    return failed;
 }
 
 }  // namespace
+
+bool scene_uses_parallel_engine(const Scene& scene) {
+    return (has_stage(scene, "tfm") && scene.tfm.integrator == "petsc") ||
+           (has_stage(scene, "dem") && scene.dem.backend == "lammps");
+}
 
 void run_scene(const Scene& scene, const RunOptions& opt) {
     const fs::path out = opt.out_dir;
@@ -51,6 +111,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     ctx.summary["version"] = version();
     ctx.summary["stages"] = json::Value::array();
     for (const auto& st : scene.scene.stages) ctx.summary["stages"].push_back(st);
+    ctx.summary["status"] = "running";
     auto flush_summary = [&] {
         write_text_atomic(out / "summary.json", json::dump(ctx.summary) + "\n");
     };
@@ -61,61 +122,86 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
         try {
             run_stage(st, ctx);
         } catch (const RunError& e) {
+            ctx.summary["status"] = "failed";
             ctx.summary["failed_stage"] = st;
             ctx.summary["failure"] = e.what();
             flush_summary();
             throw RunError("stage '" + st + "': " + e.what());
+        } catch (const InputError& e) {
+            // Found only at run time (e.g. too few cells per rank): still a failed run.
+            ctx.summary["status"] = "failed";
+            ctx.summary["failed_stage"] = st;
+            ctx.summary["failure"] = e.what();
+            flush_summary();
+            throw;
         }
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         ctx.summary["stage_wall_s"][st] = wall;
         flush_summary();
     }
-}
-
-// Rank of this process when started by mpirun (OpenMPI or MPICH/PMI), 0 otherwise.
-static int launcher_rank() {
-    for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"}) {
-        if (const char* r = std::getenv(v)) return std::atoi(r);
-    }
-    return 0;
+    // Written last: a restarted sweep skips exactly the points whose every stage finished.
+    ctx.summary["status"] = "complete";
+    flush_summary();
 }
 
 int run_scene_file(const std::string& path, const std::vector<Override>& overrides,
                    const RunOptions& opt_in) {
     RunOptions opt = opt_in;
-    // Under mpirun every rank runs the scene (the PETSc integrator shares the work); only rank 0
-    // writes OUT. The other ranks write to a scratch directory, so no file is written twice.
-    // PARTIAL (issue 7): sweeps and DEM realizations are not distributed over ranks yet.
-    if (const int rank = launcher_rank(); rank > 0) {
-        opt.out_dir = (fs::temp_directory_path() /
-                       ("bedwave_rank" + std::to_string(rank) + "_" + std::to_string(::getpid())))
-                          .string();
-        opt.quiet = true;
-    }
+    if (opt.worker.scene_path.empty()) opt.worker.scene_path = path;
     const auto points = expand_sweep_file(path, overrides);  // validates every point first
-    const std::string base = opt.out_dir.empty()
-                                 ? (fs::path("runs") / sanitize(points.front().scene.scene.name.substr(
-                                                           0, points.front().scene.scene.name.find('['))))
-                                       .string()
-                                 : opt.out_dir;
-    int failed = 0;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-        RunOptions o = opt;
-        o.out_dir = points.size() == 1
-                        ? base
-                        : (fs::path(base) / (std::to_string(i) + "_" + sanitize(points[i].label)))
-                              .string();
-        try {
-            run_scene(points[i].scene, o);
-        } catch (const RunError& e) {
-            std::fprintf(stderr, "bedwave: run failed (%s): %s\n", o.out_dir.c_str(), e.what());
-            ++failed;
-        }
+    const std::string base = output_root(points, opt);
+    const MpiWorld w = mpi_world();
+    if (w.active && opt.jobs > 1) {
+        throw InputError("--jobs", std::to_string(opt.jobs),
+                         "1 under mpirun (the MPI ranks are the workers)");
     }
+    if (w.rank > 0) opt.quiet = true;
+
     if (points.size() > 1) {
-        std::fprintf(stderr, "bedwave: %zu sweep points, %d failed\n", points.size(), failed);
+        Distribution how = Distribution::Serial;
+        if (w.active && w.size > 1) {
+            how = Distribution::Mpi;
+            // Each point runs on one rank: a PETSc integrator must not span the ranks.
+            const bool petsc = std::any_of(points.begin(), points.end(), [](const SweepPoint& p) {
+                return has_stage(p.scene, "tfm") && p.scene.tfm.integrator == "petsc";
+            });
+            if (petsc) continuum::petsc_use_comm_self();
+            // PARTIAL: dem.backend = "lammps" points would still start LAMMPS on
+            // MPI_COMM_WORLD; refuse rather than deadlock until that backend takes a comm.
+            for (const auto& p : points) {
+                if (has_stage(p.scene, "dem") && p.scene.dem.backend == "lammps") {
+                    throw InputError("dem.backend", "\"lammps\"",
+                                     "\"native\" in a sweep under mpirun (a LAMMPS sweep: run "
+                                     "it without mpirun, with --jobs, or point by point)");
+                }
+            }
+        } else if (opt.jobs > 1) {
+            how = Distribution::Jobs;
+        }
+        return run_sweep(points, base, opt, how);
     }
-    return failed;
+
+    const Scene& scene = points.front().scene;
+    opt.out_dir = base;
+    if (w.active && w.size > 1) return run_single_mpi(scene, opt, w);
+    if (opt.jobs > 1 && distributes_realizations(scene)) opt.realizations = Distribution::Jobs;
+    return run_reporting(scene, opt);
+}
+
+int run_worker(const std::string& path, const std::vector<Override>& overrides,
+               const RunOptions& opt, const WorkerRole& role) {
+    if (role.record.empty()) throw InputError("--worker-record", "(missing)", "a file path");
+    const auto points = expand_sweep_file(path, overrides);
+    if (role.point >= 0) {
+        return point_worker_main(points, static_cast<std::size_t>(role.point), opt.out_dir, opt,
+                                 role.record);
+    }
+    if (points.size() != 1) {
+        throw InputError("--worker-realization", std::to_string(role.realization),
+                         "only for a single-point scene (a sweep distributes its points)");
+    }
+    return realization_worker_main(points.front().scene, role.realization, opt, role.record);
 }
 
 }  // namespace bedwave::app

@@ -233,6 +233,13 @@ void petsc_ensure_initialized() {
     std::atexit(finalize_petsc);
 }
 
+void petsc_use_comm_self() {
+    PetscBool init = PETSC_FALSE;
+    PetscInitialized(&init);
+    if (init) throw RunError("petsc_use_comm_self: PETSc is initialised already");
+    PETSC_COMM_WORLD = MPI_COMM_SELF;
+}
+
 int petsc_world_rank() {
     petsc_ensure_initialized();
     int r = 0;

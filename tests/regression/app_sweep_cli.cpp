@@ -1,0 +1,366 @@
+// Sweeps and ensembles through the command line (issue 7): serial, --jobs 2 local workers and
+// mpiexec -n 2 must write the same per-point results (a point's outputs depend on its index
+// only), a restarted sweep skips finished points and reruns the others, a failing point is
+// reported without losing the rest, and DEM realizations distributed over ranks or workers
+// pool to exactly the serial ensemble statistics.
+//
+// Tolerances: none. Every point and realization is computed by the same deterministic code on
+// one process whoever runs it (IDA; the DEM with threads = 1; PETSc on PETSC_COMM_SELF), so
+// numbers must agree bit for bit; only wall times are removed before comparing.
+//
+// The MPI cases need mpiexec (BEDWAVE_MPIEXEC, set by tests/sweep.cmake); without it they skip.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/h5.hpp"
+#include "core/json.hpp"
+
+namespace fs = std::filesystem;
+using bedwave::json::Value;
+
+namespace {
+
+const fs::path kData = fs::path(BEDWAVE_SOURCE_DIR) / "tests" / "data";
+
+fs::path fresh_dir(const std::string& name) {
+    // The pid keeps concurrent test runs (other build directories) apart.
+    const fs::path d = fs::path(::testing::TempDir()) /
+                       ("bedwave_sweep_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+// Removes a test's directory at the end unless the test failed (then it is kept to look at).
+struct Cleanup {
+    fs::path dir;
+    ~Cleanup() {
+        if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+    }
+};
+
+std::string mpiexec() {
+#ifdef BEDWAVE_MPIEXEC
+    return BEDWAVE_MPIEXEC;
+#else
+    return {};
+#endif
+}
+
+// Runs the command (stderr to err_file); returns its exit code.
+int run(const std::string& args, const fs::path& err_file, const std::string& prefix = {}) {
+    setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    const std::string cmd = prefix + std::string(BEDWAVE_BINARY) + " -q " + args +
+                            " > /dev/null 2> " + err_file.string();
+    const int st = std::system(cmd.c_str());
+    return WIFEXITED(st) ? WEXITSTATUS(st) : 128;
+}
+
+std::string mpi_prefix() {
+    return mpiexec() + " -n 2 --oversubscribe ";
+}
+
+std::string read_text(const fs::path& p) {
+    std::ifstream in(p);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// The value without timing keys (they differ between any two runs).
+Value without_timings(const Value& v) {
+    if (v.is_object()) {
+        Value out = Value::object();
+        for (const auto& [k, x] : v.as_object()) {
+            if (k.find("wall") != std::string::npos || k == "particle_steps_per_s") continue;
+            out[k] = without_timings(x);
+        }
+        return out;
+    }
+    if (v.is_array()) {
+        Value out = Value::array();
+        for (std::size_t i = 0; i < v.size(); ++i) out.push_back(without_timings(v.at(i)));
+        return out;
+    }
+    return v;
+}
+
+// Per point of sweep.json: "dir|status", in index order.
+std::vector<std::string> statuses(const fs::path& out) {
+    const Value s = bedwave::json::parse_file((out / "sweep.json").string());
+    std::vector<std::string> r;
+    const Value& pts = s.at("points");
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        EXPECT_EQ(pts.at(i).at("index").as_int(), static_cast<long long>(i));
+        r.push_back(pts.at(i).at("dir").as_string() + "|" + pts.at(i).at("status").as_string());
+    }
+    return r;
+}
+
+void expect_same_points(const fs::path& a, const fs::path& b) {
+    const auto sa = statuses(a), sb = statuses(b);
+    ASSERT_EQ(sa, sb);
+    for (const auto& s : sa) {
+        const std::string dir = s.substr(0, s.find('|'));
+        const Value ja =
+            without_timings(bedwave::json::parse_file((a / dir / "summary.json").string()));
+        const Value jb =
+            without_timings(bedwave::json::parse_file((b / dir / "summary.json").string()));
+        EXPECT_TRUE(ja == jb) << dir << ":\n"
+                              << bedwave::json::dump(ja) << "\nvs\n"
+                              << bedwave::json::dump(jb);
+    }
+}
+
+}  // namespace
+
+TEST(SweepCli, SerialJobsAndMpiGiveIdenticalPoints) {
+    const fs::path d = fresh_dir("identical");
+    const Cleanup cleanup{d};
+    const std::string scene = (kData / "sweep_tfm4.toml").string();
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "serial").string(), d / "e1"), 0)
+        << read_text(d / "e1");
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "jobs").string() + " --jobs 2", d / "e2"), 0)
+        << read_text(d / "e2");
+    const auto st = statuses(d / "serial");
+    ASSERT_EQ(st.size(), 4u);
+    for (const auto& s : st) EXPECT_NE(s.find("|done"), std::string::npos) << s;
+    expect_same_points(d / "serial", d / "jobs");
+    // Two workers really ran: the slots recorded in sweep.json are 0 and 1.
+    const Value sj = bedwave::json::parse_file((d / "jobs" / "sweep.json").string());
+    EXPECT_EQ(sj.at("runner").as_string(), "jobs");
+    std::set<long long> slots;
+    for (std::size_t i = 0; i < 4; ++i) slots.insert(sj.at("points").at(i).at("worker").as_int());
+    EXPECT_EQ(slots, (std::set<long long>{0, 1}));
+    EXPECT_FALSE(fs::exists(d / "jobs" / ".workers"));  // worker records cleaned up
+
+    if (mpiexec().empty()) GTEST_SKIP() << "no mpiexec";
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "mpi").string(), d / "e3", mpi_prefix()), 0)
+        << read_text(d / "e3");
+    expect_same_points(d / "serial", d / "mpi");
+    const Value sm = bedwave::json::parse_file((d / "mpi" / "sweep.json").string());
+    EXPECT_EQ(sm.at("runner").as_string(), "mpi");
+    // Static round-robin: point i on rank i % 2.
+    for (std::size_t i = 0; i < 4; ++i) {
+        EXPECT_EQ(sm.at("points").at(i).at("worker").as_int(), static_cast<long long>(i % 2));
+    }
+}
+
+// A PETSc point inside an MPI sweep runs on its rank alone (PETSC_COMM_SELF): same numbers as
+// the serial sweep, where PETSc has one rank anyway.
+TEST(SweepCli, PetscPointsUnderMpiRunOnOneRankEach) {
+    if (mpiexec().empty()) GTEST_SKIP() << "no mpiexec";
+    const fs::path d = fresh_dir("petsc");
+    const Cleanup cleanup{d};
+    const std::string args = "run " + (kData / "sweep_tfm4.toml").string() +
+                             " --set tfm.integrator=petsc --set tfm.cells=64 -o ";
+    ASSERT_EQ(run(args + (d / "serial").string(), d / "e1"), 0) << read_text(d / "e1");
+    ASSERT_EQ(run(args + (d / "mpi").string(), d / "e2", mpi_prefix()), 0) << read_text(d / "e2");
+    expect_same_points(d / "serial", d / "mpi");
+}
+
+TEST(SweepCli, RestartSkipsFinishedPointsAndRerunsTheOthers) {
+    const fs::path d = fresh_dir("restart");
+    const Cleanup cleanup{d};
+    const fs::path out = d / "out";
+    const std::string cmd = "run " + (kData / "sweep_tfm4.toml").string() + " -o " + out.string();
+    ASSERT_EQ(run(cmd, d / "e1"), 0) << read_text(d / "e1");
+    const auto st = statuses(out);
+    const auto dir_of = [&](std::size_t i) { return out / st[i].substr(0, st[i].find('|')); };
+    const std::string summary0 = read_text(dir_of(0) / "summary.json");
+    const auto h5_time0 = fs::last_write_time(dir_of(0) / "results.h5");
+    const std::string summary3 = read_text(dir_of(3) / "summary.json");
+    // Point 2 lost its summary (interrupted), point 3 says it failed.
+    fs::remove(dir_of(2) / "summary.json");
+    {
+        std::string s = summary3;
+        const auto at = s.find("\"complete\"");
+        ASSERT_NE(at, std::string::npos);
+        s.replace(at, 10, "\"failed\"");
+        std::ofstream(dir_of(3) / "summary.json") << s;
+    }
+    ASSERT_EQ(run(cmd, d / "e2"), 0) << read_text(d / "e2");
+    EXPECT_EQ(statuses(out),
+              (std::vector<std::string>{st[0].substr(0, st[0].find('|')) + "|skipped-done",
+                                        st[1].substr(0, st[1].find('|')) + "|skipped-done",
+                                        st[2].substr(0, st[2].find('|')) + "|done",
+                                        st[3].substr(0, st[3].find('|')) + "|done"}));
+    EXPECT_EQ(read_text(dir_of(0) / "summary.json"), summary0);  // untouched
+    EXPECT_EQ(fs::last_write_time(dir_of(0) / "results.h5"), h5_time0);
+    const Value s2 = bedwave::json::parse_file((dir_of(2) / "summary.json").string());
+    EXPECT_EQ(s2.at("status").as_string(), "complete");
+    // The rerun point 3 gives the numbers it gave the first time.
+    EXPECT_TRUE(without_timings(bedwave::json::parse_file((dir_of(3) / "summary.json").string())) ==
+                without_timings(bedwave::json::parse(summary3)));
+
+    // Everything finished: a third run with --jobs 2 --resume starts no worker at all.
+    ASSERT_EQ(run(cmd + " --jobs 2 --resume", d / "e3"), 0) << read_text(d / "e3");
+    const Value s3 = bedwave::json::parse_file((out / "sweep.json").string());
+    EXPECT_EQ(s3.at("counts").at("skipped-done").as_int(), 4);
+    for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(s3.at("points").at(i).at("worker").as_int(), -1);
+
+    // A changed scene is not "finished": the same directory with another disturbance reruns.
+    ASSERT_EQ(run(cmd + " --set tfm.perturbation=0.02", d / "e4"), 0) << read_text(d / "e4");
+    EXPECT_EQ(
+        bedwave::json::parse_file((out / "sweep.json").string()).at("counts").at("done").as_int(),
+        4);
+}
+
+TEST(SweepCli, FailingPointIsReportedAndTheOthersFinish) {
+    const fs::path d = fresh_dir("fail");
+    const Cleanup cleanup{d};
+    const std::string scene = (kData / "sweep_fail.toml").string();
+    std::vector<std::pair<std::string, std::string>> modes = {{"serial", ""},
+                                                              {"jobs", " --jobs 2"}};
+    for (const auto& [name, extra] : modes) {
+        const fs::path out = d / name;
+        EXPECT_EQ(run("run " + scene + " -o " + out.string() + extra, d / ("e_" + name)), 1)
+            << name;
+        const std::string err = read_text(d / ("e_" + name));
+        EXPECT_NE(err.find("phi_max"), std::string::npos) << err;
+        EXPECT_NE(err.find("1 failed"), std::string::npos) << err;
+        const Value s = bedwave::json::parse_file((out / "sweep.json").string());
+        const Value& pts = s.at("points");
+        ASSERT_EQ(pts.size(), 4u);
+        for (std::size_t i = 0; i < 4; ++i) {
+            const Value& p = pts.at(i);
+            const Value sum = bedwave::json::parse_file(
+                (out / p.at("dir").as_string() / "summary.json").string());
+            if (i == 2) {
+                EXPECT_EQ(p.at("status").as_string(), "failed") << name;
+                EXPECT_NE(p.at("failure").as_string().find("phi_max"), std::string::npos);
+                EXPECT_EQ(sum.at("status").as_string(), "failed");
+            } else {
+                EXPECT_EQ(p.at("status").as_string(), "done") << name << " point " << i;
+                EXPECT_EQ(p.at("failure").as_string(), "");
+                EXPECT_EQ(sum.at("status").as_string(), "complete");
+            }
+        }
+        EXPECT_EQ(s.at("counts").at("failed").as_int(), 1);
+        EXPECT_EQ(s.at("counts").at("done").as_int(), 3);
+    }
+    expect_same_points(d / "serial", d / "jobs");
+    if (mpiexec().empty()) GTEST_SKIP() << "no mpiexec";
+    EXPECT_NE(run("run " + scene + " -o " + (d / "mpi").string(), d / "e_mpi", mpi_prefix()), 0);
+    expect_same_points(d / "serial", d / "mpi");
+}
+
+// The pooled ensemble statistics of 2 realizations: serial == --jobs 2 == mpiexec -n 2, bit for
+// bit (the observers travel as their checkpoint bytes and are restored exactly).
+TEST(SweepCli, DistributedRealizationsEqualTheSerialEnsemble) {
+    const fs::path d = fresh_dir("ensemble");
+    const Cleanup cleanup{d};
+    const std::string scene = (kData / "sweep_ensemble.toml").string();
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "serial").string(), d / "e1"), 0)
+        << read_text(d / "e1");
+    std::vector<std::string> others = {"jobs"};
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "jobs").string() + " --jobs 2", d / "e2"), 0)
+        << read_text(d / "e2");
+    if (!mpiexec().empty()) {
+        ASSERT_EQ(run("run " + scene + " -o " + (d / "mpi").string(), d / "e3", mpi_prefix()), 0)
+            << read_text(d / "e3");
+        others.push_back("mpi");
+    }
+    const Value ref =
+        without_timings(bedwave::json::parse_file((d / "serial" / "summary.json").string()));
+    // Both realizations contribute, so the pooling is really exercised.
+    EXPECT_EQ(ref.at("dem").at("wave").at("realizations_used").as_int(), 2);
+    EXPECT_EQ(ref.at("dem").at("realizations").as_int(), 2);
+    bedwave::H5In a((d / "serial" / "results.h5").string());
+    const auto fields = a.list("/dem/profiles");
+    ASSERT_GT(fields.size(), 10u);
+    for (const auto& o : others) {
+        const Value js =
+            without_timings(bedwave::json::parse_file((d / o / "summary.json").string()));
+        EXPECT_TRUE(js == ref) << o << ":\n" << bedwave::json::dump(js);
+        bedwave::H5In b((d / o / "results.h5").string());
+        EXPECT_EQ(b.list("/dem/profiles"), fields) << o;
+        for (const auto& f : fields) {
+            if (!a.is_dataset("/dem/profiles/" + f) || a.shape("/dem/profiles/" + f).size() != 1)
+                continue;
+            EXPECT_EQ(a.read("/dem/profiles/" + f), b.read("/dem/profiles/" + f)) << o << " " << f;
+        }
+        for (const char* ts : {"/dem/realizations/0/timeseries/temperature",
+                               "/dem/realizations/1/timeseries/temperature",
+                               "/dem/timeseries/kinetic_energy", "/dem/wave/mode_spectrum"}) {
+            EXPECT_EQ(a.read(ts), b.read(ts)) << o << " " << ts;
+        }
+        // Each realization's own directory (checkpoints, particle dumps) is where serial puts it.
+        EXPECT_TRUE(fs::is_directory(d / o / "realization_1")) << o;
+    }
+}
+
+// Ctrl-C (SIGINT to the --jobs parent) stops the sweep cleanly: running DEM points write their
+// checkpoint, sweep.json is written, the exit code is non-zero; the same command with --resume
+// then finishes with every point equal to an uninterrupted serial sweep (restart = continuous).
+// Timing-robust: whether the signal lands mid-point, during a worker's start-up (that worker
+// dies and its point reruns from t = 0) or after the end, the resumed sweep must equal the
+// reference.
+TEST(SweepCli, InterruptedSweepResumesToTheUninterruptedResult) {
+    const fs::path d = fresh_dir("interrupt");
+    const Cleanup cleanup{d};
+    const std::string scene = (kData / "sweep_dem4.toml").string();
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "ref").string(), d / "e1"), 0)
+        << read_text(d / "e1");
+    const fs::path out = d / "cut";
+    const std::string cmd =
+        std::string(BEDWAVE_BINARY) + " -q run " + scene + " -o " + out.string() + " --jobs 2";
+    const std::string shell =
+        "( " + cmd + " 2> " + (d / "e2").string() + " & P=$!; sleep 1; kill -INT $P; wait $P )";
+    const int st = std::system(shell.c_str());
+    const int rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
+    if (rc != 0) {
+        const Value s = bedwave::json::parse_file((out / "sweep.json").string());
+        EXPECT_LT(s.at("counts").at("done").as_int(), 4) << read_text(d / "e2");
+    }
+    ASSERT_EQ(run("run " + scene + " -o " + out.string() + " --jobs 2 --resume", d / "e3"), 0)
+        << read_text(d / "e3");
+    for (const auto& s : statuses(out)) {
+        EXPECT_TRUE(s.find("|done") != std::string::npos ||
+                    s.find("|skipped-done") != std::string::npos)
+            << s;
+    }
+    const auto ref = statuses(d / "ref");
+    for (const auto& s : ref) {
+        const std::string dir = s.substr(0, s.find('|'));
+        const Value a =
+            without_timings(bedwave::json::parse_file((d / "ref" / dir / "summary.json").string()));
+        const Value b =
+            without_timings(bedwave::json::parse_file((out / dir / "summary.json").string()));
+        EXPECT_TRUE(a == b) << dir;
+        bedwave::H5In ha((d / "ref" / dir / "results.h5").string());
+        bedwave::H5In hb((out / dir / "results.h5").string());
+        EXPECT_EQ(ha.read("/dem/profiles/phi"), hb.read("/dem/profiles/phi")) << dir;
+        EXPECT_EQ(ha.read("/dem/timeseries/temperature"), hb.read("/dem/timeseries/temperature"))
+            << dir;
+    }
+}
+
+// A single scene with nothing to share (one realization, no parallel engine) under mpiexec -n 2:
+// rank 0 runs it alone and writes what the serial run writes; the other rank only waits.
+TEST(SweepCli, SingleSceneUnderMpiIsTheSerialRun) {
+    if (mpiexec().empty()) GTEST_SKIP() << "no mpiexec";
+    const fs::path d = fresh_dir("single");
+    const Cleanup cleanup{d};
+    const std::string args =
+        "run " + (kData / "sweep_ensemble.toml").string() + " --set dem.realizations=1 -o ";
+    ASSERT_EQ(run(args + (d / "serial").string(), d / "e1"), 0) << read_text(d / "e1");
+    ASSERT_EQ(run(args + (d / "mpi").string(), d / "e2", mpi_prefix()), 0) << read_text(d / "e2");
+    const Value a =
+        without_timings(bedwave::json::parse_file((d / "serial" / "summary.json").string()));
+    const Value b =
+        without_timings(bedwave::json::parse_file((d / "mpi" / "summary.json").string()));
+    EXPECT_TRUE(a == b) << bedwave::json::dump(b);
+    EXPECT_EQ(b.at("status").as_string(), "complete");
+    EXPECT_FALSE(fs::exists(d / "mpi" / "sweep.json"));  // one point: no sweep file
+}

@@ -1,0 +1,150 @@
+// The pieces of the sweep machinery that carry results between processes (issue 7): the
+// realization outcome bytes (DemRunResult + observer state) and the sweep.json point record
+// round-trip exactly, and a point counts as finished only with status "complete" and the same
+// effective scene (apart from the build's version line).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "app/stages.hpp"
+#include "app/sweep_realizations.hpp"
+#include "app/sweep_runner.hpp"
+#include "core/errors.hpp"
+#include "core/scene.hpp"
+
+namespace fs = std::filesystem;
+using namespace bedwave;
+using namespace bedwave::app;
+
+namespace {
+
+Scene tiny_scene() {
+    return parse_scene_string(
+        "[scene]\nname = \"rec\"\nstages = [\"dem\"]\n[box]\nsize = [4.0, 4.0, 6.0]\n"
+        "phi_avg = 0.44\n[dem]\nrealizations = 3\nthreads = 1\n");
+}
+
+}  // namespace
+
+TEST(SweepRecords, RealizationOutcomeRoundTripsExactly) {
+    const Scene s = tiny_scene();
+    RealizationOutcome o;
+    o.index = 2;
+    o.worker = 1;
+    o.run.particles = 81;
+    o.run.steps = 123456789012LL;
+    o.run.dt = 0.1 / 3.0;
+    o.run.t_collision = 1.0 / 7.0;
+    o.run.superficial_velocity = -0.25;
+    o.run.box_average = {0.44, 1e-3, 2.5e-2};
+    o.run.timeseries.t = {0.5, 1.0, 1.5};
+    o.run.timeseries.pressure = {1.0 / 3.0, 2.0 / 3.0, 1.0};
+    o.run.t_spinup_used = 8.0;
+    o.run.spinup_converged = false;
+    o.run.completed = true;
+    o.run.stop_reason = "none \"quoted\"";
+    o.observer = std::make_shared<dem::WaveObserver>(s, 2);
+    const auto bytes = encode_outcome(o);
+    const RealizationOutcome b = decode_outcome(bytes, s);
+    EXPECT_EQ(b.index, 2);
+    EXPECT_EQ(b.worker, 1);
+    EXPECT_EQ(b.run.particles, 81);
+    EXPECT_EQ(b.run.steps, 123456789012LL);
+    EXPECT_EQ(b.run.dt, o.run.dt);  // bit-exact, not approximately
+    EXPECT_EQ(b.run.t_collision, o.run.t_collision);
+    EXPECT_EQ(b.run.superficial_velocity, -0.25);
+    EXPECT_EQ(b.run.box_average.pressure, 2.5e-2);
+    EXPECT_EQ(b.run.timeseries.t, o.run.timeseries.t);
+    EXPECT_EQ(b.run.timeseries.pressure, o.run.timeseries.pressure);
+    EXPECT_TRUE(b.run.timeseries.temperature.empty());
+    EXPECT_FALSE(b.run.spinup_converged);
+    EXPECT_TRUE(b.run.completed);
+    EXPECT_EQ(b.run.stop_reason, o.run.stop_reason);
+    ASSERT_TRUE(b.observer);
+    EXPECT_EQ(b.observer->save_state(), o.observer->save_state());
+    // Realization 2's observer state announced as realization 1 is refused (foreign state).
+    RealizationOutcome wrong = o;
+    wrong.index = 1;
+    const auto wb = encode_outcome(wrong);
+    EXPECT_THROW((void)decode_outcome(wb, s), RunError);
+    // Truncated bytes are a RunError, never undefined behaviour.
+    std::vector<std::uint8_t> cut(bytes.begin(),
+                                  bytes.begin() + static_cast<long>(bytes.size() / 2));
+    EXPECT_THROW(decode_outcome(cut, s), RunError);
+    // A failed realization carries its message and no observer.
+    RealizationOutcome f;
+    f.index = 0;
+    f.error = "blow-up at t = 3";
+    f.input_error = true;
+    const RealizationOutcome fb = decode_outcome(encode_outcome(f), s);
+    EXPECT_EQ(fb.error, "blow-up at t = 3");
+    EXPECT_TRUE(fb.input_error);
+    EXPECT_FALSE(fb.observer);
+}
+
+TEST(SweepRecords, PointRecordJsonRoundTrip) {
+    PointRecord r;
+    r.index = 7;
+    r.label = "box.phi_avg=0.4,gas.stokes=28";
+    r.dir = point_dir_name(7, r.label);
+    r.status = "failed";
+    r.failure = "stage 'tfm': \"phi\" reached phi_max\n";
+    r.wall_s = 12.5;
+    r.worker = 3;
+    EXPECT_EQ(r.dir, "7_box.phi_avg_0.4_gas.stokes_28");
+    const PointRecord b = point_record_from_json(json::parse(json::dump(to_json(r))));
+    EXPECT_EQ(b.index, 7u);
+    EXPECT_EQ(b.label, r.label);
+    EXPECT_EQ(b.dir, r.dir);
+    EXPECT_EQ(b.status, "failed");
+    EXPECT_EQ(b.failure, r.failure);
+    EXPECT_EQ(b.wall_s, 12.5);
+    EXPECT_EQ(b.worker, 3);
+}
+
+TEST(SweepRecords, CompleteMeansStatusCompleteAndTheSameScene) {
+    const fs::path d =
+        fs::path(::testing::TempDir()) / ("bedwave_sweep_complete_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    struct Cleanup {
+        fs::path dir;
+        ~Cleanup() { fs::remove_all(dir); }
+    } cleanup{d};
+    const Scene s = tiny_scene();
+    EXPECT_FALSE(point_is_complete(d, s));  // nothing there
+    std::string toml = write_scene_toml(s);
+    std::ofstream(d / "scene.toml") << toml;
+    std::ofstream(d / "summary.json") << "{\"status\": \"running\"}";
+    EXPECT_FALSE(point_is_complete(d, s));
+    std::ofstream(d / "summary.json") << "{\"status\": \"complete\"}";
+    EXPECT_TRUE(point_is_complete(d, s));
+    // Another build's version line does not matter ...
+    const auto at = toml.find("version = ");
+    ASSERT_NE(at, std::string::npos);
+    std::string other = toml;
+    other.insert(at + 11, "9.9.9-other+");
+    std::ofstream(d / "scene.toml") << other;
+    EXPECT_TRUE(point_is_complete(d, s));
+    // ... another scene does.
+    Scene s2 = s;
+    s2.dem.seed = 99;
+    EXPECT_FALSE(point_is_complete(d, s2));
+    // Unreadable summary: run it again rather than trust it.
+    std::ofstream(d / "summary.json") << "{\"status\": ";
+    EXPECT_FALSE(point_is_complete(d, s));
+}
+
+TEST(SweepRecords, ParallelEngineRule) {
+    Scene s = tiny_scene();
+    EXPECT_FALSE(scene_uses_parallel_engine(s));
+    s.tfm.integrator = "petsc";
+    EXPECT_FALSE(scene_uses_parallel_engine(s));  // no tfm stage: PETSc never runs
+    s.scene.stages = {"dem", "tfm"};
+    EXPECT_TRUE(scene_uses_parallel_engine(s));
+    s.tfm.integrator = "ida";
+    s.dem.backend = "lammps";
+    EXPECT_TRUE(scene_uses_parallel_engine(s));
+}
