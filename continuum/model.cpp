@@ -40,6 +40,8 @@ TfmParams TfmParams::from_scene(const Scene& s) {
     p.ktgm.phi_max = s.tfm.phi_max;
     p.frictional = s.tfm.frictional;
     p.fric.phi_max = s.tfm.phi_max;
+    p.fric.phi_min = s.tfm.frictional_phi_min;
+    p.fric.Fr = s.tfm.frictional_fr;
     p.gas_production = s.tfm.gas_production;
     p.stokes = s.gas.stokes;
     p.phi_avg = s.box.phi_avg;

@@ -363,6 +363,8 @@ void read_sections(const toml::table& root, Scene& s) {
         r.string("g0", t.g0, g0_name_list());
         r.number("phi_max", t.phi_max, 0.0, 1.0, true, true);
         r.boolean("frictional", t.frictional);
+        r.number("frictional_phi_min", t.frictional_phi_min, 0.0, 1.0, false, false);
+        r.number("frictional_fr", t.frictional_fr, 0.0, 1e6, false, false);
         r.boolean("gas_production", t.gas_production);
         r.integer("cells", t.cells, 8, 1 << 20);
         r.string("integrator", t.integrator, {"ida", "petsc"});
@@ -462,6 +464,10 @@ void check_consistency(const Scene& s) {
                              "(box.phi_avg = " + num(b.phi_avg) + ", 1)");
         }
         const auto& m = closures::g0_model(s.tfm.g0);
+        if (s.tfm.frictional && !(s.tfm.frictional_phi_min < s.tfm.phi_max)) {
+            throw InputError("tfm.frictional_phi_min", num(s.tfm.frictional_phi_min),
+                             "[0, tfm.phi_max = " + num(s.tfm.phi_max) + ")");
+        }
         if (!m.diverges && !s.tfm.frictional && s.tfm.model == "ktgm") {
             // Carnahan-Starling does not bound phi: allowed, but the integrator checks phi.
         }
@@ -783,7 +789,8 @@ std::string write_scene_toml(const Scene& s) {
     const auto& t = s.tfm;
     o << "[tfm]\nmodel = " << q(t.model) << "\ntemperature = " << fmt(t.temperature)
       << "\ng0 = " << q(t.g0) << "\nphi_max = " << fmt(t.phi_max) << "\nfrictional = "
-      << b(t.frictional) << "\ngas_production = " << b(t.gas_production)
+      << b(t.frictional) << "\nfrictional_phi_min = " << fmt(t.frictional_phi_min)
+      << "\nfrictional_fr = " << fmt(t.frictional_fr) << "\ngas_production = " << b(t.gas_production)
       << "\ncells = " << t.cells << "\nintegrator = " << q(t.integrator)
       << "\npetsc_scheme = " << q(t.petsc_scheme) << "\nrtol = " << fmt(t.rtol)
       << "\natol = " << fmt(t.atol) << "\nt_end = " << fmt(t.t_end)

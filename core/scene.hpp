@@ -81,6 +81,8 @@ struct TfmConfig {
     std::string g0 = "lun-savage";  // registry name (closures/g0.hpp)
     double phi_max = 0.63;
     bool frictional = false;        // Johnson-Jackson frictional pressure
+    double frictional_phi_min = 0.5;  // its onset: Fr (phi - phi_min)^2 / (phi_max - phi)^5
+    double frictional_fr = 0.05;      // its prefactor Fr
     bool gas_production = true;     // J_prod source in the energy equation
     int cells = 256;
     std::string integrator = "ida"; // "ida" | "petsc"
