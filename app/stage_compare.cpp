@@ -1,12 +1,25 @@
 // Stage "compare": KTGM against the DEM's averaged profiles, per branch (SPEC section 5):
 // /compare/... in results.h5 and "compare" in summary.json. The profiles come from this run's
 // dem stage or from compare.input (any results.h5 with /dem/profiles).
+// With compare.closed_loop = true it then runs the closed loop (compare/closed_loop.hpp): the
+// two-fluid model with the measured and fitted closures against the DEM wave,
+// /compare/closed_loop/... and summary "compare.closed_loop".
+#include <cstdio>
+#include <filesystem>
+
 #include "app/stage_impl.hpp"
 #include "closures/scalar.hpp"
 #include "compare/analysis.hpp"
+#include "compare/closed_loop.hpp"
+#include "continuum/model.hpp"
 #include "core/errors.hpp"
 
 namespace bedwave::app {
+
+namespace {
+void stage_closed_loop(StageContext& ctx, const compare::DemProfiles& prof,
+                       const compare::CompareResult& res, const std::string& input);
+}
 
 void stage_compare(StageContext& ctx) {
     const std::string own = (ctx.out / "results.h5").string();
@@ -35,6 +48,50 @@ void stage_compare(StageContext& ctx) {
     ctx.results.flush();
     ctx.summary["compare"] = compare::compare_summary(res);
     ctx.summary["compare"]["input"] = input;
+    if (ctx.scene.compare.closed_loop) stage_closed_loop(ctx, prof, res, input);
 }
+
+namespace {
+void stage_closed_loop(StageContext& ctx, const compare::DemProfiles& prof,
+                       const compare::CompareResult& res, const std::string& input) {
+    // The DEM scene: this run's, or the one stored with compare.input (its phi_avg, St, e,
+    // box); its summary.json (wave numbers, U_s) next to that results.h5 when there is one.
+    const std::string own = (ctx.out / "results.h5").string();
+    Scene dem_scene = ctx.scene;
+    json::Value dem_summary;
+    const json::Value* dem = ctx.summary.find("dem");
+    if (input != own) {
+        const std::string text = compare::read_scene_text(input);
+        if (!text.empty()) dem_scene = parse_scene_string(text, {}, input + ":/scene");
+        const auto sj = std::filesystem::path(input).parent_path() / "summary.json";
+        dem = nullptr;
+        if (std::filesystem::exists(sj)) {
+            dem_summary = json::parse_file(sj.string());
+            dem = dem_summary.find("dem");
+        }
+    }
+    dem_scene.tfm.model = "ktgm";  // the closed loop is of the KTGM closures
+    continuum::TfmParams base;
+    try {
+        base = continuum::TfmParams::from_scene(dem_scene);
+    } catch (const closures::DomainError& e) {
+        throw InputError("compare.closed_loop", "true",
+                         std::string("a DEM scene the two-fluid model accepts: ") + e.what());
+    }
+    const compare::DemWave wave = compare::dem_wave_from(prof, dem, dem_scene.box.size[2]);
+    compare::ClosedLoopOptions opt = compare::ClosedLoopOptions::from_scene(ctx.scene);
+    opt.quiet = true;  // many short runs: one line per run instead of progress bars
+    opt.verbose = !ctx.opt.quiet;
+    const auto sets = compare::closure_sets(&res, ctx.scene.compare.g0_models, opt);
+    if (!ctx.opt.quiet)
+        std::fprintf(stderr, "compare: closed loop, %zu closure sets x 2 two-fluid runs\n",
+                     sets.size());
+    const compare::ClosedLoopResult cl = compare::run_closed_loop(base, wave, sets, opt);
+    compare::write_closed_loop(ctx.results, cl);
+    ctx.results.flush();
+    ctx.summary["compare"]["closed_loop"] = compare::closed_loop_summary(cl);
+}
+
+}  // namespace
 
 }  // namespace bedwave::app

@@ -2,6 +2,7 @@
 // summary.json and results.h5 back from disk, as `bedwave report DIR` does, so both write the
 // same report.
 #include <algorithm>
+#include <cstdio>
 
 #include "app/stage_impl.hpp"
 #include "compare/report.hpp"
@@ -36,6 +37,12 @@ void stage_report(StageContext& ctx) {
     rep["gnuplot_found"] = r.gnuplot_found;
     rep["figures"] = json::Value::array();
     for (const auto& f : r.figures) rep["figures"].push_back(f);
+    // compare::check_report_references of the page: empty when every link and figure resolves.
+    rep["reference_problems"] = json::Value::array();
+    for (const auto& p : r.reference_problems) {
+        rep["reference_problems"].push_back(p);
+        std::fprintf(stderr, "report: broken reference: %s\n", p.c_str());
+    }
     ctx.summary["report"] = std::move(rep);
 }
 

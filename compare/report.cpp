@@ -1,214 +1,21 @@
 #include "compare/report.hpp"
+#include "compare/snapshot_picture.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <numeric>
 #include <optional>
-#include <sstream>
 
+#include "compare/report_doc.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
 
 namespace bedwave::compare {
 
-namespace fs = std::filesystem;
-
-std::string html_escape(const std::string& s) {
-    std::string o;
-    o.reserve(s.size());
-    for (char c : s) {
-        switch (c) {
-            case '&': o += "&amp;"; break;
-            case '<': o += "&lt;"; break;
-            case '>': o += "&gt;"; break;
-            case '"': o += "&quot;"; break;
-            case '\'': o += "&#39;"; break;
-            default: o += c;
-        }
-    }
-    return o;
-}
+using namespace report_detail;
 
 namespace {
-
-// ------------------------------------------------------------------ document model
-
-struct Table {
-    std::vector<std::string> header;
-    std::vector<std::vector<std::string>> rows;
-};
-
-struct Block {
-    enum class Kind { text, table, figure } kind = Kind::text;
-    std::string text;  // paragraph, or figure name
-    Table table;
-};
-
-struct Section {
-    std::string heading;
-    std::vector<Block> blocks;
-    void text(std::string t) { blocks.push_back({Block::Kind::text, std::move(t), {}}); }
-    void add(Table t) { blocks.push_back({Block::Kind::table, {}, std::move(t)}); }
-    void figure(std::string name) { blocks.push_back({Block::Kind::figure, std::move(name), {}}); }
-};
-
-std::string num(double x) {
-    if (!std::isfinite(x)) return "n/a";
-    char b[32];
-    std::snprintf(b, sizeof b, "%.4g", x);
-    return b;
-}
-
-std::string value_text(const json::Value& v) {
-    if (v.is_number()) return v.is_integer() ? std::to_string(v.as_int()) : num(v.as_number());
-    if (v.is_string()) return v.as_string();
-    if (v.is_bool()) return v.as_bool() ? "true" : "false";
-    if (v.is_null()) return "n/a";
-    return json::dump(v, 0);
-}
-
-// Flattens nested objects into dotted keys (dem.wave.branches.compaction_points ...).
-void flatten(const json::Value& v, const std::string& prefix, Table& t) {
-    for (const auto& [k, m] : v.as_object()) {
-        const std::string key = prefix.empty() ? k : prefix + "." + k;
-        if (m.is_object()) {
-            flatten(m, key, t);
-        } else {
-            t.rows.push_back({key, value_text(m)});
-        }
-    }
-}
-
-double number_at(const json::Value& v, std::string_view key) {
-    const json::Value* m = v.find(key);
-    return m && (m->is_number() || m->is_null()) ? m->as_number_or_nan() : std::nan("");
-}
-
-// ------------------------------------------------------------------ figures
-
-struct Series {
-    Series(std::string label_, std::vector<double> x_, std::vector<double> y_,
-           std::vector<double> err_ = {}, bool lines_ = false)
-        : label(std::move(label_)), x(std::move(x_)), y(std::move(y_)), err(std::move(err_)),
-          lines(lines_) {}
-    std::string label;
-    std::vector<double> x, y, err;  // err empty: no error bars
-    bool lines = false;
-};
-
-struct Figure {
-    std::string name, title, xlabel, ylabel;
-    std::vector<Series> series;
-    // y range from the values alone (padded), not the error bars: the viscosity estimates
-    // divide by du_z/dz, and their error bars blow up where it vanishes (the plateau).
-    bool range_from_values = false;
-};
-
-// [lo, hi] of the finite y values of f, padded by 20 % of the span; false if none.
-bool value_range(const Figure& f, double& lo, double& hi) {
-    lo = INFINITY;
-    hi = -INFINITY;
-    for (const auto& s : f.series)
-        for (double y : s.y)
-            if (std::isfinite(y)) {
-                lo = std::min(lo, y);
-                hi = std::max(hi, y);
-            }
-    if (!(lo <= hi)) return false;
-    const double pad = 0.2 * std::max(hi - lo, 1e-12 + 1e-3 * std::fabs(hi));
-    lo -= pad;
-    hi += pad;
-    return true;
-}
-
-// Data read from results.h5, empty when the path does not exist.
-struct H5Reader {
-    const H5In* in = nullptr;
-    std::vector<double> get(const std::string& p) const {
-        return in && in->is_dataset(p) ? in->read(p) : std::vector<double>{};
-    }
-};
-
-// A figure is drawn only if some series has data (the figure list says what was shown).
-bool has_data(const Figure& f) {
-    for (const auto& s : f.series)
-        if (!s.x.empty() && s.x.size() == s.y.size()) return true;
-    return false;
-}
-
-// Writes figures/<name>.dat (one gnuplot index block per series), <name>.gp, and runs gnuplot
-// for <name>.svg and (png_terminal not empty) <name>.png. Returns false if gnuplot failed.
-bool draw(const fs::path& figdir, const Figure& f, const std::string& png_terminal) {
-    std::ofstream dat(figdir / (f.name + ".dat"));
-    std::ostringstream plot;
-    int block = 0;
-    for (const auto& s : f.series) {
-        if (s.x.empty() || s.x.size() != s.y.size()) continue;
-        dat << "# " << s.label << "\n";
-        const bool errs = s.err.size() == s.x.size();
-        // A line must follow x (the /compare points need not be sorted in phi).
-        std::vector<std::size_t> order(s.x.size());
-        std::iota(order.begin(), order.end(), std::size_t{0});
-        if (s.lines)
-            std::stable_sort(order.begin(), order.end(),
-                             [&](std::size_t a, std::size_t b) { return s.x[a] < s.x[b]; });
-        for (std::size_t i : order) {
-            // gnuplot would draw NaN as a gap; a skipped point says the same thing.
-            if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-            dat << s.x[i] << ' ' << s.y[i];
-            if (errs) dat << ' ' << (std::isfinite(s.err[i]) ? s.err[i] : 0.0);
-            dat << '\n';
-        }
-        dat << "\n\n";
-        std::string label = s.label;
-        for (char& c : label)
-            if (c == '\'') c = '`';
-        plot << (block == 0 ? "plot " : ", \\\n     ") << "'" << f.name << ".dat' index " << block
-             << (errs ? " using 1:2:3 with yerrorbars"
-                      : (s.lines ? " using 1:2 with lines lw 2" : " using 1:2 with points"))
-             << " title '" << label << "'";
-        ++block;
-    }
-    dat.close();
-    {
-        std::ofstream gp(figdir / (f.name + ".gp"));
-        gp << "# generated by bedwave report\nset encoding utf8\nset termoption noenhanced\n"
-           << "set grid\nset key outside right top\n"
-           << "set title '" << f.title << "' noenhanced\n"
-           << "set xlabel '" << f.xlabel << "' noenhanced\nset ylabel '" << f.ylabel
-           << "' noenhanced\n";
-        double lo = 0.0, hi = 0.0;
-        if (f.range_from_values && value_range(f, lo, hi))
-            gp << "set yrange [" << lo << ":" << hi << "]\n";
-        gp << "set terminal svg size 720,480 noenhanced\nset output '" << f.name << ".svg'\n"
-           << plot.str() << "\nset output\n";
-        if (!png_terminal.empty())
-            gp << "set terminal " << png_terminal << " size 720,480 noenhanced\nset output '"
-               << f.name << ".png'\nreplot\nset output\n";
-    }
-    // POSIX shell single quoting of the directory (any character but ' is literal inside).
-    std::string q;
-    for (char c : figdir.string()) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    const std::string cmd =
-        "cd '" + q + "' && gnuplot '" + f.name + ".gp' 2> '" + f.name + ".log'";
-    return std::system(cmd.c_str()) == 0 && fs::exists(figdir / (f.name + ".svg")) &&
-           (png_terminal.empty() || fs::exists(figdir / (f.name + ".png")));
-}
-
-std::string svg_inline(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string s = ss.str();
-    // Strip the XML declaration and DOCTYPE: an inline <svg> element is HTML5 content.
-    const auto at = s.find("<svg");
-    return at == std::string::npos ? std::string() : s.substr(at);
-}
 
 // Splits a profile field into the compaction (branch -1) and dilation (+1) points.
 void by_branch(const std::vector<double>& x, const std::vector<double>& y,
@@ -417,98 +224,11 @@ Table fits_table(const json::Value& cmp) {
     return t;
 }
 
-// ------------------------------------------------------------------ renderers
-
-std::string md_cell(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '|') o += "\\|";
-        else if (c == '\n') o += ' ';
-        else o += c;
-    }
-    return o;
-}
-
-std::string render_md(const std::string& title, const std::vector<Section>& secs) {
-    std::ostringstream o;
-    o << "# " << title << "\n\n";
-    for (const auto& s : secs) {
-        o << "## " << s.heading << "\n\n";
-        for (const auto& b : s.blocks) {
-            if (b.kind == Block::Kind::text) {
-                o << b.text << "\n\n";
-            } else if (b.kind == Block::Kind::figure) {
-                o << "![" << b.text << "](figures/" << b.text << ".svg)\n\n";
-            } else {
-                o << "|";
-                for (const auto& h : b.table.header) o << ' ' << md_cell(h) << " |";
-                o << "\n|";
-                for (std::size_t i = 0; i < b.table.header.size(); ++i) o << " --- |";
-                o << "\n";
-                for (const auto& r : b.table.rows) {
-                    o << "|";
-                    for (const auto& c : r) o << ' ' << md_cell(c) << " |";
-                    o << "\n";
-                }
-                o << "\n";
-            }
-        }
-    }
-    return o.str();
-}
-
-std::string render_html(const std::string& title, const std::vector<Section>& secs,
-                        const fs::path& figdir) {
-    std::ostringstream o;
-    o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
-      << html_escape(title) << "</title>\n<style>\n"
-      << "body{font-family:sans-serif;max-width:1100px;margin:auto;padding:1em}\n"
-      << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;"
-         "padding:2px 6px;text-align:left}\nfigure{margin:1em 0}\n</style>\n</head>\n<body>\n"
-      << "<h1>" << html_escape(title) << "</h1>\n";
-    for (const auto& s : secs) {
-        o << "<h2>" << html_escape(s.heading) << "</h2>\n";
-        for (const auto& b : s.blocks) {
-            if (b.kind == Block::Kind::text) {
-                o << "<p>" << html_escape(b.text) << "</p>\n";
-            } else if (b.kind == Block::Kind::figure) {
-                o << "<figure>\n" << svg_inline(figdir / (b.text + ".svg"))
-                  << "\n<figcaption>" << html_escape(b.text) << "</figcaption>\n</figure>\n";
-            } else {
-                o << "<table>\n<tr>";
-                for (const auto& h : b.table.header) o << "<th>" << html_escape(h) << "</th>";
-                o << "</tr>\n";
-                for (const auto& r : b.table.rows) {
-                    o << "<tr>";
-                    for (const auto& c : r) o << "<td>" << html_escape(c) << "</td>";
-                    o << "</tr>\n";
-                }
-                o << "</table>\n";
-            }
-        }
-    }
-    o << "</body>\n</html>\n";
-    return o.str();
-}
-
-void write_text(const fs::path& p, const std::string& s) {
-    std::ofstream f(p);
-    f << s;
-    if (!f) throw RunError("cannot write " + p.string());
-}
-
-bool gnuplot_on_path() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
-
-// pngcairo if this gnuplot has it (Debian's gnuplot-nox does), else the libgd png terminal.
-std::string png_terminal() {
-    return std::system("gnuplot -e 'set terminal' 2>&1 | grep -q pngcairo") == 0 ? "pngcairo"
-                                                                                 : "png";
-}
-
 }  // namespace
 
 ReportResult write_report(const std::string& dir, const ReportOptions& options) {
     const fs::path d(dir);
+    if (!fs::exists(d / "summary.json") && is_sweep_dir(dir)) return write_sweep_report(dir, options);
     if (!fs::exists(d / "summary.json")) {
         throw InputError("report dir", '"' + dir + '"',
                          "a finished run directory containing summary.json");
@@ -565,36 +285,51 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
         secs.push_back(std::move(s));
     }
 
-    // Figures.
+    // Figures of the DEM profiles and the comparison.
     std::vector<Figure> figs = build_figures(h5, summary);
+    FigureSink sink = make_sink(d, options.png, &res);
     Section fsec{"Figures", {}};
-    res.gnuplot_found = gnuplot_on_path();
-    const fs::path figdir = d / "figures";
     if (figs.empty()) {
-        fsec.text("No profile or comparison data in results.h5: no figures.");
-    } else if (!res.gnuplot_found) {
+        fsec.text("No DEM profile or comparison data in results.h5: no figures here.");
+    } else if (!sink.gnuplot_found) {
         fsec.text("gnuplot was not found on PATH: this report has no figures (install gnuplot "
                   "and run `bedwave report DIR` again).");
     } else {
-        fs::create_directories(figdir);
-        const std::string term = options.png ? png_terminal() : std::string();
-        for (const auto& f : figs) {
-            if (draw(figdir, f, term)) {
-                fsec.text(f.title + ":");
-                fsec.figure(f.name);
-                res.figures.push_back(f.name);
-            } else {
-                fsec.text("gnuplot failed on figure " + f.name + " (see figures/" + f.name +
-                          ".log).");
-            }
-        }
+        for (const auto& f : figs) sink.add(fsec, f);
     }
     secs.push_back(std::move(fsec));
+    // A picture of the last particle snapshot beside the profiles (paper Fig. raytraced), when
+    // the run wrote particle snapshots.
+    if (fs::exists(d / "particles.h5") && sink.gnuplot_found) {
+        Section ps{"Particle snapshot", {}};
+        SnapshotPictureOptions po;
+        po.png = options.png;
+        const SnapshotPictureResult pr = draw_snapshot_picture(dir, sink.figdir.string(), po);
+        if (pr.drawn) {
+            ps.text("The last particle snapshot (t = " + num(pr.time) + ", " +
+                    std::to_string(pr.particles) + " particles) seen from the side, spheres "
+                    "shaded and coloured by u_z (blue falling, red rising, scale +-" +
+                    num(pr.umax) + ")" +
+                    (pr.shift != 0.0 ? ", shifted into the wave frame" : ", lab frame") +
+                    ", beside the co-travelling phi and u_z profiles:");
+            ps.figure(po.name);
+            res.figures.push_back(po.name);
+        } else {
+            ps.text("No snapshot picture: " + pr.note + ".");
+        }
+        secs.push_back(std::move(ps));
+    }
+    // Two-fluid stages and the closed loop, each only when present.
+    add_tfm_sections(h5, summary, sink, secs);
+    add_closed_loop_section(h5, summary, sink, secs);
     for (const auto& s : secs) res.sections.push_back(s.heading);
 
     const std::string title = "bedwave report: " + scene;
     if (options.markdown) write_text(d / "report.md", render_md(title, secs));
-    if (options.html) write_text(d / "report.html", render_html(title, secs, figdir));
+    if (options.html) {
+        write_text(d / "report.html", render_html(title, secs, sink.figdir));
+        res.reference_problems = check_report_references(dir, options.png);
+    }
     return res;
 }
 

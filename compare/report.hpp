@@ -1,18 +1,25 @@
 // The comparison report of a finished run directory (issue 6, report part): DIR/report.md,
-// DIR/report.html (self-contained: every figure inlined as SVG text) and DIR/figures/*.svg,
-// *.png drawn by gnuplot. Only sections for what ran (dem profiles, compare) are written.
+// DIR/report.html (self-contained: every figure inlined as SVG text, a table of contents with
+// in-page anchors) and DIR/figures/*.svg, *.png drawn by gnuplot. Only sections for what ran.
 //
 // Sections: Run (scene, version, stages, stage wall times), DEM wave (summary dem.wave keys),
 // Comparison with KTGM (discrepancy metrics per branch and g0 model, fits with +- 1 sigma and
-// chi2/dof), Figures. Figures (one gnuplot script figures/<name>.gp each, data in <name>.dat):
-// profile_{phi,u_z,T,pressure}, normal_stresses, temperature_tensor, T_vs_phi,
-// pressure_vs_phi, reduced_pressure_vs_phi, dudz_over_sqrtT, rdf_factor_vs_phi,
-// mu_s_over_sqrtT, mu_b_over_sqrtT; each only if its data are in results.h5.
+// chi2/dof), Figures (DEM profiles and comparison: profile_{phi,u_z,T,pressure},
+// normal_stresses, temperature_tensor, T_vs_phi, pressure_vs_phi, reduced_pressure_vs_phi,
+// dudz_over_sqrtT, rdf_factor_vs_phi, mu_s_over_sqrtT, mu_b_over_sqrtT), then, when present
+// (report_tfm.cpp): Two-fluid model (tfm stage: final phi profile tfm_phi_final, wave table),
+// Two-fluid stability (tfm_growth_rate, tfm_phase_speed: s(k)), Two-fluid continuation
+// (continuation_{amplitude,speed,plateau}_vs_lambda with the DEM point on the same axes),
+// Two-fluid work-precision (/tfm/work_precision/<integrator>/{wall_s, l1_error}: no stage
+// writes it yet; drawn when a file has it), and Closed loop (closed_loop_phi_<set kind>: phi
+// profiles of each closure set vs the DEM profile, and the outcome table).
+// Each figure: one gnuplot script figures/<name>.gp with its data in <name>.dat.
+// Every number shown comes from summary.json or results.h5, which hold both.
 //
-// PARTIAL (said loudly): no TFM section or figures yet (the tfm / stability / continuation
-// data are not reported), and the inline SVGs reuse gnuplot's element ids (gpPt0 ...) across
-// figures: identical definitions, so browsers draw them right, but the HTML is not strictly
-// id-unique.
+// A sweep directory (DIR/sweep.json, or DIR/<i>_<label>/ subdirectories with summary.json and
+// no DIR/summary.json) gets the sweep report (report_sweep.cpp): a table of the points with
+// their status, wave and comparison numbers and links to the points' own reports (when they
+// exist), and the cross-point figures of the paper across phi_avg.
 #pragma once
 
 #include <string>
@@ -24,6 +31,9 @@ struct ReportResult {
     bool gnuplot_found = false;
     std::vector<std::string> figures;  // names (without extension) written to DIR/figures
     std::vector<std::string> sections; // headings, in document order
+    // check_report_references() of the written HTML (empty: every reference resolves).
+    std::vector<std::string> reference_problems;
+    std::size_t points = 0;  // sweep report: points found
 };
 
 // What to write ([report] formats and png in the scene; `bedwave report DIR` writes all).
@@ -35,6 +45,21 @@ struct ReportOptions {
 // Writes the report of run directory `dir`. InputError (exit 2) naming the directory if it has
 // no summary.json. A missing gnuplot is not an error: the report then says it has no figures.
 ReportResult write_report(const std::string& dir, const ReportOptions& options = {});
+
+// True when dir has no summary.json but a sweep.json or <i>_<label>/summary.json points.
+bool is_sweep_dir(const std::string& dir);
+// The sweep report of dir (see above); InputError if dir has no points.
+ReportResult write_sweep_report(const std::string& dir, const ReportOptions& options = {});
+
+// Broken-reference check of dir/report.html and dir/report.md (no browser needed): every
+// href / xlink:href "#id" names an id of the page, every other href is a relative path of an
+// existing file, no src= attribute and no external URL (http:, https:, //, file:) outside the
+// SVG namespace declarations, every inlined <svg> is balanced (as many </svg>, properly nested
+// elements opened and closed: XML-ish), and every figure report.md lists exists as
+// dir/figures/<name>.svg and .png. Returns one message per problem (empty: clean).
+// png_required = false skips the PNG part (report.png = false).
+std::vector<std::string> check_report_references(const std::string& dir,
+                                                 bool png_required = true);
 
 // HTML text escaping (& < > " ').
 std::string html_escape(const std::string& s);

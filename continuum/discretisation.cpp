@@ -109,14 +109,27 @@ void FiniteVolume1D::rhs_window(const double* ug, int n_local, double j, double 
         const double vL = v[f] + 0.5 * s_v[f], vR = v[f + 1] - 0.5 * s_v[f + 1];
         const double TL = ktgm ? T[f] + 0.5 * s_T[f] : p_.T_iso;
         const double TR = ktgm ? T[f + 1] - 0.5 * s_T[f + 1] : p_.T_iso;
-        const double pL = solid_pressure(p_, phL, TL), pR = solid_pressure(p_, phR, TR);
+        const double dv = (v[f + 1] - v[f]) * inv_dz;
+        // With a closure correction (model.hpp) p_s depends on the face rate dv; without it
+        // solid_pressure(p, phi, T, dv) is solid_pressure(p, phi, T).
+        const double pL = solid_pressure(p_, phL, TL, dv), pR = solid_pressure(p_, phR, TR, dv);
         const double wL = vL - c, wR = vR - c;
-        const double a = std::max(std::abs(wL), std::abs(wR)) + std::max(cs[f], cs[f + 1]);
+        double a = std::max(std::abs(wL), std::abs(wR)) + std::max(cs[f], cs[f + 1]);
+        if (p_.correction) {
+            // c_s^2 ~ p_s: a corrected pressure changes the sound speed by sqrt(F_p).
+            const auto& cc = *p_.correction;
+            const double Fp = std::max(correction_factor(cc, cc.pressure, dv, TL),
+                                       correction_factor(cc, cc.pressure, dv, TR));
+            a = std::max(std::abs(wL), std::abs(wR)) +
+                std::max(cs[f], cs[f + 1]) * std::sqrt(std::max(Fp, 1.0));
+        }
         const double mL = phL * vL, mR = phR * vR;
         F0[f] = 0.5 * (phL * wL + phR * wR) - 0.5 * a * (phR - phL);
         F1[f] = 0.5 * (mL * wL + pL + mR * wR + pR) - 0.5 * a * (mR - mL);
-        const double dv = (v[f + 1] - v[f]) * inv_dz;
-        const double lam_f = 0.5 * (lam[f] + lam[f + 1]);
+        const double lam_f =
+            p_.correction ? 0.5 * (longitudinal_viscosity(p_, phi[f], T[f], dv) +
+                                   longitudinal_viscosity(p_, phi[f + 1], T[f + 1], dv))
+                          : 0.5 * (lam[f] + lam[f + 1]);
         F1[f] -= lam_f * dv;
         tau_g[f] = lam_f * dv * dv;
         if (ktgm) {
@@ -135,8 +148,8 @@ void FiniteVolume1D::rhs_window(const double* ug, int n_local, double j, double 
         if (ktgm) {
             // Work of the kinetic-collisional pressure only: frictional stresses dissipate
             // into heat, not into fluctuation energy (as in MFIX and OpenFOAM).
-            const double p_kin = closures::pressure(phi[k], T[k], p_.ktgm);
             const double dvdz = 0.5 * (v[k + 1] - v[k - 1]) * inv_dz;
+            const double p_kin = kinetic_pressure(p_, phi[k], T[k], dvdz);
             const double heating = 0.5 * (tau_g[k] + tau_g[k - 1]);
             const double conv_cond = -(F2[k] - F2[k - 1]) * inv_dz;  // advection + conduction
             r[2] = conv_cond + (2.0 / 3.0) * (-p_kin * dvdz + heating +

@@ -74,6 +74,21 @@ void TfmParams::validate() const {
     if (model == TfmModel::Isothermal && !(T_iso > 0.0 && std::isfinite(T_iso))) {
         throw InputError("tfm.temperature", num(T_iso), "> 0 (isothermal model)");
     }
+    if (correction) {
+        // Not scene keys (set by the closed loop), hence the field names.
+        const ClosureCorrection& c = *correction;
+        if (!(c.eps > 0.0) || !std::isfinite(c.eps)) {
+            throw InputError("correction.eps", num(c.eps), "> 0");
+        }
+        if (!(c.floor >= 0.0 && c.floor < 1.0)) {
+            throw InputError("correction.floor", num(c.floor), "[0, 1)");
+        }
+        for (const RateCorrection* q : {&c.pressure, &c.shear, &c.bulk}) {
+            if (!(q->scale > 0.0) || !std::isfinite(q->scale)) {
+                throw InputError("correction.scale", num(q->scale), "> 0");
+            }
+        }
+    }
     if (frictional && !(fric.phi_min < fric.phi_max)) {
         throw InputError("tfm.phi_max", num(fric.phi_max),
                          "> frictional phi_min = " + num(fric.phi_min));

@@ -122,7 +122,8 @@ TEST(AppReport, SectionsTablesSelfContainedHtmlAndFigures) {
     ASSERT_FALSE(html.empty());
     for (const char* h : {"Run", "DEM wave", "Comparison with KTGM", "Figures"}) {
         EXPECT_NE(md.find(std::string("## ") + h + "\n"), std::string::npos) << h;
-        EXPECT_NE(html.find(std::string("<h2>") + h + "</h2>"), std::string::npos) << h;
+        // Headings carry the table-of-contents anchor: <h2 id="sec-N">.
+        EXPECT_NE(html.find(std::string("\">") + h + "</h2>"), std::string::npos) << h;
     }
     // Tables: wave keys (nested ones flattened), stage wall times, metrics, fits.
     for (const char* cell : {"dem.wave.speed", "dem.wave.branches.compaction_points",

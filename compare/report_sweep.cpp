@@ -1,0 +1,327 @@
+// The sweep report (compare/report.hpp): DIR/report.{html,md} for a sweep directory
+// DIR/<i>_<label>/ (each a run directory with summary.json and results.h5). The points come from
+// DIR/sweep.json (app/sweep_runner.hpp: points[] with index, label, dir, status, failure) when
+// it exists, else from the subdirectories holding a summary.json (sorted by their numeric
+// prefix). Sections: Sweep (the runner's numbers), Points (one row per point: status, phi_avg,
+// DEM wave, branch means, tfm-stage wave, closed-loop outcome of plain KTGM; a link to the
+// point's report, or to
+// its summary.json when it has none), Figures across phi_avg (the paper's comparison figures
+// with every point: T and Tr(sigma)/3 vs phi by branch, Tr(sigma)/(3 phi T), mu_s/sqrt(T),
+// mu_b/sqrt(T) (both estimates), DEM amplitude and plateau phi vs phi_avg with the two-fluid
+// and closed-loop values where present). Every number comes from a point's summary.json or
+// results.h5.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compare/profiles.hpp"
+#include "compare/report_doc.hpp"
+#include "core/errors.hpp"
+#include "core/scene.hpp"
+
+namespace bedwave::compare {
+
+using namespace report_detail;
+
+namespace {
+
+struct Point {
+    long index = -1;
+    std::string label, dir, status, failure;
+    json::Value summary;  // null when the point has no summary.json
+    std::optional<H5In> h5;
+    double phi_avg = std::nan("");
+};
+
+long numeric_prefix(const std::string& name) {
+    char* end = nullptr;
+    const long v = std::strtol(name.c_str(), &end, 10);
+    return end != name.c_str() && *end == '_' ? v : -1;
+}
+
+std::vector<Point> find_points(const fs::path& d, json::Value* sweep) {
+    std::vector<Point> pts;
+    if (fs::exists(d / "sweep.json")) {
+        *sweep = json::parse_file((d / "sweep.json").string());
+        if (const json::Value* arr = sweep->find("points"); arr && arr->is_array()) {
+            for (const auto& p : arr->as_array()) {
+                Point q;
+                if (const json::Value* v = p.find("index"); v && v->is_number())
+                    q.index = static_cast<long>(v->as_number());
+                if (const json::Value* v = p.find("label"); v && v->is_string()) q.label = v->as_string();
+                if (const json::Value* v = p.find("dir"); v && v->is_string()) q.dir = v->as_string();
+                if (const json::Value* v = p.find("status"); v && v->is_string()) q.status = v->as_string();
+                if (const json::Value* v = p.find("failure"); v && v->is_string()) q.failure = v->as_string();
+                if (!q.dir.empty()) pts.push_back(std::move(q));
+            }
+        }
+    }
+    if (pts.empty() && fs::is_directory(d)) {
+        for (const auto& e : fs::directory_iterator(d)) {
+            if (!e.is_directory() || !fs::exists(e.path() / "summary.json")) continue;
+            Point q;
+            q.dir = e.path().filename().string();
+            q.index = numeric_prefix(q.dir);
+            const auto us = q.dir.find('_');
+            q.label = us == std::string::npos ? q.dir : q.dir.substr(us + 1);
+            q.status = "(no sweep.json)";
+            pts.push_back(std::move(q));
+        }
+        std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) {
+            return a.index != b.index ? a.index < b.index : a.dir < b.dir;
+        });
+    }
+    return pts;
+}
+
+void load(const fs::path& d, Point& p) {
+    const fs::path pd = d / p.dir;
+    if (fs::exists(pd / "summary.json")) p.summary = json::parse_file((pd / "summary.json").string());
+    if (fs::exists(pd / "results.h5")) {
+        try {
+            p.h5.emplace((pd / "results.h5").string());
+        } catch (const std::exception&) {
+            p.h5.reset();  // an unreadable file (a point still running): no data from it
+        }
+    }
+    // phi_avg: the point's effective scene (results.h5 attribute), else its box average.
+    if (p.h5) {
+        try {
+            const std::string text = read_scene_text((pd / "results.h5").string());
+            if (!text.empty()) p.phi_avg = parse_scene_string(text, {}, p.dir).box.phi_avg;
+        } catch (const std::exception&) {
+        }
+    }
+    if (!std::isfinite(p.phi_avg) && p.summary.is_object())
+        if (const json::Value* v = find_path(p.summary, "dem.box_average.phi")) p.phi_avg = v->as_number_or_nan();
+}
+
+std::string path_text(const json::Value& s, const char* path) {
+    const json::Value* v = s.is_object() ? find_path(s, path) : nullptr;
+    return v ? value_text(*v) : "";
+}
+
+double path_number(const json::Value& s, const char* path) {
+    const json::Value* v = s.is_object() ? find_path(s, path) : nullptr;
+    return v && (v->is_number() || v->is_null()) ? v->as_number_or_nan() : std::nan("");
+}
+
+std::string point_name(const Point& p) {
+    return "phi_avg = " + num(p.phi_avg);
+}
+
+// Per point: branch split of a /dem/profiles field against phi.
+void by_branch(const Point& p, const std::string& field, Figure& f, bool reduced = false) {
+    if (!p.h5) return;
+    const H5Reader h{&*p.h5};
+    const auto phi = h.get("/dem/profiles/phi"), br = h.get("/dem/profiles/branch");
+    auto y = h.get("/dem/profiles/" + field);
+    if (reduced) {
+        const auto T = h.get("/dem/profiles/T");
+        if (T.size() != y.size() || phi.size() != y.size()) return;
+        for (std::size_t i = 0; i < y.size(); ++i) y[i] /= phi[i] * T[i];
+    }
+    if (phi.size() != y.size() || br.size() != y.size()) return;
+    Series c{point_name(p) + " compaction", {}, {}, {}, false},
+        dl{point_name(p) + " dilation", {}, {}, {}, false};
+    for (std::size_t i = 0; i < y.size(); ++i) {
+        Series& s = br[i] < -0.5 ? c : dl;
+        if (std::abs(br[i]) < 0.5) continue;
+        s.x.push_back(phi[i]);
+        s.y.push_back(y[i]);
+    }
+    f.series.push_back(std::move(c));
+    f.series.push_back(std::move(dl));
+}
+
+// Per point: /compare/<branch>/<field> against /compare/<branch>/phi.
+void compare_field(const Point& p, const std::string& branch, const std::string& field,
+                   const std::string& label, Figure& f) {
+    if (!p.h5) return;
+    const H5Reader h{&*p.h5};
+    const std::string g = "/compare/" + branch;
+    f.series.push_back({point_name(p) + " " + label, h.get(g + "/phi"), h.get(g + "/" + field),
+                        {}, false});
+}
+
+}  // namespace
+
+bool is_sweep_dir(const std::string& dir) {
+    const fs::path d(dir);
+    if (!fs::is_directory(d) || fs::exists(d / "summary.json")) return false;
+    if (fs::exists(d / "sweep.json")) return true;
+    for (const auto& e : fs::directory_iterator(d))
+        if (e.is_directory() && fs::exists(e.path() / "summary.json")) return true;
+    return false;
+}
+
+ReportResult write_sweep_report(const std::string& dir, const ReportOptions& options) {
+    const fs::path d(dir);
+    json::Value sweep;
+    std::vector<Point> pts = find_points(d, &sweep);
+    if (pts.empty()) {
+        throw InputError("report dir", '"' + dir + '"',
+                         "a run directory with summary.json, or a sweep directory with "
+                         "sweep.json or <i>_<label>/summary.json points");
+    }
+    for (Point& p : pts) load(d, p);
+    ReportResult res;
+    res.points = pts.size();
+    std::vector<Section> secs;
+    std::string scene = "(sweep)";
+    if (const json::Value* s = sweep.find("scene")) scene = value_text(*s);
+    else if (pts.front().summary.is_object() && pts.front().summary.find("scene"))
+        scene = value_text(pts.front().summary.at("scene"));
+    {
+        Section s{"Sweep", {}};
+        Table t{{"key", "value"}, {}};
+        t.rows.push_back({"directory", dir});
+        t.rows.push_back({"points", std::to_string(pts.size())});
+        if (sweep.is_object()) {
+            for (const char* k : {"scene", "runner", "workers", "wall_s"})
+                if (sweep.find(k)) t.rows.push_back({k, value_text(sweep.at(k))});
+            if (const json::Value* c = sweep.find("counts")) flatten(*c, "counts", t);
+        } else {
+            t.rows.push_back({"sweep.json", "absent: points found by scanning subdirectories"});
+        }
+        s.add(std::move(t));
+        secs.push_back(std::move(s));
+    }
+    {
+        Section s{"Points", {}};
+        s.text("One row per point (values from the point's summary.json; compaction/dilation "
+               "ratios at equal phi; closed loop: the first plain-KTGM set ktgm_<g0> started from "
+               "the DEM profile).");
+        Table t{{"index", "label", "status", "phi_avg", "DEM wave", "amplitude", "plateau phi",
+                 "speed", "waves in box", "T comp/dil", "Tr(sigma)/3 comp/dil",
+                 "mean mu_b/sqrt(T) compaction", "mean mu_s/sqrt(T) dilation", "TFM wave",
+                 "TFM amplitude", "closed loop"},
+                {}};
+        for (const Point& p : pts) {
+            const json::Value& sm = p.summary;
+            std::string closed;
+            if (const json::Value* sets = sm.is_object() ? find_path(sm, "compare.closed_loop.sets") : nullptr) {
+                for (const auto& [name, sv] : sets->as_object()) {
+                    if (name.rfind("ktgm_", 0) != 0) continue;
+                    const json::Value* r = find_path(sv, "runs.dem_profile");
+                    if (!r) continue;
+                    closed = name + ": wave " + value_text(r->at("present")) + ", L1 " +
+                             num(number_at(*r, "l1"));
+                    break;
+                }
+            }
+            std::string status = p.status;
+            if (!p.failure.empty()) status += ": " + p.failure;
+            t.rows.push_back(
+                {p.index >= 0 ? std::to_string(p.index) : "", p.label, status, num(p.phi_avg),
+                 path_text(sm, "dem.wave.present"), num(path_number(sm, "dem.wave.amplitude")),
+                 num(path_number(sm, "dem.wave.phi_plateau")),
+                 num(path_number(sm, "dem.wave.speed")), path_text(sm, "dem.wave.waves_in_box"),
+                 num(path_number(sm, "compare.branches.compaction.compaction_over_dilation.T_median")),
+                 num(path_number(sm, "compare.branches.compaction.compaction_over_dilation.pressure_median")),
+                 num(path_number(sm, "compare.branches.compaction.mean_mu_b_over_sqrtT")),
+                 num(path_number(sm, "compare.branches.dilation.mean_mu_s_over_sqrtT")),
+                 path_text(sm, "tfm.wave.present"), num(path_number(sm, "tfm.wave.amplitude")),
+                 closed});
+        }
+        s.add(std::move(t));
+        for (const Point& p : pts) {
+            const fs::path pd = d / p.dir;
+            const std::string label = "point " + (p.index >= 0 ? std::to_string(p.index) : p.dir) +
+                                      " (" + p.label + ")";
+            if (fs::exists(pd / "report.html")) {
+                s.link(label + ": report", p.dir + "/report.html");
+            } else if (fs::exists(pd / "summary.json")) {
+                s.link(label + ": summary.json (no report; run `bedwave report " + p.dir + "`)",
+                       p.dir + "/summary.json");
+            } else {
+                s.text(label + ": no summary.json (" + p.status + ")");
+            }
+        }
+        secs.push_back(std::move(s));
+    }
+    FigureSink sink = make_sink(d, options.png, &res);
+    {
+        Section s{"Figures across phi_avg", {}};
+        if (!sink.gnuplot_found)
+            s.text("gnuplot was not found on PATH: no figures (install gnuplot and run "
+                   "`bedwave report DIR` again).");
+        Figure T{"sweep_T_vs_phi", "T vs phi by branch, every point", "phi", "T", {}};
+        Figure P{"sweep_pressure_vs_phi", "Tr(sigma)/3 vs phi by branch, every point", "phi",
+                 "Tr(sigma)/3", {}};
+        Figure R{"sweep_reduced_pressure_vs_phi", "Tr(sigma)/(3 phi T) vs phi by branch, every point",
+                 "phi", "Tr(sigma)/(3 phi T)", {}};
+        Figure MS{"sweep_mu_s_over_sqrtT", "mu_s/sqrt(T) vs phi by branch, every point", "phi",
+                  "mu_s/sqrt(T)", {}};
+        Figure MB{"sweep_mu_b_over_sqrtT",
+                  "mu_b/sqrt(T) vs phi on the compaction branch ([compute], [compute2]), every point",
+                  "phi", "mu_b/sqrt(T)", {}};
+        MS.range_from_values = MB.range_from_values = true;
+        for (const Point& p : pts) {
+            by_branch(p, "T", T);
+            by_branch(p, "pressure", P);
+            by_branch(p, "pressure", R, true);
+            compare_field(p, "compaction", "mu_s_over_sqrtT", "compaction", MS);
+            compare_field(p, "dilation", "mu_s_over_sqrtT", "dilation", MS);
+            compare_field(p, "compaction", "mu_b_over_sqrtT", "[compute]", MB);
+            compare_field(p, "compaction", "mu_b2_over_sqrtT", "[compute2]", MB);
+        }
+        for (const Figure* f : {&T, &P, &R, &MS, &MB}) sink.add(s, *f);
+        // Wave numbers against phi_avg: DEM, the tfm stage, and the closed loop's plain sets.
+        for (const auto& [key, label] : {std::pair{"amplitude", "amplitude"},
+                                         std::pair{"phi_plateau", "plateau phi"}}) {
+            Figure f{std::string("sweep_") + key + "_vs_phi_avg",
+                     std::string("wave ") + label + " vs phi_avg", "phi_avg", label, {}};
+            Series dem{"DEM", {}, {}, {}, true}, tfm{"two-fluid (tfm stage)", {}, {}, {}, true};
+            std::vector<Series> closed;
+            for (const Point& p : pts) {
+                if (!p.summary.is_object() || !std::isfinite(p.phi_avg)) continue;
+                const double yd = path_number(p.summary, (std::string("dem.wave.") + key).c_str());
+                if (std::isfinite(yd)) {
+                    dem.x.push_back(p.phi_avg);
+                    dem.y.push_back(yd);
+                }
+                const double yt = path_number(p.summary, (std::string("tfm.wave.") + key).c_str());
+                if (std::isfinite(yt)) {
+                    tfm.x.push_back(p.phi_avg);
+                    tfm.y.push_back(yt);
+                }
+                const json::Value* sets = find_path(p.summary, "compare.closed_loop.sets");
+                if (!sets) continue;
+                for (const auto& [name, sv] : sets->as_object()) {
+                    const json::Value* r = find_path(sv, "runs.dem_profile");
+                    if (!r) continue;
+                    const double y = number_at(*r, key);
+                    if (!std::isfinite(y)) continue;
+                    auto it = std::find_if(closed.begin(), closed.end(), [&](const Series& c) {
+                        return c.label == "closed loop " + name;
+                    });
+                    if (it == closed.end()) {
+                        closed.push_back({"closed loop " + name, {}, {}, {}, true});
+                        it = closed.end() - 1;
+                    }
+                    it->x.push_back(p.phi_avg);
+                    it->y.push_back(y);
+                }
+            }
+            f.series.push_back(std::move(dem));
+            f.series.push_back(std::move(tfm));
+            for (auto& c : closed) f.series.push_back(std::move(c));
+            sink.add(s, f);
+        }
+        secs.push_back(std::move(s));
+    }
+    for (const auto& s : secs) res.sections.push_back(s.heading);
+    const std::string title = "bedwave sweep report: " + scene;
+    if (options.markdown) write_text(d / "report.md", render_md(title, secs));
+    if (options.html) {
+        write_text(d / "report.html", render_html(title, secs, sink.figdir));
+        res.reference_problems = check_report_references(dir, options.png);
+    }
+    return res;
+}
+
+}  // namespace bedwave::compare

@@ -1,0 +1,327 @@
+// The report's two-fluid, closed-loop and sweep parts (compare/report.hpp) and the
+// broken-reference check, on synthetic run directories:
+//  - a run with dem + compare + closed loop (a real, short closed loop on the synthetic
+//    profiles of tests/unit/compare_synthetic.hpp) + tfm / stability / continuation /
+//    work-precision data: every new section, table and figure is there, the closed-loop numbers
+//    in the report are the ones in summary.json and results.h5, and the references resolve;
+//  - a 2-point sweep directory, with and without sweep.json: points table, links, cross-point
+//    figures;
+//  - check_report_references catches planted breaks (dangling anchor, missing file, external
+//    URL and load, unbalanced SVG, missing PNG of a listed figure).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "compare/analysis.hpp"
+#include "compare/closed_loop.hpp"
+#include "compare/profiles.hpp"
+#include "compare/report.hpp"
+#include "core/h5.hpp"
+#include "core/json.hpp"
+#include "tests/unit/compare_synthetic.hpp"
+
+using namespace bedwave;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+void spit(const fs::path& p, const std::string& s) {
+    std::ofstream out(p);
+    out << s;
+}
+
+bool gnuplot() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
+
+fs::path fresh_dir(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+// A run directory: synthetic DEM profiles (phase of phi shifted by `phase`, phi offset `dphi`)
+// compared; with_tfm adds tfm/stability/continuation/work-precision data; with_loop runs the
+// closed loop (short: 24 cells, t_end 4).
+void make_run(const fs::path& d, double dphi, bool with_tfm, bool with_loop) {
+    fs::create_directories(d);
+    compare::test::Synthetic syn;
+    syn.n = 60;
+    syn.T_ratio_comp = 1.5;
+    compare::DemProfiles s = syn.build();
+    for (double& x : s.phi.mean) x += dphi;
+    const std::string h5 = (d / "results.h5").string();
+    json::Value sum = json::Value::object();
+    sum["scene"] = "synthetic";
+    sum["version"] = "test";
+    {
+        H5Out out(h5);
+        const std::string b = "/dem/profiles/";
+        out.write(b + "z", s.z);
+        const std::pair<const char*, const compare::ProfileField*> f[] = {
+            {"phi", &s.phi},           {"u_z", &s.u_z},           {"T", &s.T},
+            {"sigma_xx", &s.sigma_xx}, {"sigma_yy", &s.sigma_yy}, {"sigma_zz", &s.sigma_zz},
+            {"pressure", &s.pressure}, {"g_contact", &s.g_contact}, {"dudz", &s.dudz},
+            {"dudz_over_sqrtT", &s.dudz_over_sqrtT}};
+        for (const auto& [name, fld] : f) out.write(b + name, fld->mean);
+        std::vector<int> br;
+        for (double r : s.dudz_over_sqrtT.mean) br.push_back(r < -0.02 ? -1 : (r > 0.02 ? 1 : 0));
+        out.write(b + "branch", br);
+    }
+    compare::CompareOptions opt;
+    opt.g0_models = {"carnahan-starling", "bagnold"};
+    const auto prof = compare::read_dem_profiles(h5);
+    const compare::CompareResult res = compare::analyse(prof, opt);
+    sum["dem"]["wave"]["present"] = true;
+    sum["dem"]["wave"]["speed"] = 0.4;
+    sum["dem"]["wave"]["amplitude"] = 0.2;
+    sum["dem"]["wave"]["phi_plateau"] = 0.55 + dphi;
+    sum["dem"]["wave"]["wavelength"] = syn.L;
+    sum["dem"]["box_average"]["phi"] = 0.45 + dphi;
+    sum["compare"] = compare::compare_summary(res);
+    H5Out out(h5, H5Mode::ReadWrite);
+    compare::write_compare(out, res);
+    if (with_loop) {
+        continuum::TfmParams base;
+        base.phi_avg = 0.45 + dphi;
+        base.stokes = 55.0;
+        base.ktgm.restitution = 0.9;
+        compare::ClosedLoopOptions o;
+        o.cells = 24;
+        o.t_end = 4.0;
+        o.output_interval = 0.5;
+        const auto dem = compare::dem_wave_from(prof, sum.find("dem"), syn.L);
+        const auto sets = compare::closure_sets(&res, opt.g0_models, o);
+        const auto cl = compare::run_closed_loop(base, dem, sets, o);
+        compare::write_closed_loop(out, cl);
+        sum["compare"]["closed_loop"] = compare::closed_loop_summary(cl);
+    }
+    if (with_tfm) {
+        std::vector<double> z, phi;
+        for (int i = 0; i < 20; ++i) z.push_back(0.5 * i + 0.25);
+        for (int r = 0; r < 3; ++r)
+            for (int i = 0; i < 20; ++i) phi.push_back(0.45 + 0.02 * r * std::cos(0.6 * i));
+        out.write("/tfm/z", z);
+        out.write("/tfm/t", std::vector<double>{0.0, 5.0, 10.0});
+        out.write_2d("/tfm/phi", phi, 3, 20);
+        std::vector<double> k, g, c;
+        for (int i = 1; i <= 30; ++i) {
+            k.push_back(0.1 * i);
+            g.push_back(0.05 - 0.02 * k.back());
+            c.push_back(0.8);
+        }
+        out.write("/tfm/stability/k", k);
+        out.write("/tfm/stability/growth_rate", g);
+        out.write("/tfm/stability/phase_speed", c);
+        out.write("/tfm/continuation/lambda", std::vector<double>{4.0, 6.0, 9.0});
+        out.write("/tfm/continuation/amplitude", std::vector<double>{0.01, 0.1, 0.2});
+        out.write("/tfm/continuation/speed", std::vector<double>{0.8, 0.7, 0.6});
+        out.write("/tfm/continuation/phi_plateau", std::vector<double>{0.46, 0.5, 0.55});
+        out.write("/tfm/work_precision/ida/wall_s", std::vector<double>{0.1, 0.4, 1.6});
+        out.write("/tfm/work_precision/ida/l1_error", std::vector<double>{1e-2, 3e-3, 8e-4});
+        sum["tfm"]["solver"]["steps"] = 120;
+        sum["tfm"]["wave"]["present"] = true;
+        sum["tfm"]["wave"]["amplitude"] = 0.04;
+        sum["tfm"]["stability"]["stable_all_k"] = false;
+        sum["tfm"]["stability"]["lambda_critical"] = 2.5;
+        sum["tfm"]["continuation"]["points"] = 3;
+    }
+    json::write_file((d / "summary.json").string(), sum);
+}
+
+}  // namespace
+
+TEST(AppReportSections, TwoFluidAndClosedLoop) {
+    const fs::path d = fresh_dir("bedwave_report_tfm");
+    make_run(d, 0.0, true, true);
+    const compare::ReportResult r = compare::write_report(d.string());
+    const std::string md = slurp(d / "report.md");
+    for (const char* h : {"Two-fluid model", "Two-fluid stability", "Two-fluid continuation",
+                          "Two-fluid work-precision",
+                          "Closed loop: two-fluid model with the measured closures"}) {
+        EXPECT_NE(md.find(std::string("## ") + h + "\n"), std::string::npos) << h;
+        EXPECT_NE(std::find(r.sections.begin(), r.sections.end(), h), r.sections.end()) << h;
+    }
+    for (const char* cell : {"ktgm_carnahan-starling", "ktgm_bagnold", "phi_max_bagnold",
+                             "rate_bagnold", "dem_profile", "disturbance", "L1 to DEM",
+                             "flux.j_constraint", "tfm.stability.lambda_critical"})
+        EXPECT_NE(md.find(cell), std::string::npos) << cell;
+    // Every closed-loop number shown is the one in summary.json and in results.h5.
+    const json::Value sum = json::parse_file((d / "summary.json").string());
+    const json::Value& run = sum.at_path("compare.closed_loop.sets.ktgm_bagnold.runs.dem_profile");
+    H5In in((d / "results.h5").string());
+    const double l1_h5 = in.read("/compare/closed_loop/sets/ktgm_bagnold/dem_profile/l1").at(0);
+    if (run.at("l1").is_number()) {
+        EXPECT_DOUBLE_EQ(run.at("l1").as_number(), l1_h5);
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.4g", l1_h5);
+        EXPECT_NE(md.find(std::string("| ") + buf + " |"), std::string::npos) << buf;
+    } else {
+        EXPECT_TRUE(std::isnan(l1_h5));
+    }
+    EXPECT_TRUE(r.reference_problems.empty())
+        << (r.reference_problems.empty() ? "" : r.reference_problems.front());
+    if (!gnuplot()) GTEST_SKIP() << "gnuplot not on PATH: figure part skipped";
+    for (const char* f : {"tfm_phi_final", "tfm_amplitude_vs_t", "tfm_growth_rate",
+                          "tfm_phase_speed", "continuation_amplitude_vs_lambda",
+                          "continuation_speed_vs_lambda", "continuation_plateau_vs_lambda",
+                          "tfm_work_precision", "closed_loop_phi_ktgm_dem_profile",
+                          "closed_loop_phi_rate_disturbance"}) {
+        EXPECT_NE(std::find(r.figures.begin(), r.figures.end(), f), r.figures.end()) << f;
+        EXPECT_TRUE(fs::exists(d / "figures" / (std::string(f) + ".svg"))) << f;
+    }
+    // The DEM point is on the continuation axes (second data block of the figure).
+    EXPECT_NE(slurp(d / "figures" / "continuation_amplitude_vs_lambda.dat").find("# DEM\n10 0.2"),
+              std::string::npos);
+    fs::remove_all(d);
+}
+
+TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
+    const fs::path d = fresh_dir("bedwave_report_sweep");
+    make_run(d / "0_box.phi_avg=0.40", -0.05, false, false);
+    make_run(d / "1_box.phi_avg=0.45", 0.0, false, false);
+    // Point 1 has its own report: the sweep links to it; point 0 links to its summary.json.
+    compare::write_report((d / "1_box.phi_avg=0.45").string());
+    ASSERT_TRUE(compare::is_sweep_dir(d.string()));
+    auto check = [&](const compare::ReportResult& r, bool with_json) {
+        EXPECT_EQ(r.points, 2u);
+        const std::string md = slurp(d / "report.md");
+        for (const char* h : {"Sweep", "Points", "Figures across phi_avg"})
+            EXPECT_NE(md.find(std::string("## ") + h + "\n"), std::string::npos) << h;
+        EXPECT_NE(md.find("](1_box.phi_avg=0.45/report.html)"), std::string::npos);
+        EXPECT_NE(md.find("](0_box.phi_avg=0.40/summary.json)"), std::string::npos);
+        // Point 0's row: index, label, status (sweep.json's, or the scan's note), phi_avg.
+        const std::string row = std::string("| 0 | box.phi_avg=0.40 | ") +
+                                (with_json ? "done" : "(no sweep.json)") + " | 0.4 |";
+        EXPECT_NE(md.find(row), std::string::npos) << row;
+        EXPECT_TRUE(r.reference_problems.empty())
+            << (r.reference_problems.empty() ? "" : r.reference_problems.front());
+        if (!gnuplot()) return;
+        for (const char* f : {"sweep_T_vs_phi", "sweep_pressure_vs_phi",
+                              "sweep_reduced_pressure_vs_phi", "sweep_mu_s_over_sqrtT",
+                              "sweep_mu_b_over_sqrtT", "sweep_amplitude_vs_phi_avg",
+                              "sweep_phi_plateau_vs_phi_avg"})
+            EXPECT_NE(std::find(r.figures.begin(), r.figures.end(), f), r.figures.end()) << f;
+        // Both points are in the cross-point figure.
+        const std::string dat = slurp(d / "figures" / "sweep_T_vs_phi.dat");
+        EXPECT_NE(dat.find("# phi_avg = 0.4 compaction"), std::string::npos);
+        EXPECT_NE(dat.find("# phi_avg = 0.45 dilation"), std::string::npos);
+    };
+    check(compare::write_report(d.string()), false);
+    json::Value sw = json::Value::object();
+    sw["scene"] = "synthetic-sweep";
+    sw["runner"] = "serial";
+    sw["points"] = json::Value::array();
+    for (int i = 0; i < 2; ++i) {
+        json::Value p = json::Value::object();
+        p["index"] = i;
+        p["label"] = i == 0 ? "box.phi_avg=0.40" : "box.phi_avg=0.45";
+        p["dir"] = i == 0 ? "0_box.phi_avg=0.40" : "1_box.phi_avg=0.45";
+        p["status"] = "done";
+        p["failure"] = "";
+        sw["points"].push_back(p);
+    }
+    json::write_file((d / "sweep.json").string(), sw);
+    check(compare::write_report(d.string()), true);
+    // Through the command line too.
+    const std::string cmd = std::string(BEDWAVE_BINARY) + " report '" + d.string() + "' > /dev/null 2>&1";
+    const int status = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    fs::remove_all(d);
+}
+
+TEST(AppReportRefs, CleanReportPassesAndPlantedBreaksAreCaught) {
+    const fs::path d = fresh_dir("bedwave_report_refs");
+    make_run(d, 0.0, true, false);
+    const compare::ReportResult r = compare::write_report(d.string());
+    ASSERT_TRUE(compare::check_report_references(d.string()).empty());
+    const std::string html = slurp(d / "report.html");
+    auto problems_with = [&](const std::string& planted) {
+        std::string h = html;
+        h.insert(h.find("</body>"), planted);
+        spit(d / "report.html", h);
+        const auto p = compare::check_report_references(d.string());
+        spit(d / "report.html", html);
+        return p;
+    };
+    EXPECT_EQ(problems_with("<a href=\"#no-such-anchor\">x</a>").size(), 1u);
+    EXPECT_EQ(problems_with("<a href=\"missing.html\">x</a>").size(), 1u);
+    EXPECT_FALSE(problems_with("<a href=\"https://example.org/x\">x</a>").empty());
+    EXPECT_FALSE(problems_with("<img src=\"figures/x.png\">").empty());
+    EXPECT_FALSE(problems_with("<svg><g><path d='M0 0'/></svg>").empty());  // <g> not closed
+    EXPECT_FALSE(problems_with("<svg><g></g>").empty());                   // no </svg>
+    EXPECT_TRUE(problems_with("<svg xmlns=\"http://www.w3.org/2000/svg\"><g/></svg>").empty());
+    if (gnuplot() && !r.figures.empty()) {
+        // A figure listed in report.md without its PNG.
+        const fs::path png = d / "figures" / (r.figures.front() + ".png");
+        ASSERT_TRUE(fs::exists(png));
+        fs::remove(png);
+        const auto p = compare::check_report_references(d.string());
+        ASSERT_EQ(p.size(), 1u);
+        EXPECT_NE(p.front().find(r.figures.front() + ".png"), std::string::npos) << p.front();
+        EXPECT_TRUE(compare::check_report_references(d.string(), false).empty());
+    }
+    fs::remove_all(d);
+}
+
+// The "compare" stage with compare.closed_loop through the command line, on synthetic DEM
+// profiles given by compare.input: the closed loop runs, its numbers are the same in
+// summary.json and results.h5, the report has its section; with the key false (the default)
+// nothing of it is computed.
+TEST(AppClosedLoopStage, CompareStageRunsTheClosedLoopOnlyWhenAsked) {
+    const fs::path d = fresh_dir("bedwave_cl_stage");
+    make_run(d / "dem", 0.0, false, false);
+    auto scene = [&](bool closed_loop) {
+        const fs::path p = d / (closed_loop ? "on.toml" : "off.toml");
+        spit(p, std::string("[scene]\nname = \"cl-stage\"\nstages = [\"compare\", \"report\"]\n"
+                            "[box]\nsize = [10.0, 10.0, 10.0]\nphi_avg = 0.45\n"
+                            "[compare]\ng0_models = [\"carnahan-starling\"]\nclosed_loop = ") +
+                 (closed_loop ? "true" : "false") + "\ninput = \"" +
+                 (d / "dem" / "results.h5").string() + "\"\n");
+        return p;
+    };
+    auto run = [&](const fs::path& toml, const fs::path& out) {
+        const std::string cmd = std::string(BEDWAVE_BINARY) + " run '" + toml.string() +
+                                "' --out '" + out.string() + "' > '" + out.string() +
+                                ".log' 2>&1";
+        const int status = std::system(cmd.c_str());
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    };
+    ASSERT_EQ(run(scene(true), d / "on"), 0) << slurp(d / "on.log");
+    const json::Value sum = json::parse_file((d / "on" / "summary.json").string());
+    const json::Value* sets = sum.find("compare") ? sum.at("compare").find("closed_loop") : nullptr;
+    ASSERT_NE(sets, nullptr);
+    const json::Value& s = sets->at("sets");
+    ASSERT_NE(s.find("ktgm_carnahan-starling"), nullptr);
+    ASSERT_NE(s.find("rate_carnahan-starling"), nullptr);
+    EXPECT_EQ(s.find("phi_max_carnahan-starling"), nullptr);  // CS does not diverge: no fit
+    // The DEM wave numbers come from the summary.json next to compare.input.
+    EXPECT_DOUBLE_EQ(sets->at_path("dem.amplitude").as_number(), 0.2);
+    EXPECT_DOUBLE_EQ(sets->at("lambda").as_number(), 10.0);
+    H5In in((d / "on" / "results.h5").string());
+    const json::Value& run0 = s.at_path("ktgm_carnahan-starling.runs.dem_profile");
+    const double amp_h5 =
+        in.read("/compare/closed_loop/sets/ktgm_carnahan-starling/dem_profile/amplitude").at(0);
+    EXPECT_DOUBLE_EQ(run0.at("amplitude").as_number(), amp_h5);
+    EXPECT_NE(slurp(d / "on" / "report.md").find("## Closed loop"), std::string::npos);
+    ASSERT_EQ(run(scene(false), d / "off"), 0) << slurp(d / "off.log");
+    const json::Value off = json::parse_file((d / "off" / "summary.json").string());
+    EXPECT_EQ(off.at("compare").find("closed_loop"), nullptr);
+    EXPECT_FALSE(H5In((d / "off" / "results.h5").string()).exists("/compare/closed_loop"));
+    fs::remove_all(d);
+}
