@@ -37,3 +37,12 @@ file(GLOB _extra CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(f ${_extra})
   include(${f})
 endforeach()
+# Tests that start several MPI ranks (label "mpi") run alone: two of them side by side put four
+# busy-polling ranks on the two cores of the CI machine and each then runs 50x slower.
+get_directory_property(_all_tests TESTS)
+foreach(t ${_all_tests})
+  get_test_property(${t} LABELS _labels)
+  if(_labels MATCHES "mpi")
+    set_tests_properties(${t} PROPERTIES RUN_SERIAL TRUE)
+  endif()
+endforeach()
