@@ -101,12 +101,65 @@ bool scene_uses_parallel_engine(const Scene& scene) {
            (has_stage(scene, "dem") && scene.dem.backend == "lammps");
 }
 
+namespace {
+
+// Re-analysis in place: compare.input is OUT/results.h5 (e.g. `--set 'scene.stages=["compare",
+// "report"]' --set compare.input=OUT/results.h5 -o OUT` on a finished DEM run). The earlier
+// run's summary keys of the stages not run again (dem, tfm) and their wall times are kept, and
+// its scene.toml is kept as scene_<first earlier stage>.toml, so the directory still describes
+// how its data were made.
+bool reanalysis_in_place(const Scene& scene, const fs::path& out) {
+    std::error_code ec;
+    return !scene.compare.input.empty() && fs::exists(out / "results.h5") &&
+           fs::exists(scene.compare.input) &&
+           fs::equivalent(scene.compare.input, out / "results.h5", ec);
+}
+
+json::Value earlier_summary_to_keep(const Scene& scene, const fs::path& out) {
+    json::Value keep = json::Value::object();
+    if (!fs::exists(out / "summary.json")) return keep;
+    json::Value old;
+    try {
+        old = json::parse_file((out / "summary.json").string());
+    } catch (const std::exception&) {
+        return keep;  // unreadable: nothing to keep
+    }
+    if (!old.is_object()) return keep;
+    const auto runs = [&](const std::string& st) { return has_stage(scene, st); };
+    const bool tfm_again = runs("tfm") || runs("stability") || runs("continuation");
+    if (old.find("dem") && !runs("dem")) keep["dem"] = old.at("dem");
+    if (old.find("tfm") && !tfm_again) keep["tfm"] = old.at("tfm");
+    if (const json::Value* w = old.find("stage_wall_s"); w && w->is_object()) {
+        for (const auto& [st, v] : w->as_object()) {
+            if (!runs(st)) keep["stage_wall_s"][st] = v;
+        }
+    }
+    if (const json::Value* st = old.find("stages")) keep["earlier_stages"] = *st;
+    return keep;
+}
+
+}  // namespace
+
 void run_scene(const Scene& scene, const RunOptions& opt) {
     const fs::path out = opt.out_dir;
     fs::create_directories(out);
+    json::Value kept = json::Value::object();
+    if (!opt.resume && reanalysis_in_place(scene, out)) {
+        kept = earlier_summary_to_keep(scene, out);
+        if (fs::exists(out / "scene.toml") && kept.find("earlier_stages")) {
+            const auto& es = kept.at("earlier_stages");
+            const std::string first =
+                es.is_array() && !es.as_array().empty() && es.as_array().front().is_string()
+                    ? es.as_array().front().as_string()
+                    : std::string("earlier");
+            const fs::path keep_as = out / ("scene_" + first + ".toml");
+            if (!fs::exists(keep_as)) fs::copy_file(out / "scene.toml", keep_as);
+        }
+    }
     write_text_atomic(out / "scene.toml", write_scene_toml(scene));
 
     StageContext ctx{scene, opt, out, json::Value::object(), {}, {}};
+    for (const auto& [k, v] : kept.as_object()) ctx.summary[k] = v;
     ctx.summary["scene"] = scene.scene.name;
     ctx.summary["version"] = version();
     ctx.summary["stages"] = json::Value::array();

@@ -325,3 +325,38 @@ TEST(AppClosedLoopStage, CompareStageRunsTheClosedLoopOnlyWhenAsked) {
     EXPECT_FALSE(H5In((d / "off" / "results.h5").string()).exists("/compare/closed_loop"));
     fs::remove_all(d);
 }
+
+// Re-analysis in place (compare.input = OUT/results.h5, -o OUT): the earlier run's "dem"
+// summary and its stage wall times survive, its scene.toml is kept as scene_<stage>.toml, and
+// the DEM data in results.h5 are not truncated.
+TEST(AppReanalysis, CompareInPlaceKeepsTheDemSummaryAndScene) {
+    const fs::path d = fresh_dir("bedwave_reanalysis");
+    make_run(d / "run", 0.0, false, false);
+    {
+        json::Value sum = json::parse_file((d / "run" / "summary.json").string());
+        sum["stages"] = json::Value::array();
+        sum["stages"].push_back("dem");
+        sum["stage_wall_s"]["dem"] = 123.0;
+        spit(d / "run" / "summary.json", json::dump(sum));
+        spit(d / "run" / "scene.toml", "# the DEM scene\n");
+    }
+    const json::Value before = json::parse_file((d / "run" / "summary.json").string());
+    ASSERT_NE(before.find("dem"), nullptr);
+    const fs::path toml = d / "again.toml";
+    spit(toml, std::string("[scene]\nname = \"again\"\nstages = [\"compare\"]\n"
+                           "[box]\nsize = [10.0, 10.0, 10.0]\nphi_avg = 0.45\n"
+                           "[compare]\ng0_models = [\"carnahan-starling\"]\ninput = \"") +
+                   (d / "run" / "results.h5").string() + "\"\n");
+    const std::string cmd = std::string(BEDWAVE_BINARY) + " run '" + toml.string() + "' --out '" +
+                            (d / "run").string() + "' > '" + (d / "log").string() + "' 2>&1";
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(d / "log");
+    const json::Value after = json::parse_file((d / "run" / "summary.json").string());
+    ASSERT_NE(after.find("dem"), nullptr);
+    EXPECT_EQ(json::dump(after.at("dem")), json::dump(before.at("dem")));
+    EXPECT_DOUBLE_EQ(after.at_path("stage_wall_s.dem").as_number(), 123.0);
+    EXPECT_NE(after.find("compare"), nullptr);
+    EXPECT_EQ(slurp(d / "run" / "scene_dem.toml"), "# the DEM scene\n");
+    EXPECT_TRUE(H5In((d / "run" / "results.h5").string()).exists("/dem/profiles/phi"));
+    fs::remove_all(d);
+}
