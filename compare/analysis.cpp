@@ -245,10 +245,23 @@ json::Value branch_json(const BranchComparison& b) {
     std::size_t mu_s_points = 0;
     for (double x : b.shear.mu_s) mu_s_points += std::isfinite(x) ? 1 : 0;
     v["mu_s_points"] = mu_s_points;
+    // The estimators divide by du_z/dz, which passes through zero at the ends of each branch:
+    // a few points there dominate the mean (and can flip its sign). The median is the robust
+    // summary, over the points with |du_z/dz|/sqrt(T) >= kMinRateForViscosity; the means (all
+    // points) are kept for continuity.
     v["mean_mu_s_over_sqrtT"] = finite_mean(b.shear.mu_s_over_sqrtT);
+    const auto conditioned = [&](std::vector<double> x) {
+        for (std::size_t i = 0; i < x.size() && i < b.data.rate.size(); ++i) {
+            if (!(std::abs(b.data.rate[i]) >= kMinRateForViscosity)) x[i] = std::nan("");
+        }
+        return x;
+    };
+    v["median_mu_s_over_sqrtT"] = finite_median(conditioned(b.shear.mu_s_over_sqrtT));
     if (b.bulk) {
         v["mean_mu_b_over_sqrtT"] = finite_mean(b.bulk->mu_b_over_sqrtT);
         v["mean_mu_b2_over_sqrtT"] = finite_mean(b.bulk->mu_b2_over_sqrtT);
+        v["median_mu_b_over_sqrtT"] = finite_median(conditioned(b.bulk->mu_b_over_sqrtT));
+        v["median_mu_b2_over_sqrtT"] = finite_median(conditioned(b.bulk->mu_b2_over_sqrtT));
     }
     if (b.ratios) {
         json::Value r = json::Value::object();

@@ -24,6 +24,11 @@ struct Scene;
 
 namespace bedwave::compare {
 
+// Viscosity estimates (mu = stress / (du_z/dz)) are summarised (medians in summary.json) and
+// drawn only where |du_z/dz|/sqrt(T) >= this: below it the division amplifies the noise of the
+// stress without bound (plateau, branch ends).
+inline constexpr double kMinRateForViscosity = 0.1;
+
 struct CompareOptions {
     double restitution = 0.9;  // e of the DEM (particles.restitution)
     std::vector<std::string> g0_models = {"carnahan-starling", "bagnold", "lun-savage", "ma-ahmadi",

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "compare/analysis.hpp"
 #include "compare/report_doc.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
@@ -33,6 +34,18 @@ void by_branch(const std::vector<double>& x, const std::vector<double>& y,
     }
     f.series.push_back(std::move(c));
     f.series.push_back(std::move(d));
+}
+
+// The viscosity estimates divide by du_z/dz: where |du_z/dz|/sqrt(T) < kMinRateForViscosity
+// (the plateau and the branch ends) they are noise that swamps the figure (values of 1e4 with
+// either sign). Those points are left out of the viscosity figures (and of the medians in
+// summary.json, compare/analysis.cpp); results.h5 keeps every point.
+std::vector<double> well_conditioned_only(std::vector<double> v, const std::vector<double>& rate) {
+    if (rate.size() != v.size()) return v;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        if (!(std::abs(rate[i]) >= kMinRateForViscosity)) v[i] = std::nan("");
+    }
+    return v;
 }
 
 std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary) {
@@ -120,12 +133,14 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
         figs.push_back(std::move(f));
     }
     {
-        Figure f{"mu_s_over_sqrtT", "mu_s/sqrt(T) vs phi: DEM estimate and KTGM (g0 models)",
+        Figure f{"mu_s_over_sqrtT", "mu_s/sqrt(T) vs phi: DEM estimate (|du_z/dz|/sqrt(T) >= 0.1) and KTGM (g0 models)",
                  "phi", "mu_s/sqrt(T)", {}};
         for (const char* b : {"compaction", "dilation"}) {
             const std::string g = std::string("/compare/") + b;
+            const auto rate = h5.get(g + "/dudz_over_sqrtT");
             f.series.push_back({std::string("DEM ") + b, h5.get(g + "/phi"),
-                                h5.get(g + "/mu_s_over_sqrtT"), h5.get(g + "/mu_s_over_sqrtT_std")});
+                                well_conditioned_only(h5.get(g + "/mu_s_over_sqrtT"), rate),
+                                h5.get(g + "/mu_s_over_sqrtT_std")});
         }
         // KTGM mu_s is proportional to sqrt(T) at fixed phi: divided by the DEM's sqrt(T) it is
         // a function of phi alone, comparable across branches. Drawn from the dilation points.
@@ -141,14 +156,17 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
         figs.push_back(std::move(f));
     }
     {
-        Figure f{"mu_b_over_sqrtT", "mu_b/sqrt(T) vs phi, estimates [compute] and [compute2] of the paper", "phi",
+        Figure f{"mu_b_over_sqrtT", "mu_b/sqrt(T) vs phi, estimates [compute] and [compute2] of the paper (|du_z/dz|/sqrt(T) >= 0.1)", "phi",
                  "mu_b/sqrt(T)", {}};
         for (const char* b : {"compaction", "dilation"}) {
             const std::string g = std::string("/compare/") + b;
             const auto bphi = h5.get(g + "/phi");
-            f.series.push_back({std::string("[compute] ") + b, bphi, h5.get(g + "/mu_b_over_sqrtT"),
+            const auto rate = h5.get(g + "/dudz_over_sqrtT");
+            f.series.push_back({std::string("[compute] ") + b, bphi,
+                                well_conditioned_only(h5.get(g + "/mu_b_over_sqrtT"), rate),
                                 h5.get(g + "/mu_b_over_sqrtT_std")});
-            f.series.push_back({std::string("[compute2] ") + b, bphi, h5.get(g + "/mu_b2_over_sqrtT"),
+            f.series.push_back({std::string("[compute2] ") + b, bphi,
+                                well_conditioned_only(h5.get(g + "/mu_b2_over_sqrtT"), rate),
                                 h5.get(g + "/mu_b2_over_sqrtT_std")});
         }
         f.range_from_values = true;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "compare/profiles.hpp"
+#include "compare/analysis.hpp"
 #include "compare/report_doc.hpp"
 #include "core/errors.hpp"
 #include "core/scene.hpp"
@@ -143,8 +144,15 @@ void compare_field(const Point& p, const std::string& branch, const std::string&
     if (!p.h5) return;
     const H5Reader h{&*p.h5};
     const std::string g = "/compare/" + branch;
-    f.series.push_back({point_name(p) + " " + label, h.get(g + "/phi"), h.get(g + "/" + field),
-                        {}, false});
+    auto y = h.get(g + "/" + field);
+    if (field.find("mu_") == 0) {
+        // Viscosity estimates only where they are conditioned (compare/analysis.hpp).
+        const auto rate = h.get(g + "/dudz_over_sqrtT");
+        for (std::size_t i = 0; i < y.size() && i < rate.size(); ++i) {
+            if (!(std::abs(rate[i]) >= kMinRateForViscosity)) y[i] = std::nan("");
+        }
+    }
+    f.series.push_back({point_name(p) + " " + label, h.get(g + "/phi"), std::move(y), {}, false});
 }
 
 }  // namespace
@@ -197,7 +205,7 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
                "the DEM profile).");
         Table t{{"index", "label", "status", "phi_avg", "DEM wave", "amplitude", "plateau phi",
                  "speed", "waves in box", "T comp/dil", "Tr(sigma)/3 comp/dil",
-                 "mean mu_b/sqrt(T) compaction", "mean mu_s/sqrt(T) dilation", "TFM wave",
+                 "median mu_b/sqrt(T) compaction", "median mu_s/sqrt(T) dilation", "TFM wave",
                  "TFM amplitude", "closed loop"},
                 {}};
         for (const Point& p : pts) {
@@ -222,8 +230,8 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
                  num(path_number(sm, "dem.wave.speed")), path_text(sm, "dem.wave.waves_in_box"),
                  num(path_number(sm, "compare.branches.compaction.compaction_over_dilation.T_median")),
                  num(path_number(sm, "compare.branches.compaction.compaction_over_dilation.pressure_median")),
-                 num(path_number(sm, "compare.branches.compaction.mean_mu_b_over_sqrtT")),
-                 num(path_number(sm, "compare.branches.dilation.mean_mu_s_over_sqrtT")),
+                 num(path_number(sm, "compare.branches.compaction.median_mu_b_over_sqrtT")),
+                 num(path_number(sm, "compare.branches.dilation.median_mu_s_over_sqrtT")),
                  path_text(sm, "tfm.wave.present"), num(path_number(sm, "tfm.wave.amplitude")),
                  closed});
         }
