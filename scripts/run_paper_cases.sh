@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Runs every scene of cases/paper/ (the paper's DEM figures) with the comparison and the report:
+# HOURS (about 1 - 1.5 h per 10 x 10 x 18 point on one core). Not part of CI.
+#
+#   scripts/run_paper_cases.sh [--jobs K] [NAME ...]     (default: every scene, K = 2)
+#
+# Outputs in runs/paper/<name>/ (a sweep directory for scenes with [sweep], with its own
+# report). Interrupted? Run the same command again: finished points are skipped (sweep.json),
+# DEM runs continue from their checkpoints (--resume). docs/reproduction.md says what the vfs
+# set showed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=2
+names=()
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --jobs) jobs="$2"; shift 2 ;;
+    *) names+=("$1"); shift ;;
+  esac
+done
+if [[ ${#names[@]} -eq 0 ]]; then
+  for f in cases/paper/*.toml; do names+=("$(basename "$f" .toml)"); done
+fi
+B=./build/app/bedwave
+[[ -x $B ]] || bash scripts/build.sh
+for n in "${names[@]}"; do
+  out="runs/paper/$n"
+  resume=()
+  [[ -d $out ]] && resume=(--resume)
+  echo "== $n -> $out (jobs $jobs)"
+  "$B" run "cases/paper/$n.toml" --out "$out" --jobs "$jobs" "${resume[@]}" \
+      --set 'scene.stages=["dem","compare","report"]' || echo "== $n: some points failed (see $out/sweep.json)"
+  [[ -d $out && ! -f $out/summary.json ]] && "$B" report "$out" || true
+done
