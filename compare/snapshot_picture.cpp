@@ -179,7 +179,12 @@ SnapshotPictureResult draw_snapshot_picture(const std::string& run_dir, const st
         pos[3 * i + 2] = z;
     }
     res.umax = std::max(1e-12, quantile_abs(uz, 0.98));
-    const SphereImage img = render_spheres(pos, uz, res.umax, box, o.pixels_per_diameter);
+    // Resolution: the requested pixels per diameter, raised for short boxes so the picture
+    // is about 700 pixels high (no visible pixels when gnuplot scales it), capped at 64.
+    const int ppd = std::clamp(std::max(o.pixels_per_diameter,
+                                        static_cast<int>(std::lround(700.0 / box[2]))),
+                               8, 64);
+    const SphereImage img = render_spheres(pos, uz, res.umax, box, ppd);
 
     fs::create_directories(figdir);
     const fs::path base = fs::path(figdir) / o.name;
@@ -203,27 +208,30 @@ SnapshotPictureResult draw_snapshot_picture(const std::string& run_dir, const st
     }
     const double aspect = box[2] / box[0];
     const int h = 700, wimg = static_cast<int>(std::lround(h / aspect)) + 80;
-    const int w = profiles ? wimg + 520 : wimg;
+    const int w = profiles ? wimg + 640 : wimg;
     auto script = [&](const std::string& term, const std::string& out) {
         std::ostringstream s;
-        s << "set terminal " << term << " size " << w << "," << h << "\n"
+        s << "reset\n"  // the PNG pass must not inherit the SVG pass's settings
+          << "set terminal " << term << " size " << w << "," << h << "\n"
           << "set output '" << out << "'\n"
           << "set multiplot title 'snapshot t = " << res.time << ", " << res.particles
           << " particles, coloured by u_z in [-" << res.umax << ", " << res.umax << "]"
           << (res.shift != 0.0 ? " (wave frame)" : " (lab frame)") << "'\n"
-          << "set size " << static_cast<double>(wimg) / w << ",1\nset origin 0,0\n"
+          << "set size " << static_cast<double>(wimg) / w << ",0.93\nset origin 0,0\n"
           << "unset key\nset xrange [0:" << box[0] << "]\nset yrange [0:" << box[2] << "]\n"
           << "set size ratio -1\nset xlabel 'x'\nset ylabel 'z'\n"
           << "plot '" << o.name << ".rgb' binary array=(" << img.width << "," << img.height
-          << ") format='%uchar%uchar%uchar' dx=" << 1.0 / o.pixels_per_diameter
-          << " dy=" << 1.0 / o.pixels_per_diameter << " origin=(0,0) with rgbimage\n";
+          << ") format='%uchar%uchar%uchar' dx=" << 1.0 / ppd
+          << " dy=" << 1.0 / ppd << " origin=(0,0) with rgbimage\n";
         if (profiles) {
-            const double fw = 260.0 / w;
+            const double fw = 320.0 / w;
             s << "set size noratio\nset size " << fw << ",0.9\nset origin "
               << static_cast<double>(wimg) / w << ",0.05\nset xlabel 'phi'\nset ylabel 'z'\n"
+              << "set xtics 0.2\nset format x '%.1f'\n"
               << "set autoscale x\nplot '" << o.name << ".dat' using 2:1 with lines lw 2 lc rgb '#333333'\n"
               << "set origin " << static_cast<double>(wimg) / w + fw << ",0.05\nset xlabel 'u_z'\n"
-              << "unset ylabel\nplot '" << o.name << ".dat' using 3:1 with lines lw 2 lc rgb '#b2182b'\n";
+              << "unset ylabel\nset xtics autofreq\nset format x '%.2g'\nset xtics rotate by -45\n"
+              << "plot '" << o.name << ".dat' using 3:1 with lines lw 2 lc rgb '#b2182b'\n";
         }
         s << "unset multiplot\n";
         return s.str();
