@@ -146,10 +146,16 @@ void compare_field(const Point& p, const std::string& branch, const std::string&
     const std::string g = "/compare/" + branch;
     auto y = h.get(g + "/" + field);
     if (field.find("mu_") == 0) {
-        // Viscosity estimates only where they are conditioned (compare/analysis.hpp).
+        // Viscosity estimates only where they are conditioned (compare/analysis.hpp), and below
+        // phi = 0.6: at the plateau the stress grows without bound while du_z/dz stays finite
+        // and the few points there would set the scale of the whole figure.
         const auto rate = h.get(g + "/dudz_over_sqrtT");
+        const auto phi = h.get(g + "/phi");
         for (std::size_t i = 0; i < y.size() && i < rate.size(); ++i) {
-            if (!(std::abs(rate[i]) >= kMinRateForViscosity)) y[i] = std::nan("");
+            if (!(std::abs(rate[i]) >= kMinRateForViscosity) ||
+                (i < phi.size() && !(phi[i] <= 0.6))) {
+                y[i] = std::nan("");
+            }
         }
     }
     f.series.push_back({point_name(p) + " " + label, h.get(g + "/phi"), std::move(y), {}, false});
@@ -262,12 +268,14 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
                  "Tr(sigma)/3", {}};
         Figure R{"sweep_reduced_pressure_vs_phi", "Tr(sigma)/(3 phi T) vs phi by branch, every point",
                  "phi", "Tr(sigma)/(3 phi T)", {}};
-        Figure MS{"sweep_mu_s_over_sqrtT", "mu_s/sqrt(T) vs phi by branch, every point", "phi",
+        Figure MS{"sweep_mu_s_over_sqrtT", "mu_s/sqrt(T) vs phi by branch, every point (phi <= 0.6, |du_z/dz|/sqrt(T) >= 0.1)", "phi",
                   "mu_s/sqrt(T)", {}};
         Figure MB{"sweep_mu_b_over_sqrtT",
-                  "mu_b/sqrt(T) vs phi on the compaction branch ([compute], [compute2]), every point",
+                  "mu_b/sqrt(T) vs phi, compaction ([compute], [compute2]), every point (phi <= 0.6, |rate| >= 0.1)",
                   "phi", "mu_b/sqrt(T)", {}};
         MS.range_from_values = MB.range_from_values = true;
+        // The reduced pressure spans 1 (dilute dilation) to 1e4 (the plateau): log axis.
+        R.logscale_y = true;
         for (const Point& p : pts) {
             by_branch(p, "T", T);
             by_branch(p, "pressure", P);
@@ -323,7 +331,8 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         secs.push_back(std::move(s));
     }
     for (const auto& s : secs) res.sections.push_back(s.heading);
-    const std::string title = "bedwave sweep report: " + scene;
+    // The sweep's name without a point's label ("paper-vfs[box.phi_avg=0.36]" -> "paper-vfs").
+    const std::string title = "bedwave sweep report: " + scene.substr(0, scene.find('['));
     if (options.markdown) write_text(d / "report.md", render_md(title, secs));
     if (options.html) {
         write_text(d / "report.html", render_html(title, secs, sink.figdir));
