@@ -328,3 +328,16 @@ TEST(Scene, ControlCharactersSurviveTheEffectiveScene) {
     const Scene b = parse_scene_string(write_scene_toml(a));
     EXPECT_EQ(b.scene.name, "a\rb\x01" "c");
 }
+
+// The frictional pressure's onset must lie below tfm.phi_max (else the law has no range), and
+// both new keys round-trip through the effective scene.
+TEST(SceneErrors, FrictionalOnsetAbovePhiMax) {
+    expect_error("[scene]\nstages = [\"stability\"]\n[tfm]\nfrictional = true\n"
+                 "frictional_phi_min = 0.63\n",
+                 {"tfm.frictional_phi_min", "0.63", "tfm.phi_max"});
+    expect_error("[tfm]\nfrictional_fr = -1.0\n", {"tfm.frictional_fr", "-1"});
+    const Scene s = parse_scene_string("[tfm]\nfrictional_phi_min = 0.6\nfrictional_fr = 1e-6\n");
+    const Scene r = parse_scene_string(write_scene_toml(s));
+    EXPECT_DOUBLE_EQ(r.tfm.frictional_phi_min, 0.6);
+    EXPECT_DOUBLE_EQ(r.tfm.frictional_fr, 1e-6);
+}
