@@ -250,11 +250,8 @@ json::Value branch_json(const BranchComparison& b) {
     // summary, over the points with |du_z/dz|/sqrt(T) >= kMinRateForViscosity; the means (all
     // points) are kept for continuity.
     v["mean_mu_s_over_sqrtT"] = finite_mean(b.shear.mu_s_over_sqrtT);
-    const auto conditioned = [&](std::vector<double> x) {
-        for (std::size_t i = 0; i < x.size() && i < b.data.rate.size(); ++i) {
-            if (!(std::abs(b.data.rate[i]) >= kMinRateForViscosity)) x[i] = std::nan("");
-        }
-        return x;
+    const auto conditioned = [&](const std::vector<double>& x) {
+        return mask_ill_conditioned(x, b.data.rate);
     };
     v["median_mu_s_over_sqrtT"] = finite_median(conditioned(b.shear.mu_s_over_sqrtT));
     if (b.bulk) {
@@ -314,6 +311,14 @@ json::Value compare_summary(const CompareResult& r) {
                 v["phi_max_fits"][scope][f.g0_model] = std::move(fv);
             }
         }
+    }
+    return v;
+}
+
+std::vector<double> mask_ill_conditioned(std::vector<double> v, const std::vector<double>& rate) {
+    if (rate.size() != v.size()) return v;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        if (!(std::abs(rate[i]) >= kMinRateForViscosity)) v[i] = std::nan("");
     }
     return v;
 }

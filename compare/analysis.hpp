@@ -29,6 +29,10 @@ namespace bedwave::compare {
 // stress without bound (plateau, branch ends).
 inline constexpr double kMinRateForViscosity = 0.1;
 
+// v with NaN where |rate| < kMinRateForViscosity (or rate is not finite); v unchanged when the
+// sizes differ. rate = (du_z/dz)/sqrt(T) at the same points.
+std::vector<double> mask_ill_conditioned(std::vector<double> v, const std::vector<double>& rate);
+
 struct CompareOptions {
     double restitution = 0.9;  // e of the DEM (particles.restitution)
     std::vector<std::string> g0_models = {"carnahan-starling", "bagnold", "lun-savage", "ma-ahmadi",

@@ -36,18 +36,6 @@ void by_branch(const std::vector<double>& x, const std::vector<double>& y,
     f.series.push_back(std::move(d));
 }
 
-// The viscosity estimates divide by du_z/dz: where |du_z/dz|/sqrt(T) < kMinRateForViscosity
-// (the plateau and the branch ends) they are noise that swamps the figure (values of 1e4 with
-// either sign). Those points are left out of the viscosity figures (and of the medians in
-// summary.json, compare/analysis.cpp); results.h5 keeps every point.
-std::vector<double> well_conditioned_only(std::vector<double> v, const std::vector<double>& rate) {
-    if (rate.size() != v.size()) return v;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-        if (!(std::abs(rate[i]) >= kMinRateForViscosity)) v[i] = std::nan("");
-    }
-    return v;
-}
-
 std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary) {
     std::vector<Figure> figs;
     const std::string P = "/dem/profiles/";
@@ -139,7 +127,7 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
             const std::string g = std::string("/compare/") + b;
             const auto rate = h5.get(g + "/dudz_over_sqrtT");
             f.series.push_back({std::string("DEM ") + b, h5.get(g + "/phi"),
-                                well_conditioned_only(h5.get(g + "/mu_s_over_sqrtT"), rate),
+                                mask_ill_conditioned(h5.get(g + "/mu_s_over_sqrtT"), rate),
                                 h5.get(g + "/mu_s_over_sqrtT_std")});
         }
         // KTGM mu_s is proportional to sqrt(T) at fixed phi: divided by the DEM's sqrt(T) it is
@@ -163,10 +151,10 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
             const auto bphi = h5.get(g + "/phi");
             const auto rate = h5.get(g + "/dudz_over_sqrtT");
             f.series.push_back({std::string("[compute] ") + b, bphi,
-                                well_conditioned_only(h5.get(g + "/mu_b_over_sqrtT"), rate),
+                                mask_ill_conditioned(h5.get(g + "/mu_b_over_sqrtT"), rate),
                                 h5.get(g + "/mu_b_over_sqrtT_std")});
             f.series.push_back({std::string("[compute2] ") + b, bphi,
-                                well_conditioned_only(h5.get(g + "/mu_b2_over_sqrtT"), rate),
+                                mask_ill_conditioned(h5.get(g + "/mu_b2_over_sqrtT"), rate),
                                 h5.get(g + "/mu_b2_over_sqrtT_std")});
         }
         f.range_from_values = true;

@@ -149,13 +149,10 @@ void compare_field(const Point& p, const std::string& branch, const std::string&
         // Viscosity estimates only where they are conditioned (compare/analysis.hpp), and below
         // phi = 0.6: at the plateau the stress grows without bound while du_z/dz stays finite
         // and the few points there would set the scale of the whole figure.
-        const auto rate = h.get(g + "/dudz_over_sqrtT");
+        y = mask_ill_conditioned(std::move(y), h.get(g + "/dudz_over_sqrtT"));
         const auto phi = h.get(g + "/phi");
-        for (std::size_t i = 0; i < y.size() && i < rate.size(); ++i) {
-            if (!(std::abs(rate[i]) >= kMinRateForViscosity) ||
-                (i < phi.size() && !(phi[i] <= 0.6))) {
-                y[i] = std::nan("");
-            }
+        for (std::size_t i = 0; i < y.size() && i < phi.size(); ++i) {
+            if (!(phi[i] <= 0.6)) y[i] = std::nan("");
         }
     }
     f.series.push_back({point_name(p) + " " + label, h.get(g + "/phi"), std::move(y), {}, false});
