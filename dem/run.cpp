@@ -47,6 +47,19 @@ long long steps_for(double t, double dt) {
 
 }  // namespace
 
+RunSchedule run_schedule(const DemConfig& d, double dt, bool have_sink) {
+    RunSchedule r;
+    r.snapshot_steps = steps_for(d.snapshot_interval, dt);
+    // Spin-up length as a whole number of snapshot intervals (rounded to the nearest), so a
+    // spin-up of 2 with snapshots every 0.5 takes exactly 4 snapshots whatever dt rounding does.
+    const double t_snap = static_cast<double>(r.snapshot_steps) * dt;
+    const double t_spin = d.t_spinup_auto && have_sink ? d.t_spinup_max : d.t_spinup;
+    r.spinup_steps = std::llround(t_spin / t_snap) * r.snapshot_steps;
+    r.average_snapshots = std::llround(d.t_average / t_snap);
+    r.checkpoint_steps = d.checkpoint_interval > 0.0 ? steps_for(d.checkpoint_interval, dt) : 0;
+    return r;
+}
+
 DemRunResult run_dem(const Scene& scene, const DemRunIo& io, SnapshotSink* sink) {
     const auto wall0 = std::chrono::steady_clock::now();
     const auto& d = scene.dem;
@@ -61,19 +74,12 @@ DemRunResult run_dem(const Scene& scene, const DemRunIo& io, SnapshotSink* sink)
     Engine eng(scene, io.realization);
     const double dt = eng.dt();
     // Everything is counted in steps; the snapshot interval is a whole number of steps.
-    const long long n_snap = steps_for(d.snapshot_interval, dt);
+    const RunSchedule sched = run_schedule(d, dt, sink != nullptr);
+    const long long n_snap = sched.snapshot_steps;
     const bool auto_spinup = d.t_spinup_auto && sink != nullptr;
-    // Spin-up length as a whole number of snapshot intervals (rounded to the nearest), so a
-    // spin-up of 2 with snapshots every 0.5 takes exactly 4 snapshots whatever dt rounding does.
-    auto whole_snapshots = [&](double t) {
-        return std::llround(t / (static_cast<double>(n_snap) * dt)) * n_snap;
-    };
-    const long long spin_steps =
-        d.t_spinup_auto ? (sink ? whole_snapshots(d.t_spinup_max) : whole_snapshots(d.t_spinup))
-                        : whole_snapshots(d.t_spinup);
-    const long long avg_snaps = std::llround(d.t_average / (static_cast<double>(n_snap) * dt));
-    const long long ckpt_steps =
-        d.checkpoint_interval > 0.0 ? steps_for(d.checkpoint_interval, dt) : 0;
+    const long long spin_steps = sched.spinup_steps;
+    const long long avg_snaps = sched.average_snapshots;
+    const long long ckpt_steps = sched.checkpoint_steps;
     const bool checkpoints = !io.output_dir.empty();
     const std::string ckpt_path = io.output_dir + "/checkpoint.bin";
 

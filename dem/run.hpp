@@ -52,6 +52,19 @@ struct DemRunResult {
     std::string stop_reason;  // why it stopped early ("" when completed)
 };
 
+// The step counts of a run, shared by every DEM backend so they all take their snapshots and
+// end at the same steps: the snapshot interval as a whole number of steps (>= 1); the spin-up
+// as a whole number of snapshot intervals (dem.t_spinup, or with "auto" and a sink the upper
+// bound dem.t_spinup_max); the averaging window as a number of snapshots; the checkpoint
+// interval in steps (0 = only at exit/signal).
+struct RunSchedule {
+    long long snapshot_steps = 1;
+    long long spinup_steps = 0;
+    long long average_snapshots = 0;
+    long long checkpoint_steps = 0;
+};
+RunSchedule run_schedule(const DemConfig& d, double dt, bool have_sink);
+
 // Runs the DEM stage of a scene. sink may be null (no observers; "auto" spin-up then falls
 // back to the fixed dem.t_spinup and says so in spinup_converged). Throws InputError for a bad
 // scene, RunError on a blow-up or an unusable checkpoint.

@@ -43,10 +43,6 @@ std::string num(double v) {
     return buf;
 }
 
-long long steps_for(double t, double dt) {
-    return std::max<long long>(1, std::llround(t / dt));
-}
-
 // Verlet skin of LAMMPS's neighbour list (distance units = d_p). LAMMPS's default for lj units
 // is 0.3; 0.1 keeps the lists short for these dense packings while rebuilds stay rare.
 constexpr double kSkin = 0.1;
@@ -197,15 +193,12 @@ DemRunResult run_dem_lammps(const Scene& scene, const DemRunIo& io, SnapshotSink
     LammpsGasFix gas(scene, box, n, lmp.comm(), lmp.handle());
     lammps_set_fix_external_callback(lmp.handle(), "bw_gas", &LammpsGasFix::callback, &gas);
 
-    const long long n_snap = steps_for(d.snapshot_interval, dt);
+    // The same step counts as the native driver (dem/run.hpp).
+    const RunSchedule sched = run_schedule(d, dt, sink != nullptr);
+    const long long n_snap = sched.snapshot_steps;
     const bool auto_spinup = d.t_spinup_auto && sink != nullptr;
-    auto whole_snapshots = [&](double t) {
-        return std::llround(t / (static_cast<double>(n_snap) * dt)) * n_snap;
-    };
-    const long long spin_steps =
-        d.t_spinup_auto ? (sink ? whole_snapshots(d.t_spinup_max) : whole_snapshots(d.t_spinup))
-                        : whole_snapshots(d.t_spinup);
-    const long long avg_snaps = std::llround(d.t_average / (static_cast<double>(n_snap) * dt));
+    const long long spin_steps = sched.spinup_steps;
+    const long long avg_snaps = sched.average_snapshots;
 
     DemRunResult res;
     res.particles = static_cast<long long>(n);
