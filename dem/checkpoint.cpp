@@ -21,8 +21,8 @@ class Writer {
     void pod(const T& v) {
         o_.write(reinterpret_cast<const char*>(&v), sizeof(T));
     }
-    template <class T>
-    void vec(const std::vector<T>& v) {
+    template <class T, class A>
+    void vec(const std::vector<T, A>& v) {
         pod(static_cast<std::uint64_t>(v.size()));
         if (!v.empty()) o_.write(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
     }
@@ -39,8 +39,8 @@ class Reader {
         i_.read(reinterpret_cast<char*>(&v), sizeof(T));
         check();
     }
-    template <class T>
-    void vec(std::vector<T>& v) {
+    template <class T, class A>
+    void vec(std::vector<T, A>& v) {
         std::uint64_t n = 0;
         pod(n);
         if (n > (1ULL << 34)) fail("implausible array length");

@@ -20,10 +20,11 @@ std::string num(double v) {
     return buf;
 }
 
-std::pair<std::size_t, std::size_t> block(std::size_t n, int nt, int tid) {
-    const auto t = static_cast<std::size_t>(tid), T = static_cast<std::size_t>(nt);
-    return {n * t / T, n * (t + 1) / T};
-}
+// Particles per chunk of the partial sums (gas grid, U_s balance): small enough for a
+// balanced split of a 1500-particle box over 2 threads, and at most kMaxChunks chunks so the
+// per-chunk grid buffers stay small in large boxes. (Chunks may be empty in tiny systems.)
+constexpr std::size_t kChunkParticles = 64;
+constexpr std::size_t kMaxChunks = 128;
 
 // The compile-time physics of a scene (HOOMD-style: the pair loop is instantiated for it).
 template <bool F, bool C, bool G, bool S>
@@ -69,8 +70,7 @@ struct StepTable {
 
 template <class P>
 void Engine::bind(Engine& e) {
-    e.step_plain_ = &Engine::step_impl<P, false>;
-    e.step_collect_ = &Engine::step_impl<P, true>;
+    e.run_ = &Engine::run_steps<P>;
     e.init_forces_ = &Engine::initial_forces_impl<P>;
 }
 
@@ -145,27 +145,52 @@ void Engine::setup(const Scene& scene, std::size_t n) {
     // One particle may move 0.1 d_p per step at most: beyond that contacts are missed.
     v_bound2_ = (0.1 / dt_) * (0.1 / dt_);
     StepTable::select(*this, cp_.friction(), cp_.cohesion(), gas_on_, box_.shear_rate != 0.0);
-    threads_ = static_cast<int>(
-        std::min<std::size_t>(static_cast<std::size_t>(threads_), std::max<std::size_t>(n, 1)));
-    if (gas_on_) gas_.configure(scene, box_, n, threads_);
+    // Chunks: a function of N only (the partial sums then do not depend on the thread count);
+    // thread blocks are whole chunks.
+    const std::size_t nchunk =
+        std::clamp<std::size_t>((n + kChunkParticles - 1) / kChunkParticles, 1, kMaxChunks);
+    chunk_.resize(nchunk + 1);
+    for (std::size_t c = 0; c <= nchunk; ++c)
+        chunk_[c] = std::min(n, (n * c / nchunk + 15) / 16 * 16);
+    chunk_[nchunk] = n;
+    threads_ = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), nchunk));
+    block_.resize(static_cast<std::size_t>(threads_) + 1);
+    for (int t = 0; t <= threads_; ++t) block_[static_cast<std::size_t>(t)] = chunk_[static_cast<std::size_t>(first_chunk(t))];
+    if (gas_on_) gas_.configure(scene, box_, n, threads_, static_cast<int>(nchunk));
+}
+
+int Engine::first_chunk(int tid) const {
+    return static_cast<int>(static_cast<std::size_t>(chunks()) * static_cast<std::size_t>(tid) /
+                            static_cast<std::size_t>(threads_));
+}
+
+void Engine::pack(int parity, std::size_t p) {
+    pos_[parity][p] = Packed4{{s_.x[p], s_.y[p], s_.z[p], 0.0}};
+    vel_[parity][p] =
+        Packed8{{s_.vx[p], s_.vy[p], s_.vz[p], s_.wx[p], s_.wy[p], s_.wz[p], 0.0, 0.0}};
 }
 
 void Engine::initial_forces() {
     const std::size_t n = s_.size();
     for (auto* v : {&fx_, &fy_, &fz_, &tx_, &ty_, &tz_}) v->assign(n, 0.0);
     pvx_.assign(n, 0.0);
-    tbuf_.assign(threads_, std::vector<Packed8>(n));
-    pos_.assign(n, Packed4{});
-    vel_.assign(n, Packed8{});
-    slots_.assign(threads_, ThreadSlot{});
+    for (int par = 0; par < 2; ++par) {
+        pos_[par].assign(n, Packed4{});
+        vel_[par].assign(n, Packed8{});
+        flags_[par].assign(static_cast<std::size_t>(threads_), Flags{});
+    }
+    collect_.assign(static_cast<std::size_t>(threads_), CollectSums{});
     if (s_.id.size() != n) {
         s_.id.resize(n);
         for (std::size_t p = 0; p < n; ++p) s_.id[p] = static_cast<std::uint32_t>(p);
     }
-    nl_.configure(box_, cp_.cutoff(), skin_, cp_.friction());
-    sort_particles();
+    nl_.configure(box_, cp_.cutoff(), skin_, true);
+    // The contact list's skin must leave the outer list a margin (small boxes shrink it).
+    skin_in_ = std::min(skin_in_, 0.5 * nl_.skin());
+    cl_.configure(block_, cp_.friction());
+    sort_particles(0);
     rebuild_list();
-    (this->*init_forces_)(false);
+    (this->*init_forces_)();
 }
 
 // Renumbers the particles in cell order (z-major) when the list is rebuilt. Contiguous index
@@ -173,7 +198,7 @@ void Engine::initial_forces() {
 // cross a block, so little data moves between cores), and partners are close in memory.
 // Small systems (all arrays in L1) keep their numbering. Deterministic: a function of the
 // positions at the (deterministic) rebuild steps, so restarts stay bit-exact.
-void Engine::sort_particles() {
+void Engine::sort_particles(int parity) {
     constexpr std::size_t kSortMinParticles = 512;
     const std::size_t n = s_.size();
     if (n < kSortMinParticles) return;
@@ -195,15 +220,19 @@ void Engine::sort_particles() {
     }
     sorted_history_.clear();
     if (identity) {
-        sorted_history_ = nl_.history_entries();
+        sorted_history_ = cl_.history_entries();
         return;
     }
     std::vector<std::uint32_t> inv(n);
     for (std::size_t q = 0; q < n; ++q) inv[order[q]] = static_cast<std::uint32_t>(q);
-    for (auto h : nl_.history_entries()) {
-        const std::uint32_t a = inv[h.a], b = inv[h.b];
+    for (auto h : cl_.history_entries()) {
+        // xi is seen from row_of(a, b); under the new numbering the row may be the other one.
+        const std::uint32_t row = NeighborList::row_of(h.a, h.b);
+        const std::uint32_t a = inv[h.a], b = inv[h.b], new_row_owner = inv[row];
         h.a = std::min(a, b);
         h.b = std::max(a, b);
+        if (NeighborList::row_of(h.a, h.b) != new_row_owner)
+            for (double& x : h.xi) x = -x;
         sorted_history_.push_back(h);
     }
     auto permute = [&](auto& v) {
@@ -214,213 +243,241 @@ void Engine::sort_particles() {
                     &fz_, &tx_, &ty_, &tz_})
         permute(*v);
     if (s_.id.size() == n) permute(s_.id);
-    for (std::size_t p = 0; p < n; ++p) pack(p);
-    nl_.forget();  // the old entries use the old numbering; history comes from sorted_history_
+    for (std::size_t p = 0; p < n; ++p) pack(parity, p);
 }
 
 void Engine::rebuild_list() {
     nl_.build(s_, box_);
-    moved_ = 0.0;
-    offset_moved_ = 0.0;
+    const double range = cp_.cutoff() + skin_in_;
+    for (std::size_t p = 0; p < s_.size(); ++p) pack(static_cast<int>(step_ & 1), p);
+    const double* xyz = pos_[step_ & 1].data()->v;
+    if (box_.shear_rate != 0.0) {
+        cl_.build_all<true>(nl_, xyz, box_, range, true);
+    } else {
+        cl_.build_all<false>(nl_, xyz, box_, range, true);
+    }
+    moved_ = offset_moved_ = moved_in_ = offset_moved_in_ = 0.0;
 }
 
 void Engine::step(long long n, bool collect, bool pairs) {
-    for (long long k = 0; k < n; ++k) {
-        if (collect && k == n - 1) {
-            (this->*step_collect_)(pairs);
-        } else {
-            (this->*step_plain_)(false);
-        }
+    if (n > 0) (this->*run_)(n, collect, pairs);
+}
+
+template <class P>
+void Engine::initial_forces_impl() {
+    const int par = static_cast<int>(step_ & 1);
+    auto body = [&](int tid) { compute_forces<P, false, false>(tid, par, box_, false); };
+    run_parallel(threads_, body);
+    for (const auto& f : flags_[par]) {
+        if (f.worst_overlap > 0.5 || f.gas_bad) report_blow_up(step_);
     }
 }
 
 template <class P>
-void Engine::initial_forces_impl(bool) {
-    const std::size_t n = s_.size();
+void Engine::run_steps(long long n, bool collect, bool pairs) {
+    Local shared{box_, step_, moved_, offset_moved_, moved_in_, offset_moved_in_};
     auto body = [&](int tid) {
-        const auto [b, e] = block(n, threads_, tid);
-        for (std::size_t p = b; p < e; ++p) pack(p);
-#pragma omp barrier
-        forces_impl<P, false>(tid, b, e, false);
+        Local L = shared;
+        for (long long k = 0; k < n; ++k) {
+            const bool ok = (collect && k == n - 1) ? one_step<P, true>(tid, L, pairs)
+                                                    : one_step<P, false>(tid, L, false);
+            if (!ok) break;
+        }
+        if (tid == 0) shared = L;
     };
     run_parallel(threads_, body);
+    box_ = shared.box;
+    step_ = shared.step;
+    moved_ = shared.moved;
+    offset_moved_ = shared.offset_moved;
+    moved_in_ = shared.moved_in;
+    offset_moved_in_ = shared.offset_moved_in;
+    // Blow-ups: a bad speed stops the step it was found in; an overlap or a bad phi is found
+    // in a force pass and stops the run at the next step's check (or here).
+    for (int par = 0; par < 2; ++par)
+        for (const auto& f : flags_[par])
+            if (f.bad_particle >= 0 || f.worst_overlap > 0.5 || f.gas_bad)
+                report_blow_up(flag_step_[par]);
+    if (collect) {
+        virial_.fill(0.0);
+        potential_ = 0.0;
+        pairs_out_.clear();
+        for (auto& c : collect_) {
+            for (int k = 0; k < 9; ++k) virial_[k] += c.virial[k];
+            potential_ += c.potential;
+            pairs_out_.insert(pairs_out_.end(), c.pairs.begin(), c.pairs.end());
+        }
+    }
 }
 
+// One velocity-Verlet step on thread tid (every thread of the team calls it). Returns false
+// (in every thread alike) when a blow-up was found; the caller then reports it.
 template <class P, bool Collect>
-void Engine::step_impl(bool pairs) {
-    const std::size_t n = s_.size();
-    const int nt = threads_;
+bool Engine::one_step(int tid, Local& L, bool pairs) {
+    const std::size_t b = block_[static_cast<std::size_t>(tid)],
+                      e = block_[static_cast<std::size_t>(tid) + 1];
     const double dt = dt_, hdm = 0.5 * dt / kMass, hdi = 0.5 * dt / kInertia;
     if constexpr (P::shear) {
         // The upper image moves by shear_rate L_y dt in x.
-        const double d = box_.jump() * dt;
-        box_.offset += d;
-        box_.offset -= box_.lx * std::floor(box_.offset / box_.lx);
-        offset_moved_ += std::fabs(d);
+        const double d = L.box.jump() * dt;
+        L.box.offset += d;
+        L.box.offset -= L.box.lx * std::floor(L.box.offset / L.box.lx);
+        L.offset_moved += std::fabs(d);
+        L.offset_moved_in += std::fabs(d);
     }
-    ++step_;
-    bool rebuilt = false;
-    ParticleState& s = s_;
-    auto body = [&](int tid) {
-        const auto [b, e] = block(n, nt, tid);
-        ThreadSlot& sl = slots_[static_cast<std::size_t>(tid)];
-        // Locals (not members) in the loops, so stores to the particle arrays cannot alias them.
-        const PeriodicBox box = box_;
+    ++L.step;
+    const int par = static_cast<int>(L.step & 1);
+    if (tid == 0) flag_step_[par] = L.step;
+    {
+        // First half-kick and drift (raw local pointers: the loop must not reload the
+        // vectors' data pointers after each store).
+        const PeriodicBox box = L.box;
         const double v_bound2 = v_bound2_;
         double max_v2 = 0.0;
         long long bad = -1;
-        // First half-kick and drift (raw local pointers: the loop is memory-bound and must not
-        // reload the vectors' data pointers).
-        double* __restrict px = s.x.data();
-        double* __restrict py = s.y.data();
-        double* __restrict pz = s.z.data();
-        double* __restrict vx = s.vx.data();
-        double* __restrict vy = s.vy.data();
-        double* __restrict vz = s.vz.data();
-        double* __restrict wx = s.wx.data();
-        double* __restrict wy = s.wy.data();
-        double* __restrict wz = s.wz.data();
+        double* __restrict px = s_.x.data();
+        double* __restrict py = s_.y.data();
+        double* __restrict pz = s_.z.data();
+        double* __restrict vx = s_.vx.data();
+        double* __restrict vy = s_.vy.data();
+        double* __restrict vz = s_.vz.data();
+        double* __restrict wx = s_.wx.data();
+        double* __restrict wy = s_.wy.data();
+        double* __restrict wz = s_.wz.data();
         const double* __restrict fx = fx_.data();
         const double* __restrict fy = fy_.data();
         const double* __restrict fz = fz_.data();
         const double* __restrict tx = tx_.data();
         const double* __restrict ty = ty_.data();
         const double* __restrict tz = tz_.data();
-        Packed4* __restrict pos = pos_.data();
-        Packed8* __restrict vel = vel_.data();
+        Packed4* __restrict pos = pos_[par].data();
+        Packed8* __restrict vel = vel_[par].data();
         for (std::size_t p = b; p < e; ++p) {
-            vx[p] += fx[p] * hdm;
-            vy[p] += fy[p] * hdm;
-            vz[p] += fz[p] * hdm;
+            double ux = vx[p] + fx[p] * hdm, uy = vy[p] + fy[p] * hdm, uz = vz[p] + fz[p] * hdm;
+            double ox = wx[p], oy = wy[p], oz = wz[p];
             if constexpr (P::friction) {
-                wx[p] += tx[p] * hdi;
-                wy[p] += ty[p] * hdi;
-                wz[p] += tz[p] * hdi;
+                ox += tx[p] * hdi;
+                oy += ty[p] * hdi;
+                oz += tz[p] * hdi;
+                wx[p] = ox;
+                wy[p] = oy;
+                wz[p] = oz;
             }
-            double x = px[p] + vx[p] * dt, y = py[p] + vy[p] * dt, z = pz[p] + vz[p] * dt;
-            const double v2 = vx[p] * vx[p] + vy[p] * vy[p] + vz[p] * vz[p];
+            double x = px[p] + ux * dt, y = py[p] + uy * dt, z = pz[p] + uz * dt;
+            const double v2 = ux * ux + uy * uy + uz * uz;
             max_v2 = std::max(max_v2, v2);
             if (!(v2 <= v_bound2) && bad < 0) bad = static_cast<long long>(p);
-            double vxp = vx[p];
-            box.wrap(x, y, z, vxp);
+            box.wrap(x, y, z, ux);
             px[p] = x;
             py[p] = y;
             pz[p] = z;
-            vx[p] = vxp;
+            vx[p] = ux;
+            vy[p] = uy;
+            vz[p] = uz;
             pos[p] = Packed4{{x, y, z, 0.0}};
-            vel[p] = Packed8{{vxp, vy[p], vz[p], wx[p], wy[p], wz[p], 0.0, 0.0}};
+            vel[p] = Packed8{{ux, uy, uz, ox, oy, oz, 0.0, 0.0}};
         }
-        sl.max_v2 = max_v2;
-        sl.bad_particle = bad;
+        Flags& fl = flags_[par][static_cast<std::size_t>(tid)];
+        fl.max_v2 = max_v2;
+        fl.bad_particle = bad;
+    }
 #pragma omp barrier
-        // Every thread takes the same decision from the same slots (no extra barrier unless a
-        // rebuild is due). The displacement bound since the last build is the sum over steps of
-        // the largest speed times dt: no per-particle displacement arrays, and it overestimates
-        // the largest displacement only a little because the fastest particles stay fast.
-        double v2 = 0.0;
-        bool stop = false;
-        for (const auto& t : slots_) {
-            v2 = std::max(v2, t.max_v2);
-            stop = stop || t.bad_particle >= 0;
-        }
-        if (!stop && nl_.needs_rebuild(moved_ + std::sqrt(v2) * dt, offset_moved_)) {
-#pragma omp single
-            sort_particles();
-            nl_.build_threaded(s_, box_, tid, nt);  // all threads take part
-#pragma omp single
-            {
-                nl_.set_history(sorted_history_);
-                rebuilt = true;
-            }
-        }
-        if (!stop) {
-            forces_impl<P, Collect>(tid, b, e, pairs);
-            // Second half-kick with F(t + dt).
-            for (std::size_t p = b; p < e; ++p) {
-                s.vx[p] += fx_[p] * hdm;
-                s.vy[p] += fy_[p] * hdm;
-                s.vz[p] += fz_[p] * hdm;
-                if constexpr (P::friction) {
-                    s.wx[p] += tx_[p] * hdi;
-                    s.wy[p] += ty_[p] * hdi;
-                    s.wz[p] += tz_[p] * hdi;
-                }
-            }
-        }
-    };
-    run_parallel(nt, body);
-    // Displacement bookkeeping of the list, outside the region (threads only read it inside).
+    // Every thread takes the same decisions from the same flags. The displacement bound since
+    // a build is the sum over steps of the largest speed times dt (no per-particle arrays; it
+    // overestimates the largest displacement only a little, the fastest particles stay fast).
     double v2 = 0.0;
-    bool bad = false;
-    for (const auto& t : slots_) {
-        v2 = std::max(v2, t.max_v2);
-        bad = bad || t.bad_particle >= 0;
+    bool stop = false;
+    for (const auto& f : flags_[par]) {
+        v2 = std::max(v2, f.max_v2);
+        stop = stop || f.bad_particle >= 0;
     }
-    if (rebuilt) {
-        moved_ = 0.0;
-        offset_moved_ = 0.0;
+    for (const auto& f : flags_[par ^ 1]) stop = stop || f.worst_overlap > 0.5 || f.gas_bad;
+    if (stop) return false;
+    const double move = std::sqrt(v2) * dt;
+    const double range = cp_.cutoff() + skin_in_;
+    if (nl_.needs_rebuild(L.moved + move + 0.5 * skin_in_, L.offset_moved)) {
+        // Outer list (renumbering the particles first), then every block of the contact list
+        // with the history carried over through the renumbering.
+#pragma omp single
+        sort_particles(par);
+        nl_.build_threaded(s_, L.box, tid, threads_);  // all threads take part
+        cl_.build_block<P::shear>(tid, nl_, pos_[par].data()->v, L.box, range, false);
+        cl_.set_history(tid, sorted_history_);
+        L.moved = L.offset_moved = L.moved_in = L.offset_moved_in = 0.0;
     } else {
-        moved_ += std::sqrt(v2) * dt;
-    }
-    for (const auto& t : slots_) bad = bad || t.worst_overlap > 0.5 || t.gas_bad;
-    if (bad) report_blow_up(step_);
-    if constexpr (Collect) {
-        virial_.fill(0.0);
-        potential_ = 0.0;
-        pairs_out_.clear();
-        for (auto& t : slots_) {
-            for (int k = 0; k < 9; ++k) virial_[k] += t.virial[k];
-            potential_ += t.potential;
-            pairs_out_.insert(pairs_out_.end(), t.pairs.begin(), t.pairs.end());
+        L.moved += move;
+        if (2.0 * (L.moved_in + move) + L.offset_moved_in > skin_in_) {
+            cl_.build_block<P::shear>(tid, nl_, pos_[par].data()->v, L.box, range, true);
+            L.moved_in = L.offset_moved_in = 0.0;
+        } else {
+            L.moved_in += move;
         }
     }
+    compute_forces<P, Collect, true>(tid, par, L.box, pairs);
+    return true;
 }
 
-template <class P, bool Collect>
-void Engine::forces_impl(int tid, std::size_t b, std::size_t e, bool pairs) {
+// Forces F(t + dt) on this thread's particles from the packed copies of step parity `parity`
+// (pairs from the contact list, gravity, gas), and with Kick the second half-kick. box: the
+// thread's own copy (box_ is written back only after the region).
+template <class P, bool Collect, bool Kick>
+void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pairs) {
     const std::size_t n = s_.size();
-    const int nt = threads_;
+    const std::size_t b = block_[static_cast<std::size_t>(tid)],
+                      e = block_[static_cast<std::size_t>(tid) + 1];
+    const int c0 = first_chunk(tid), c1 = first_chunk(tid + 1);
     ParticleState& s = s_;
-    ThreadSlot& sl = slots_[static_cast<std::size_t>(tid)];
-    sl.worst_overlap = 0.0;
-    sl.gas_bad = false;
-    if constexpr (Collect) {
-        sl.virial.fill(0.0);
-        sl.potential = 0.0;
-        sl.pairs.clear();
-    }
-    // This thread's packed force/torque buffer (summed over threads in a fixed order below).
-    Packed8* __restrict fb = tbuf_[static_cast<std::size_t>(tid)].data();
-    std::fill(fb, fb + n, Packed8{});
+    Flags& fl = flags_[parity][static_cast<std::size_t>(tid)];
+    const double dt = dt_, hdm = 0.5 * dt / kMass, hdi = 0.5 * dt / kInertia;
+    const double weight = kMass * gravity_;
+    bool gas_bad = false;
     const double* gvx = s.vx.data();
     if constexpr (P::gas) {
         if constexpr (P::shear) {
             // The gas shares the Lees-Edwards mean flow: drag acts on the peculiar velocity.
-            for (std::size_t p = b; p < e; ++p) pvx_[p] = s.vx[p] - box_.mean_flow_x(s.y[p]);
+            for (std::size_t p = b; p < e; ++p) pvx_[p] = s.vx[p] - box.mean_flow_x(s.y[p]);
             gvx = pvx_.data();
         }
-        gas_.deposit(b, e, tid, s.z.data(), gvx, s.vy.data(), s.vz.data());
+        for (int c = c0; c < c1; ++c)
+            gas_.deposit(chunk_[static_cast<std::size_t>(c)], chunk_[static_cast<std::size_t>(c) + 1], c,
+                         s.z.data(), gvx, s.vy.data(), s.vz.data());
 #pragma omp barrier
-        gas_.finish_grid(nt, tid);
-        if (!gas_.particle_pass(b, e, tid, gvx, s.vy.data(), s.vz.data())) sl.gas_bad = true;
+        gas_.finish_grid(chunks(), tid);
+        for (int c = c0; c < c1; ++c)
+            if (!gas_.particle_pass(chunk_[static_cast<std::size_t>(c)],
+                                    chunk_[static_cast<std::size_t>(c) + 1], c, tid, gvx,
+                                    s.vy.data(), s.vz.data()))
+                gas_bad = true;
     }
 
-    // Pair loop over this thread's rows (PotentialPair<ContactEvaluator<...>>).
+    // Pair loop over this thread's rows of the contact list (PotentialPair<ContactEvaluator>).
+    CollectSums* col = nullptr;
+    if constexpr (Collect) {
+        col = &collect_[static_cast<std::size_t>(tid)];
+        col->virial.fill(0.0);
+        col->potential = 0.0;
+        col->pairs.clear();
+    }
     const ContactEvaluator<P::friction, P::cohesion> eval{cp_, dt_};
-    const PeriodicBox box = box_;
     const double cut = cp_.cutoff(), cut2 = cut * cut;
     double worst_overlap = 0.0;
     std::uint32_t worst_i = 0, worst_j = 0;
-    const std::uint32_t* start = nl_.row_start();
-    const std::uint32_t* partner = nl_.partner();
-    double* hist = P::friction ? nl_.xi() : nullptr;
-    // Packed copies (x, y, z) and (v, w) written by the drift: one cache line per partner.
-    const Packed4* __restrict pos = pos_.data();
-    const Packed8* __restrict vel = vel_.data();
+    const std::uint32_t* start = cl_.start(tid);
+    const std::uint32_t* partner = cl_.partner(tid);
+    double* hist = P::friction ? cl_.xi(tid) : nullptr;
+    const Packed4* __restrict pos = pos_[parity].data();
+    const Packed8* __restrict vel = vel_[parity].data();
+    double* __restrict fxa = fx_.data();
+    double* __restrict fya = fy_.data();
+    double* __restrict fza = fz_.data();
+    double* __restrict txa = tx_.data();
+    double* __restrict tya = ty_.data();
+    double* __restrict tza = tz_.data();
     for (std::size_t i = b; i < e; ++i) {
         double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
         const double xi0 = pos[i].v[0], yi0 = pos[i].v[1], zi0 = pos[i].v[2];
-        for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+        const double* vi = vel[i].v;
+        for (std::uint32_t k = start[i - b]; k < start[i - b + 1]; ++k) {
             const std::uint32_t j = partner[k];
             double dx = xi0 - pos[j].v[0], dy = yi0 - pos[j].v[1], dz = zi0 - pos[j].v[2];
             const double jump = box.minimum_image<P::shear>(dx, dy, dz);
@@ -433,7 +490,6 @@ void Engine::forces_impl(int tid, std::size_t b, std::size_t e, bool pairs) {
                 }
                 continue;
             }
-            const double* vi = vel[i].v;
             const double* vj = vel[j].v;
             double wsx = 0, wsy = 0, wsz = 0;
             if constexpr (P::friction) {
@@ -447,89 +503,87 @@ void Engine::forces_impl(int tid, std::size_t b, std::size_t e, bool pairs) {
             fxi += r.fx;
             fyi += r.fy;
             fzi += r.fz;
-            double* fj = fb[j].v;
-            fj[0] -= r.fx;
-            fj[1] -= r.fy;
-            fj[2] -= r.fz;
             if constexpr (P::friction) {
-                // Equal spheres: the same torque on both partners.
                 txi += r.tx;
                 tyi += r.ty;
                 tzi += r.tz;
-                fj[3] += r.tx;
-                fj[4] += r.ty;
-                fj[5] += r.tz;
             }
             if (r.overlap > worst_overlap) {
                 worst_overlap = r.overlap;
-                worst_i = static_cast<std::uint32_t>(i);
-                worst_j = j;
+                worst_i = std::min(static_cast<std::uint32_t>(i), j);
+                worst_j = std::max(static_cast<std::uint32_t>(i), j);
             }
             if constexpr (Collect) {
-                const double l[3] = {dx, dy, dz}, f[3] = {r.fx, r.fy, r.fz};
-                for (int a = 0; a < 3; ++a)
-                    for (int c = 0; c < 3; ++c) sl.virial[3 * a + c] += l[a] * f[c];
-                if (r.overlap > 0.0) {
-                    sl.potential += 0.5 * cp_.k_n * r.overlap * r.overlap;
-                    if constexpr (P::friction) {
-                        const double* h = hist + 3 * k;
-                        sl.potential += 0.5 * cp_.k_t * (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+                // Each pair once (the row of its smaller index).
+                if (j > i) {
+                    const double l[3] = {dx, dy, dz}, f[3] = {r.fx, r.fy, r.fz};
+                    for (int a = 0; a < 3; ++a)
+                        for (int c = 0; c < 3; ++c) col->virial[3 * a + c] += l[a] * f[c];
+                    if (r.overlap > 0.0) {
+                        col->potential += 0.5 * cp_.k_n * r.overlap * r.overlap;
+                        if constexpr (P::friction) {
+                            const double* h = hist + 3 * k;
+                            col->potential +=
+                                0.5 * cp_.k_t * (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+                        }
                     }
-                }
-                if (pairs) {
-                    const auto iu = static_cast<std::uint32_t>(i);
-                    const double sg = iu < j ? 1.0 : -1.0;  // PairForce has i < j
-                    sl.pairs.push_back(PairForce{std::min(iu, j),
-                                                 std::max(iu, j),
-                                                 {sg * dx, sg * dy, sg * dz},
-                                                 {sg * r.fx, sg * r.fy, sg * r.fz},
-                                                 r.overlap > 0.0});
+                    if (pairs) {
+                        col->pairs.push_back(PairForce{static_cast<std::uint32_t>(i),
+                                                       j,
+                                                       {dx, dy, dz},
+                                                       {r.fx, r.fy, r.fz},
+                                                       r.overlap > 0.0});
+                    }
                 }
             }
         }
-        double* fi = fb[i].v;
-        fi[0] += fxi;
-        fi[1] += fyi;
-        fi[2] += fzi;
-        if constexpr (P::friction) {
-            fi[3] += txi;
-            fi[4] += tyi;
-            fi[5] += tzi;
+        fzi -= weight;
+        fxa[i] = fxi;
+        fya[i] = fyi;
+        fza[i] = fzi;
+        txa[i] = txi;
+        tya[i] = tyi;
+        tza[i] = tzi;
+        if constexpr (Kick && !P::gas) {
+            // Second half-kick with F(t + dt) (s_ velocities: the pair loop reads the copies).
+            s.vx[i] += fxi * hdm;
+            s.vy[i] += fyi * hdm;
+            s.vz[i] += fzi * hdm;
+            if constexpr (P::friction) {
+                s.wx[i] += txi * hdi;
+                s.wy[i] += tyi * hdi;
+                s.wz[i] += tzi * hdi;
+            }
         }
     }
-    sl.worst_overlap = worst_overlap;
-    sl.worst_i = worst_i;
-    sl.worst_j = worst_j;
+    fl.worst_overlap = worst_overlap;
+    fl.worst_i = worst_i;
+    fl.worst_j = worst_j;
+    fl.gas_bad = gas_bad;
+    if constexpr (P::gas) {
 #pragma omp barrier
-    if constexpr (P::gas) {
-        gas_.solve_superficial_velocity(nt, tid, static_cast<double>(n) * kMass * gravity_);
-    }
-    // Fixed-order reduction of the thread buffers: deterministic for a thread count.
-    for (std::size_t p = b; p < e; ++p) {
-        double f[6] = {0, 0, 0, 0, 0, 0};
-        for (int th = 0; th < nt; ++th) {
-            const double* src = tbuf_[static_cast<std::size_t>(th)][p].v;
-            for (int c = 0; c < 6; ++c) f[c] += src[c];
-        }
-        fx_[p] = f[0];
-        fy_[p] = f[1];
-        fz_[p] = f[2];
-        tx_[p] = f[3];
-        ty_[p] = f[4];
-        tz_[p] = f[5];
-    }
-    const double weight = kMass * gravity_;
-    for (std::size_t p = b; p < e; ++p) fz_[p] -= weight;
-    if constexpr (P::gas) {
+        gas_.solve_superficial_velocity(chunks(), tid, static_cast<double>(n) * kMass * gravity_);
         gas_.add_forces(b, e, tid, gvx, s.vy.data(), s.vz.data(), fx_.data(), fy_.data(),
                         fz_.data());
+        if constexpr (Kick) {
+            for (std::size_t p = b; p < e; ++p) {
+                s.vx[p] += fx_[p] * hdm;
+                s.vy[p] += fy_[p] * hdm;
+                s.vz[p] += fz_[p] * hdm;
+                if constexpr (P::friction) {
+                    s.wx[p] += tx_[p] * hdi;
+                    s.wy[p] += ty_[p] * hdi;
+                    s.wz[p] += tz_[p] * hdi;
+                }
+            }
+        }
     }
 }
 
 void Engine::report_blow_up(long long step) const {
     const std::string where = "DEM blow-up at step " + std::to_string(step) +
                               " (t = " + num(time()) + ", dt = " + num(dt_) + "): ";
-    for (const auto& t : slots_) {
+    for (const auto& t : flags_[step & 1]) {
         if (t.bad_particle >= 0) {
             const auto p = static_cast<std::size_t>(t.bad_particle);
             const double v =
@@ -546,7 +600,7 @@ void Engine::report_blow_up(long long step) const {
                            "gas.stokes for this dt)");
         }
     }
-    for (const auto& t : slots_) {
+    for (const auto& t : flags_[step & 1]) {
         if (t.worst_overlap > 0.5) {
             throw RunError(where + "particles " + std::to_string(t.worst_i) + " and " +
                            std::to_string(t.worst_j) + " overlap by " + num(t.worst_overlap) +
@@ -554,7 +608,7 @@ void Engine::report_blow_up(long long step) const {
                            "impact speeds, or dem.dt_factor too large");
         }
     }
-    for (const auto& t : slots_) {
+    for (const auto& t : flags_[step & 1]) {
         if (t.gas_bad) {
             throw RunError(where +
                            "the coarse-grained volume fraction reached 1 at a particle; "
@@ -609,7 +663,7 @@ Engine::Snapshot Engine::save() const {
     snap.tx = tx_;
     snap.ty = ty_;
     snap.tz = tz_;
-    snap.history = nl_.history_entries();
+    snap.history = cl_.history_entries();
     snap.offset = box_.offset;
     snap.u_sup = superficial_velocity_vector();
     snap.step = step_;
@@ -640,7 +694,7 @@ void Engine::restore(const Snapshot& snap) {
     // A list for the restored positions (no renumbering here: the next rebuild, and its sort,
     // happen at the same step as in the uninterrupted run because the bookkeeping is restored).
     rebuild_list();
-    nl_.set_history(snap.history);
+    for (int t = 0; t < cl_.blocks(); ++t) cl_.set_history(t, snap.history);
     moved_ = snap.moved;
     offset_moved_ = snap.offset_moved;
 }

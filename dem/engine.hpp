@@ -10,14 +10,19 @@
 // explicit; it is second order for conservative forces and first order in the dashpot term.
 //
 // Speed: the physics a scene enables (friction, cohesion, gas, shear) is a set of compile-time
-// flags; the matching specialisation of the step (pair loop over ContactEvaluator<...>) is
-// picked once from a table when the engine is built (HOOMD-blue's PotentialPair<Evaluator>
-// idea). Threads: one OpenMP region per step with a static partition of particles (rows of the
-// balanced half list, dem/neighbor_list.hpp) into contiguous blocks; each thread accumulates
-// pair forces in its own buffer and the buffers are summed in thread order. A half list with
-// per-thread buffers does each pair once (a full list would do it twice); the fixed partition
-// and fixed reduction order make runs deterministic for a given thread count (1 and 2 threads
-// agree to round-off, not bit for bit).
+// flags; the matching specialisation of the step loop (pair loop over ContactEvaluator<...>)
+// is picked once from a table when the engine is built (HOOMD-blue's PotentialPair<Evaluator>
+// idea). Pairs: a full outer Verlet list (cutoff + skin, rebuilt rarely, with a spatial
+// renumbering of the particles) is filtered every few steps into the contact list
+// (cutoff + inner skin, dem/contact_list.hpp) that the per-step loop runs over.
+//
+// Threads: one OpenMP region for all n steps of step(n) (not one per step), a static partition
+// of the particles into contiguous blocks. Each thread owns its rows of the contact list (each
+// pair is evaluated in both rows, so a thread writes only its own particles' forces: no
+// reduction), and the packed position/velocity copies the pair loop reads are double-buffered
+// by step parity, so a step needs one barrier without gas and three with it (the gas grid and
+// the U_s balance are global sums). Partial sums are kept per fixed chunk of particles and
+// summed in chunk order: the trajectory is bit-identical for any thread count.
 #pragma once
 
 #include <array>
@@ -27,6 +32,7 @@
 
 #include "core/scene.hpp"
 #include "dem/contact_law.hpp"
+#include "dem/contact_list.hpp"
 #include "dem/gas_coupling.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem/periodic_box.hpp"
@@ -66,6 +72,7 @@ class Engine {
     int threads() const { return threads_; }
     std::size_t size() const { return s_.size(); }
     const NeighborList& neighbors() const { return nl_; }
+    const ContactList& contacts() const { return cl_; }
     bool gas_enabled() const { return gas_on_; }
     const GasCoupling& gas() const { return gas_; }
 
@@ -86,8 +93,8 @@ class Engine {
     // first half-kick), history, offset, lagged U_s, step counter.
     struct Snapshot {
         ParticleState particles;
-        std::vector<double> fx, fy, fz, tx, ty, tz;
-        std::vector<NeighborList::HistoryEntry> history;
+        ParticleArray fx, fy, fz, tx, ty, tz;
+        std::vector<ContactList::HistoryEntry> history;
         double offset = 0.0;
         std::array<double, 3> u_sup{};
         long long step = 0;
@@ -97,23 +104,34 @@ class Engine {
     void restore(const Snapshot& snap);
 
   private:
+    // Each thread's copy of the step state (identical in every thread: the same arithmetic on
+    // the same shared values); thread 0 stores it back after the region.
+    struct Local {
+        PeriodicBox box;
+        long long step;
+        double moved, offset_moved;        // outer list, since its build
+        double moved_in, offset_moved_in;  // contact list, since its build
+    };
     void setup(const Scene& scene, std::size_t n);
     void initial_forces();
-    void rebuild_list();
-    void sort_particles();  // spatial renumbering (cell order), keeps the contact history
-    std::vector<NeighborList::HistoryEntry> sorted_history_;
+    void rebuild_list();  // outer and contact lists, serially
+    void sort_particles(int parity);  // spatial renumbering (cell order), keeps the history
+    void pack(int parity, std::size_t p);
     [[noreturn]] void report_blow_up(long long step) const;
 
-    template <class Physics, bool Collect>
-    void step_impl(bool pairs);
-    template <class Physics, bool Collect>
-    void forces_impl(int tid, std::size_t b, std::size_t e, bool pairs);
-
-    using StepFn = void (Engine::*)(bool);
-    StepFn step_plain_ = nullptr, step_collect_ = nullptr;
-    StepFn init_forces_ = nullptr;
     template <class Physics>
-    void initial_forces_impl(bool);
+    void run_steps(long long n, bool collect, bool pairs);
+    template <class Physics, bool Collect>
+    bool one_step(int tid, Local& L, bool pairs);
+    template <class Physics, bool Collect, bool Kick>
+    void compute_forces(int tid, int parity, const PeriodicBox& box, bool pairs);
+    template <class Physics>
+    void initial_forces_impl();
+
+    using RunFn = void (Engine::*)(long long, bool, bool);
+    using InitFn = void (Engine::*)();
+    RunFn run_ = nullptr;
+    InitFn init_forces_ = nullptr;
     template <class Physics>
     static void bind(Engine& e);
     friend struct StepTable;
@@ -121,10 +139,13 @@ class Engine {
     ContactParams cp_;
     PeriodicBox box_;
     ParticleState s_;
-    std::vector<double> fx_, fy_, fz_, tx_, ty_, tz_;
+    ParticleArray fx_, fy_, fz_, tx_, ty_, tz_;
     double moved_ = 0.0;         // bound on any particle's displacement since the list build
     double offset_moved_ = 0.0;  // Lees-Edwards offset change since then
+    double moved_in_ = 0.0, offset_moved_in_ = 0.0;  // the same for the contact list
     NeighborList nl_;
+    ContactList cl_;
+    std::vector<ContactList::HistoryEntry> sorted_history_;
     GasCoupling gas_;
     bool gas_on_ = true;
     double gravity_ = 1.0;
@@ -132,37 +153,47 @@ class Engine {
     double v_bound2_ = 0.0;  // blow-up: |v| dt > 0.1 d_p in one step
     long long step_ = 0;
     int threads_ = 1;
-    // Verlet skin: 0.05-0.08 measured fastest on the bench scene (0.15 is ~10 % slower).
-    double skin_ = 0.08;
+    // Outer Verlet skin and contact-list skin (d_p). The outer list is rebuilt when a pair may
+    // have come closer than cutoff + inner skin, the contact list when one may have crossed
+    // its inner skin. Measured on the bench scene (docs/performance.md).
+    double skin_ = 0.3;
+    double skin_in_ = 0.02;
 
-    // Per-thread scratch (index tid): packed force buffers, the
-    // largest squared displacement, the first bad particle, the largest overlap, collect sums.
+    // Fixed chunks of particles (a function of N only) for the partial sums, and the thread
+    // blocks (whole chunks). Chunks start on multiples of 16 particles: with the 64-byte aligned
+    // arrays (doubles and ints) no cache line holds two threads' particles.
+    std::vector<std::size_t> chunk_, block_;
+    int chunks() const { return static_cast<int>(chunk_.size()) - 1; }
+    int first_chunk(int tid) const;
+
     struct alignas(32) Packed4 {
         double v[4];
     };
     struct alignas(64) Packed8 {
         double v[8];
     };
-    std::vector<std::vector<Packed8>> tbuf_;  // per thread: (f, tau) of every particle
-    std::vector<Packed4> pos_;                // (x, y, z) copy for the pair loop
-    std::vector<Packed8> vel_;                // (v, w) copy (half-step values in a step)
-    void pack(std::size_t p) {
-        pos_[p] = Packed4{{s_.x[p], s_.y[p], s_.z[p], 0.0}};
-        vel_[p] = Packed8{{s_.vx[p], s_.vy[p], s_.vz[p], s_.wx[p], s_.wy[p], s_.wz[p], 0.0, 0.0}};
-    }
-    struct ThreadSlot {
+    // Packed (x, y, z) and (v, w) (half-step values in a step) for the pair loop, written by
+    // each particle's thread in the drift; two copies, by step parity.
+    std::vector<Packed4> pos_[2];
+    std::vector<Packed8> vel_[2];
+    // Per thread and step parity: what the drift and the force pass found (blow-up checks).
+    struct alignas(64) Flags {
         double max_v2 = 0.0;
         long long bad_particle = -1;
         double worst_overlap = 0.0;
         std::uint32_t worst_i = 0, worst_j = 0;
         bool gas_bad = false;
+    };
+    std::vector<Flags> flags_[2];
+    long long flag_step_[2] = {0, 0};  // the step each parity's flags belong to
+    // Per thread: collect sums of the last step.
+    struct alignas(64) CollectSums {
         std::array<double, 9> virial{};
         double potential = 0.0;
         std::vector<PairForce> pairs;
-        char pad[64];  // keeps two threads' slots off one cache line
     };
-    std::vector<ThreadSlot> slots_;
-    std::vector<double> pvx_;  // peculiar v_x for the gas with shear
+    std::vector<CollectSums> collect_;
+    ParticleArray pvx_;  // peculiar v_x for the gas with shear
     std::array<double, 9> virial_{};
     double potential_ = 0.0;
     std::vector<PairForce> pairs_out_;

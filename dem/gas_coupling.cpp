@@ -19,7 +19,8 @@ std::string num(double v) {
 }  // namespace
 
 void GasCoupling::configure(const Scene& scene, const PeriodicBox& box, std::size_t particles,
-                            int threads) {
+                            int threads, int slots) {
+    if (slots <= 0) slots = threads;
     const auto& g = scene.gas;
     const auto& d = scene.dem;
     if (!(g.stokes > 0.0))
@@ -59,11 +60,13 @@ void GasCoupling::configure(const Scene& scene, const PeriodicBox& box, std::siz
     }
     k0_.assign(particles, 0);
     w_.assign(particles * static_cast<std::size_t>(nw_), 0.0);
-    buf_.assign(static_cast<std::size_t>(threads) * 4 * k_, 0.0);
-    nodes_.assign(static_cast<std::size_t>(threads) * 4 * k_, 0.0);
-    u_thread_.assign(static_cast<std::size_t>(threads), {0.0, 0.0, 0.0});
+    // Per-slot and per-thread blocks padded to whole cache lines (no false sharing).
+    stride_ = (4 * static_cast<std::size_t>(k_) + 7) / 8 * 8;
+    buf_.assign(static_cast<std::size_t>(slots) * stride_, 0.0);
+    nodes_.assign(static_cast<std::size_t>(threads) * stride_, 0.0);
+    u_thread_.assign(static_cast<std::size_t>(threads), U{});
     for (auto* v : {&phi_p_, &ux_p_, &uy_p_, &uz_p_, &c_p_, &q_p_}) v->assign(particles, 0.0);
-    partial_.assign(static_cast<std::size_t>(threads) * 8, 0.0);
+    partial_.assign(static_cast<std::size_t>(slots) * 8, 0.0);
     if (tab_g_.empty()) build_table();
     // Start the lagged finite-Re drag from the homogeneous value.
     u_sup_ = {0.0, 0.0, gravity_ * closures::uniform_superficial_velocity(phi_avg_, stokes_)};
@@ -108,9 +111,9 @@ double GasCoupling::beta_over_phi(double phi, double slip) const {
     return closures::beta_wen_yu(phi, slip, stokes_, density_ratio_) / phi;
 }
 
-void GasCoupling::deposit(std::size_t b, std::size_t e, int tid, const double* z, const double* vx,
-                          const double* vy, const double* vz) {
-    double* buf = buf_.data() + static_cast<std::size_t>(tid) * 4 * k_;
+void GasCoupling::deposit(std::size_t b, std::size_t e, int slot, const double* z,
+                          const double* vx, const double* vy, const double* vz) {
+    double* buf = buf_.data() + static_cast<std::size_t>(slot) * stride_;
     std::fill(buf, buf + 4 * k_, 0.0);
     const std::size_t nw = static_cast<std::size_t>(nw_);
     for (std::size_t p = b; p < e; ++p) {
@@ -159,10 +162,10 @@ void GasCoupling::deposit(std::size_t b, std::size_t e, int tid, const double* z
     }
 }
 
-void GasCoupling::finish_grid(int threads, int tid) {
+void GasCoupling::finish_grid(int slots, int tid) {
     // Every thread forms the same node fields in its own copy (identical arithmetic, so the
     // copies are equal): this saves a barrier per step over one thread doing it for all.
-    double* phi_k = nodes_.data() + static_cast<std::size_t>(tid) * 4 * k_;
+    double* phi_k = nodes_.data() + static_cast<std::size_t>(tid) * stride_;
     double* ux_k = phi_k + k_;
     double* uy_k = phi_k + 2 * k_;
     double* uz_k = phi_k + 3 * k_;
@@ -171,8 +174,8 @@ void GasCoupling::finish_grid(int threads, int tid) {
     double num_sum = 0.0, den_sum = 0.0;
     for (int k = 0; k < k_; ++k) {
         double w = 0, wx = 0, wy = 0, wz = 0;
-        for (int t = 0; t < threads; ++t) {
-            const double* buf = buf_.data() + static_cast<std::size_t>(t) * 4 * k_;
+        for (int t = 0; t < slots; ++t) {
+            const double* buf = buf_.data() + static_cast<std::size_t>(t) * stride_;
             w += buf[4 * k];
             wx += buf[4 * k + 1];
             wy += buf[4 * k + 2];
@@ -196,13 +199,13 @@ void GasCoupling::finish_grid(int threads, int tid) {
     u_grid_ = den_sum > 0.0 ? (gravity_ * phi_avg_ * lz_ + h_ * num_sum) / (h_ * den_sum) : 0.0;
 }
 
-bool GasCoupling::particle_pass(std::size_t b, std::size_t e, int tid, const double* vx,
-                                const double* vy, const double* vz) {
+bool GasCoupling::particle_pass(std::size_t b, std::size_t e, int slot, int tid,
+                                const double* vx, const double* vy, const double* vz) {
     // Partial sums: Sum c (u - v) [3], Sum q u [3], Sum q.
     double s[7] = {0, 0, 0, 0, 0, 0, 0};
     bool ok = true;
     const std::size_t nw = static_cast<std::size_t>(nw_);
-    const double* phi_k = nodes_.data() + static_cast<std::size_t>(tid) * 4 * k_;
+    const double* phi_k = nodes_.data() + static_cast<std::size_t>(tid) * stride_;
     const double* ux_k = phi_k + k_;
     const double* uy_k = phi_k + 2 * k_;
     const double* uz_k = phi_k + 3 * k_;
@@ -244,17 +247,17 @@ bool GasCoupling::particle_pass(std::size_t b, std::size_t e, int tid, const dou
         s[5] += q * uz;
         s[6] += q;
     }
-    std::copy(s, s + 7, partial_.begin() + static_cast<std::ptrdiff_t>(8 * tid));
+    std::copy(s, s + 7, partial_.begin() + static_cast<std::ptrdiff_t>(8 * slot));
     return ok;
 }
 
-void GasCoupling::solve_superficial_velocity(int threads, int tid, double n_weight) {
+void GasCoupling::solve_superficial_velocity(int slots, int tid, double n_weight) {
     // Every thread sums the partials in the same order (equal results in every copy).
     double s[7] = {0, 0, 0, 0, 0, 0, 0};
-    for (int t = 0; t < threads; ++t)
+    for (int t = 0; t < slots; ++t)
         for (int m = 0; m < 7; ++m) s[m] += partial_[static_cast<std::size_t>(8 * t + m)];
     // Total gas force Sum c[(u - v) - (u - U)/(1-phi)^2] = target: (0, 0, N m g).
-    std::array<double, 3>& u = u_thread_[static_cast<std::size_t>(tid)];
+    std::array<double, 3>& u = u_thread_[static_cast<std::size_t>(tid)].u;
     u[0] = (-s[0] + s[3]) / s[6];
     u[1] = (-s[1] + s[4]) / s[6];
     u[2] = (n_weight - s[2] + s[5]) / s[6];
@@ -264,7 +267,7 @@ void GasCoupling::solve_superficial_velocity(int threads, int tid, double n_weig
 void GasCoupling::add_forces(std::size_t b, std::size_t e, int tid, const double* vx,
                              const double* vy, const double* vz, double* fx, double* fy,
                              double* fz) const {
-    const std::array<double, 3>& u = u_thread_[static_cast<std::size_t>(tid)];
+    const std::array<double, 3>& u = u_thread_[static_cast<std::size_t>(tid)].u;
     for (std::size_t p = b; p < e; ++p) {
         const double c = c_p_[p], q = q_p_[p];
         fx[p] += c * (ux_p_[p] - vx[p]) - q * (ux_p_[p] - u[0]);

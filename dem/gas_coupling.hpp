@@ -18,8 +18,9 @@
 // is computed alongside for the report (SPEC 2.3 explains why it is not used).
 //
 // The work is split into passes over particle ranges so the engine can run them inside its
-// OpenMP region; partial sums go to per-thread slots reduced in a fixed order (deterministic
-// for a given thread count).
+// OpenMP region. Partial sums go to slots (the engine uses one per fixed chunk of particles,
+// a layout that depends on N only) reduced in slot order, so the result does not depend on the
+// number of threads.
 #pragma once
 
 #include <array>
@@ -36,28 +37,30 @@ class GasCoupling {
   public:
     enum class Filter { Hat, Gaussian };
 
-    // Reads gas.*, dem.coupling_*; box for L_z and the area. threads: number of partial slots.
-    void configure(const Scene& scene, const PeriodicBox& box, std::size_t particles, int threads);
+    // Reads gas.*, dem.coupling_*; box for L_z and the area. threads: copies of the node
+    // fields; slots: partial-sum buffers (default one per thread).
+    void configure(const Scene& scene, const PeriodicBox& box, std::size_t particles, int threads,
+                   int slots = 0);
 
     bool finite_re() const { return drag_ == closures::DragKind::WenYu; }
     int nodes() const { return k_; }
     double spacing() const { return h_; }
     Filter filter() const { return filter_; }
 
-    // Pass 1 (per thread, particle range [b, e)): filter weights of each particle and its
-    // deposit into this thread's grid buffer. vx is the velocity used (peculiar with shear).
-    void deposit(std::size_t b, std::size_t e, int tid, const double* z, const double* vx,
+    // Pass 1 (particle range [b, e)): filter weights of each particle and its deposit into
+    // the grid buffer of `slot`. vx is the velocity used (peculiar with shear).
+    void deposit(std::size_t b, std::size_t e, int slot, const double* z, const double* vx,
                  const double* vy, const double* vz);
-    // Pass 2 (every thread, after a barrier): reduces the grid buffers in thread order into
-    // this thread's copy of phi_k and u_k; thread 0 also forms the grid form of U_s.
-    void finish_grid(int threads, int tid);
-    // Pass 3 (per thread): phi_p, u_s(z_p), c_p, q_p and the partial sums of the balance.
-    // Returns false if some phi_p >= 1 (the caller reports the blow-up).
-    bool particle_pass(std::size_t b, std::size_t e, int tid, const double* vx, const double* vy,
-                       const double* vz);
-    // Pass 4 (every thread, after a barrier): U_s from the discrete balance into this thread's
-    // copy (thread 0 publishes it). n_weight = N m g.
-    void solve_superficial_velocity(int threads, int tid, double n_weight);
+    // Pass 2 (every thread, after a barrier): reduces the grid buffers of slots 0..slots-1 in
+    // order into this thread's copy of phi_k and u_k; thread 0 also forms the grid form of U_s.
+    void finish_grid(int slots, int tid);
+    // Pass 3 (range [b, e), by thread tid): phi_p, u_s(z_p), c_p, q_p and the partial sums of
+    // the balance into `slot`. Returns false if some phi_p >= 1 (the caller reports it).
+    bool particle_pass(std::size_t b, std::size_t e, int slot, int tid, const double* vx,
+                       const double* vy, const double* vz);
+    // Pass 4 (every thread, after a barrier): U_s from the discrete balance (slots summed in
+    // order) into this thread's copy (thread 0 publishes it). n_weight = N m g.
+    void solve_superficial_velocity(int slots, int tid, double n_weight);
     // Pass 5 (per thread): adds the gas force to f.
     void add_forces(std::size_t b, std::size_t e, int tid, const double* vx, const double* vy,
                     const double* vz, double* fx, double* fy, double* fz) const;
@@ -84,8 +87,8 @@ class GasCoupling {
         w_.resize(n * static_cast<std::size_t>(nw_));
         for (auto* v : {&phi_p_, &ux_p_, &uy_p_, &uz_p_, &c_p_, &q_p_}) v->resize(n);
     }
-    double* grid_buffer(int tid) { return buf_.data() + static_cast<std::size_t>(tid) * 4 * k_; }
-    double* balance_sums(int tid) { return partial_.data() + static_cast<std::size_t>(8 * tid); }
+    double* grid_buffer(int slot) { return buf_.data() + static_cast<std::size_t>(slot) * stride_; }
+    double* balance_sums(int slot) { return partial_.data() + static_cast<std::size_t>(8 * slot); }
     static constexpr int kBalanceSums = 7;
 
   private:
@@ -102,13 +105,18 @@ class GasCoupling {
     int k_ = 12;                 // nodes
     double h_ = 1.5;             // node spacing
     int nw_ = 2;                 // filter nodes per particle
-    std::vector<int> k0_;        // first node of each particle's stencil
-    std::vector<double> w_;      // nw_ weights per particle (they sum to 1)
-    std::vector<double> buf_;    // per thread: 4 K (weight, weight * v)
-    std::vector<double> nodes_;  // per thread: phi_k, u_x,k, u_y,k, u_z,k (K each)
-    std::vector<std::array<double, 3>> u_thread_;  // per thread: U_s of this step
-    std::vector<double> phi_p_, ux_p_, uy_p_, uz_p_, c_p_, q_p_;
-    std::vector<double> partial_;  // per thread: 7 sums
+    // Cache-line aligned: threads write disjoint particle ranges that start on a line.
+    std::vector<int, CacheAligned<int>> k0_;  // first node of each particle's stencil
+    ParticleArray w_;                         // nw_ weights per particle (they sum to 1)
+    std::size_t stride_ = 48;                 // 4 K rounded up to whole cache lines
+    ParticleArray buf_;    // per slot: 4 K (weight, weight * v)
+    ParticleArray nodes_;  // per thread: phi_k, u_x,k, u_y,k, u_z,k (K each)
+    struct alignas(64) U {
+        std::array<double, 3> u{};
+    };
+    std::vector<U> u_thread_;  // per thread: U_s of this step
+    ParticleArray phi_p_, ux_p_, uy_p_, uz_p_, c_p_, q_p_;
+    ParticleArray partial_;  // per slot: 7 sums (8 with padding: one cache line)
     std::array<double, 3> u_sup_ = {0, 0, 0};
     double u_grid_ = 0.0;
 };

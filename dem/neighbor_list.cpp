@@ -20,9 +20,9 @@ double distance2(const ParticleState& s, const PeriodicBox& box, std::size_t a, 
 
 }  // namespace
 
-void NeighborList::configure(const PeriodicBox& box, double cutoff, double skin, bool history) {
+void NeighborList::configure(const PeriodicBox& box, double cutoff, double skin, bool full) {
     cutoff_ = cutoff;
-    history_ = history;
+    full_ = full;
     shear_ = box.shear_rate != 0.0;
     // Minimum image needs cutoff + skin < L/2 in every direction.
     const double half = 0.5 * std::min({box.lx, box.ly, box.lz});
@@ -31,7 +31,6 @@ void NeighborList::configure(const PeriodicBox& box, double cutoff, double skin,
     setup_cells(box);
     start_.clear();
     partner_.clear();
-    xi_.clear();
 }
 
 void NeighborList::setup_cells(const PeriodicBox& box) {
@@ -91,21 +90,6 @@ void NeighborList::bin_cells(const ParticleState& s) {
     }
 }
 
-void NeighborList::merge_history(std::size_t b, std::size_t e) {
-    // Carry the history over: old and new rows are both sorted, so merge them.
-    if (start_.size() != new_start_.size()) return;  // first build: no history yet
-    for (std::size_t i = b; i < e; ++i) {
-        std::uint32_t a = start_[i];
-        const std::uint32_t a_end = start_[i + 1];
-        for (std::uint32_t k = new_start_[i]; k < new_start_[i + 1] && a < a_end; ++k) {
-            while (a < a_end && partner_[a] < new_partner_[k]) ++a;
-            if (a < a_end && partner_[a] == new_partner_[k]) {
-                for (int d = 0; d < 3; ++d) new_xi_[3 * k + d] = xi_[3 * a + d];
-            }
-        }
-    }
-}
-
 void NeighborList::build(const ParticleState& s, const PeriodicBox& box) {
     const std::size_t n = s.size();
     bin_cells(s);
@@ -118,11 +102,6 @@ void NeighborList::build(const ParticleState& s, const PeriodicBox& box) {
         fill_rows<false>(s, box, 0, n, new_partner_);
     }
     new_start_[n] = static_cast<std::uint32_t>(new_partner_.size());
-    if (history_) {
-        new_xi_.assign(3 * new_partner_.size(), 0.0);
-        merge_history(0, n);
-        xi_.swap(new_xi_);
-    }
     start_.swap(new_start_);
     partner_.swap(new_partner_);
     ++builds_;
@@ -155,17 +134,13 @@ void NeighborList::build_threaded(const ParticleState& s, const PeriodicBox& box
             local_offset_[k + 1] = local_offset_[k] + local_[k].size();
         new_partner_.resize(local_offset_[T]);
         new_start_[n] = static_cast<std::uint32_t>(local_offset_[T]);
-        if (history_) new_xi_.assign(3 * local_offset_[T], 0.0);
     }
     const auto off = static_cast<std::uint32_t>(local_offset_[t]);
     std::copy(mine.begin(), mine.end(), new_partner_.begin() + off);
     for (std::size_t i = b; i < e; ++i) new_start_[i] += off;
 #pragma omp barrier
-    if (history_) merge_history(b, e);
-#pragma omp barrier
 #pragma omp single
     {
-        if (history_) xi_.swap(new_xi_);
         start_.swap(new_start_);
         partner_.swap(new_partner_);
         ++builds_;
@@ -191,7 +166,7 @@ void NeighborList::fill_rows(const ParticleState& s, const PeriodicBox& box, std
                  j = cell_next_[static_cast<std::size_t>(j)]) {
                 const auto ju = static_cast<std::uint32_t>(j);
                 // Balancing rule first: it rejects half the candidates without arithmetic.
-                if (ju == iu || row_of(iu, ju) != iu) continue;
+                if (ju == iu || (!full_ && row_of(iu, ju) != iu)) continue;
                 double dx = xi - x[ju], dy = yi - y[ju], dz = zi - z[ju];
                 box.minimum_image<Shear>(dx, dy, dz);
                 if (dx * dx + dy * dy + dz * dz < rl2) row.push_back(ju);
@@ -202,39 +177,13 @@ void NeighborList::fill_rows(const ParticleState& s, const PeriodicBox& box, std
     }
 }
 
-std::vector<NeighborList::HistoryEntry> NeighborList::history_entries() const {
-    std::vector<HistoryEntry> out;
-    if (!history_) return out;
-    for (std::size_t i = 0; i + 1 < start_.size(); ++i)
-        for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
-            const double* x = &xi_[3 * k];
-            if (x[0] == 0.0 && x[1] == 0.0 && x[2] == 0.0) continue;
-            const auto iu = static_cast<std::uint32_t>(i);
-            out.push_back(
-                {std::min(iu, partner_[k]), std::max(iu, partner_[k]), {x[0], x[1], x[2]}});
-        }
-    return out;
-}
-
-void NeighborList::set_history(const std::vector<HistoryEntry>& h) {
-    if (!history_) return;
-    for (const auto& e : h) {
-        const std::uint32_t r = row_of(e.a, e.b), other = r == e.a ? e.b : e.a;
-        const auto* first = partner_.data() + start_[r];
-        const auto* last = partner_.data() + start_[r + 1];
-        const auto* it = std::lower_bound(first, last, other);
-        if (it == last || *it != other) continue;  // cannot happen for a touching pair
-        const auto k = static_cast<std::size_t>(it - partner_.data());
-        for (int d = 0; d < 3; ++d) xi_[3 * k + d] = e.xi[d];
-    }
-}
-
 std::vector<std::pair<std::uint32_t, std::uint32_t>> NeighborList::pairs_within(
     const ParticleState& s, const PeriodicBox& box, double r) const {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
     for (std::size_t i = 0; i + 1 < start_.size(); ++i)
         for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
             const std::uint32_t j = partner_[k];
+            if (full_ && j < i) continue;  // the pair's other row
             if (distance2(s, box, i, j) < r * r) {
                 const auto iu = static_cast<std::uint32_t>(i);
                 out.emplace_back(std::min(iu, j), std::max(iu, j));

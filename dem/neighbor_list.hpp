@@ -1,17 +1,12 @@
-// Cell list + Verlet list with a skin (SPEC 2.4), holding the tangential contact history.
+// Cell list + Verlet list with a skin (SPEC 2.4), in CSR form with rows sorted by partner.
 //
-// The list is a "balanced half list" in CSR form: each pair {a, b} within cutoff + skin is
-// stored once, in row min(a, b) when a + b is even and in row max(a, b) when it is odd, so rows
-// have equal expected length whatever the particle numbering (a plain i < j half list puts
-// most pairs in the first rows and unbalances a static thread partition). Rows are sorted by
-// the partner index. The force loop (dem/pair_kernel.hpp) therefore visits the interacting
-// pairs in an order that does not depend on when the list was last rebuilt: only pairs inside
-// the interaction cut-off contribute, so results are independent of the rebuild history,
-// which makes a restart bit-exact.
-//
-// The tangential history xi of a pair lives next to its entry and is carried over to the new
-// list on every rebuild (the pair keeps its row), so it survives rebuilds; it is zeroed by the
-// contact law when the contact opens.
+// Two layouts:
+// - full (the engine's outer list): each pair {a, b} within cutoff + skin is in row a and in
+//   row b. The engine filters its rows into the contact list (dem/contact_list.hpp), whose rows
+//   are then sorted too and owned by one thread each.
+// - balanced half (the default; the initial-state relaxation): each pair once, in row
+//   min(a, b) when a + b is even and in row max(a, b) when it is odd, so rows have equal
+//   expected length whatever the particle numbering.
 #pragma once
 
 #include <array>
@@ -27,11 +22,11 @@ namespace bedwave::dem {
 class NeighborList {
   public:
     // cutoff: interaction range between centres; skin: extra range so the list stays valid
-    // until some particle moved skin/2. history: keep 3 doubles of xi per entry. The skin is
-    // reduced if the box is too small for cutoff + skin < L/2 (minimum image).
-    void configure(const PeriodicBox& box, double cutoff, double skin, bool history);
+    // until some particle moved skin/2. full: both rows of a pair (else the balanced half
+    // list). The skin is reduced if the box is too small for cutoff + skin < L/2.
+    void configure(const PeriodicBox& box, double cutoff, double skin, bool full = false);
 
-    // Rebuilds from scratch, carrying the history of pairs present in the old list.
+    // Rebuilds from scratch.
     void build(const ParticleState& s, const PeriodicBox& box);
     // The same inside an OpenMP region: every thread of the team calls it with its id and the
     // team size (rows split in blocks); the result equals build() bit for bit.
@@ -48,33 +43,16 @@ class NeighborList {
     double cutoff() const { return cutoff_; }
     double skin() const { return skin_; }
     long long builds() const { return builds_; }
-    bool has_history() const { return history_; }
+    bool full() const { return full_; }
 
     const std::uint32_t* row_start() const { return start_.data(); }
     const std::uint32_t* partner() const { return partner_.data(); }
-    double* xi() { return xi_.data(); }
-    const double* xi() const { return xi_.data(); }
 
     // Index of the cell holding a position (cells ordered z-major, then y, then x).
     int cell_index(double x, double y, double z) const {
         const auto c = cell_of(x, y, z);
         return (c[2] * nc_[1] + c[1]) * nc_[0] + c[0];
     }
-    // Drops the list (and its history) after the particles were renumbered.
-    void forget() {
-        start_.clear();
-        partner_.clear();
-        xi_.clear();
-    }
-
-    // Pairs (a < b) with a non-zero history, and their xi: for checkpoints.
-    struct HistoryEntry {
-        std::uint32_t a, b;
-        std::array<double, 3> xi;
-    };
-    std::vector<HistoryEntry> history_entries() const;
-    // Sets the history of listed pairs (the list must contain them: call after build()).
-    void set_history(const std::vector<HistoryEntry>& h);
 
     // Every pair (a < b) of the list whose minimum-image distance is below r (for tests).
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_within(const ParticleState& s,
@@ -91,13 +69,12 @@ class NeighborList {
     void setup_cells(const PeriodicBox& box);
     std::array<int, 3> cell_of(double x, double y, double z) const;
     void bin_cells(const ParticleState& s);
-    void merge_history(std::size_t b, std::size_t e);
     template <bool Shear>
     void fill_rows(const ParticleState& s, const PeriodicBox& box, std::size_t b, std::size_t e,
                    std::vector<std::uint32_t>& partner);
 
     double cutoff_ = 1.0, skin_ = 0.15;
-    bool history_ = false;
+    bool full_ = false;
     bool shear_ = false;
     std::array<int, 3> nc_ = {1, 1, 1};
     std::array<double, 3> cell_len_ = {1, 1, 1};
@@ -105,11 +82,9 @@ class NeighborList {
     std::vector<int> cell_head_, cell_next_, cell_id_;
     // Scratch of a build: the new arrays, and per-thread rows of build_threaded().
     std::vector<std::uint32_t> new_start_, new_partner_;
-    std::vector<double> new_xi_;
     std::vector<std::vector<std::uint32_t>> local_;
     std::vector<std::size_t> local_offset_;
     std::vector<std::uint32_t> start_, partner_;
-    std::vector<double> xi_;
     long long builds_ = 0;
 };
 

@@ -5,15 +5,39 @@
 
 #include <array>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 namespace bedwave::dem {
 
+// Allocator on 64-byte (cache-line) boundaries: the engine's threads own contiguous blocks of
+// particles that start on a line, so no two threads ever write to one cache line (on the
+// project's 2-core VM a line moving between cores costs ~230 ns: false sharing at the block
+// boundaries of 20 arrays cost more than the second core saved).
+template <class T>
+struct CacheAligned {
+    using value_type = T;
+    static constexpr std::size_t kAlign = 64;
+    CacheAligned() = default;
+    template <class U>
+    constexpr CacheAligned(const CacheAligned<U>&) noexcept {}
+    T* allocate(std::size_t n) {
+        return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{kAlign}));
+    }
+    void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, std::align_val_t{kAlign}); }
+    template <class U>
+    bool operator==(const CacheAligned<U>&) const noexcept {
+        return true;
+    }
+};
+// Per-particle arrays of the engine and the state it publishes.
+using ParticleArray = std::vector<double, CacheAligned<double>>;
+
 struct ParticleState {
     // Positions wrapped into [0, L) in every direction, velocities, angular velocities.
-    std::vector<double> x, y, z;
-    std::vector<double> vx, vy, vz;
-    std::vector<double> wx, wy, wz;
+    ParticleArray x, y, z;
+    ParticleArray vx, vy, vz;
+    ParticleArray wx, wy, wz;
     // Permanent label of each particle: the engine reorders particles in space (for cache
     // locality and thread locality) at neighbour-list rebuilds, so index k is not the same
     // particle over time; id[k] is. Filled 0..n-1 by resize().

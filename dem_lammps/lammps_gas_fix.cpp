@@ -54,7 +54,7 @@ void LammpsGasFix::apply(int nlocal, double** x, double** f_ext) {
     gas_.deposit(0, n, 0, z_.data(), vx_.data(), vy_.data(), vz_.data());
     MPI_Allreduce(MPI_IN_PLACE, gas_.grid_buffer(0), 4 * gas_.nodes(), MPI_DOUBLE, MPI_SUM, comm_);
     gas_.finish_grid(1, 0);
-    const bool ok = gas_.particle_pass(0, n, 0, vx_.data(), vy_.data(), vz_.data());
+    const bool ok = gas_.particle_pass(0, n, 0, 0, vx_.data(), vy_.data(), vz_.data());
     // The 7 balance sums and the phi >= 1 flag in one reduction.
     double sums[GasCoupling::kBalanceSums + 1];
     std::copy(gas_.balance_sums(0), gas_.balance_sums(0) + GasCoupling::kBalanceSums, sums);

@@ -1,5 +1,4 @@
-// Invariances of the engine and the driver: deterministic per thread count, 1 vs 2 threads
-// equal to round-off, restart (engine snapshot and run_dem checkpoint after SIGINT) bit-equal
+// Invariances of the engine and the driver: 1, 2 and 3 threads bit-identical, restart (engine snapshot and run_dem checkpoint after SIGINT) bit-equal
 // to a continuous run, and blow-up detection that names the step, particle and cause.
 #include <gtest/gtest.h>
 
@@ -31,14 +30,14 @@ Scene full_scene(int threads, bool large = false) {
 }
 
 // Particle arrays reordered by id (the engine renumbers particles in space at list rebuilds).
-std::vector<double> by_id(const ParticleState& s, const std::vector<double>& v) {
+std::vector<double> by_id(const ParticleState& s, const ParticleArray& v) {
     std::vector<double> out(v.size());
     for (std::size_t k = 0; k < v.size(); ++k) out[s.id[k]] = v[k];
     return out;
 }
 
 double max_abs_diff(const ParticleState& a, const ParticleState& b,
-                    std::vector<double> ParticleState::*field) {
+                    ParticleArray ParticleState::*field) {
     const auto va = by_id(a, a.*field), vb = by_id(b, b.*field);
     double m = 0.0;
     for (std::size_t i = 0; i < va.size(); ++i) m = std::max(m, std::fabs(va[i] - vb[i]));
@@ -50,18 +49,22 @@ bool bit_equal(const ParticleState& a, const ParticleState& b) {
            a.vz == b.vz && a.wx == b.wx && a.wy == b.wy && a.wz == b.wz;
 }
 
-TEST(DemInvariance, TwoThreadsDeterministicAndEqualToOneThreadToRoundOff) {
+TEST(DemInvariance, OneTwoAndThreeThreadsGiveBitIdenticalTrajectories) {
+    // Forces are summed per particle over its own row of the contact list and the gas sums per
+    // fixed chunk of particles, so the thread count does not change a single bit.
     for (bool large : {false, true}) {
         Engine one(full_scene(1, large), 0), two_a(full_scene(2, large), 0),
-            two_b(full_scene(2, large), 0);
+            two_b(full_scene(2, large), 0), three(full_scene(3, large), 0);
         ASSERT_TRUE(bit_equal(one.state(), two_a.state()));  // same initial state
-        for (auto* e : {&one, &two_a, &two_b}) e->step(500);
+        for (auto* e : {&one, &two_a, &two_b, &three}) e->step(500);
+        EXPECT_EQ(two_a.threads(), 2);
+        EXPECT_EQ(three.threads(), 3);
         EXPECT_TRUE(bit_equal(two_a.state(), two_b.state()));
-        // Different summation order only: differences at round-off, amplified a little by the
-        // chaotic dynamics over 500 steps.
-        EXPECT_LT(max_abs_diff(one.state(), two_a.state(), &ParticleState::x), 1e-9);
-        EXPECT_LT(max_abs_diff(one.state(), two_a.state(), &ParticleState::vz), 1e-7);
-        EXPECT_NEAR(one.superficial_velocity(), two_a.superficial_velocity(), 1e-9);
+        EXPECT_TRUE(bit_equal(one.state(), two_a.state())) << "large " << large;
+        EXPECT_TRUE(bit_equal(one.state(), three.state())) << "large " << large;
+        EXPECT_EQ(one.superficial_velocity(), two_a.superficial_velocity());
+        EXPECT_EQ(one.superficial_velocity(), three.superficial_velocity());
+        EXPECT_EQ(max_abs_diff(one.state(), two_a.state(), &ParticleState::vz), 0.0);
     }
 }
 
@@ -70,7 +73,7 @@ TEST(DemInvariance, EngineRestartIsBitExact) {
         // Large: the restart must also reproduce the spatial renumbering at later rebuilds.
         Scene scene = full_scene(threads, true);
         scene.box.shear_rate = 0.3;
-        scene.dem.initial_temperature = 3.0;  // several rebuilds (and renumberings) in the run
+        scene.dem.initial_temperature = 20.0;  // several rebuilds (and renumberings) in the run
         Engine cont(scene, 0), first(scene, 0);
         cont.step(800);
         first.step(300);
@@ -229,7 +232,7 @@ TEST(DemInvariance, OverlapBlowUpNamesThePair) {
         FAIL() << "no blow-up detected";
     } catch (const RunError& e) {
         const std::string m = e.what();
-        EXPECT_NE(m.find("particles 1 and 0 overlap"), std::string::npos) << m;
+        EXPECT_NE(m.find("particles 0 and 1 overlap"), std::string::npos) << m;
         EXPECT_NE(m.find("particles.stiffness"), std::string::npos) << m;
     }
 }

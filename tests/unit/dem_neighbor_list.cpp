@@ -1,10 +1,12 @@
 // The cell + Verlet list equals a brute-force search (random, dense, periodic, sheared), keeps
 // every interacting pair while particles move within the skin, and carries the contact history
-// through rebuilds.
+// through rebuilds and the spatial renumbering of the particles.
 #include <gtest/gtest.h>
 
 #include <omp.h>
 
+#include <cmath>
+#include <map>
 #include <random>
 
 #include "dem/initial_state.hpp"
@@ -30,16 +32,18 @@ ParticleState random_positions(std::size_t n, const PeriodicBox& box, unsigned s
 void expect_equal_to_brute_force(const PeriodicBox& box, std::size_t n, double cutoff,
                                  double skin) {
     const ParticleState s = random_positions(n, box, 7);
-    NeighborList nl;
-    nl.configure(box, cutoff, skin, true);
-    nl.build(s, box);
-    const double r = cutoff + nl.skin();
-    const auto brute = brute_force_pairs(s, box, r);
-    const auto listed = nl.pairs_within(s, box, r);
-    ASSERT_FALSE(brute.empty());
-    EXPECT_EQ(listed, brute);
-    // Each pair exactly once: the list holds no pair beyond r either.
-    EXPECT_EQ(nl.entries(), brute.size());
+    for (bool full : {false, true}) {
+        NeighborList nl;
+        nl.configure(box, cutoff, skin, full);
+        nl.build(s, box);
+        const double r = cutoff + nl.skin();
+        const auto brute = brute_force_pairs(s, box, r);
+        const auto listed = nl.pairs_within(s, box, r);
+        ASSERT_FALSE(brute.empty());
+        EXPECT_EQ(listed, brute) << "full " << full;
+        // Each pair exactly once (twice in the full layout): no pair beyond r either.
+        EXPECT_EQ(nl.entries(), (full ? 2 : 1) * brute.size()) << "full " << full;
+    }
 }
 
 TEST(DemNeighborList, EqualsBruteForceDilutePeriodic) {
@@ -66,17 +70,19 @@ TEST(DemNeighborList, EqualsBruteForceLeesEdwards) {
 TEST(DemNeighborList, ThreadedBuildEqualsSerialBuild) {
     const PeriodicBox box{7.0, 7.5, 8.0, 0.2, 1.3};
     const ParticleState s = random_positions(400, box, 5);
-    NeighborList serial, threaded;
-    serial.configure(box, 1.0, 0.15, true);
-    threaded.configure(box, 1.0, 0.15, true);
-    serial.build(s, box);
+    for (bool full : {false, true}) {
+        NeighborList serial, threaded;
+        serial.configure(box, 1.0, 0.15, full);
+        threaded.configure(box, 1.0, 0.15, full);
+        serial.build(s, box);
 #pragma omp parallel num_threads(2)
-    threaded.build_threaded(s, box, omp_get_thread_num(), omp_get_num_threads());
-    ASSERT_EQ(serial.entries(), threaded.entries());
-    for (std::size_t i = 0; i <= s.size(); ++i)
-        ASSERT_EQ(serial.row_start()[i], threaded.row_start()[i]);
-    for (std::size_t k = 0; k < serial.entries(); ++k)
-        ASSERT_EQ(serial.partner()[k], threaded.partner()[k]);
+        threaded.build_threaded(s, box, omp_get_thread_num(), omp_get_num_threads());
+        ASSERT_EQ(serial.entries(), threaded.entries());
+        for (std::size_t i = 0; i <= s.size(); ++i)
+            ASSERT_EQ(serial.row_start()[i], threaded.row_start()[i]);
+        for (std::size_t k = 0; k < serial.entries(); ++k)
+            ASSERT_EQ(serial.partner()[k], threaded.partner()[k]);
+    }
 }
 
 TEST(DemNeighborList, RowsAreBalanced) {
@@ -105,7 +111,7 @@ TEST(DemNeighborList, StaysCompleteWhileParticlesMoveAndKeepsHistory) {
     const auto brute = brute_force_pairs(s, eng.box(), 1.0);
     const auto listed = eng.neighbors().pairs_within(s, eng.box(), 1.0);
     EXPECT_EQ(listed, brute);
-    const auto hist = eng.neighbors().history_entries();
+    const auto hist = eng.contacts().history_entries();
     // Touching pairs that slid at least one step have history; the stored ones all touch.
     std::size_t touching_with_history = 0;
     for (const auto& h : hist) {
@@ -113,6 +119,73 @@ TEST(DemNeighborList, StaysCompleteWhileParticlesMoveAndKeepsHistory) {
         ++touching_with_history;
     }
     EXPECT_GT(touching_with_history, brute.size() / 2);
+}
+
+// Tangential history by permanent ids, seen from the particle with the smaller id.
+std::map<std::pair<std::uint32_t, std::uint32_t>, std::array<double, 3>> history_by_id(
+    const Engine& eng) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::array<double, 3>> out;
+    const auto& id = eng.state().id;
+    for (const auto& h : eng.contacts().history_entries()) {
+        const std::uint32_t row = NeighborList::row_of(h.a, h.b), other = row == h.a ? h.b : h.a;
+        const double sign = id[row] < id[other] ? 1.0 : -1.0;
+        out[{std::min(id[h.a], id[h.b]), std::max(id[h.a], id[h.b])}] = {
+            sign * h.xi[0], sign * h.xi[1], sign * h.xi[2]};
+    }
+    return out;
+}
+
+TEST(DemNeighborList, HistoryIsContinuousThroughRebuildsAndRenumberings) {
+    // A dense sheared packing above the renumbering size, stepped one step at a time through
+    // several outer rebuilds (each renumbers the particles in space). In one step the spring xi
+    // of a pair in contact grows by at most |v_t| dt, turns with the contact and may be scaled
+    // down by the Coulomb cap, but never reverses: for springs much longer than |v_t| dt, xi
+    // after and before the step point the same way. A sign-flipped history (a renumbering that
+    // put xi into the other particle's row without negating it) points the opposite way, a
+    // lost one is absent or zero.
+    // A dense sheared packing (Lees-Edwards): lasting contacts, and rebuilds from the shear.
+    Scene scene = test::dry_scene(8.5, 0.7, 0.5, 2e4);
+    scene.box.phi_avg = 0.6;
+    scene.box.shear_rate = 1.0;
+    scene.dem.initial_temperature = 0.1;
+    Engine eng(scene, 0);
+    ASSERT_GE(eng.size(), 512u);
+    eng.step(500);
+    auto before = history_by_id(eng);
+    const long long builds0 = eng.neighbors().builds();
+    std::size_t compared = 0;
+    for (int k = 0; k < 30000 && eng.neighbors().builds() < builds0 + 4; ++k) {
+        const auto& st = eng.state();
+        std::vector<std::size_t> index(st.size());
+        for (std::size_t p = 0; p < st.size(); ++p) index[st.id[p]] = p;
+        // A bound on |v_t| dt of the pair in the coming step (twice the relative speed of the
+        // contact point now).
+        auto step_bound = [&](std::uint32_t a, std::uint32_t b) {
+            const std::size_t i = index[a], j = index[b];
+            const double rel = std::hypot(st.vx[i] - st.vx[j], st.vy[i] - st.vy[j],
+                                          st.vz[i] - st.vz[j]) +
+                               0.5 * (std::hypot(st.wx[i], st.wy[i], st.wz[i]) +
+                                      std::hypot(st.wx[j], st.wy[j], st.wz[j]));
+            return 2.0 * rel * eng.dt();
+        };
+        std::map<std::pair<std::uint32_t, std::uint32_t>, double> bound;
+        for (const auto& [pair, xb] : before) bound[pair] = step_bound(pair.first, pair.second);
+        eng.step(1);
+        auto after = history_by_id(eng);
+        for (const auto& [pair, xb] : before) {
+            const double nb = std::hypot(xb[0], xb[1], xb[2]);
+            if (nb < bound[pair]) continue;  // the step may move xi by up to nb / 2
+            const auto it = after.find(pair);
+            if (it == after.end()) continue;  // the contact opened (or slid to zero)
+            const auto& xa = it->second;
+            ASSERT_GT(xa[0] * xb[0] + xa[1] * xb[1] + xa[2] * xb[2], 0.0)
+                << "step " << eng.steps_done() << " pair " << pair.first << "-" << pair.second;
+            ++compared;
+        }
+        before = std::move(after);
+    }
+    EXPECT_GE(eng.neighbors().builds(), builds0 + 4);  // through four renumberings
+    EXPECT_GT(compared, 20000u);
 }
 
 }  // namespace
