@@ -14,7 +14,7 @@ void ContactList::configure(const std::vector<std::size_t>& bounds, bool history
 }
 
 template <bool Shear>
-void ContactList::build_block(int t, const NeighborList& outer, const double* xyz,
+void ContactList::build_block(int t, const NeighborList& outer, Positions pos,
                               const PeriodicBox& box, double range, bool carry) {
     Block& bl = blocks_[static_cast<std::size_t>(t)];
     const std::size_t b = row_begin(t), e = row_end(t);
@@ -25,13 +25,13 @@ void ContactList::build_block(int t, const NeighborList& outer, const double* xy
     bl.new_partner.clear();
     for (std::size_t i = b; i < e; ++i) {
         bl.new_start[i - b] = static_cast<std::uint32_t>(bl.new_partner.size());
-        const double* pi = xyz + 4 * i;
+        const std::size_t si = i * pos.stride;
+        const double xi = pos.x[si], yi = pos.y[si], zi = pos.z[si];
         for (std::uint32_t k = ostart[i]; k < ostart[i + 1]; ++k) {
-            const std::uint32_t j = opartner[k];
-            const double* pj = xyz + 4 * static_cast<std::size_t>(j);
-            double dx = pi[0] - pj[0], dy = pi[1] - pj[1], dz = pi[2] - pj[2];
+            const std::size_t sj = opartner[k] * pos.stride;
+            double dx = xi - pos.x[sj], dy = yi - pos.y[sj], dz = zi - pos.z[sj];
             box.minimum_image<Shear>(dx, dy, dz);
-            if (dx * dx + dy * dy + dz * dz < r2max) bl.new_partner.push_back(j);
+            if (dx * dx + dy * dy + dz * dz < r2max) bl.new_partner.push_back(opartner[k]);
         }
     }
     bl.new_start[e - b] = static_cast<std::uint32_t>(bl.new_partner.size());
@@ -54,12 +54,16 @@ void ContactList::build_block(int t, const NeighborList& outer, const double* xy
     }
     bl.start.swap(bl.new_start);
     bl.partner.swap(bl.new_partner);
+    bl.row.resize(bl.partner.size());
+    for (std::size_t r = 0; r < e - b; ++r)
+        for (std::uint32_t k = bl.start[r]; k < bl.start[r + 1]; ++k)
+            bl.row[k] = static_cast<std::uint32_t>(b + r);
     if (t == 0) ++builds_;
 }
 
-template void ContactList::build_block<true>(int, const NeighborList&, const double*,
+template void ContactList::build_block<true>(int, const NeighborList&, Positions,
                                              const PeriodicBox&, double, bool);
-template void ContactList::build_block<false>(int, const NeighborList&, const double*,
+template void ContactList::build_block<false>(int, const NeighborList&, Positions,
                                               const PeriodicBox&, double, bool);
 
 std::size_t ContactList::entries() const {

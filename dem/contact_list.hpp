@@ -3,7 +3,7 @@
 //
 // At dt = 0.01 t_c a particle moves ~1e-4 d_p per step, so the outer list (skin ~0.1-0.3 d_p)
 // holds ten times more pairs than ever touch before the next rebuild: filtering it every few
-// steps into this short list (inner skin 0.02 d_p) takes the distance tests of the far pairs
+// steps into this short list (inner skin 0.005 d_p) takes the distance tests of the far pairs
 // out of the per-step loop (the two-level list of DEM codes with small time steps).
 //
 // Layout: full rows (pair {a, b} in row a and in row b, rows sorted by partner) in CSR form,
@@ -39,17 +39,22 @@ class ContactList {
     // n particles in blocks of rows [bounds[t], bounds[t+1]); history: keep 3 doubles of xi.
     void configure(const std::vector<std::size_t>& bounds, bool history);
 
+    // Positions x[p * stride], y[p * stride], z[p * stride] (separate arrays or packed).
+    struct Positions {
+        const double *x, *y, *z;
+        std::size_t stride;
+    };
     // Rebuilds block t from the outer list: partners j of rows in the block with
-    // |r_i - r_j| < range (minimum image). xyz: positions with stride 4. carry: keep the history
-    // of pairs in both lists (false after a renumbering: then set_history follows).
+    // |r_i - r_j| < range (minimum image). carry: keep the history of pairs in both lists
+    // (false after a renumbering: then set_history follows).
     template <bool Shear>
-    void build_block(int t, const NeighborList& outer, const double* xyz, const PeriodicBox& box,
+    void build_block(int t, const NeighborList& outer, Positions pos, const PeriodicBox& box,
                      double range, bool carry);
     // The same for every block (outside threads).
     template <bool Shear>
-    void build_all(const NeighborList& outer, const double* xyz, const PeriodicBox& box,
+    void build_all(const NeighborList& outer, Positions pos, const PeriodicBox& box,
                    double range, bool carry) {
-        for (int t = 0; t < blocks(); ++t) build_block<Shear>(t, outer, xyz, box, range, carry);
+        for (int t = 0; t < blocks(); ++t) build_block<Shear>(t, outer, pos, box, range, carry);
     }
 
     int blocks() const { return static_cast<int>(blocks_.size()); }
@@ -61,6 +66,10 @@ class ContactList {
     const std::uint32_t* partner(int t) const {
         return blocks_[static_cast<std::size_t>(t)].partner.data();
     }
+    // The row (particle) of each entry of block t, and the number of entries: the force loop
+    // runs over entries, not rows (rows hold ~1 entry: a loop per row mispredicts its exit).
+    const std::uint32_t* row(int t) const { return blocks_[static_cast<std::size_t>(t)].row.data(); }
+    std::size_t entries(int t) const { return blocks_[static_cast<std::size_t>(t)].partner.size(); }
     double* xi(int t) { return blocks_[static_cast<std::size_t>(t)].xi.data(); }
     std::size_t entries() const;
     long long builds() const { return builds_; }
@@ -72,7 +81,7 @@ class ContactList {
 
   private:
     struct Block {
-        std::vector<std::uint32_t> start, partner, new_start, new_partner;
+        std::vector<std::uint32_t> start, partner, row, new_start, new_partner;
         std::vector<double> xi, new_xi;
     };
     std::vector<std::size_t> bounds_;

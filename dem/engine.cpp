@@ -154,6 +154,7 @@ void Engine::setup(const Scene& scene, std::size_t n) {
         chunk_[c] = std::min(n, (n * c / nchunk + 15) / 16 * 16);
     chunk_[nchunk] = n;
     threads_ = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), nchunk));
+    packed_ = threads_ > 1;
     block_.resize(static_cast<std::size_t>(threads_) + 1);
     for (int t = 0; t <= threads_; ++t) block_[static_cast<std::size_t>(t)] = chunk_[static_cast<std::size_t>(first_chunk(t))];
     if (gas_on_) gas_.configure(scene, box_, n, threads_, static_cast<int>(nchunk));
@@ -165,6 +166,7 @@ int Engine::first_chunk(int tid) const {
 }
 
 void Engine::pack(int parity, std::size_t p) {
+    if (!packed_) return;
     pos_[parity][p] = Packed4{{s_.x[p], s_.y[p], s_.z[p], 0.0}};
     vel_[parity][p] =
         Packed8{{s_.vx[p], s_.vy[p], s_.vz[p], s_.wx[p], s_.wy[p], s_.wz[p], 0.0, 0.0}};
@@ -175,8 +177,8 @@ void Engine::initial_forces() {
     for (auto* v : {&fx_, &fy_, &fz_, &tx_, &ty_, &tz_}) v->assign(n, 0.0);
     pvx_.assign(n, 0.0);
     for (int par = 0; par < 2; ++par) {
-        pos_[par].assign(n, Packed4{});
-        vel_[par].assign(n, Packed8{});
+        pos_[par].assign(packed_ ? n : 0, Packed4{});
+        vel_[par].assign(packed_ ? n : 0, Packed8{});
         flags_[par].assign(static_cast<std::size_t>(threads_), Flags{});
     }
     collect_.assign(static_cast<std::size_t>(threads_), CollectSums{});
@@ -250,7 +252,7 @@ void Engine::rebuild_list() {
     nl_.build(s_, box_);
     const double range = cp_.cutoff() + skin_in_;
     for (std::size_t p = 0; p < s_.size(); ++p) pack(static_cast<int>(step_ & 1), p);
-    const double* xyz = pos_[step_ & 1].data()->v;
+    const ContactList::Positions xyz = positions(static_cast<int>(step_ & 1));
     if (box_.shear_rate != 0.0) {
         cl_.build_all<true>(nl_, xyz, box_, range, true);
     } else {
@@ -352,6 +354,7 @@ bool Engine::one_step(int tid, Local& L, bool pairs) {
         const double* __restrict tz = tz_.data();
         Packed4* __restrict pos = pos_[par].data();
         Packed8* __restrict vel = vel_[par].data();
+        const bool packed = packed_;
         for (std::size_t p = b; p < e; ++p) {
             double ux = vx[p] + fx[p] * hdm, uy = vy[p] + fy[p] * hdm, uz = vz[p] + fz[p] * hdm;
             double ox = wx[p], oy = wy[p], oz = wz[p];
@@ -374,8 +377,10 @@ bool Engine::one_step(int tid, Local& L, bool pairs) {
             vx[p] = ux;
             vy[p] = uy;
             vz[p] = uz;
-            pos[p] = Packed4{{x, y, z, 0.0}};
-            vel[p] = Packed8{{ux, uy, uz, ox, oy, oz, 0.0, 0.0}};
+            if (packed) {
+                pos[p] = Packed4{{x, y, z, 0.0}};
+                vel[p] = Packed8{{ux, uy, uz, ox, oy, oz, 0.0, 0.0}};
+            }
         }
         Flags& fl = flags_[par][static_cast<std::size_t>(tid)];
         fl.max_v2 = max_v2;
@@ -401,13 +406,13 @@ bool Engine::one_step(int tid, Local& L, bool pairs) {
 #pragma omp single
         sort_particles(par);
         nl_.build_threaded(s_, L.box, tid, threads_);  // all threads take part
-        cl_.build_block<P::shear>(tid, nl_, pos_[par].data()->v, L.box, range, false);
+        cl_.build_block<P::shear>(tid, nl_, positions(par), L.box, range, false);
         cl_.set_history(tid, sorted_history_);
         L.moved = L.offset_moved = L.moved_in = L.offset_moved_in = 0.0;
     } else {
         L.moved += move;
         if (2.0 * (L.moved_in + move) + L.offset_moved_in > skin_in_) {
-            cl_.build_block<P::shear>(tid, nl_, pos_[par].data()->v, L.box, range, true);
+            cl_.build_block<P::shear>(tid, nl_, positions(par), L.box, range, true);
             L.moved_in = L.offset_moved_in = 0.0;
         } else {
             L.moved_in += move;
@@ -462,97 +467,103 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
     const double cut = cp_.cutoff(), cut2 = cut * cut;
     double worst_overlap = 0.0;
     std::uint32_t worst_i = 0, worst_j = 0;
-    const std::uint32_t* start = cl_.start(tid);
     const std::uint32_t* partner = cl_.partner(tid);
     double* hist = P::friction ? cl_.xi(tid) : nullptr;
-    const Packed4* __restrict pos = pos_[parity].data();
-    const Packed8* __restrict vel = vel_[parity].data();
+    // Positions and half-step velocities: the packed parity copies (threads), or the particle
+    // arrays themselves (one thread: nothing else writes them during the loop).
+    const ContactList::Positions X = positions(parity);
+    const double *vxp = s.vx.data(), *vyp = s.vy.data(), *vzp = s.vz.data();
+    const double *wxp = s.wx.data(), *wyp = s.wy.data(), *wzp = s.wz.data();
+    std::size_t vs = 1;
+    if (packed_) {
+        const double* v = vel_[parity].data()->v;
+        vxp = v;
+        vyp = v + 1;
+        vzp = v + 2;
+        wxp = v + 3;
+        wyp = v + 4;
+        wzp = v + 5;
+        vs = 8;
+    }
     double* __restrict fxa = fx_.data();
     double* __restrict fya = fy_.data();
     double* __restrict fza = fz_.data();
     double* __restrict txa = tx_.data();
     double* __restrict tya = ty_.data();
     double* __restrict tza = tz_.data();
-    for (std::size_t i = b; i < e; ++i) {
-        double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-        const double xi0 = pos[i].v[0], yi0 = pos[i].v[1], zi0 = pos[i].v[2];
-        const double* vi = vel[i].v;
-        for (std::uint32_t k = start[i - b]; k < start[i - b + 1]; ++k) {
-            const std::uint32_t j = partner[k];
-            double dx = xi0 - pos[j].v[0], dy = yi0 - pos[j].v[1], dz = zi0 - pos[j].v[2];
-            const double jump = box.minimum_image<P::shear>(dx, dy, dz);
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            if (r2 >= cut2) {
-                if constexpr (P::friction) {
-                    // Out of range: a contact that opened this step loses its history.
-                    double* h = hist + 3 * k;
-                    if (h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0) h[0] = h[1] = h[2] = 0.0;
+    for (std::size_t p = b; p < e; ++p) fxa[p] = fya[p] = fza[p] = txa[p] = tya[p] = tza[p] = 0.0;
+    const std::uint32_t* row = cl_.row(tid);
+    const std::size_t entries = cl_.entries(tid);
+    // Entries are sorted by row, then partner: each particle's force is summed in partner
+    // order, as a loop over its row would.
+    for (std::size_t k = 0; k < entries; ++k) {
+        const std::uint32_t i = row[k], j = partner[k];
+        const std::size_t pi = i * X.stride, pj = j * X.stride;
+        double dx = X.x[pi] - X.x[pj], dy = X.y[pi] - X.y[pj], dz = X.z[pi] - X.z[pj];
+        const double jump = box.minimum_image<P::shear>(dx, dy, dz);
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        if (r2 >= cut2) {
+            if constexpr (P::friction) {
+                // Out of range: a contact that opened this step loses its history.
+                double* h = hist + 3 * k;
+                if (h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0) h[0] = h[1] = h[2] = 0.0;
+            }
+            continue;
+        }
+        const std::size_t vi = i * vs, vj = j * vs;
+        double wsx = 0, wsy = 0, wsz = 0;
+        if constexpr (P::friction) {
+            wsx = wxp[vi] + wxp[vj];
+            wsy = wyp[vi] + wyp[vj];
+            wsz = wzp[vi] + wzp[vj];
+        }
+        const PairResult r =
+            eval(dx, dy, dz, r2, vxp[vi] - vxp[vj] + jump, vyp[vi] - vyp[vj], vzp[vi] - vzp[vj],
+                 wsx, wsy, wsz, P::friction ? hist + 3 * k : nullptr);
+        fxa[i] += r.fx;
+        fya[i] += r.fy;
+        fza[i] += r.fz;
+        if constexpr (P::friction) {
+            txa[i] += r.tx;
+            tya[i] += r.ty;
+            tza[i] += r.tz;
+        }
+        if (r.overlap > worst_overlap) {
+            worst_overlap = r.overlap;
+            worst_i = std::min(i, j);
+            worst_j = std::max(i, j);
+        }
+        if constexpr (Collect) {
+            // Each pair once (the row of its smaller index).
+            if (j > i) {
+                const double l[3] = {dx, dy, dz}, f[3] = {r.fx, r.fy, r.fz};
+                for (int a = 0; a < 3; ++a)
+                    for (int c = 0; c < 3; ++c) col->virial[3 * a + c] += l[a] * f[c];
+                if (r.overlap > 0.0) {
+                    col->potential += 0.5 * cp_.k_n * r.overlap * r.overlap;
+                    if constexpr (P::friction) {
+                        const double* h = hist + 3 * k;
+                        col->potential += 0.5 * cp_.k_t * (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+                    }
                 }
-                continue;
-            }
-            const double* vj = vel[j].v;
-            double wsx = 0, wsy = 0, wsz = 0;
-            if constexpr (P::friction) {
-                wsx = vi[3] + vj[3];
-                wsy = vi[4] + vj[4];
-                wsz = vi[5] + vj[5];
-            }
-            const PairResult r =
-                eval(dx, dy, dz, r2, vi[0] - vj[0] + jump, vi[1] - vj[1], vi[2] - vj[2], wsx, wsy,
-                     wsz, P::friction ? hist + 3 * k : nullptr);
-            fxi += r.fx;
-            fyi += r.fy;
-            fzi += r.fz;
-            if constexpr (P::friction) {
-                txi += r.tx;
-                tyi += r.ty;
-                tzi += r.tz;
-            }
-            if (r.overlap > worst_overlap) {
-                worst_overlap = r.overlap;
-                worst_i = std::min(static_cast<std::uint32_t>(i), j);
-                worst_j = std::max(static_cast<std::uint32_t>(i), j);
-            }
-            if constexpr (Collect) {
-                // Each pair once (the row of its smaller index).
-                if (j > i) {
-                    const double l[3] = {dx, dy, dz}, f[3] = {r.fx, r.fy, r.fz};
-                    for (int a = 0; a < 3; ++a)
-                        for (int c = 0; c < 3; ++c) col->virial[3 * a + c] += l[a] * f[c];
-                    if (r.overlap > 0.0) {
-                        col->potential += 0.5 * cp_.k_n * r.overlap * r.overlap;
-                        if constexpr (P::friction) {
-                            const double* h = hist + 3 * k;
-                            col->potential +=
-                                0.5 * cp_.k_t * (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
-                        }
-                    }
-                    if (pairs) {
-                        col->pairs.push_back(PairForce{static_cast<std::uint32_t>(i),
-                                                       j,
-                                                       {dx, dy, dz},
-                                                       {r.fx, r.fy, r.fz},
-                                                       r.overlap > 0.0});
-                    }
+                if (pairs) {
+                    col->pairs.push_back(
+                        PairForce{i, j, {dx, dy, dz}, {r.fx, r.fy, r.fz}, r.overlap > 0.0});
                 }
             }
         }
-        fzi -= weight;
-        fxa[i] = fxi;
-        fya[i] = fyi;
-        fza[i] = fzi;
-        txa[i] = txi;
-        tya[i] = tyi;
-        tza[i] = tzi;
-        if constexpr (Kick && !P::gas) {
+    }
+    for (std::size_t p = b; p < e && !P::gas; ++p) {
+        fza[p] -= weight;
+        if constexpr (Kick) {
             // Second half-kick with F(t + dt) (s_ velocities: the pair loop reads the copies).
-            s.vx[i] += fxi * hdm;
-            s.vy[i] += fyi * hdm;
-            s.vz[i] += fzi * hdm;
+            s.vx[p] += fxa[p] * hdm;
+            s.vy[p] += fya[p] * hdm;
+            s.vz[p] += fza[p] * hdm;
             if constexpr (P::friction) {
-                s.wx[i] += txi * hdi;
-                s.wy[i] += tyi * hdi;
-                s.wz[i] += tzi * hdi;
+                s.wx[p] += txa[p] * hdi;
+                s.wy[p] += tya[p] * hdi;
+                s.wz[p] += tza[p] * hdi;
             }
         }
     }
@@ -565,6 +576,7 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
         gas_.solve_superficial_velocity(chunks(), tid, static_cast<double>(n) * kMass * gravity_);
         gas_.add_forces(b, e, tid, gvx, s.vy.data(), s.vz.data(), fx_.data(), fy_.data(),
                         fz_.data());
+        for (std::size_t p = b; p < e; ++p) fza[p] -= weight;
         if constexpr (Kick) {
             for (std::size_t p = b; p < e; ++p) {
                 s.vx[p] += fx_[p] * hdm;

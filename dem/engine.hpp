@@ -157,7 +157,7 @@ class Engine {
     // have come closer than cutoff + inner skin, the contact list when one may have crossed
     // its inner skin. Measured on the bench scene (docs/performance.md).
     double skin_ = 0.3;
-    double skin_in_ = 0.02;
+    double skin_in_ = 0.005;
 
     // Fixed chunks of particles (a function of N only) for the partial sums, and the thread
     // blocks (whole chunks). Chunks start on multiples of 16 particles: with the 64-byte aligned
@@ -173,9 +173,19 @@ class Engine {
         double v[8];
     };
     // Packed (x, y, z) and (v, w) (half-step values in a step) for the pair loop, written by
-    // each particle's thread in the drift; two copies, by step parity.
+    // each particle's thread in the drift; two copies, by step parity, so a thread may drift
+    // its particles of the next step while another still reads this step's copy. One thread
+    // reads the particle arrays directly (fewer stores in the drift).
     std::vector<Packed4> pos_[2];
     std::vector<Packed8> vel_[2];
+    bool packed_ = false;  // the copies exist only with threads > 1
+    ContactList::Positions positions(int parity) const {
+        if (packed_) {
+            const double* p = pos_[parity].data()->v;
+            return {p, p + 1, p + 2, 4};
+        }
+        return {s_.x.data(), s_.y.data(), s_.z.data(), 1};
+    }
     // Per thread and step parity: what the drift and the force pass found (blow-up checks).
     struct alignas(64) Flags {
         double max_v2 = 0.0;

@@ -93,7 +93,7 @@ void GasCoupling::build_table() {
     }
 }
 
-double GasCoupling::wen_yu_factor(double phi) const {
+inline double GasCoupling::wen_yu_factor(double phi) const {
     const double s = phi / tab_h_;
     const int k = static_cast<int>(s);
     if (k >= kTableIntervals || k < 0) return std::pow(1.0 - phi, -closures::kWenYuExponent);
@@ -115,6 +115,45 @@ void GasCoupling::deposit(std::size_t b, std::size_t e, int slot, const double* 
                           const double* vx, const double* vy, const double* vz) {
     double* buf = buf_.data() + static_cast<std::size_t>(slot) * stride_;
     std::fill(buf, buf + 4 * k_, 0.0);
+    if (filter_ == Filter::Hat) {
+        // Cloud-in-cell: the hat of width h on the two nodes around z_p. Particles come in
+        // spatial order (the engine sorts them by cell), so neighbours mostly share a node
+        // pair: sum each run in registers and add it to the grid when the node changes (a +=
+        // per particle into the grid is a chain of dependent stores).
+        double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+        int cur = -1;
+        auto flush = [&]() {
+            if (cur < 0) return;
+            const int k1 = cur + 1 == k_ ? 0 : cur + 1;
+            for (int m = 0; m < 4; ++m) {
+                buf[4 * cur + m] += acc[m];
+                buf[4 * k1 + m] += acc[4 + m];
+            }
+        };
+        for (std::size_t p = b; p < e; ++p) {
+            const double s = z[p] / h_;
+            const int k0 = std::min(static_cast<int>(s), k_ - 1);
+            const double f = s - k0, w0 = 1.0 - f;
+            w_[2 * p] = w0;
+            w_[2 * p + 1] = f;
+            k0_[p] = k0;
+            if (k0 != cur) {
+                flush();
+                cur = k0;
+                for (double& a : acc) a = 0.0;
+            }
+            acc[0] += w0;
+            acc[1] += w0 * vx[p];
+            acc[2] += w0 * vy[p];
+            acc[3] += w0 * vz[p];
+            acc[4] += f;
+            acc[5] += f * vx[p];
+            acc[6] += f * vy[p];
+            acc[7] += f * vz[p];
+        }
+        flush();
+        return;
+    }
     const std::size_t nw = static_cast<std::size_t>(nw_);
     for (std::size_t p = b; p < e; ++p) {
         double* w = &w_[p * nw];
@@ -201,37 +240,59 @@ void GasCoupling::finish_grid(int slots, int tid) {
 
 bool GasCoupling::particle_pass(std::size_t b, std::size_t e, int slot, int tid,
                                 const double* vx, const double* vy, const double* vz) {
+    const bool hat = filter_ == Filter::Hat, finite = drag_ == closures::DragKind::WenYu;
+    if (hat && !finite) return particle_pass_impl<true, false>(b, e, slot, tid, vx, vy, vz);
+    if (hat) return particle_pass_impl<true, true>(b, e, slot, tid, vx, vy, vz);
+    if (!finite) return particle_pass_impl<false, false>(b, e, slot, tid, vx, vy, vz);
+    return particle_pass_impl<false, true>(b, e, slot, tid, vx, vy, vz);
+}
+
+template <bool Hat, bool FiniteRe>
+bool GasCoupling::particle_pass_impl(std::size_t b, std::size_t e, int slot, int tid,
+                                     const double* vx, const double* vy, const double* vz) {
     // Partial sums: Sum c (u - v) [3], Sum q u [3], Sum q.
     double s[7] = {0, 0, 0, 0, 0, 0, 0};
     bool ok = true;
-    const std::size_t nw = static_cast<std::size_t>(nw_);
+    const std::size_t nw = Hat ? 2 : static_cast<std::size_t>(nw_);
     const double* phi_k = nodes_.data() + static_cast<std::size_t>(tid) * stride_;
     const double* ux_k = phi_k + k_;
     const double* uy_k = phi_k + 2 * k_;
     const double* uz_k = phi_k + 3 * k_;
+    const double stokes_factor = 18.0 / stokes_;
     for (std::size_t p = b; p < e; ++p) {
         const double* w = &w_[p * nw];
         int k = k0_[p];
         double phi = 0, ux = 0, uy = 0, uz = 0;
-        for (std::size_t m = 0; m < nw; ++m) {
-            phi += w[m] * phi_k[k];
-            ux += w[m] * ux_k[k];
-            uy += w[m] * uy_k[k];
-            uz += w[m] * uz_k[k];
-            if (++k == k_) k = 0;
+        if constexpr (Hat) {
+            const int k1 = k + 1 == k_ ? 0 : k + 1;
+            phi = w[0] * phi_k[k] + w[1] * phi_k[k1];
+            ux = w[0] * ux_k[k] + w[1] * ux_k[k1];
+            uy = w[0] * uy_k[k] + w[1] * uy_k[k1];
+            uz = w[0] * uz_k[k] + w[1] * uz_k[k1];
+        } else {
+            for (std::size_t m = 0; m < nw; ++m) {
+                phi += w[m] * phi_k[k];
+                ux += w[m] * ux_k[k];
+                uy += w[m] * uy_k[k];
+                uz += w[m] * uz_k[k];
+                if (++k == k_) k = 0;
+            }
         }
         if (!(phi < 1.0)) {
             ok = false;
             phi = 0.99;
         }
-        double slip = 0.0;
-        if (drag_ == closures::DragKind::WenYu) {
+        double c;
+        if constexpr (FiniteRe) {
             // Finite-Re drag needs |u_g - u_s| = |U_s - u_s|/(1 - phi): U_s of the previous step
             // (lagged; the balance below stays exact for the c_p used).
             const double sx = u_sup_[0] - ux, sy = u_sup_[1] - uy, sz = u_sup_[2] - uz;
-            slip = std::sqrt(sx * sx + sy * sy + sz * sz) / (1.0 - phi);
+            const double slip = std::sqrt(sx * sx + sy * sy + sz * sz) / (1.0 - phi);
+            c = kMass * beta_over_phi(phi, slip);
+        } else {
+            // 18 (1 - phi)^(-2.65) / St (beta_over_phi of the Stokes limit, inlined).
+            c = kMass * (stokes_factor * wen_yu_factor(phi));
         }
-        const double c = kMass * beta_over_phi(phi, slip);
         const double q = c / ((1.0 - phi) * (1.0 - phi));
         phi_p_[p] = phi;
         ux_p_[p] = ux;

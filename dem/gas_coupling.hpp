@@ -92,6 +92,9 @@ class GasCoupling {
     static constexpr int kBalanceSums = 7;
 
   private:
+    template <bool Hat, bool FiniteRe>
+    bool particle_pass_impl(std::size_t b, std::size_t e, int slot, int tid, const double* vx,
+                            const double* vy, const double* vz);
     double beta_over_phi(double phi, double slip) const;  // beta(phi)/phi
     double wen_yu_factor(double phi) const;  // (1 - phi)^(-2.65), tabulated (Stokes drag)
     void build_table();
