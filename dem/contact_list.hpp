@@ -80,7 +80,9 @@ class ContactList {
     void set_history(int t, const std::vector<HistoryEntry>& h);
 
   private:
-    struct Block {
+    // Cache-line aligned: two threads building their blocks at the same step push_back into
+    // their own vectors, whose headers must not share a line (false sharing).
+    struct alignas(64) Block {
         std::vector<std::uint32_t> start, partner, row, new_start, new_partner;
         std::vector<double> xi, new_xi;
     };

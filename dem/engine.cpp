@@ -154,7 +154,11 @@ void Engine::setup(const Scene& scene, std::size_t n) {
         chunk_[c] = std::min(n, (n * c / nchunk + 15) / 16 * 16);
     chunk_[nchunk] = n;
     threads_ = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), nchunk));
-    packed_ = threads_ > 1;
+    // Packed copies only where they are needed: with gas, every read of another thread's
+    // particles (contact list, pair loop) happens before the U_s barrier and every write (kick,
+    // drift) after it; without gas nothing separates this step's pair loop from the next
+    // step's drift on another thread but the parity copies (cheaper than a second barrier).
+    packed_ = threads_ > 1 && !gas_on_;
     block_.resize(static_cast<std::size_t>(threads_) + 1);
     for (int t = 0; t <= threads_; ++t) block_[static_cast<std::size_t>(t)] = chunk_[static_cast<std::size_t>(first_chunk(t))];
     if (gas_on_) gas_.configure(scene, box_, n, threads_, static_cast<int>(nchunk));
@@ -242,8 +246,9 @@ void Engine::sort_particles(int parity) {
         for (std::size_t q = 0; q < n; ++q) v[q] = copy[order[q]];
     };
     for (auto* v : {&s_.x, &s_.y, &s_.z, &s_.vx, &s_.vy, &s_.vz, &s_.wx, &s_.wy, &s_.wz, &fx_, &fy_,
-                    &fz_, &tx_, &ty_, &tz_})
+                    &fz_, &tx_, &ty_, &tz_, &pvx_})
         permute(*v);
+    if (gas_on_) gas_.permute_particles(order);  // the deposit of this step came first
     if (s_.id.size() == n) permute(s_.id);
     for (std::size_t p = 0; p < n; ++p) pack(parity, p);
 }
@@ -386,6 +391,9 @@ bool Engine::one_step(int tid, Local& L, bool pairs) {
         fl.max_v2 = max_v2;
         fl.bad_particle = bad;
     }
+    // The gas deposit needs only this thread's particles: done here, the barrier below also
+    // completes the grid (a renumbering after it carries the per-particle filter weights).
+    if constexpr (P::gas) gas_deposit<P>(tid, L.box);
 #pragma omp barrier
     // Every thread takes the same decisions from the same flags. The displacement bound since
     // a build is the sum over steps of the largest speed times dt (no per-particle arrays; it
@@ -422,6 +430,23 @@ bool Engine::one_step(int tid, Local& L, bool pairs) {
     return true;
 }
 
+// The gas deposit of this thread's chunks (with shear, of the peculiar velocity: the gas shares
+// the Lees-Edwards mean flow, so the drag acts on v - u_mean).
+template <class P>
+void Engine::gas_deposit(int tid, const PeriodicBox& box) {
+    const double* gvx = s_.vx.data();
+    if constexpr (P::shear) {
+        const std::size_t b = block_[static_cast<std::size_t>(tid)],
+                          e = block_[static_cast<std::size_t>(tid) + 1];
+        for (std::size_t p = b; p < e; ++p) pvx_[p] = s_.vx[p] - box.mean_flow_x(s_.y[p]);
+        gvx = pvx_.data();
+    }
+    for (int c = first_chunk(tid); c < first_chunk(tid + 1); ++c) {
+        const auto cu = static_cast<std::size_t>(c);
+        gas_.deposit(chunk_[cu], chunk_[cu + 1], c, s_.z.data(), gvx, s_.vy.data(), s_.vz.data());
+    }
+}
+
 // Forces F(t + dt) on this thread's particles from the packed copies of step parity `parity`
 // (pairs from the contact list, gravity, gas), and with Kick the second half-kick. box: the
 // thread's own copy (box_ is written back only after the region).
@@ -438,15 +463,12 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
     bool gas_bad = false;
     const double* gvx = s.vx.data();
     if constexpr (P::gas) {
-        if constexpr (P::shear) {
-            // The gas shares the Lees-Edwards mean flow: drag acts on the peculiar velocity.
-            for (std::size_t p = b; p < e; ++p) pvx_[p] = s.vx[p] - box.mean_flow_x(s.y[p]);
-            gvx = pvx_.data();
-        }
-        for (int c = c0; c < c1; ++c)
-            gas_.deposit(chunk_[static_cast<std::size_t>(c)], chunk_[static_cast<std::size_t>(c) + 1], c,
-                         s.z.data(), gvx, s.vy.data(), s.vz.data());
+        if constexpr (P::shear) gvx = pvx_.data();
+        // In a step the drift deposited already, before the step's first barrier.
+        if constexpr (!Kick) {
+            gas_deposit<P>(tid, box);
 #pragma omp barrier
+        }
         gas_.finish_grid(chunks(), tid);
         for (int c = c0; c < c1; ++c)
             if (!gas_.particle_pass(chunk_[static_cast<std::size_t>(c)],

@@ -19,10 +19,15 @@
 // Threads: one OpenMP region for all n steps of step(n) (not one per step), a static partition
 // of the particles into contiguous blocks. Each thread owns its rows of the contact list (each
 // pair is evaluated in both rows, so a thread writes only its own particles' forces: no
-// reduction), and the packed position/velocity copies the pair loop reads are double-buffered
-// by step parity, so a step needs one barrier without gas and three with it (the gas grid and
-// the U_s balance are global sums). Partial sums are kept per fixed chunk of particles and
-// summed in chunk order: the trajectory is bit-identical for any thread count.
+// reduction). A step needs one barrier without gas (the pair loop then reads packed copies of
+// positions and velocities double-buffered by step parity) and three with it (the gas grid and
+// the U_s balance are global sums; they also separate the reads of other threads' particles
+// from the writes). Partial sums are kept per fixed chunk of particles and summed in chunk
+// order: the trajectory is bit-identical for any thread count.
+//
+// On the project's 2-core VM each thread of two runs its share of a step markedly slower than
+// one thread runs the whole (1.3-1.5x speed-up at 24000 particles, 0.9-1.5x at 1513; measured
+// in docs/performance.md): dem.threads = 0 gives each thread at least 2000 particles.
 #pragma once
 
 #include <array>
@@ -127,6 +132,8 @@ class Engine {
     void compute_forces(int tid, int parity, const PeriodicBox& box, bool pairs);
     template <class Physics>
     void initial_forces_impl();
+    template <class Physics>
+    void gas_deposit(int tid, const PeriodicBox& box);
 
     using RunFn = void (Engine::*)(long long, bool, bool);
     using InitFn = void (Engine::*)();
@@ -174,11 +181,12 @@ class Engine {
     };
     // Packed (x, y, z) and (v, w) (half-step values in a step) for the pair loop, written by
     // each particle's thread in the drift; two copies, by step parity, so a thread may drift
-    // its particles of the next step while another still reads this step's copy. One thread
-    // reads the particle arrays directly (fewer stores in the drift).
+    // its particles of the next step while another still reads this step's copy. One thread,
+    // or any number with gas (its barriers separate reads from writes), reads the particle
+    // arrays directly.
     std::vector<Packed4> pos_[2];
     std::vector<Packed8> vel_[2];
-    bool packed_ = false;  // the copies exist only with threads > 1
+    bool packed_ = false;  // the copies exist only with threads > 1 and no gas
     ContactList::Positions positions(int parity) const {
         if (packed_) {
             const double* p = pos_[parity].data()->v;

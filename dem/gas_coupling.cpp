@@ -201,6 +201,16 @@ void GasCoupling::deposit(std::size_t b, std::size_t e, int slot, const double* 
     }
 }
 
+void GasCoupling::permute_particles(const std::vector<std::size_t>& order) {
+    const auto k0 = k0_;
+    const auto w = w_;
+    const std::size_t nw = static_cast<std::size_t>(nw_);
+    for (std::size_t q = 0; q < order.size(); ++q) {
+        k0_[q] = k0[order[q]];
+        for (std::size_t m = 0; m < nw; ++m) w_[q * nw + m] = w[order[q] * nw + m];
+    }
+}
+
 void GasCoupling::finish_grid(int slots, int tid) {
     // Every thread forms the same node fields in its own copy (identical arithmetic, so the
     // copies are equal): this saves a barrier per step over one thread doing it for all.

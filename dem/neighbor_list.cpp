@@ -120,7 +120,7 @@ void NeighborList::build_threaded(const ParticleState& s, const PeriodicBox& box
     }
     const auto T = static_cast<std::size_t>(nt), t = static_cast<std::size_t>(tid);
     const std::size_t b = n * t / T, e = n * (t + 1) / T;
-    std::vector<std::uint32_t>& mine = local_[t];
+    std::vector<std::uint32_t>& mine = local_[t].partner;
     mine.clear();
     if (shear_) {
         fill_rows<true>(s, box, b, e, mine);
@@ -131,7 +131,7 @@ void NeighborList::build_threaded(const ParticleState& s, const PeriodicBox& box
 #pragma omp single
     {
         for (std::size_t k = 0; k < T; ++k)
-            local_offset_[k + 1] = local_offset_[k] + local_[k].size();
+            local_offset_[k + 1] = local_offset_[k] + local_[k].partner.size();
         new_partner_.resize(local_offset_[T]);
         new_start_[n] = static_cast<std::uint32_t>(local_offset_[T]);
     }

@@ -82,7 +82,10 @@ class NeighborList {
     std::vector<int> cell_head_, cell_next_, cell_id_;
     // Scratch of a build: the new arrays, and per-thread rows of build_threaded().
     std::vector<std::uint32_t> new_start_, new_partner_;
-    std::vector<std::vector<std::uint32_t>> local_;
+    struct alignas(64) Rows {  // one thread's rows; aligned: no false sharing of headers
+        std::vector<std::uint32_t> partner;
+    };
+    std::vector<Rows> local_;
     std::vector<std::size_t> local_offset_;
     std::vector<std::uint32_t> start_, partner_;
     long long builds_ = 0;
