@@ -159,15 +159,17 @@ void Engine::setup(const Scene& scene, std::size_t n) {
     // drift) after it; without gas nothing separates this step's pair loop from the next
     // step's drift on another thread but the parity copies (cheaper than a second barrier).
     packed_ = threads_ > 1 && !gas_on_;
+    block_chunk_.resize(static_cast<std::size_t>(threads_) + 1);
+    for (int t = 0; t <= threads_; ++t)
+        block_chunk_[static_cast<std::size_t>(t)] = static_cast<int>(nchunk * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads_));
     block_.resize(static_cast<std::size_t>(threads_) + 1);
-    for (int t = 0; t <= threads_; ++t) block_[static_cast<std::size_t>(t)] = chunk_[static_cast<std::size_t>(first_chunk(t))];
+    for (int t = 0; t <= threads_; ++t)
+        block_[static_cast<std::size_t>(t)] = chunk_[static_cast<std::size_t>(first_chunk(t))];
     if (gas_on_) gas_.configure(scene, box_, n, threads_, static_cast<int>(nchunk));
 }
 
-int Engine::first_chunk(int tid) const {
-    return static_cast<int>(static_cast<std::size_t>(chunks()) * static_cast<std::size_t>(tid) /
-                            static_cast<std::size_t>(threads_));
-}
+int Engine::first_chunk(int tid) const { return block_chunk_[static_cast<std::size_t>(tid)]; }
+
 
 void Engine::pack(int parity, std::size_t p) {
     if (!packed_) return;
@@ -185,7 +187,7 @@ void Engine::initial_forces() {
         vel_[par].assign(packed_ ? n : 0, Packed8{});
         flags_[par].assign(static_cast<std::size_t>(threads_), Flags{});
     }
-    collect_.assign(static_cast<std::size_t>(threads_), CollectSums{});
+    collect_.assign(static_cast<std::size_t>(chunks()), CollectSums{});
     if (s_.id.size() != n) {
         s_.id.resize(n);
         for (std::size_t p = 0; p < n; ++p) s_.id[p] = static_cast<std::uint32_t>(p);
@@ -334,6 +336,7 @@ bool Engine::one_step(int tid, Local& L, bool pairs) {
     }
     ++L.step;
     const int par = static_cast<int>(L.step & 1);
+
     if (tid == 0) flag_step_[par] = L.step;
     {
         // First half-kick and drift (raw local pointers: the loop must not reload the
@@ -478,12 +481,18 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
     }
 
     // Pair loop over this thread's rows of the contact list (PotentialPair<ContactEvaluator>).
+    // Collect sums per chunk (the chunk of the row's particle), added in chunk order: the
+    // stress does not depend on the thread count either.
+    std::size_t chunk = static_cast<std::size_t>(c0);
     CollectSums* col = nullptr;
     if constexpr (Collect) {
-        col = &collect_[static_cast<std::size_t>(tid)];
-        col->virial.fill(0.0);
-        col->potential = 0.0;
-        col->pairs.clear();
+        for (int c = c0; c < c1; ++c) {
+            auto& cs = collect_[static_cast<std::size_t>(c)];
+            cs.virial.fill(0.0);
+            cs.potential = 0.0;
+            cs.pairs.clear();
+        }
+        col = &collect_[chunk];
     }
     const ContactEvaluator<P::friction, P::cohesion> eval{cp_, dt_};
     const double cut = cp_.cutoff(), cut2 = cut * cut;
@@ -558,6 +567,7 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
         if constexpr (Collect) {
             // Each pair once (the row of its smaller index).
             if (j > i) {
+                while (i >= chunk_[chunk + 1]) col = &collect_[++chunk];
                 const double l[3] = {dx, dy, dz}, f[3] = {r.fx, r.fy, r.fz};
                 for (int a = 0; a < 3; ++a)
                     for (int c = 0; c < 3; ++c) col->virial[3 * a + c] += l[a] * f[c];

@@ -170,6 +170,8 @@ class Engine {
     // blocks (whole chunks). Chunks start on multiples of 16 particles: with the 64-byte aligned
     // arrays (doubles and ints) no cache line holds two threads' particles.
     std::vector<std::size_t> chunk_, block_;
+    std::vector<int> block_chunk_;  // block t = chunks [block_chunk_[t], block_chunk_[t + 1])
+
     int chunks() const { return static_cast<int>(chunk_.size()) - 1; }
     int first_chunk(int tid) const;
 
@@ -204,7 +206,7 @@ class Engine {
     };
     std::vector<Flags> flags_[2];
     long long flag_step_[2] = {0, 0};  // the step each parity's flags belong to
-    // Per thread: collect sums of the last step.
+    // Per chunk: collect sums of the last step.
     struct alignas(64) CollectSums {
         std::array<double, 9> virial{};
         double potential = 0.0;

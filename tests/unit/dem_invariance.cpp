@@ -50,13 +50,15 @@ bool bit_equal(const ParticleState& a, const ParticleState& b) {
 }
 
 TEST(DemInvariance, OneTwoAndThreeThreadsGiveBitIdenticalTrajectories) {
-    // Forces are summed per particle over its own row of the contact list and the gas sums per
-    // fixed chunk of particles, so the thread count does not change a single bit.
+    // Forces are summed per particle over its own row of the contact list, and the gas and
+    // stress sums per fixed chunk of particles, so the thread count does not change a single
+    // bit of the trajectory, the stress or the pair forces.
     for (bool large : {false, true}) {
         Engine one(full_scene(1, large), 0), two_a(full_scene(2, large), 0),
             two_b(full_scene(2, large), 0), three(full_scene(3, large), 0);
         ASSERT_TRUE(bit_equal(one.state(), two_a.state()));  // same initial state
-        for (auto* e : {&one, &two_a, &two_b, &three}) e->step(500);
+        // The last step collects the stress and the pair forces (summed per chunk too).
+        for (auto* e : {&one, &two_a, &two_b, &three}) e->step(500, true, true);
         EXPECT_EQ(two_a.threads(), 2);
         EXPECT_EQ(three.threads(), 3);
         EXPECT_TRUE(bit_equal(two_a.state(), two_b.state()));
@@ -65,6 +67,16 @@ TEST(DemInvariance, OneTwoAndThreeThreadsGiveBitIdenticalTrajectories) {
         EXPECT_EQ(one.superficial_velocity(), two_a.superficial_velocity());
         EXPECT_EQ(one.superficial_velocity(), three.superficial_velocity());
         EXPECT_EQ(max_abs_diff(one.state(), two_a.state(), &ParticleState::vz), 0.0);
+        for (const Engine* e : {&two_a, &three}) {
+            EXPECT_EQ(one.stats().stress, e->stats().stress);
+            EXPECT_EQ(one.stats().potential_energy, e->stats().potential_energy);
+            ASSERT_EQ(one.pair_forces().size(), e->pair_forces().size());
+            ASSERT_FALSE(one.pair_forces().empty());
+            for (std::size_t k = 0; k < one.pair_forces().size(); ++k) {
+                EXPECT_EQ(one.pair_forces()[k].i, e->pair_forces()[k].i);
+                EXPECT_EQ(one.pair_forces()[k].f, e->pair_forces()[k].f);
+            }
+        }
     }
 }
 
