@@ -363,7 +363,48 @@ bool Engine::one_step(int tid, Local& L, bool pairs) {
         Packed4* __restrict pos = pos_[par].data();
         Packed8* __restrict vel = vel_[par].data();
         const bool packed = packed_;
-        for (std::size_t p = b; p < e; ++p) {
+        if (!P::shear && !packed) {
+            // The same arithmetic without branches, so the compiler vectorizes it: a particle
+            // moves less than 0.1 d_p per step unless the step is flagged bad, so one
+            // subtraction or addition of L wraps it (the third test: c + L can round to L).
+            const double lx = box.lx, ly = box.ly, lz = box.lz;
+            int any_bad = 0;
+            auto wrap1 = [](double c, double l) {
+                c -= c >= l ? l : 0.0;
+                c += c < 0.0 ? l : 0.0;
+                return c - (c >= l ? l : 0.0);
+            };
+#pragma omp simd reduction(max : max_v2) reduction(| : any_bad)
+            for (std::size_t p = b; p < e; ++p) {
+                const double ux = vx[p] + fx[p] * hdm, uy = vy[p] + fy[p] * hdm,
+                             uz = vz[p] + fz[p] * hdm;
+                if constexpr (P::friction) {
+                    wx[p] += tx[p] * hdi;
+                    wy[p] += ty[p] * hdi;
+                    wz[p] += tz[p] * hdi;
+                }
+                const double v2 = ux * ux + uy * uy + uz * uz;
+                max_v2 = std::max(max_v2, v2);
+                any_bad |= !(v2 <= v_bound2) ? 1 : 0;
+                px[p] = wrap1(px[p] + ux * dt, lx);
+                py[p] = wrap1(py[p] + uy * dt, ly);
+                pz[p] = wrap1(pz[p] + uz * dt, lz);
+                vx[p] = ux;
+                vy[p] = uy;
+                vz[p] = uz;
+            }
+            if (any_bad) {
+                for (std::size_t p = b; p < e && bad < 0; ++p) {
+                    const double v2 = vx[p] * vx[p] + vy[p] * vy[p] + vz[p] * vz[p];
+                    if (!(v2 <= v_bound2)) bad = static_cast<long long>(p);
+                }
+                for (std::size_t p = b; p < e; ++p) {  // far outside: only after a blow-up
+                    double dummy = 0.0;
+                    box.wrap(px[p], py[p], pz[p], dummy);
+                }
+            }
+        }
+        for (std::size_t p = b; p < e && (P::shear || packed); ++p) {
             double ux = vx[p] + fx[p] * hdm, uy = vy[p] + fy[p] * hdm, uz = vz[p] + fz[p] * hdm;
             double ox = wx[p], oy = wy[p], oz = wz[p];
             if constexpr (P::friction) {
