@@ -2,11 +2,13 @@
 // scene, and the same initial configuration written as a LAMMPS data file plus the matching
 // LAMMPS input (pair_style gran/hooke/history), so bench/run_bench.sh can time both in one run.
 //
-//   dem_bench [--scene bench|tw] [--steps N] [--threads T] [--lammps-prefix PATH]
+//   dem_bench [--scene bench|tw] [--steps N] [--threads T] [--box LX,LY,LZ]
+//             [--lammps-prefix PATH]
 //
 // "bench": 10 x 10 x 18, phi 0.44, k_n 2e5, e 0.9, mu 0.1, dt = 0.01 t_c, no gas, no gravity,
 //          initial temperature 1.
 // "tw":    the 1D travelling-wave scene (the same box with gas St 55, gravity, dt = 0.02 t_c).
+// --box changes the box (same phi: N scales with the volume), for thread scaling against N.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -84,7 +86,7 @@ void write_lammps(const std::string& prefix, const Engine& e, long long steps) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string scene_name = "bench", lammps_prefix;
+    std::string scene_name = "bench", lammps_prefix, box;
     long long steps = 20000;
     int threads = 1;
     for (int a = 1; a < argc; ++a) {
@@ -102,17 +104,26 @@ int main(int argc, char** argv) {
             steps = std::atoll(next().c_str());
         else if (arg == "--threads")
             threads = std::atoi(next().c_str());
+        else if (arg == "--box")
+            box = next();
         else if (arg == "--lammps-prefix")
             lammps_prefix = next();
         else {
             std::fprintf(stderr,
                          "usage: dem_bench [--scene bench|tw] [--steps N] [--threads T] "
-                         "[--lammps-prefix PATH]\n");
+                         "[--box LX,LY,LZ] [--lammps-prefix PATH]\n");
             return 2;
         }
     }
     try {
-        const Scene scene = make_scene(scene_name, threads);
+        Scene scene = make_scene(scene_name, threads);
+        if (!box.empty()) {
+            double l[3];
+            if (std::sscanf(box.c_str(), "%lf,%lf,%lf", &l[0], &l[1], &l[2]) != 3 ||
+                !(l[0] > 2.0 && l[1] > 2.0 && l[2] > 2.0))
+                throw bedwave::InputError("--box", box, "LX,LY,LZ, every edge > 2");
+            scene.box.size = {l[0], l[1], l[2]};
+        }
         const auto t_init = std::chrono::steady_clock::now();
         Engine eng(scene, 0);
         const double init_s =

@@ -58,7 +58,7 @@ struct DemConfig {
     double coupling_dz = 1.5;       // coupling grid spacing (rounded to fit Lz)
     std::string coupling_filter = "hat";  // "hat" | "gaussian"
     double coupling_width = 0.75;   // Gaussian standard deviation (grid spacing width/4)
-    int threads = 0;                // 0 = auto (all cores, at most one per 2000 particles)
+    int threads = 0;                // 0 = auto (all cores, at least 1000 particles each)
     std::string initial_state = "random";  // "random" | "plug" | "wave"
     int realizations = 1;           // independent seeds averaged together
     std::string backend = "native"; // "native" | "lammps"

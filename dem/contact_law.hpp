@@ -4,8 +4,8 @@
 //
 // ContactParams holds the derived constants (computed and checked once, derive()); the
 // evaluator ContactEvaluator<Friction, Cohesion> is the HOOMD-style pair evaluator the pair loop
-// (dem/pair_kernel.hpp) is templated on, so a scene without friction or cohesion compiles a
-// loop without them.
+// (Engine::compute_forces, dem/engine.cpp) is templated on, so a scene without friction or
+// cohesion compiles a loop without them.
 #pragma once
 
 #include <cmath>

@@ -134,10 +134,10 @@ void Engine::setup(const Scene& scene, std::size_t n) {
     gas_on_ = scene.gas.enabled;
     threads_ = scene.dem.threads > 0 ? scene.dem.threads : omp_get_max_threads();
     threads_ = std::max(1, threads_);
-    // dem.threads = 0 (auto): below kAutoParticlesPerThread particles per thread the per-step
-    // fork/join and reduction cost more than the pair work saves (measured: 504 particles ran
-    // 3x slower on 2 threads than on 1), so small boxes run on one thread.
-    constexpr std::size_t kAutoParticlesPerThread = 2000;
+    // dem.threads = 0 (auto): at least kAutoParticlesPerThread particles per thread. Measured
+    // on the 2-core VM (travelling-wave scene, docs/performance.md): 2 threads give 1.0x at
+    // N = 1513, 1.15x at 2965, 1.3-1.5x from 6000 to 24000 and 2.4x at 96807.
+    constexpr std::size_t kAutoParticlesPerThread = 1000;
     if (scene.dem.threads == 0) {
         const auto fit = std::max<std::size_t>(1, n / kAutoParticlesPerThread);
         threads_ = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), fit));

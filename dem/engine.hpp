@@ -27,7 +27,7 @@
 //
 // On the project's 2-core VM each thread of two runs its share of a step markedly slower than
 // one thread runs the whole (1.3-1.5x speed-up at 24000 particles, 0.9-1.5x at 1513; measured
-// in docs/performance.md): dem.threads = 0 gives each thread at least 2000 particles.
+// in docs/performance.md): dem.threads = 0 gives each thread at least 1000 particles.
 #pragma once
 
 #include <array>
