@@ -626,20 +626,6 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
             }
         }
     }
-    for (std::size_t p = b; p < e && !P::gas; ++p) {
-        fza[p] -= weight;
-        if constexpr (Kick) {
-            // Second half-kick with F(t + dt) (s_ velocities: the pair loop reads the copies).
-            s.vx[p] += fxa[p] * hdm;
-            s.vy[p] += fya[p] * hdm;
-            s.vz[p] += fza[p] * hdm;
-            if constexpr (P::friction) {
-                s.wx[p] += txa[p] * hdi;
-                s.wy[p] += tya[p] * hdi;
-                s.wz[p] += tza[p] * hdi;
-            }
-        }
-    }
     fl.worst_overlap = worst_overlap;
     fl.worst_i = worst_i;
     fl.worst_j = worst_j;
@@ -647,19 +633,20 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
     if constexpr (P::gas) {
 #pragma omp barrier
         gas_.solve_superficial_velocity(chunks(), tid, static_cast<double>(n) * kMass * gravity_);
-        gas_.add_forces(b, e, tid, gvx, s.vy.data(), s.vz.data(), fx_.data(), fy_.data(),
-                        fz_.data());
-        for (std::size_t p = b; p < e; ++p) fza[p] -= weight;
+        gas_.add_forces(b, e, tid, gvx, s.vy.data(), s.vz.data(), fxa, fya, fza);
+    }
+    // Gravity, then the second half-kick with F(t + dt). Other threads read this thread's
+    // velocities only before the gas barrier or from the packed copies.
+    for (std::size_t p = b; p < e; ++p) {
+        fza[p] -= weight;
         if constexpr (Kick) {
-            for (std::size_t p = b; p < e; ++p) {
-                s.vx[p] += fx_[p] * hdm;
-                s.vy[p] += fy_[p] * hdm;
-                s.vz[p] += fz_[p] * hdm;
-                if constexpr (P::friction) {
-                    s.wx[p] += tx_[p] * hdi;
-                    s.wy[p] += ty_[p] * hdi;
-                    s.wz[p] += tz_[p] * hdi;
-                }
+            s.vx[p] += fxa[p] * hdm;
+            s.vy[p] += fya[p] * hdm;
+            s.vz[p] += fza[p] * hdm;
+            if constexpr (P::friction) {
+                s.wx[p] += txa[p] * hdi;
+                s.wy[p] += tya[p] * hdi;
+                s.wz[p] += tza[p] * hdi;
             }
         }
     }
