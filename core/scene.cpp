@@ -489,6 +489,13 @@ void check_consistency(const Scene& s) {
         throw InputError("compare.input", "\"\"",
                          "a results.h5 path when stage \"compare\" runs without stage \"dem\"");
     }
+    if (s.scene.has_stage("compare") && s.scene.has_stage("dem") && !s.compare.input.empty()) {
+        // Otherwise the comparison would silently read the other file, not this run's DEM.
+        throw InputError("compare.input", "\"" + s.compare.input + "\"",
+                         "empty when stage \"dem\" runs too (the comparison then reads this "
+                         "run's DEM profiles); to compare another run, leave \"dem\" out of "
+                         "scene.stages");
+    }
     if (s.scene.has_stage("report") && s.scene.stages.size() == 1 && s.compare.input.empty()) {
         throw InputError("scene.stages", "[\"report\"]",
                          "\"report\" together with the stages it reports on, or compare.input "

@@ -298,6 +298,12 @@ TEST(SceneErrors, KRangeReversed) {
 TEST(SceneErrors, CompareWithoutData) {
     expect_error("[scene]\nstages = [\"compare\"]\n", {"compare.input", "results.h5"});
 }
+TEST(SceneErrors, CompareInputBesideTheDemStage) {
+    // A rerun of a re-analysed point (its scene.toml holds compare.input) with the dem stage
+    // added back would compare the old data: refused, naming the key.
+    expect_error("[scene]\nstages = [\"dem\", \"compare\"]\n[compare]\ninput = \"old/results.h5\"\n",
+                 {"compare.input", "old/results.h5", "dem"});
+}
 TEST(SceneErrors, SnapshotIntervalLongerThanWindow) {
     expect_error("[dem]\nt_average = 10\nsnapshot_interval = 20\n",
                  {"dem.snapshot_interval", "20", "t_average"});
