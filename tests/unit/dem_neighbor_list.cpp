@@ -9,6 +9,7 @@
 #include <map>
 #include <random>
 
+#include "dem/contact_list.hpp"
 #include "dem/initial_state.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem_test_util.hpp"
@@ -97,6 +98,81 @@ TEST(DemNeighborList, RowsAreBalanced) {
     EXPECT_NEAR(first / total, 0.5, 0.03);  // ~2.5 sigma of the pair-count noise
 }
 
+// Pairs (a < b) of a contact list closer than r; each must appear in both rows (else the pair
+// is returned twice or with a marker the comparison with brute force catches).
+std::vector<std::pair<std::uint32_t, std::uint32_t>> contact_pairs_within(const ContactList& cl,
+                                                                          const ParticleState& s,
+                                                                          const PeriodicBox& box,
+                                                                          double r) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> rows;
+    for (int t = 0; t < cl.blocks(); ++t) {
+        const std::size_t b = cl.row_begin(t);
+        for (std::size_t i = b; i < cl.row_end(t); ++i)
+            for (std::uint32_t k = cl.start(t)[i - b]; k < cl.start(t)[i - b + 1]; ++k) {
+                const auto iu = static_cast<std::uint32_t>(i), j = cl.partner(t)[k];
+                double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j];
+                if (box.shear_rate != 0.0) {
+                    box.minimum_image<true>(dx, dy, dz);
+                } else {
+                    box.minimum_image<false>(dx, dy, dz);
+                }
+                if (dx * dx + dy * dy + dz * dz < r * r) ++rows[{std::min(iu, j), std::max(iu, j)}];
+            }
+    }
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+    for (const auto& [pair, count] : rows) {
+        EXPECT_EQ(count, 2) << pair.first << "-" << pair.second;
+        out.push_back(pair);
+    }
+    return out;
+}
+
+TEST(DemContactList, EqualsBruteForceInBothRowsAndMirrorsTheHistory) {
+    const PeriodicBox box{7.0, 7.5, 8.0, 0.2, 1.3};
+    const ParticleState s = random_positions(400, box, 11);
+    NeighborList outer;
+    outer.configure(box, 1.0, 0.3, true);
+    outer.build(s, box);
+    ContactList cl;
+    cl.configure({0, 128, 256, 400}, true);  // three blocks of rows
+    const double range = 1.05;
+    cl.build_all<true>(outer, {s.x.data(), s.y.data(), s.z.data(), 1}, box, range, true);
+    const auto brute = brute_force_pairs(s, box, range);
+    ASSERT_FALSE(brute.empty());
+    EXPECT_EQ(contact_pairs_within(cl, s, box, range), brute);
+    EXPECT_EQ(cl.entries(), 2 * brute.size());
+    // History in and out: the row of row_of(a, b) holds xi, the other row -xi, and
+    // history_entries() gives back exactly what was set (the checkpoint convention).
+    std::vector<ContactList::HistoryEntry> h;
+    for (std::size_t k = 0; k < brute.size(); k += 3)
+        h.push_back({brute[k].first, brute[k].second, {1e-3 * double(k), -2e-4, 3e-5 + double(k)}});
+    for (int t = 0; t < cl.blocks(); ++t) cl.set_history(t, h);
+    const auto back = cl.history_entries();
+    ASSERT_EQ(back.size(), h.size());
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::array<double, 3>> want, got;
+    for (const auto& e : h) want[{e.a, e.b}] = e.xi;
+    for (const auto& e : back) got[{e.a, e.b}] = e.xi;
+    EXPECT_EQ(got, want);
+    for (int t = 0; t < cl.blocks(); ++t) {
+        const std::size_t b = cl.row_begin(t);
+        for (std::size_t i = b; i < cl.row_end(t); ++i)
+            for (std::uint32_t k = cl.start(t)[i - b]; k < cl.start(t)[i - b + 1]; ++k) {
+                const auto iu = static_cast<std::uint32_t>(i), j = cl.partner(t)[k];
+                const auto it = want.find({std::min(iu, j), std::max(iu, j)});
+                const double sign = NeighborList::row_of(iu, j) == iu ? 1.0 : -1.0;
+                for (int d = 0; d < 3; ++d) {
+                    const double expect = it == want.end() ? 0.0 : sign * it->second[d];
+                    EXPECT_EQ(cl.xi(t)[3 * k + d], expect);
+                }
+            }
+    }
+    // A rebuild with carry keeps the history of every pair still listed.
+    cl.build_all<true>(outer, {s.x.data(), s.y.data(), s.z.data(), 1}, box, range, true);
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::array<double, 3>> kept;
+    for (const auto& e : cl.history_entries()) kept[{e.a, e.b}] = e.xi;
+    EXPECT_EQ(kept, want);
+}
+
 TEST(DemNeighborList, StaysCompleteWhileParticlesMoveAndKeepsHistory) {
     // A sheared, frictional, dense gas: after many steps (several rebuilds), every pair within
     // the interaction range is in the list; every touching pair's history is non-zero.
@@ -111,6 +187,9 @@ TEST(DemNeighborList, StaysCompleteWhileParticlesMoveAndKeepsHistory) {
     const auto brute = brute_force_pairs(s, eng.box(), 1.0);
     const auto listed = eng.neighbors().pairs_within(s, eng.box(), 1.0);
     EXPECT_EQ(listed, brute);
+    // The contact list (filtered every few steps with its own skin) holds every pair within the
+    // interaction range too, in both rows.
+    EXPECT_EQ(contact_pairs_within(eng.contacts(), s, eng.box(), 1.0), brute);
     const auto hist = eng.contacts().history_entries();
     // Touching pairs that slid at least one step have history; the stored ones all touch.
     std::size_t touching_with_history = 0;
