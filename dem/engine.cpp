@@ -260,10 +260,12 @@ void Engine::rebuild_list() {
     const double range = cp_.cutoff() + skin_in_;
     for (std::size_t p = 0; p < s_.size(); ++p) pack(static_cast<int>(step_ & 1), p);
     const ContactList::Positions xyz = positions(static_cast<int>(step_ & 1));
+    // No history is carried: the lists are built for a new state (the start, or a restored
+    // checkpoint whose history is set afterwards); a carried entry would be another state's.
     if (box_.shear_rate != 0.0) {
-        cl_.build_all<true>(nl_, xyz, box_, range, true);
+        cl_.build_all<true>(nl_, xyz, box_, range, false);
     } else {
-        cl_.build_all<false>(nl_, xyz, box_, range, true);
+        cl_.build_all<false>(nl_, xyz, box_, range, false);
     }
     moved_ = offset_moved_ = moved_in_ = offset_moved_in_ = 0.0;
 }

@@ -90,7 +90,8 @@ TEST(DemInvariance, EngineRestartIsBitExact) {
         cont.step(800);
         first.step(300);
         const Engine::Snapshot snap = first.save();
-        Engine second(scene, 5);  // another initial state, overwritten by the snapshot
+        Engine second(scene, 5);  // another state, with its own contact history, overwritten
+        second.step(300);          // by the snapshot (none of its history may survive)
         second.restore(snap);
         second.step(500);
         EXPECT_TRUE(bit_equal(cont.state(), second.state())) << threads << " threads";
