@@ -10,7 +10,6 @@ void ContactList::configure(const std::vector<std::size_t>& bounds, bool history
     blocks_.assign(bounds.empty() ? 0 : bounds.size() - 1, Block{});
     for (std::size_t t = 0; t < blocks_.size(); ++t)
         blocks_[t].start.assign(bounds[t + 1] - bounds[t] + 1, 0);
-    builds_ = 0;
 }
 
 template <bool Shear>
@@ -58,7 +57,6 @@ void ContactList::build_block(int t, const NeighborList& outer, Positions pos,
     for (std::size_t r = 0; r < e - b; ++r)
         for (std::uint32_t k = bl.start[r]; k < bl.start[r + 1]; ++k)
             bl.row[k] = static_cast<std::uint32_t>(b + r);
-    if (t == 0) ++builds_;
 }
 
 template void ContactList::build_block<true>(int, const NeighborList&, Positions,

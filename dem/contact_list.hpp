@@ -72,7 +72,6 @@ class ContactList {
     std::size_t entries(int t) const { return blocks_[static_cast<std::size_t>(t)].partner.size(); }
     double* xi(int t) { return blocks_[static_cast<std::size_t>(t)].xi.data(); }
     std::size_t entries() const;
-    long long builds() const { return builds_; }
 
     // Pairs (a < b) with a non-zero history: for checkpoints and renumberings.
     std::vector<HistoryEntry> history_entries() const;
@@ -89,7 +88,6 @@ class ContactList {
     std::vector<std::size_t> bounds_;
     std::vector<Block> blocks_;
     bool history_ = false;
-    long long builds_ = 0;  // of block 0 (every block is rebuilt at the same steps)
 };
 
 }  // namespace bedwave::dem

@@ -43,7 +43,6 @@ class NeighborList {
     double cutoff() const { return cutoff_; }
     double skin() const { return skin_; }
     long long builds() const { return builds_; }
-    bool full() const { return full_; }
 
     const std::uint32_t* row_start() const { return start_.data(); }
     const std::uint32_t* partner() const { return partner_.data(); }
