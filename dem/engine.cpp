@@ -94,7 +94,7 @@ Engine::Engine(const Scene& scene, int realization) {
     std::seed_seq seq{static_cast<std::uint64_t>(scene.dem.seed),
                       static_cast<std::uint64_t>(realization), std::uint64_t{0x6265647761766500}};
     std::mt19937_64 rng(seq);
-    s_ = make_initial_state(scene, box_, particle_count(scene), rng);
+    s_ = make_initial_state(scene, st_.box, particle_count(scene), rng);
     initial_forces();
 }
 
@@ -103,7 +103,7 @@ Engine::Engine(const Scene& scene, const ParticleState& initial) {
     s_ = initial;
     for (std::size_t i = 0; i < s_.size(); ++i) {
         double vx = 0.0;
-        box_.wrap(s_.x[i], s_.y[i], s_.z[i], vx);
+        st_.box.wrap(s_.x[i], s_.y[i], s_.z[i], vx);
     }
     initial_forces();
 }
@@ -129,7 +129,7 @@ void Engine::setup(const Scene& scene, std::size_t n) {
     if (scene.dem.threads < 0) throw InputError("dem.threads", num(scene.dem.threads), ">= 0");
     if (!(scene.dem.initial_temperature >= 0.0))
         throw InputError("dem.initial_temperature", num(scene.dem.initial_temperature), ">= 0");
-    box_ = PeriodicBox{b.size[0], b.size[1], b.size[2], b.shear_rate, 0.0};
+    st_.box = PeriodicBox{b.size[0], b.size[1], b.size[2], b.shear_rate, 0.0};
     gravity_ = b.gravity;
     gas_on_ = scene.gas.enabled;
     threads_ = scene.dem.threads > 0 ? scene.dem.threads : omp_get_max_threads();
@@ -144,7 +144,7 @@ void Engine::setup(const Scene& scene, std::size_t n) {
     }
     // One particle may move 0.1 d_p per step at most: beyond that contacts are missed.
     v_bound2_ = (0.1 / dt_) * (0.1 / dt_);
-    StepTable::select(*this, cp_.friction(), cp_.cohesion(), gas_on_, box_.shear_rate != 0.0);
+    StepTable::select(*this, cp_.friction(), cp_.cohesion(), gas_on_, st_.box.shear_rate != 0.0);
     // Chunks: a function of N only (the partial sums then do not depend on the thread count);
     // thread blocks are whole chunks.
     const std::size_t nchunk =
@@ -165,7 +165,7 @@ void Engine::setup(const Scene& scene, std::size_t n) {
     block_.resize(static_cast<std::size_t>(threads_) + 1);
     for (int t = 0; t <= threads_; ++t)
         block_[static_cast<std::size_t>(t)] = chunk_[static_cast<std::size_t>(first_chunk(t))];
-    if (gas_on_) gas_.configure(scene, box_, n, threads_, static_cast<int>(nchunk));
+    if (gas_on_) gas_.configure(scene, st_.box, n, threads_, static_cast<int>(nchunk));
 }
 
 int Engine::first_chunk(int tid) const { return block_chunk_[static_cast<std::size_t>(tid)]; }
@@ -192,7 +192,7 @@ void Engine::initial_forces() {
         s_.id.resize(n);
         for (std::size_t p = 0; p < n; ++p) s_.id[p] = static_cast<std::uint32_t>(p);
     }
-    nl_.configure(box_, cp_.cutoff(), skin_, true);
+    nl_.configure(st_.box, cp_.cutoff(), skin_, true);
     // The contact list's skin must leave the outer list a margin (small boxes shrink it).
     skin_in_ = std::min(skin_in_, 0.5 * nl_.skin());
     cl_.configure(block_, cp_.friction());
@@ -256,18 +256,18 @@ void Engine::sort_particles(int parity) {
 }
 
 void Engine::rebuild_list() {
-    nl_.build(s_, box_);
+    nl_.build(s_, st_.box);
     const double range = cp_.cutoff() + skin_in_;
-    for (std::size_t p = 0; p < s_.size(); ++p) pack(static_cast<int>(step_ & 1), p);
-    const ContactList::Positions xyz = positions(static_cast<int>(step_ & 1));
+    for (std::size_t p = 0; p < s_.size(); ++p) pack(static_cast<int>(st_.step & 1), p);
+    const ContactList::Positions xyz = positions(static_cast<int>(st_.step & 1));
     // No history is carried: the lists are built for a new state (the start, or a restored
     // checkpoint whose history is set afterwards); a carried entry would be another state's.
-    if (box_.shear_rate != 0.0) {
-        cl_.build_all<true>(nl_, xyz, box_, range, false);
+    if (st_.box.shear_rate != 0.0) {
+        cl_.build_all<true>(nl_, xyz, st_.box, range, false);
     } else {
-        cl_.build_all<false>(nl_, xyz, box_, range, false);
+        cl_.build_all<false>(nl_, xyz, st_.box, range, false);
     }
-    moved_ = offset_moved_ = moved_in_ = offset_moved_in_ = 0.0;
+    st_.moved = st_.offset_moved = st_.moved_in = st_.offset_moved_in = 0.0;
 }
 
 void Engine::step(long long n, bool collect, bool pairs) {
@@ -276,17 +276,17 @@ void Engine::step(long long n, bool collect, bool pairs) {
 
 template <class P>
 void Engine::initial_forces_impl() {
-    const int par = static_cast<int>(step_ & 1);
-    auto body = [&](int tid) { compute_forces<P, false, false>(tid, par, box_, false); };
+    const int par = static_cast<int>(st_.step & 1);
+    auto body = [&](int tid) { compute_forces<P, false, false>(tid, par, st_.box, false); };
     run_parallel(threads_, body);
     for (const auto& f : flags_[par]) {
-        if (f.worst_overlap > 0.5 || f.gas_bad) report_blow_up(step_);
+        if (f.worst_overlap > 0.5 || f.gas_bad) report_blow_up(st_.step);
     }
 }
 
 template <class P>
 void Engine::run_steps(long long n, bool collect, bool pairs) {
-    Local shared{box_, step_, moved_, offset_moved_, moved_in_, offset_moved_in_};
+    Local shared = st_;
     auto body = [&](int tid) {
         Local L = shared;
         for (long long k = 0; k < n; ++k) {
@@ -297,12 +297,7 @@ void Engine::run_steps(long long n, bool collect, bool pairs) {
         if (tid == 0) shared = L;
     };
     run_parallel(threads_, body);
-    box_ = shared.box;
-    step_ = shared.step;
-    moved_ = shared.moved;
-    offset_moved_ = shared.offset_moved;
-    moved_in_ = shared.moved_in;
-    offset_moved_in_ = shared.offset_moved_in;
+    st_ = shared;
     // Blow-ups: a bad speed stops the step it was found in; an overlap or a bad phi is found
     // in a force pass and stops the run at the next step's check (or here).
     for (int par = 0; par < 2; ++par)
@@ -495,7 +490,7 @@ void Engine::gas_deposit(int tid, const PeriodicBox& box) {
 
 // Forces F(t + dt) on this thread's particles from the packed copies of step parity `parity`
 // (pairs from the contact list, gravity, gas), and with Kick the second half-kick. box: the
-// thread's own copy (box_ is written back only after the region).
+// thread's own copy (st_.box is written back only after the region).
 template <class P, bool Collect, bool Kick>
 void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pairs) {
     const std::size_t n = s_.size();
@@ -700,7 +695,7 @@ BoxStats Engine::stats() const {
     if (n == 0) return st;
     double mean[3] = {0, 0, 0}, ke = 0, kr = 0;
     for (std::size_t p = 0; p < n; ++p) {
-        mean[0] += s_.vx[p] - box_.mean_flow_x(s_.y[p]);
+        mean[0] += s_.vx[p] - st_.box.mean_flow_x(s_.y[p]);
         mean[1] += s_.vy[p];
         mean[2] += s_.vz[p];
         ke += s_.vx[p] * s_.vx[p] + s_.vy[p] * s_.vy[p] + s_.vz[p] * s_.vz[p];
@@ -713,7 +708,7 @@ BoxStats Engine::stats() const {
     for (double& m : mean) m *= inv_n;
     std::array<double, 9> kin{};
     for (std::size_t p = 0; p < n; ++p) {
-        const double c[3] = {s_.vx[p] - box_.mean_flow_x(s_.y[p]) - mean[0], s_.vy[p] - mean[1],
+        const double c[3] = {s_.vx[p] - st_.box.mean_flow_x(s_.y[p]) - mean[0], s_.vy[p] - mean[1],
                              s_.vz[p] - mean[2]};
         for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b) kin[3 * a + b] += c[a] * c[b];
@@ -721,7 +716,7 @@ BoxStats Engine::stats() const {
     st.kinetic_translational = 0.5 * kMass * ke;
     st.kinetic_energy = st.kinetic_translational + 0.5 * kInertia * kr;
     st.temperature = (kin[0] + kin[4] + kin[8]) * inv_n / 3.0;
-    const double inv_v = 1.0 / box_.volume();
+    const double inv_v = 1.0 / st_.box.volume();
     for (int k = 0; k < 9; ++k) st.stress[k] = (kMass * kin[k] + virial_[k]) * inv_v;
     st.pressure = (st.stress[0] + st.stress[4] + st.stress[8]) / 3.0;
     st.potential_energy = potential_;
@@ -738,11 +733,11 @@ Engine::Snapshot Engine::save() const {
     snap.ty = ty_;
     snap.tz = tz_;
     snap.history = cl_.history_entries();
-    snap.offset = box_.offset;
+    snap.offset = st_.box.offset;
     snap.u_sup = superficial_velocity_vector();
-    snap.step = step_;
-    snap.moved = moved_;
-    snap.offset_moved = offset_moved_;
+    snap.step = st_.step;
+    snap.moved = st_.moved;
+    snap.offset_moved = st_.offset_moved;
     return snap;
 }
 
@@ -758,9 +753,9 @@ void Engine::restore(const Snapshot& snap) {
     tx_ = snap.tx;
     ty_ = snap.ty;
     tz_ = snap.tz;
-    box_.offset = snap.offset;
+    st_.box.offset = snap.offset;
     if (gas_on_) gas_.set_superficial_velocity(snap.u_sup);
-    step_ = snap.step;
+    st_.step = snap.step;
     if (s_.id.size() != s_.size()) {
         s_.id.resize(s_.size());
         for (std::size_t p = 0; p < s_.size(); ++p) s_.id[p] = static_cast<std::uint32_t>(p);
@@ -769,8 +764,8 @@ void Engine::restore(const Snapshot& snap) {
     // happen at the same step as in the uninterrupted run because the bookkeeping is restored).
     rebuild_list();
     for (int t = 0; t < cl_.blocks(); ++t) cl_.set_history(t, snap.history);
-    moved_ = snap.moved;
-    offset_moved_ = snap.offset_moved;
+    st_.moved = snap.moved;
+    st_.offset_moved = snap.offset_moved;
 }
 
 }  // namespace bedwave::dem

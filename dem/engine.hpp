@@ -68,12 +68,12 @@ class Engine {
     void step(long long n, bool collect = false, bool pairs = false);
 
     const ParticleState& state() const { return s_; }
-    BoxGeometry geometry() const { return box_.geometry(); }
-    const PeriodicBox& box() const { return box_; }
+    BoxGeometry geometry() const { return st_.box.geometry(); }
+    const PeriodicBox& box() const { return st_.box; }
     const ContactParams& contact() const { return cp_; }
     double dt() const { return dt_; }
-    double time() const { return static_cast<double>(step_) * dt_; }
-    long long steps_done() const { return step_; }
+    double time() const { return static_cast<double>(st_.step) * dt_; }
+    long long steps_done() const { return st_.step; }
     int threads() const { return threads_; }
     std::size_t size() const { return s_.size(); }
     const NeighborList& neighbors() const { return nl_; }
@@ -109,13 +109,15 @@ class Engine {
     void restore(const Snapshot& snap);
 
   private:
-    // Each thread's copy of the step state (identical in every thread: the same arithmetic on
-    // the same shared values); thread 0 stores it back after the region.
+    // The state a step advances besides the particles. In step(n) every thread works on its
+    // own copy (identical in every thread: the same arithmetic on the same shared values);
+    // thread 0 stores it back after the region.
     struct Local {
         PeriodicBox box;
-        long long step;
-        double moved, offset_moved;        // outer list, since its build
-        double moved_in, offset_moved_in;  // contact list, since its build
+        long long step = 0;
+        double moved = 0.0;            // bound on any particle's displacement since the list build
+        double offset_moved = 0.0;     // Lees-Edwards offset change since then
+        double moved_in = 0.0, offset_moved_in = 0.0;  // the same for the contact list
     };
     void setup(const Scene& scene, std::size_t n);
     void initial_forces();
@@ -144,12 +146,9 @@ class Engine {
     friend struct StepTable;
 
     ContactParams cp_;
-    PeriodicBox box_;
+    Local st_;  // box (with the Lees-Edwards offset), step counter, list bookkeeping
     ParticleState s_;
     ParticleArray fx_, fy_, fz_, tx_, ty_, tz_;
-    double moved_ = 0.0;         // bound on any particle's displacement since the list build
-    double offset_moved_ = 0.0;  // Lees-Edwards offset change since then
-    double moved_in_ = 0.0, offset_moved_in_ = 0.0;  // the same for the contact list
     NeighborList nl_;
     ContactList cl_;
     std::vector<ContactList::HistoryEntry> sorted_history_;
@@ -158,7 +157,6 @@ class Engine {
     double gravity_ = 1.0;
     double dt_ = 0.0;
     double v_bound2_ = 0.0;  // blow-up: |v| dt > 0.1 d_p in one step
-    long long step_ = 0;
     int threads_ = 1;
     // Outer Verlet skin and contact-list skin (d_p). The outer list is rebuilt when a pair may
     // have come closer than cutoff + inner skin, the contact list when one may have crossed
