@@ -28,7 +28,7 @@ void check_lammps_scene(const Scene& scene, const DemRunIo& io) {
     if (!lammps_backend_available()) {
         throw InputError("dem.backend", "\"lammps\"",
                          "\"native\" (this bedwave was built without LAMMPS: install the Debian "
-                         "package liblammps-dev and reconfigure)");
+                         "packages liblammps-dev and lammps, and reconfigure)");
     }
     if (scene.particles.bond_number > 0.0) {
         // Cohesion would need a tabulated pair added to gran/hooke/history (pair_style hybrid

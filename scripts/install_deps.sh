@@ -5,7 +5,12 @@ set -euo pipefail
 PKGS=(build-essential cmake pkg-config git
       libeigen3-dev libsundials-dev petsc-dev libhdf5-dev libgsl-dev
       libgtest-dev libtomlplusplus-dev libcli11-dev gnuplot-nox openmpi-bin
-      liblammps-dev)  # liblammps-dev: optional DEM backend (dem.backend = "lammps")
+      liblammps-dev lammps)
+# liblammps-dev + lammps: the optional DEM backend (dem.backend = "lammps"). Both are needed:
+# Debian's liblammps-dev ships a CMake package whose LAMMPS::lmp target points at /usr/bin/lmp,
+# which only the lammps package installs (without it, bedwave builds with the backend off).
+# Every package a find_package() of CMakeLists.txt needs is in this list; the fresh-root check
+# (scripts/fresh_machine_check.sh) proves it on an empty Debian 12.
 # chromium (optional, for the render check only) is installed on demand by
 # scripts/render_report.sh, not here: it is large and nothing else needs it.
 missing=()
