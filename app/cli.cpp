@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "app/report_cmd.hpp"
@@ -17,6 +18,9 @@ namespace bedwave::app {
 
 namespace {
 
+// A number as the user typed it: the shortest form that reads back to the same double.
+std::string show(double x) { return json::format_number(x); }
+
 int closures_command(double phi, double T, double e, const std::string& g0_name,
                      double phi_max, double stokes, bool as_json) {
     closures::KtgmParams p;
@@ -29,22 +33,22 @@ int closures_command(double phi, double T, double e, const std::string& g0_name,
     }
     p.g0 = model->kind;
     p.phi_max = phi_max > 0 ? phi_max : model->phi_max_default;
-    if (!(e >= 0.0 && e <= 1.0)) throw InputError("--restitution", std::to_string(e), "[0, 1]");
-    if (!(phi >= 0.0 && phi < 1.0)) throw InputError("--phi", std::to_string(phi), "[0, 1)");
-    if (!(T >= 0.0)) throw InputError("--temperature", std::to_string(T), "[0, inf)");
+    if (!(e >= 0.0 && e <= 1.0)) throw InputError("--restitution", show(e), "[0, 1]");
+    if (!(phi >= 0.0 && phi < 1.0)) throw InputError("--phi", show(phi), "[0, 1)");
+    if (!(T >= 0.0)) throw InputError("--temperature", show(T), "[0, inf)");
     if (!(p.phi_max > 0.0 && p.phi_max < 1.0)) {
-        throw InputError("--phi-max", std::to_string(p.phi_max), "(0, 1)");
+        throw InputError("--phi-max", show(p.phi_max), "(0, 1)");
     }
     std::optional<double> st;
     if (stokes >= 0.0) {
-        if (!(stokes > 0.0)) throw InputError("--stokes", std::to_string(stokes), "(0, inf)");
+        if (!(stokes > 0.0)) throw InputError("--stokes", show(stokes), "(0, inf)");
         st = stokes;
     }
     closures::ClosureValues v;
     try {
         v = closures::evaluate_all(phi, T, p, st);
     } catch (const closures::DomainError& ex) {
-        throw InputError("--phi", std::to_string(phi),
+        throw InputError("--phi", show(phi),
                          std::string("[0, phi_max) for g0 model '") + g0_name + "': " + ex.what());
     }
     json::Value out = json::Value::object();
@@ -82,8 +86,9 @@ int units_command(const units::Dimensional& d, const units::Dimensionless& q, bo
         const auto r = units::to_dimensionless(d);
         out["particles.stiffness"] = r.stiffness;
         out["gas.stokes"] = r.stokes;
-        out["particles.bond_number"] = r.bond_number;
-        out["particles.min_separation"] = r.min_separation;
+        // Cohesion groups only when the cohesion inputs were given (--hamaker, --delta-star).
+        if (d.hamaker > 0.0) out["particles.bond_number"] = r.bond_number;
+        if (d.delta_star > 0.0) out["particles.min_separation"] = r.min_separation;
         out["t_collision_s"] = units::collision_time_seconds(d, e);
     } else {
         const auto r = units::to_dimensional(q, d.d_p, d.rho_s, d.g);
@@ -169,6 +174,9 @@ int main(int argc, char** argv) {
     auto* rep = app.add_subcommand("report", "write the report of a finished run directory");
     std::string rep_dir;
     rep->add_option("dir", rep_dir, "run directory (with results.h5 and summary.json)")->required();
+    // -q/--quiet is the top-level flag; each subcommand lets it through, so `bedwave run X -q`
+    // and `bedwave -q run X` both work.
+    for (CLI::App* sub : {run, clo, uni, rep}) sub->fallthrough();
 
     try {
         app.parse(argc, argv);
@@ -182,6 +190,11 @@ int main(int argc, char** argv) {
         if (*rep) return report_command(rep_dir);
         if (*uni) return units_command(dim, dl, to_dim, e_units);
         if (*run) {
+            if (!out_dir.empty() && std::filesystem::exists(out_dir) &&
+                !std::filesystem::is_directory(out_dir)) {
+                throw InputError("--out", '"' + out_dir + '"',
+                                 "a directory to write into (this path is an existing file)");
+            }
             std::vector<Override> ov;
             for (const auto& s : sets) ov.push_back(parse_override(s));
             RunOptions opt;

@@ -1,6 +1,9 @@
-// Progress of a long stage on stderr: simulated time, rate and ETA, at most once per
-// `min_interval_s` of wall time. Quiet when stderr is not a terminal or with --quiet, unless
-// forced (BEDWAVE_PROGRESS=1). Thread-compatible: call update() from one thread.
+// Progress of a long stage on stderr: simulated time, rate and ETA.
+// - stderr a terminal: a line at most once per `min_interval_s` of wall time;
+// - stderr not a terminal (CI logs, files): a line at every further 10 % of the stage, so a log
+//   shows progress without flooding;
+// - --quiet (or quiet = true): nothing. BEDWAVE_PROGRESS=1 forces the terminal mode.
+// Thread-compatible: call update() from one thread.
 #pragma once
 
 #include <chrono>
@@ -22,6 +25,8 @@ private:
     std::string label_;
     double t_end_;
     bool enabled_;
+    bool every_tenth_ = false;  // not a terminal: one line per 10 % of the stage
+    int tenths_done_ = 0;
     double min_interval_s_;
     std::chrono::steady_clock::time_point start_, last_;
     double t_start_sim_ = -1.0;

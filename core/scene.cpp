@@ -10,6 +10,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <unistd.h>
 
 #define TOML_EXCEPTIONS 1
 #include <toml++/toml.h>
@@ -342,6 +343,9 @@ void read_sections(const toml::table& root, Scene& s) {
         r.string("initial_state", d.initial_state, {"random", "plug", "wave"});
         r.integer("realizations", d.realizations, 1, 100000);
         r.string("backend", d.backend, {"native", "lammps"});
+        // The default follows the backend: the LAMMPS backend writes no checkpoints, so a
+        // backend switch alone must not be refused for a default the user never set.
+        if (d.backend == "lammps" && !r.has("checkpoint_interval")) d.checkpoint_interval = 0.0;
         r.number("checkpoint_interval", d.checkpoint_interval, 0.0, 1e7);
         r.number("particle_snapshot_interval", d.particle_snapshot_interval, 0.0, 1e7);
         r.finish();
@@ -675,6 +679,53 @@ Override parse_override(const std::string& text) {
     return o;
 }
 
+namespace {
+
+// Refuse a DEM box the machine cannot hold, before anything is allocated (a box of 1e4^3 would
+// otherwise start and die in std::bad_alloc). kDemBytesPerParticle is twice the native engine's
+// measured marginal peak memory with every observer on (the quickstart scene in cubic boxes of
+// 30 and 50: 22689 -> 105042 particles, 59 -> 111 MB resident, 630 bytes per particle:
+// particle arrays, the full Verlet list with its skin, the contact list and history, checkpoint
+// and snapshot copies); the factor 2 covers denser lists in a plug. Particle indices are 32-bit,
+// which bounds N independently of the memory.
+constexpr double kDemBytesPerParticle = 1200.0;
+constexpr long long kDemMaxParticles = 2'000'000'000LL;
+
+double physical_memory_bytes() {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : kInf;
+}
+
+std::string gib(double bytes) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g GiB", bytes / (1024.0 * 1024.0 * 1024.0));
+    return buf;
+}
+
+void check_dem_fits_in_memory(const BoxConfig& b, long long particles) {
+    std::string size = "[";  // (built by appends: GCC 12 warns falsely on "[" + std::string)
+    size += num(b.size[0]);
+    size += ", ";
+    size += num(b.size[1]);
+    size += ", ";
+    size += num(b.size[2]);
+    size += "]";
+    const double need = kDemBytesPerParticle * static_cast<double>(particles);
+    const double have = physical_memory_bytes();
+    if (particles > kDemMaxParticles || need > have) {
+        throw InputError("box.size", size,
+                         "a box whose N = " + std::to_string(particles) +
+                             " particles fit this machine: they need about " + gib(need) +
+                             " (" + num(kDemBytesPerParticle) + " bytes each), the machine has " +
+                             gib(have) + ", and N may be at most " +
+                             std::to_string(std::min<long long>(
+                                 kDemMaxParticles,
+                                 static_cast<long long>(have / kDemBytesPerParticle))));
+    }
+}
+
+}  // namespace
+
 void derive(Scene& s) {
     auto& d = s.derived;
     const auto& p = s.particles;
@@ -698,6 +749,7 @@ void derive(Scene& s) {
                          "a value giving at least 2 particles in the box (N = " +
                              std::to_string(d.particles) + ")");
     }
+    if (s.scene.has_stage("dem")) check_dem_fits_in_memory(s.box, d.particles);
     d.phi_actual = static_cast<double>(d.particles) * d.mass / V;
     const double t_run = (s.dem.t_spinup_auto ? s.dem.t_spinup_max : s.dem.t_spinup) +
                          s.dem.t_average;

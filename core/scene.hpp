@@ -62,7 +62,8 @@ struct DemConfig {
     std::string initial_state = "random";  // "random" | "plug" | "wave"
     int realizations = 1;           // independent seeds averaged together
     std::string backend = "native"; // "native" | "lammps"
-    double checkpoint_interval = 100.0;  // time units between checkpoints (0 = only at exit)
+    double checkpoint_interval = 100.0;  // time units between checkpoints (0 = only at exit);
+                                         // default 0 with backend = "lammps" (no checkpoints)
     double particle_snapshot_interval = 0.0;  // particle dumps (HDF5 + XDMF); 0 = none
 };
 

@@ -51,15 +51,19 @@ Scales scales(double d_p, double rho_s, double g) {
 Dimensionless to_dimensionless(const Dimensional& d) {
     require_positive("mu_g", d.mu_g);
     require_positive("k_n", d.k_n);
-    require_positive("delta_star", d.delta_star);
     require_non_negative("hamaker", d.hamaker);
+    // The cohesion inputs are needed only for a Bond number: delta* alone gives delta, A needs
+    // delta*, and neither leaves Bo = 0 and delta unset (NaN).
+    if (d.hamaker > 0.0 || d.delta_star != 0.0) require_positive("delta_star", d.delta_star);
     const Scales s = scales(d.d_p, d.rho_s, d.g);
     Dimensionless q;
     q.stiffness = d.k_n / s.stiffness;
     q.stokes = s.viscosity / d.mu_g;
-    q.min_separation = d.delta_star / d.d_p;
+    q.min_separation = d.delta_star > 0.0 ? d.delta_star / d.d_p : std::nan("");
     // Bo = A / (4 pi rho_s g d_p^2 delta*^2): van der Waals force at contact over the weight.
-    q.bond_number = d.hamaker / (4.0 * kPi * s.stiffness * d.delta_star * d.delta_star);
+    q.bond_number = d.hamaker > 0.0
+                        ? d.hamaker / (4.0 * kPi * s.stiffness * d.delta_star * d.delta_star)
+                        : 0.0;
     return q;
 }
 

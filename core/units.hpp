@@ -33,7 +33,7 @@ struct Dimensionless {
     double stiffness = 0.0;       // k_n*
     double stokes = 0.0;          // St
     double bond_number = 0.0;     // Bo
-    double min_separation = 0.0;  // delta
+    double min_separation = 0.0;  // delta (NaN from to_dimensionless without delta*)
 };
 
 // Characteristic scales: multiply a dimensionless value by the scale to get SI.

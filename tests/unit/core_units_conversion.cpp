@@ -149,3 +149,24 @@ TEST(Units, BadInputNamesTheField) {
     EXPECT_THROW(u::collision_time(-1.0, 0.9), bedwave::InputError);
     EXPECT_THROW(u::to_dimensional({2e5, 0.0, 0.0, 8e-6}, 50e-6, 2500.0), bedwave::InputError);
 }
+
+// Cohesion inputs are needed only for a Bond number (issue 12: `bedwave units` without
+// --hamaker/--delta-star used to fail on delta_star = 0).
+TEST(Units, CohesionInputsAreOptional) {
+    u::Dimensional d{50e-6, 2500.0, 1.8e-5, 1.0, 0.0, 0.0, 9.81};
+    const u::Dimensionless q = u::to_dimensionless(d);
+    EXPECT_EQ(q.bond_number, 0.0);
+    EXPECT_TRUE(std::isnan(q.min_separation));
+    EXPECT_GT(q.stokes, 0.0);
+    d.hamaker = 1e-20;  // A without delta*: refused, naming delta_star
+    try {
+        u::to_dimensionless(d);
+        FAIL() << "hamaker without delta_star accepted";
+    } catch (const bedwave::InputError& e) {
+        EXPECT_EQ(e.key(), "delta_star");
+    }
+    d.hamaker = 0.0;
+    d.delta_star = 0.4e-9;  // delta* alone: delta, Bo = 0
+    EXPECT_NEAR(u::to_dimensionless(d).min_separation, 8e-6, 1e-18);
+    EXPECT_EQ(u::to_dimensionless(d).bond_number, 0.0);
+}
