@@ -1,0 +1,141 @@
+#include "core/statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace bedwave::stats {
+
+namespace {
+
+constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<double> finite(std::span<const double> x) {
+    std::vector<double> b;
+    b.reserve(x.size());
+    for (double v : x)
+        if (std::isfinite(v)) b.push_back(v);
+    return b;
+}
+
+}  // namespace
+
+std::vector<BlockingLevel> blocking_curve(std::span<const double> x) {
+    std::vector<double> b = finite(x);
+    std::vector<BlockingLevel> levels;
+    std::size_t size = 1;
+    while (b.size() >= 2) {
+        double m = 0.0;
+        for (double v : b) m += v;
+        m /= static_cast<double>(b.size());
+        double s = 0.0;
+        for (double v : b) s += (v - m) * (v - m);
+        const double dof = static_cast<double>(b.size() - 1);
+        BlockingLevel lv;
+        lv.block_size = size;
+        lv.blocks = b.size();
+        lv.sem = std::sqrt(s / static_cast<double>(b.size()) / dof);
+        lv.sem_error = lv.sem / std::sqrt(2.0 * dof);
+        levels.push_back(lv);
+        // Next level: means of pairs (an odd last sample is dropped, as in FP).
+        std::vector<double> next(b.size() / 2);
+        for (std::size_t i = 0; i < next.size(); ++i) next[i] = 0.5 * (b[2 * i] + b[2 * i + 1]);
+        b = std::move(next);
+        size *= 2;
+    }
+    return levels;
+}
+
+SeriesError series_error(std::span<const double> x) {
+    SeriesError r;
+    const std::vector<double> b = finite(x);
+    r.n = b.size();
+    if (r.n < 2) {
+        r.mean = r.n == 1 ? b[0] : nan_value;
+        r.sem = r.sem_error = r.naive_sem = r.tau_error = nan_value;
+        return r;
+    }
+    double m = 0.0;
+    for (double v : b) m += v;
+    m /= static_cast<double>(r.n);
+    r.mean = m;
+    double c0 = 0.0;
+    for (double v : b) c0 += (v - m) * (v - m);
+    c0 /= static_cast<double>(r.n);
+    const double N = static_cast<double>(r.n);
+    r.naive_sem = std::sqrt(c0 * N / (N - 1.0) / N);
+    r.blocking = blocking_curve(b);
+    if (!(c0 > 0.0)) {  // a constant series: no fluctuation, no error
+        r.sem = r.sem_error = r.tau_error = 0.0;
+        r.converged = true;
+        return r;
+    }
+    // tau(M) = 1/2 + Sum_{t=1}^{M} rho(t); the first M >= c tau(M) closes the window.
+    double tau = 0.5;
+    std::size_t M = 0;
+    bool closed = false;
+    const std::size_t max_lag = r.n / 2;
+    for (std::size_t t = 1; t <= max_lag; ++t) {
+        double ct = 0.0;
+        for (std::size_t i = 0; i + t < r.n; ++i) ct += (b[i] - m) * (b[i + t] - m);
+        ct /= N;
+        tau += ct / c0;
+        M = t;
+        if (static_cast<double>(t) >= kSokalWindow * tau) {
+            closed = true;
+            break;
+        }
+    }
+    tau = std::max(tau, 0.5);
+    r.tau_int = tau;
+    r.window = M;
+    r.tau_error = tau * std::sqrt(2.0 * (2.0 * static_cast<double>(M) + 1.0) / N);
+    r.sem = std::sqrt(2.0 * tau * c0 / N * N / (N - 1.0));
+    r.sem_error = 0.5 * r.sem * r.tau_error / tau;
+    r.converged = closed && M < r.n / 4 && r.sem_error <= 0.25 * r.sem;
+    return r;
+}
+
+double jackknife_sem(std::span<const double> f) {
+    const std::size_t B = f.size();
+    if (B < 2) return nan_value;
+    double m = 0.0;
+    for (double v : f) {
+        if (!std::isfinite(v)) return nan_value;
+        m += v;
+    }
+    m /= static_cast<double>(B);
+    double s = 0.0;
+    for (double v : f) s += (v - m) * (v - m);
+    return std::sqrt(static_cast<double>(B - 1) / static_cast<double>(B) * s);
+}
+
+double jackknife_bias(double full, std::span<const double> f) {
+    const std::size_t B = f.size();
+    if (B < 2) return nan_value;
+    double m = 0.0;
+    for (double v : f) m += v;
+    m /= static_cast<double>(B);
+    return static_cast<double>(B - 1) * (m - full);
+}
+
+double sem_independent(std::span<const double> v) {
+    const std::size_t R = v.size();
+    if (R < 2) return nan_value;
+    double m = 0.0;
+    for (double x : v) m += x;
+    m /= static_cast<double>(R);
+    double s = 0.0;
+    for (double x : v) s += (x - m) * (x - m);
+    return std::sqrt(s / static_cast<double>(R - 1) / static_cast<double>(R));
+}
+
+std::size_t jackknife_block_length(double tau, std::size_t n, std::size_t min_blocks,
+                                   bool& short_blocks) {
+    const auto want = static_cast<std::size_t>(std::ceil(kJackknifeBlockTaus * std::max(tau, 0.5)));
+    const std::size_t cap = std::max<std::size_t>(1, n / std::max<std::size_t>(1, min_blocks));
+    short_blocks = want > cap;
+    return std::max<std::size_t>(1, std::min(want, cap));
+}
+
+}  // namespace bedwave::stats

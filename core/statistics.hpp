@@ -1,0 +1,81 @@
+// Standard errors of means of correlated series, and of numbers derived from them.
+//
+// A time series from a simulation (snapshots of a DEM run) is correlated: its naive standard
+// error s/sqrt(n) is too small by the factor sqrt(2 tau_int), tau_int the integrated
+// autocorrelation time. Estimators used throughout bedwave:
+//
+// - The integrated autocorrelation time with Sokal's automatic window (Sokal, "Monte Carlo
+//   methods in statistical mechanics", 1996; Madras and Sokal 1988): tau(M) = 1/2 + Sum_{t=1}^M
+//   rho(t), M the smallest lag with M >= c tau(M), c = 6. sem = sqrt(2 tau s^2/n); the error of
+//   tau is tau sqrt(2 (2M + 1)/n). This is the primary error of a scalar series (series_error).
+// - Blocking (Flyvbjerg and Petersen, J. Chem. Phys. 91, 461 (1989)) is reported beside it as a
+//   diagnostic curve: at level l the series has n_l = n/2^l block means and sem_l =
+//   sqrt(var_l/(n_l - 1)), with its own error sem_l/sqrt(2 (n_l - 1)). Measured on AR(1) data
+//   (rho 0.9, 1000 series of 4096 samples, the honesty test of tests/unit/core_statistics.cpp):
+//   a plateau picked by Jonsson's test (Phys. Rev. E 98, 043304 (2018)) gave mean z^2 = 1.5,
+//   i.e. errors about 20 % low, because block means of length L keep a deficit of about tau/L
+//   in their variance; the windowed tau_int passes the same test, so it is the one used.
+// - The block jackknife (Quenouille-Tukey; for time series, Kuensch 1989): for a derived
+//   number f (wave amplitude, speed, a branch ratio, a KTGM relative error), f is recomputed
+//   from the data with one block left out, B times; sem^2 = (B-1)/B Sum_j (f_j - f_.)^2. For a
+//   plain mean it equals the blocking estimate at that block size. Blocks are made at least
+//   kJackknifeBlockTaus correlation times long (the variance deficit is then <= 1/12).
+// - Across R independent realizations: sd/sqrt(R) of the per-realization values.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+namespace bedwave::stats {
+
+struct BlockingLevel {
+    std::size_t block_size = 1;  // samples per block (2^l)
+    std::size_t blocks = 0;      // n_l
+    double sem = 0.0;            // sqrt(var_l/(n_l - 1))
+    double sem_error = 0.0;      // sem/sqrt(2 (n_l - 1))
+};
+
+// Sokal's window constant, and the block length of the jackknife in units of tau_int.
+inline constexpr double kSokalWindow = 6.0;
+inline constexpr double kJackknifeBlockTaus = 12.0;
+
+struct SeriesError {
+    std::size_t n = 0;          // finite samples used
+    double mean = 0.0;
+    double sem = 0.0;           // sqrt(2 tau_int s^2/n) (NaN for n < 2)
+    double sem_error = 0.0;     // its own standard error, sem * (tau_error/tau_int)/2
+    double naive_sem = 0.0;     // s/sqrt(n), as if uncorrelated
+    double tau_int = 0.5;       // integrated autocorrelation time, in samples (1/2: none)
+    double tau_error = 0.0;
+    std::size_t window = 0;     // Sokal's M
+    // The sem has a relative error <= 25 % (about 100 tau_int of data) and the window closed
+    // before n/4. When false the series is too short for its correlation time: the sem is
+    // then likely too small, and is flagged as a lower bound wherever it is printed.
+    bool converged = false;
+    std::vector<BlockingLevel> blocking;  // the Flyvbjerg-Petersen curve, for diagnostics
+};
+
+// Non-finite samples are dropped (a coarse-grained point with no particle under the hat).
+SeriesError series_error(std::span<const double> x);
+
+// The Flyvbjerg-Petersen blocking curve alone (levels while n_l >= 2).
+std::vector<BlockingLevel> blocking_curve(std::span<const double> x);
+
+// Jackknife standard error from the B leave-one-out values (NaN if B < 2 or any is NaN).
+double jackknife_sem(std::span<const double> leave_one_out);
+// Jackknife bias-corrected estimate: B f - (B - 1) mean(f_j). Not used for headline values
+// (they stay the plain estimate), but reported where the bias is worth a look.
+double jackknife_bias(double full, std::span<const double> leave_one_out);
+
+// Standard error of the mean of independent values (realizations): sd/sqrt(R). NaN for R < 2.
+double sem_independent(std::span<const double> values);
+
+// The block length (in samples) of a block jackknife over n samples whose slowest series has
+// tau_int = tau (samples): kJackknifeBlockTaus tau, but at most n/min_blocks so that at least
+// min_blocks blocks remain. `short_blocks` is set when that cap cut the length (the errors are
+// then lower bounds, and are flagged).
+std::size_t jackknife_block_length(double tau, std::size_t n, std::size_t min_blocks,
+                                   bool& short_blocks);
+
+}  // namespace bedwave::stats

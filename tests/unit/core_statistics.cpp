@@ -1,0 +1,151 @@
+// Standard errors of correlated series (core/statistics.hpp) against the analytic result for
+// an AR(1) process, and the honesty check: over many independent series, the spread of the
+// means matches the standard errors the estimator reports.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "core/statistics.hpp"
+
+namespace {
+
+namespace st = bedwave::stats;
+
+// x_t = rho x_{t-1} + sqrt(1 - rho^2) eps_t: unit variance, correlation rho^|lag|.
+std::vector<double> ar1(std::size_t n, double rho, std::mt19937_64& rng) {
+    std::normal_distribution<double> eps(0.0, 1.0);
+    std::vector<double> x(n);
+    double v = eps(rng);  // stationary start
+    const double c = std::sqrt(1.0 - rho * rho);
+    for (auto& xi : x) {
+        v = rho * v + c * eps(rng);
+        xi = v;
+    }
+    return x;
+}
+
+// Exact variance of the mean of n AR(1) samples of unit variance.
+double ar1_var_of_mean(std::size_t n, double rho) {
+    const double N = static_cast<double>(n);
+    return (1.0 / N) * ((1.0 + rho) / (1.0 - rho) -
+                        2.0 * rho * (1.0 - std::pow(rho, N)) / (N * (1.0 - rho) * (1.0 - rho)));
+}
+
+}  // namespace
+
+TEST(Statistics, BlockingOfWhiteNoiseIsTheNaiveError) {
+    std::mt19937_64 rng(11);
+    const auto x = ar1(1 << 14, 0.0, rng);
+    const auto b = st::series_error(x);
+    EXPECT_TRUE(b.converged);
+    // White noise: the plateau is level 0 or within its error of it; g = 1 +- 20 %.
+    EXPECT_NEAR(2.0 * b.tau_int, 1.0, 0.2);
+    EXPECT_NEAR(b.sem, 1.0 / 128.0, 0.15 / 128.0);
+}
+
+TEST(Statistics, ErrorMatchesTheAr1VarianceOfTheMean) {
+    // rho = 0.9: 2 tau_int = (1 + rho)/(1 - rho) = 19. The estimate has its own relative error
+    // (sem_error/sem, about 3 % here); the tolerance is 3 of those.
+    std::mt19937_64 rng(12);
+    const std::size_t n = 1 << 16;
+    const auto x = ar1(n, 0.9, rng);
+    const auto b = st::series_error(x);
+    const double exact = std::sqrt(ar1_var_of_mean(n, 0.9));
+    EXPECT_TRUE(b.converged);
+    EXPECT_NEAR(b.sem / exact, 1.0, 3.0 * b.sem_error / b.sem) << "sem " << b.sem;
+    EXPECT_NEAR(b.tau_int, 9.5, 3.0 * b.tau_error);
+    EXPECT_GE(b.window, 40u);  // M >= 6 tau
+    EXPECT_NEAR(b.naive_sem, 1.0 / std::sqrt(static_cast<double>(n)), 0.05 / 256.0);
+}
+
+TEST(Statistics, TooShortASeriesIsFlaggedNotConverged) {
+    // 256 samples of a process with tau_int ~ 200: the window cannot close.
+    std::mt19937_64 rng(13);
+    const auto x = ar1(256, 0.995, rng);
+    const auto b = st::series_error(x);
+    EXPECT_FALSE(b.converged);
+    EXPECT_LT(b.sem, std::sqrt(ar1_var_of_mean(256, 0.995)));  // a lower bound
+}
+
+TEST(Statistics, ReportedErrorsAreHonestOverManyIndependentSeries) {
+    // K independent AR(1) series (rho = 0.9, n = 4096, true mean 0): z_k = mean_k / sem_k.
+    // If the errors are right, mean(z^2) = 1 + O(eps^2), eps ~ 0.1 the relative error of each
+    // sem (a noisy denominator inflates z^2 by about 3 eps^2 = 3 %). Over K = 1000 the sampling
+    // sd of mean(z^2) is sqrt(2/K) = 0.045, so [0.85, 1.20] is a band of more than 3.5 sd on
+    // each side: a false-alarm rate below 1e-3 for a correct estimator (the seed is fixed, so
+    // the test is deterministic). Also the fraction of |z| < 1 must be 68 % +- 4 % (3 sd).
+    std::mt19937_64 rng(14);
+    const int K = 1000;
+    double z2 = 0.0;
+    int inside = 0;
+    for (int k = 0; k < K; ++k) {
+        const auto b = st::series_error(ar1(4096, 0.9, rng));
+        const double z = b.mean / b.sem;
+        z2 += z * z;
+        if (std::abs(z) < 1.0) ++inside;
+    }
+    z2 /= K;
+    EXPECT_GT(z2, 0.85);
+    EXPECT_LT(z2, 1.20);
+    EXPECT_NEAR(static_cast<double>(inside) / K, 0.683, 0.045);
+}
+
+TEST(Statistics, JackknifeOfAMeanIsTheBlockedError) {
+    // Leave-one-block-out means of B blocks: the jackknife sem equals sd(block means)/sqrt(B).
+    std::mt19937_64 rng(15);
+    const auto x = ar1(4096, 0.5, rng);
+    const std::size_t B = 32, L = x.size() / B;
+    std::vector<double> bm(B, 0.0), loo(B);
+    double total = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        bm[i / L] += x[i] / static_cast<double>(L);
+        total += x[i];
+    }
+    for (std::size_t j = 0; j < B; ++j)
+        loo[j] = (total - bm[j] * static_cast<double>(L)) / static_cast<double>(x.size() - L);
+    EXPECT_NEAR(st::jackknife_sem(loo), st::sem_independent(bm), 1e-14);
+    // And it agrees with blocking at the matching level (block size 128 = level 7).
+    EXPECT_NEAR(st::blocking_curve(x)[7].sem, st::sem_independent(bm), 1e-12);
+}
+
+TEST(Statistics, JackknifeOfANonlinearFunctionMatchesTheDeltaMethod) {
+    // f = mean^2 of white noise with mean 3, sd 1, n = 2^14: sem(f) = 2 * 3 * sem(mean).
+    std::mt19937_64 rng(16);
+    auto x = ar1(1 << 14, 0.0, rng);
+    for (auto& v : x) v += 3.0;
+    const std::size_t B = 64, L = x.size() / B;
+    double total = 0.0;
+    std::vector<double> bs(B, 0.0);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        bs[i / L] += x[i];
+        total += x[i];
+    }
+    std::vector<double> loo(B);
+    for (std::size_t j = 0; j < B; ++j) {
+        const double m = (total - bs[j]) / static_cast<double>(x.size() - L);
+        loo[j] = m * m;
+    }
+    const double expect = 6.0 / 128.0;  // 2 mu sigma/sqrt(n)
+    // The jackknife with 64 blocks has a relative error of 1/sqrt(2*63) = 9 %: 3 of those.
+    EXPECT_NEAR(st::jackknife_sem(loo) / expect, 1.0, 0.27);
+}
+
+TEST(Statistics, EdgeCases) {
+    EXPECT_TRUE(std::isnan(st::series_error(std::vector<double>{}).sem));
+    EXPECT_TRUE(std::isnan(st::series_error(std::vector<double>{1.0}).sem));
+    EXPECT_EQ(st::series_error(std::vector<double>(10, 2.0)).sem, 0.0);
+    const std::vector<double> with_nan = {1.0, NAN, 2.0, 3.0, NAN, 4.0};
+    EXPECT_EQ(st::series_error(with_nan).n, 4u);
+    EXPECT_DOUBLE_EQ(st::series_error(with_nan).mean, 2.5);
+    EXPECT_TRUE(std::isnan(st::jackknife_sem(std::vector<double>{1.0})));
+    EXPECT_TRUE(std::isnan(st::jackknife_sem(std::vector<double>{1.0, NAN})));
+    EXPECT_NEAR(st::sem_independent(std::vector<double>{1.0, 2.0, 3.0}), 1.0 / std::sqrt(3.0),
+                1e-15);
+    bool short_blocks = false;
+    EXPECT_EQ(st::jackknife_block_length(5.0, 4096, 16, short_blocks), 60u);  // 12 tau
+    EXPECT_FALSE(short_blocks);
+    EXPECT_EQ(st::jackknife_block_length(5.0, 512, 16, short_blocks), 32u);  // n/16
+    EXPECT_TRUE(short_blocks);
+}
