@@ -11,6 +11,7 @@
 #include "app/stage_impl.hpp"
 #include "app/sweep_realizations.hpp"
 #include "core/errors.hpp"
+#include "core/statistics.hpp"
 #include "dem/observers.hpp"
 #include "dem/run.hpp"
 #include "dem/snapshots.hpp"
@@ -44,6 +45,35 @@ void write_wave(H5Out& h5, const dem::WaveResult& w) {
     for (const auto& [name, f] : p.fields()) {
         h5.write("/dem/profiles/" + name, f->mean, units_of(name));
         h5.write("/dem/profiles/" + name + "_std", f->std, units_of(name));
+        if (!f->sem.empty())
+            h5.write("/dem/profiles/" + name + "_sem", f->sem, units_of(name));
+    }
+    // The leave-one-block-out profiles (B x points per field), from which compare/ derives the
+    // standard errors of its own numbers (the block jackknife, core/statistics.hpp).
+    if (w.replicas.size() >= 2) {
+        const std::size_t B = w.replicas.size(), n = p.z.size();
+        for (const auto& [name, f] : p.fields()) {
+            std::vector<double> flat;
+            flat.reserve(B * n);
+            for (const auto& rep : w.replicas) {
+                for (const auto& [rn, rf] : rep.fields()) {
+                    if (rn != name) continue;
+                    flat.insert(flat.end(), rf->mean.begin(), rf->mean.end());
+                }
+            }
+            if (flat.size() == B * n)
+                h5.write_2d("/dem/jackknife/" + name, flat, B, n, units_of(name));
+        }
+        std::vector<double> br;
+        for (const auto& rep : w.replicas) {
+            for (std::size_t i = 0; i < n; ++i)
+                br.push_back(i < rep.branch.size() ? rep.branch[i] : 0.0);
+        }
+        h5.write_2d("/dem/jackknife/branch", br, B, n, "-1 compaction, +1 dilation, 0 neither");
+        h5.set_attribute("/dem/jackknife", "method",
+                         "leave-one-block-out means: sem^2 = (B-1)/B Sum_j (f_j - mean f)^2");
+        h5.set_attribute("/dem/jackknife", "blocks", static_cast<long long>(B));
+        h5.set_attribute("/dem/jackknife", "block_time", w.errors.block_time);
     }
     h5.write("/dem/profiles/branch", p.branch, "-1 compaction, +1 dilation, 0 neither");
     if (!p.g_shells.empty() && !p.g_shells.front().empty()) {
@@ -101,6 +131,182 @@ json::Value wave_json(const dem::WaveSummary& s, const dem::WaveProfiles& p) {
     w["branches"]["max_abs_rate_compaction"] = rc;
     w["branches"]["max_abs_rate_dilation"] = rd;
     return w;
+}
+
+// {value, sem, sem_between, relative sem} of one number (NaN -> null in JSON).
+json::Value estimate(double value, double sem, double sem_between) {
+    json::Value e = json::Value::object();
+    e["value"] = value;
+    e["sem"] = sem;
+    e["sem_between_realizations"] = sem_between;
+    e["relative_sem"] = value != 0.0 ? sem / std::abs(value) : std::nan("");
+    return e;
+}
+
+// The superficial velocity's mean over the averaging windows and its standard error: the
+// windowed tau_int of each realization's series, the realizations as independent.
+struct SeriesEstimate {
+    double mean = 0.0, sem = 0.0;
+    bool converged = true;
+};
+SeriesEstimate average_series(const std::vector<dem::DemRunResult>& runs,
+                              std::vector<double> dem::DemTimeSeries::*series) {
+    SeriesEstimate out;
+    double var = 0.0;
+    const auto R = static_cast<double>(runs.size());
+    for (const auto& run : runs) {
+        std::vector<double> x;
+        for (std::size_t i = 0; i < run.timeseries.t.size(); ++i)
+            if (run.timeseries.t[i] > run.t_spinup_used + 1e-9)
+                x.push_back((run.timeseries.*series)[i]);
+        const stats::SeriesError e = stats::series_error(x);
+        out.mean += e.mean / R;
+        var += e.sem * e.sem / (R * R);
+        out.converged = out.converged && e.converged;
+    }
+    out.sem = std::sqrt(var);
+    return out;
+}
+
+// The wave's headline numbers with their errors (summary.json "dem.estimates").
+json::Value wave_estimates(const dem::WaveResult& w) {
+    const auto& s = w.summary;
+    const auto& j = w.errors.jackknife;
+    const auto& b = w.errors.between;
+    json::Value e = json::Value::object();
+    e["speed"] = estimate(s.speed, j.speed, b.speed);
+    e["amplitude"] = estimate(s.amplitude, j.amplitude, b.amplitude);
+    e["phi_plateau"] = estimate(s.phi_plateau, j.phi_plateau, b.phi_plateau);
+    e["phi_min"] = estimate(s.phi_min, j.phi_min, b.phi_min);
+    e["phi_max"] = estimate(s.phi_max, j.phi_max, b.phi_max);
+    e["box_temperature"] = estimate(s.box_temperature, j.box_temperature, b.box_temperature);
+    e["box_pressure"] = estimate(s.box_pressure, j.box_pressure, b.box_pressure);
+    return e;
+}
+
+json::Value errors_json(const dem::WaveErrorInfo& e, double snapshot_interval) {
+    json::Value o = json::Value::object();
+    o["method"] = "block jackknife over the snapshot series (core/statistics.hpp)";
+    o["blocks"] = e.blocks;
+    o["block_snapshots"] = static_cast<long long>(e.block_snapshots);
+    o["block_time"] = e.block_time;
+    o["tau_int_snapshots"] = e.tau_int;
+    o["tau_int_time"] = e.tau_int * snapshot_interval;
+    o["tau_series"] = e.tau_series;
+    o["short_blocks"] = e.short_blocks;
+    o["converged"] = e.converged;
+    o["variance_correction"] = e.variance_correction;
+    o["lower_bound"] = !e.converged;
+    return o;
+}
+
+// Error against run time (summary.json "dem.convergence", /dem/convergence): the standard
+// error of each headline observable from the first 1/8, 1/4, 1/2 and all of every
+// realization's averaging window, against the averaging time (summed over realizations) and
+// the wall time it took (pro rata of the averaging steps), and the projection to
+// dem.target_error (relative) with sem ~ 1/sqrt(t).
+void write_convergence(StageContext& ctx, json::Value& js,
+                       const std::vector<const dem::WaveObserver*>& obs,
+                       const dem::WaveResult& full, double t_average_total,
+                       double wall_average_total) {
+    const double fractions[] = {0.125, 0.25, 0.5, 1.0};
+    struct Obs {
+        const char* name;
+        double dem::WaveSummary::*value;
+        double dem::WaveErrors::*sem;
+    };
+    const Obs table[] = {{"speed", &dem::WaveSummary::speed, &dem::WaveErrors::speed},
+                         {"amplitude", &dem::WaveSummary::amplitude, &dem::WaveErrors::amplitude},
+                         {"phi_plateau", &dem::WaveSummary::phi_plateau,
+                          &dem::WaveErrors::phi_plateau}};
+    std::vector<dem::WaveResult> parts;
+    for (double f : fractions) {
+        if (f == 1.0) break;
+        dem::CombineOptions o;
+        o.fraction = f;
+        o.reference = &full.errors;
+        parts.push_back(dem::combine_realizations(obs, o));
+    }
+    const double target = ctx.scene.dem.target_error;
+    json::Value c = json::Value::object();
+    c["fractions"] = json::Value::from({0.125, 0.25, 0.5, 1.0});
+    std::vector<double> t_avg, wall;
+    for (double f : fractions) {
+        t_avg.push_back(f * t_average_total);
+        wall.push_back(f * wall_average_total);
+    }
+    c["t_average"] = json::Value::from(t_avg);
+    c["wall_s"] = json::Value::from(wall);
+    c["target_error"] = target;
+    double worst_wall = 0.0, worst_t = 0.0;
+    for (const auto& ob : table) {
+        std::vector<double> sem, val;
+        for (const auto& p : parts) {
+            sem.push_back(p.errors.jackknife.*ob.sem);
+            val.push_back(p.summary.*ob.value);
+        }
+        sem.push_back(full.errors.jackknife.*ob.sem);
+        val.push_back(full.summary.*ob.value);
+        json::Value& o = c["observables"][ob.name];
+        o["value"] = json::Value::from(val);
+        o["sem"] = json::Value::from(sem);
+        // Log-log slope of sem against averaging time over the four points (-1/2 expected).
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        int n = 0;
+        for (std::size_t i = 0; i < sem.size(); ++i) {
+            if (!(sem[i] > 0.0) || !std::isfinite(sem[i])) continue;
+            const double x = std::log(t_avg[i]), y = std::log(sem[i]);
+            sx += x;
+            sy += y;
+            sxx += x * x;
+            sxy += x * y;
+            ++n;
+        }
+        o["loglog_slope"] = n >= 3 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : std::nan("");
+        // Projection from the full window: t needed = t * (sem / (target |value|))^2.
+        const double goal = target * std::abs(val.back());
+        const double ratio = goal > 0.0 ? sem.back() / goal : std::nan("");
+        const double t_need = t_average_total * ratio * ratio;
+        const double w_need = wall_average_total * ratio * ratio;
+        o["target_sem"] = goal;
+        o["projected_t_average"] = t_need;
+        o["projected_wall_s"] = w_need;
+        o["target_met"] = std::isfinite(ratio) && ratio <= 1.0;
+        if (std::isfinite(w_need)) {
+            worst_wall = std::max(worst_wall, w_need);
+            worst_t = std::max(worst_t, t_need);
+        }
+        ctx.results.write(std::string("/dem/convergence/") + ob.name + "/sem", sem, "as the observable");
+        ctx.results.write(std::string("/dem/convergence/") + ob.name + "/value", val, "as the observable");
+    }
+    c["projected_t_average"] = worst_t;
+    c["projected_wall_s"] = worst_wall;
+    // Stationarity: the second half of the window against the first, z = (b - a)/sqrt(sa^2 +
+    // sb^2). A wave still growing or coarsening shows |z| > 3: its window mean then depends on
+    // the window, whatever its standard error says.
+    dem::CombineOptions first, second;
+    first.fraction = 0.5;
+    second.begin_fraction = 0.5;
+    first.reference = second.reference = &full.errors;
+    const dem::WaveResult a = dem::combine_realizations(obs, first);
+    const dem::WaveResult b = dem::combine_realizations(obs, second);
+    bool stationary = true;
+    json::Value st = json::Value::object();
+    for (const auto& ob : table) {
+        const double va = a.summary.*ob.value, vb = b.summary.*ob.value;
+        const double sa = a.errors.jackknife.*ob.sem, sb = b.errors.jackknife.*ob.sem;
+        const double z = (vb - va) / std::sqrt(sa * sa + sb * sb);
+        json::Value& o = st[ob.name];
+        o["first_half"] = va;
+        o["second_half"] = vb;
+        o["z"] = z;
+        if (std::isfinite(z) && std::abs(z) > 3.0) stationary = false;
+    }
+    st["stationary"] = stationary;
+    js["stationarity"] = st;
+    ctx.results.write("/dem/convergence/t_average", t_avg, "sqrt(d_p/g) (summed over realizations)");
+    ctx.results.write("/dem/convergence/wall_s", wall, "s (pro rata of the averaging steps)");
+    js["convergence"] = c;
 }
 
 // The sink the driver sees: the wave observers, plus particle dumps (HDF5 + XDMF) every
@@ -255,6 +461,22 @@ void stage_dem(StageContext& ctx) {
     js["box_average"]["temperature"] = bT;
     js["box_average"]["pressure"] = bp;
     js["wave"] = wave_json(wave.summary, wave.profiles);
+    // Standard errors (issue 13): the wave's numbers by the block jackknife, U_s by the
+    // windowed tau_int of its series; "lower_bound" when the window is short for its
+    // correlation time.
+    json::Value est = wave_estimates(wave);
+    const SeriesEstimate us = average_series(runs, &dem::DemTimeSeries::superficial_velocity);
+    est["superficial_velocity"] = estimate(us.mean, us.sem, std::nan(""));
+    js["estimates"] = est;
+    js["errors"] = errors_json(wave.errors, scene.dem.snapshot_interval);
+    double t_avg_total = 0.0, wall_avg_total = 0.0;
+    for (const auto& run : runs) {
+        const double t_end = run.timeseries.t.empty() ? 0.0 : run.timeseries.t.back();
+        const double t_avg = std::max(0.0, t_end - run.t_spinup_used);
+        t_avg_total += t_avg;
+        wall_avg_total += t_end > 0.0 ? run.wall_s * t_avg / t_end : 0.0;
+    }
+    write_convergence(ctx, js, obs, wave, t_avg_total, wall_avg_total);
     js["realizations"] = R;
     js["t_spinup_used"] = tspin;
     js["spinup_converged"] = spin_ok;

@@ -348,6 +348,7 @@ void read_sections(const toml::table& root, Scene& s) {
         if (d.backend == "lammps" && !r.has("checkpoint_interval")) d.checkpoint_interval = 0.0;
         r.number("checkpoint_interval", d.checkpoint_interval, 0.0, 1e7);
         r.number("particle_snapshot_interval", d.particle_snapshot_interval, 0.0, 1e7);
+        r.number("target_error", d.target_error, 0.0, 1.0, true, false);
         r.finish();
     }
     {
@@ -840,7 +841,8 @@ std::string write_scene_toml(const Scene& s) {
       << "\nthreads = " << d.threads << "\ninitial_state = " << q(d.initial_state)
       << "\nrealizations = " << d.realizations << "\nbackend = " << q(d.backend)
       << "\ncheckpoint_interval = " << fmt(d.checkpoint_interval)
-      << "\nparticle_snapshot_interval = " << fmt(d.particle_snapshot_interval) << "\n\n";
+      << "\nparticle_snapshot_interval = " << fmt(d.particle_snapshot_interval)
+      << "\ntarget_error = " << fmt(d.target_error) << "\n\n";
     const auto& c = s.coarse;
     o << "[coarse]\ndz = " << fmt(c.dz) << "\nsubgrid = " << c.subgrid
       << "\nobservables = " << list(c.observables) << "\nstress_weighting = "

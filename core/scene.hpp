@@ -65,6 +65,9 @@ struct DemConfig {
     double checkpoint_interval = 100.0;  // time units between checkpoints (0 = only at exit);
                                          // default 0 with backend = "lammps" (no checkpoints)
     double particle_snapshot_interval = 0.0;  // particle dumps (HDF5 + XDMF); 0 = none
+    // Relative standard error wanted on the headline wave numbers (speed, amplitude, plateau):
+    // sets the projected run time in summary.json dem.convergence.
+    double target_error = 0.01;
 };
 
 struct CoarseConfig {

@@ -75,11 +75,13 @@ SeriesError series_error(std::span<const double> x) {
     std::size_t M = 0;
     bool closed = false;
     const std::size_t max_lag = r.n / 2;
+    r.rho.push_back(1.0);
     for (std::size_t t = 1; t <= max_lag; ++t) {
         double ct = 0.0;
         for (std::size_t i = 0; i + t < r.n; ++i) ct += (b[i] - m) * (b[i + t] - m);
         ct /= N;
         tau += ct / c0;
+        r.rho.push_back(ct / c0);
         M = t;
         if (static_cast<double>(t) >= kSokalWindow * tau) {
             closed = true;
@@ -94,6 +96,15 @@ SeriesError series_error(std::span<const double> x) {
     r.sem_error = 0.5 * r.sem * r.tau_error / tau;
     r.converged = closed && M < r.n / 4 && r.sem_error <= 0.25 * r.sem;
     return r;
+}
+
+double block_variance_correction(const SeriesError& e, std::size_t L) {
+    if (L <= 1 || e.rho.size() < 2 || !(e.tau_int > 0.5)) return std::max(1.0, 2.0 * e.tau_int);
+    double tau_L = 0.5;
+    const double Ld = static_cast<double>(L);
+    for (std::size_t t = 1; t < L && t < e.rho.size(); ++t)
+        tau_L += (1.0 - static_cast<double>(t) / Ld) * e.rho[t];
+    return tau_L > 0.0 ? std::max(1.0, e.tau_int / tau_L) : 1.0;
 }
 
 double jackknife_sem(std::span<const double> f) {

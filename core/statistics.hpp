@@ -54,6 +54,7 @@ struct SeriesError {
     // then likely too small, and is flagged as a lower bound wherever it is printed.
     bool converged = false;
     std::vector<BlockingLevel> blocking;  // the Flyvbjerg-Petersen curve, for diagnostics
+    std::vector<double> rho;              // normalised autocorrelation rho(t), t = 0..window
 };
 
 // Non-finite samples are dropped (a coarse-grained point with no particle under the hat).
@@ -70,6 +71,13 @@ double jackknife_bias(double full, std::span<const double> leave_one_out);
 
 // Standard error of the mean of independent values (realizations): sd/sqrt(R). NaN for R < 2.
 double sem_independent(std::span<const double> values);
+
+// Blocks of L samples see only part of the correlation: the variance of a mean estimated from
+// independent-looking blocks is 2 tau_L s^2/n with tau_L = 1/2 + Sum_{t=1}^{L-1} (1 - t/L)
+// rho(t), against the true 2 tau_int s^2/n. This returns tau_int/tau_L >= 1 (rho beyond the
+// window taken as 0), the factor by which a block-jackknife variance is to be multiplied; exact
+// for a mean, an approximation (the slowest series' correlation) for derived numbers.
+double block_variance_correction(const SeriesError& e, std::size_t L);
 
 // The block length (in samples) of a block jackknife over n samples whose slowest series has
 // tau_int = tau (samples): kJackknifeBlockTaus tau, but at most n/min_blocks so that at least

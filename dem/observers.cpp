@@ -60,11 +60,12 @@ void WaveObserver::restore_state(const std::vector<std::uint8_t>& bytes) {
     analyzer_.restore_state(inner);
 }
 
-WaveResult combine_realizations(const std::vector<const WaveObserver*>& observers) {
+WaveResult combine_realizations(const std::vector<const WaveObserver*>& observers,
+                                const CombineOptions& options) {
     std::vector<const WaveAnalyzer*> a;
     a.reserve(observers.size());
     for (const auto* o : observers) a.push_back(&o->analyzer());
-    return combine_wave_results(a);
+    return combine_wave_results(a, options);
 }
 
 }  // namespace bedwave::dem

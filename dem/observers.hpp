@@ -51,7 +51,8 @@ class WaveObserver : public SnapshotSink {
 
 // Pools realizations: mean and std over all snapshots of all realizations, each folded with
 // its own phase; realizations with a different dominant mode are excluded (and counted).
-WaveResult combine_realizations(const std::vector<const WaveObserver*>& observers);
+WaveResult combine_realizations(const std::vector<const WaveObserver*>& observers,
+                                const CombineOptions& options = {});
 
 // Wave options for a scene (window 50, tolerance 5 %, 3 windows; SPEC 2.6).
 WaveOptions wave_options_for(const Scene& scene);

@@ -15,7 +15,14 @@ constexpr std::uint32_t state_magic = 0x42575631;  // "BWV1"
 }  // namespace
 
 std::vector<std::pair<std::string, const FieldStats*>> WaveProfiles::fields() const {
-    std::vector<std::pair<std::string, const FieldStats*>> all = {
+    std::vector<std::pair<std::string, const FieldStats*>> all;
+    for (const auto& [name, f] : const_cast<WaveProfiles*>(this)->fields())
+        all.emplace_back(name, f);
+    return all;
+}
+
+std::vector<std::pair<std::string, FieldStats*>> WaveProfiles::fields() {
+    std::vector<std::pair<std::string, FieldStats*>> all = {
         {"phi", &phi},           {"u_x", &u_x},
         {"u_y", &u_y},           {"u_z", &u_z},
         {"upec_x", &upec_x},     {"T", &T},

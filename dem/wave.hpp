@@ -28,10 +28,13 @@
 // pool all their snapshots (each folded with its own phase); realizations whose dominant mode
 // differs from the majority are excluded and counted. The RDF mean is the ratio of the pooled
 // shell counts to the pooled normalisation (less biased than a mean of noisy ratios).
+// Standard errors: the block jackknife over the snapshot series (WaveErrorInfo); the std is the
+// spread of the snapshots, never an error bar.
 #pragma once
 
 #include <complex>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <utility>
@@ -68,8 +71,11 @@ struct ModeWindow {
     bool count_disagrees = false;
 };
 
+// Per point of a profile: mean over the snapshots, the snapshot-to-snapshot standard deviation
+// (a spread, not an error bar), and the standard error of the mean by the block jackknife over
+// the snapshot series (WaveErrorInfo; NaN when the run has too few snapshots for blocks).
 struct FieldStats {
-    std::vector<double> mean, std;
+    std::vector<double> mean, std, sem;
     bool empty() const { return mean.empty(); }
 };
 
@@ -87,6 +93,7 @@ struct WaveProfiles {
     std::size_t snapshots = 0;
     // (name, stats) of every non-empty field, for output writers.
     std::vector<std::pair<std::string, const FieldStats*>> fields() const;
+    std::vector<std::pair<std::string, FieldStats*>> fields();
 };
 
 struct WaveSummary {
@@ -109,6 +116,40 @@ struct WaveSummary {
     double box_phi = 0.0, box_temperature = 0.0, box_pressure = 0.0;
 };
 
+// Standard errors of the summary numbers (NaN where not available).
+struct WaveErrors {
+    double speed = std::numeric_limits<double>::quiet_NaN();
+    double amplitude = std::numeric_limits<double>::quiet_NaN();
+    double phi_plateau = std::numeric_limits<double>::quiet_NaN();
+    double phi_min = std::numeric_limits<double>::quiet_NaN();
+    double phi_max = std::numeric_limits<double>::quiet_NaN();
+    double box_temperature = std::numeric_limits<double>::quiet_NaN();
+    double box_pressure = std::numeric_limits<double>::quiet_NaN();
+};
+
+// How the errors were made (core/statistics.hpp). The snapshots of each used realization are
+// cut into contiguous blocks of `block_snapshots` (the last block takes the remainder); every
+// number is recomputed with one block left out (`replicas`), and the jackknife gives its
+// standard error. The block length is kJackknifeBlockTaus times the largest integrated
+// autocorrelation time of the headline series of any realization (|c_k*|, the phase
+// increment, the box T and Tr(sigma)/3), cut to leave at least kMinJackknifeBlocks blocks.
+struct WaveErrorInfo {
+    WaveErrors jackknife;          // over the blocks of all used realizations
+    WaveErrors between;            // sd/sqrt(R) of the per-realization values (R >= 2)
+    int blocks = 0;                // B (0: too few snapshots, no errors)
+    std::size_t block_snapshots = 0;
+    double block_time = 0.0;       // block_snapshots * snapshot interval
+    double tau_int = 0.0;          // the largest tau_int, in snapshots
+    std::string tau_series;        // which series it came from
+    bool short_blocks = false;     // blocks shorter than kJackknifeBlockTaus tau
+    bool converged = true;         // every headline series had enough data for its tau_int
+    // Blocks see only part of the correlation; every jackknife variance is multiplied by
+    // tau_int/tau_L of the slowest series (stats::block_variance_correction), >= 1.
+    double variance_correction = 1.0;
+    std::vector<double> rho;       // that series' autocorrelation, lag 0..window (snapshots)
+};
+inline constexpr int kMinJackknifeBlocks = 10;
+
 struct PhasePoint {
     double t;
     double theta;            // arg c_k*, in (-pi, pi]
@@ -119,6 +160,24 @@ struct WaveResult {
     WaveProfiles profiles;
     WaveSummary summary;
     std::vector<std::vector<PhasePoint>> phases;  // one series per used realization
+    WaveErrorInfo errors;
+    // The leave-one-block-out results (profiles without std/sem, and their summaries), for
+    // callers that derive further numbers from the profiles (compare/ via results.h5).
+    std::vector<WaveProfiles> replicas;
+    std::vector<WaveSummary> replica_summaries;
+};
+
+// What combine_wave_results computes beyond the plain averages.
+struct CombineOptions {
+    bool errors = true;  // block jackknife and between-realization errors
+    // Use the part [begin_fraction, fraction) of each realization's averaged segment (error
+    // against run time, and the first-half/second-half stationarity check).
+    double begin_fraction = 0.0;
+    double fraction = 1.0;
+    // Take the correlation (tau_int and rho, hence the block length and its correction) from
+    // this full-window result instead of re-estimating it on a part of the data: a part is
+    // shorter, and its own tau_int estimate is biased low.
+    const WaveErrorInfo* reference = nullptr;
 };
 
 // Accumulates coarse-grained snapshots and produces the wave frame averages.
@@ -172,6 +231,7 @@ ModeWindow decide_mode(const std::vector<WaveAnalyzer::Record>& r, std::size_t f
                        std::size_t last);
 
 // Pools several realizations (each folded with its own phase) into one result.
-WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizations);
+WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizations,
+                                const CombineOptions& options = {});
 
 }  // namespace bedwave::dem

@@ -6,8 +6,11 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <span>
+#include <string>
 
 #include "core/errors.hpp"
+#include "core/statistics.hpp"
 #include "dem/wave.hpp"
 
 namespace bedwave::dem {
@@ -31,6 +34,17 @@ struct RunningStats {
             const double d = x[m] - mean[m];
             mean[m] += d / static_cast<double>(count[m]);
             m2[m] += d * (x[m] - mean[m]);
+        }
+    }
+    // Chan et al.'s pairwise combination: the statistics of the union of both sample sets.
+    void merge(const RunningStats& o) {
+        for (std::size_t m = 0; m < mean.size(); ++m) {
+            if (o.count[m] == 0) continue;
+            const double na = static_cast<double>(count[m]), nb = static_cast<double>(o.count[m]);
+            const double n = na + nb, d = o.mean[m] - mean[m];
+            mean[m] += d * nb / n;
+            m2[m] += o.m2[m] + d * d * na * nb / n;
+            count[m] += o.count[m];
         }
     }
     FieldStats stats() const {
@@ -226,6 +240,21 @@ struct Pool {
         t_end = std::max(t_end, r.t);
     }
 
+    // The union of two pools' snapshots (the phase regression is set by the caller).
+    void merge(const Pool& o) {
+        for (std::size_t sl = 0; sl < stats.size(); ++sl) stats[sl].merge(o.stats[sl]);
+        dudz.merge(o.dudz);
+        ratio.merge(o.ratio);
+        for (std::size_t n = 0; n < spectrum.size(); ++n) spectrum[n] += o.spectrum[n];
+        for (int b = 0; b < 3; ++b) {
+            box_sum[b] += o.box_sum[b];
+            box_count[b] += o.box_count[b];
+        }
+        snapshots += o.snapshots;
+        t_begin = std::min(t_begin, o.t_begin);
+        t_end = std::max(t_end, o.t_end);
+    }
+
     CoarseGrid grid;
     FoldGrid fold;
     std::vector<int> slots;
@@ -338,9 +367,258 @@ void fill_summary(const Pool& pool, const WaveProfiles& prof, WaveSummary& sum) 
                           : nan_value;
 }
 
+// Raw sums of the phase regression of one block (t and theta shifted by the realization's
+// first point, for round-off), so that a regression over any set of blocks, with an own
+// intercept per realization, can be formed afterwards.
+struct PhaseSums {
+    std::size_t realization = 0;
+    double n = 0, st = 0, sth = 0, stt = 0, stth = 0;
+    void add(double t, double th) {
+        n += 1;
+        st += t;
+        sth += th;
+        stt += t * t;
+        stth += t * th;
+    }
+};
+
+// d theta/dt pooled over the blocks with include[b], an intercept per realization.
+void phase_regression(const std::vector<PhaseSums>& blocks, const std::vector<bool>& include,
+                      std::size_t realizations, double& sxy, double& sxx) {
+    std::vector<PhaseSums> per(realizations);
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+        if (!include[b]) continue;
+        PhaseSums& p = per[blocks[b].realization];
+        p.n += blocks[b].n;
+        p.st += blocks[b].st;
+        p.sth += blocks[b].sth;
+        p.stt += blocks[b].stt;
+        p.stth += blocks[b].stth;
+    }
+    sxy = sxx = 0.0;
+    for (const auto& p : per) {
+        if (p.n < 1) continue;
+        sxy += p.stth - p.st * p.sth / p.n;
+        sxx += p.stt - p.st * p.st / p.n;
+    }
+}
+
+// The headline series of one realization's segment whose correlation sets the block length.
+struct HeadlineTau {
+    double tau = 0.5;
+    std::string series;
+    bool converged = true;
+    stats::SeriesError slowest;
+};
+
+void headline_tau(const WaveAnalyzer& a, const Segment& seg, const std::vector<PhasePoint>& phase,
+                  int k, int slot_T, int slot_p, HeadlineTau& h) {
+    const auto& rec = a.average_records();
+    const auto M = static_cast<std::size_t>(a.grid().points);
+    std::vector<std::pair<std::string, std::vector<double>>> series(4);
+    series[0].first = "|c_k*|";
+    series[1].first = "phase increment";
+    series[2].first = "box T";
+    series[3].first = "box Tr(sigma)/3";
+    for (std::size_t q = seg.first; q < seg.last; ++q) {
+        series[0].second.push_back(rec[q].spectrum[static_cast<std::size_t>(k - 1)]);
+        if (q > seg.first) {
+            series[1].second.push_back(phase[q - seg.first].theta_unwrapped -
+                                       phase[q - seg.first - 1].theta_unwrapped);
+        }
+        const int box_slots[2] = {slot_T, slot_p};
+        for (int b = 0; b < 2; ++b) {
+            if (box_slots[b] < 0) continue;
+            double acc = 0.0;
+            std::size_t cnt = 0;
+            for (std::size_t z = 0; z < M; ++z) {
+                const double v = rec[q].fields[static_cast<std::size_t>(box_slots[b]) * M + z];
+                if (std::isfinite(v)) {
+                    acc += v;
+                    ++cnt;
+                }
+            }
+            series[static_cast<std::size_t>(2 + b)].second.push_back(
+                cnt ? acc / static_cast<double>(cnt) : nan_value);
+        }
+    }
+    for (const auto& [name, x] : series) {
+        if (x.size() < 4) continue;
+        const stats::SeriesError e = stats::series_error(x);
+        h.converged = h.converged && e.converged;
+        if (e.tau_int > h.tau) {
+            h.tau = e.tau_int;
+            h.series = name;
+            h.slowest = e;
+        }
+    }
+}
+
+// Jackknife standard errors of the summary numbers from the leave-one-out summaries.
+WaveErrors summary_errors(const std::vector<WaveSummary>& reps,
+                          double (*sem)(std::span<const double>)) {
+    WaveErrors e;
+    if (reps.size() < 2) return e;
+    const std::pair<double WaveErrors::*, double WaveSummary::*> table[] = {
+        {&WaveErrors::speed, &WaveSummary::speed},
+        {&WaveErrors::amplitude, &WaveSummary::amplitude},
+        {&WaveErrors::phi_plateau, &WaveSummary::phi_plateau},
+        {&WaveErrors::phi_min, &WaveSummary::phi_min},
+        {&WaveErrors::phi_max, &WaveSummary::phi_max},
+        {&WaveErrors::box_temperature, &WaveSummary::box_temperature},
+        {&WaveErrors::box_pressure, &WaveSummary::box_pressure}};
+    std::vector<double> v(reps.size());
+    for (const auto& [err, val] : table) {
+        for (std::size_t j = 0; j < reps.size(); ++j) v[j] = reps[j].*val;
+        e.*err = sem(v);
+    }
+    return e;
+}
+
+// Per point of every field: the jackknife standard error over the replicas' means.
+void profile_errors(const std::vector<WaveProfiles>& reps, WaveProfiles& prof) {
+    auto fields = prof.fields();
+    std::vector<std::vector<std::pair<std::string, const FieldStats*>>> rf;
+    for (const auto& r : reps) rf.push_back(r.fields());
+    for (std::size_t f = 0; f < fields.size(); ++f) {
+        FieldStats& dst = *fields[f].second;
+        dst.sem.assign(dst.mean.size(), nan_value);
+        if (reps.size() < 2) continue;
+        std::vector<double> v(reps.size());
+        for (std::size_t m = 0; m < dst.mean.size(); ++m) {
+            bool ok = true;
+            for (std::size_t j = 0; j < reps.size() && ok; ++j) {
+                const FieldStats* rs = f < rf[j].size() && rf[j][f].first == fields[f].first
+                                           ? rf[j][f].second
+                                           : nullptr;
+                ok = rs && m < rs->mean.size();
+                if (ok) v[j] = rs->mean[m];
+            }
+            if (ok) dst.sem[m] = stats::jackknife_sem(v);
+        }
+    }
+}
+
+// The block jackknife (WaveErrorInfo) and, with >= 2 realizations, their spread. Recomputes
+// the pool block by block; the headline result `out` itself is not touched (its numbers stay
+// those of the one-pass pool), only its errors, sems and replicas are filled in.
+void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
+                const std::vector<Segment>& segs, const std::vector<std::size_t>& used,
+                WaveResult& out, const FoldGrid& fold, const WaveErrorInfo* reference) {
+    WaveErrorInfo& info = out.errors;
+    if (used.empty()) return;
+    const WaveAnalyzer& ref = *realizations.front();
+    Pool probe(ref, fold);
+    const int s_phi = probe.slot_of(F::phi), s_T = probe.slot_of(F::T),
+              s_p = probe.slot_of(F::pressure);
+    // Block length from the slowest headline series of any used realization.
+    HeadlineTau h;
+    std::size_t n_total = 0;
+    for (std::size_t i = 0; i < used.size(); ++i) {
+        const Segment& seg = segs[used[i]];
+        headline_tau(*realizations[used[i]], seg, out.phases[i], fold.k, s_T, s_p, h);
+        n_total += seg.last - seg.first;
+    }
+    if (reference) {  // the full window's correlation, not this part's own estimate
+        h.tau = reference->tau_int;
+        h.series = reference->tau_series;
+        h.converged = reference->converged;
+        h.slowest = stats::SeriesError{};
+        h.slowest.tau_int = reference->tau_int;
+        h.slowest.rho = reference->rho;
+    }
+    info.tau_int = h.tau;
+    info.tau_series = h.series;
+    info.converged = h.converged;
+    info.rho = h.slowest.rho;
+    bool short_blocks = false;
+    const std::size_t L = stats::jackknife_block_length(
+        h.tau, n_total, static_cast<std::size_t>(kMinJackknifeBlocks), short_blocks);
+    info.block_snapshots = L;
+    info.variance_correction = stats::block_variance_correction(h.slowest, L);
+    info.block_time = static_cast<double>(L) * ref.options().snapshot_interval;
+    // Blocks: contiguous runs of L snapshots inside each realization (remainder to the last).
+    std::vector<Pool> blocks;
+    std::vector<PhaseSums> phase_blocks;
+    for (std::size_t i = 0; i < used.size(); ++i) {
+        const Segment& seg = segs[used[i]];
+        const std::size_t n = seg.last - seg.first;
+        const std::size_t nb = std::max<std::size_t>(1, n / L);
+        const std::size_t first_block = blocks.size();
+        for (std::size_t b = 0; b < nb; ++b) {
+            blocks.emplace_back(ref, fold);
+            phase_blocks.push_back(PhaseSums{i, 0, 0, 0, 0, 0});
+        }
+        const auto& rec = realizations[used[i]]->average_records();
+        const auto& ph = out.phases[i];
+        for (std::size_t q = 0; q < n; ++q) {
+            const std::size_t b = first_block + std::min(q / L, nb - 1);
+            blocks[b].add_snapshot(rec[seg.first + q], ph[q].theta);
+            phase_blocks[b].add(ph[q].t - ph.front().t,
+                                ph[q].theta_unwrapped - ph.front().theta_unwrapped);
+        }
+    }
+    (void)s_phi;
+    const std::size_t B = blocks.size();
+    info.short_blocks = short_blocks || B < static_cast<std::size_t>(kMinJackknifeBlocks);
+    if (B < 2) return;
+    info.blocks = static_cast<int>(B);
+    // Leave-one-block-out replicas.
+    std::vector<bool> include(B, true);
+    for (std::size_t j = 0; j < B; ++j) {
+        Pool rep(ref, fold);
+        for (std::size_t b = 0; b < B; ++b)
+            if (b != j) rep.merge(blocks[b]);
+        include.assign(B, true);
+        include[j] = false;
+        phase_regression(phase_blocks, include, used.size(), rep.sxy, rep.sxx);
+        WaveProfiles prof;
+        WaveSummary sum;
+        fill_profiles(rep, ref.options().rdf, prof);
+        fill_derived(rep, prof);
+        fill_summary(rep, prof, sum);
+        for (auto& named : prof.fields()) named.second->std.clear();  // replicas: means only
+        out.replicas.push_back(std::move(prof));
+        out.replica_summaries.push_back(std::move(sum));
+    }
+    info.jackknife = summary_errors(out.replica_summaries, stats::jackknife_sem);
+    profile_errors(out.replicas, out.profiles);
+    // Short blocks miss part of the correlation: scale every jackknife error by the slowest
+    // series' sqrt(tau_int/tau_L) (1 when the blocks are long).
+    const double c = std::sqrt(info.variance_correction);
+    for (double* e : {&info.jackknife.speed, &info.jackknife.amplitude, &info.jackknife.phi_plateau,
+                      &info.jackknife.phi_min, &info.jackknife.phi_max,
+                      &info.jackknife.box_temperature, &info.jackknife.box_pressure})
+        *e *= c;
+    for (auto& named : out.profiles.fields())
+        for (double& v : named.second->sem) v *= c;
+    // Between realizations: each realization's own summary, sd/sqrt(R).
+    if (used.size() >= 2) {
+        std::vector<WaveSummary> per;
+        for (std::size_t i = 0; i < used.size(); ++i) {
+            Pool one(ref, fold);
+            std::vector<bool> only(B, false);
+            for (std::size_t b = 0; b < B; ++b)
+                if (phase_blocks[b].realization == i) {
+                    one.merge(blocks[b]);
+                    only[b] = true;
+                }
+            phase_regression(phase_blocks, only, used.size(), one.sxy, one.sxx);
+            WaveProfiles prof;
+            WaveSummary sum;
+            fill_profiles(one, ref.options().rdf, prof);
+            fill_derived(one, prof);
+            fill_summary(one, prof, sum);
+            per.push_back(std::move(sum));
+        }
+        info.between = summary_errors(per, stats::sem_independent);
+    }
+}
+
 }  // namespace
 
-WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizations) {
+WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizations,
+                                const CombineOptions& options) {
     WaveResult out;
     if (realizations.empty()) return out;
     const WaveAnalyzer& ref = *realizations.front();
@@ -353,10 +631,21 @@ WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizat
     for (const auto* a : realizations) segs.push_back(choose_segment(*a));
     const int k = majority_mode(segs);
     if (k == 0) return out;
+    if (options.fraction < 1.0 || options.begin_fraction > 0.0) {  // a part of each segment
+        for (auto& seg : segs) {
+            const auto len = static_cast<double>(seg.last - seg.first);
+            const auto b = static_cast<std::size_t>(std::floor(options.begin_fraction * len + 1e-9));
+            const auto e = static_cast<std::size_t>(
+                std::max(static_cast<double>(b) + 1.0, std::ceil(options.fraction * len - 1e-9)));
+            seg.last = seg.first + std::min(e, seg.last - seg.first);
+            seg.first += std::min(b, seg.last - seg.first - 1);
+        }
+    }
 
     Pool pool(ref, fold_grid(ref.grid(), k));
     const int s_phi = pool.slot_of(F::phi);
     WaveSummary& sum = out.summary;
+    std::vector<std::size_t> used;  // the realizations averaged, in order
     for (std::size_t r = 0; r < realizations.size(); ++r) {
         const Segment& seg = segs[r];
         if (seg.empty()) continue;
@@ -372,11 +661,13 @@ WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizat
         const auto& rec = realizations[r]->average_records();
         for (std::size_t q = seg.first; q < seg.last; ++q)
             pool.add_snapshot(rec[q], phase[q - seg.first].theta);
+        used.push_back(r);
         out.phases.push_back(std::move(phase));
     }
     fill_profiles(pool, ref.options().rdf, out.profiles);
     fill_derived(pool, out.profiles);
     fill_summary(pool, out.profiles, sum);
+    if (options.errors) add_errors(realizations, segs, used, out, pool.fold, options.reference);
     return out;
 }
 

@@ -149,3 +149,22 @@ TEST(Statistics, EdgeCases) {
     EXPECT_EQ(st::jackknife_block_length(5.0, 512, 16, short_blocks), 32u);  // n/16
     EXPECT_TRUE(short_blocks);
 }
+
+TEST(Statistics, ShortBlocksAreCorrectedByTheAutocorrelation) {
+    // AR(1), rho = 0.9 (tau_int = 9.5): blocks of L = 16 samples keep tau_L/tau_int of the
+    // variance of the mean; the correction restores it. Exact deficit for AR(1):
+    // tau_L = 1/2 + Sum_{t<L} (1 - t/L) rho^t.
+    std::mt19937_64 rng(17);
+    const auto x = ar1(1 << 17, 0.9, rng);
+    const auto e = st::series_error(x);
+    double tau_L = 0.5;
+    for (int t = 1; t < 16; ++t) tau_L += (1.0 - t / 16.0) * std::pow(0.9, t);
+    const double exact = (0.5 + 0.9 / 0.1) / tau_L;  // tau_int/tau_L, about 1.6
+    EXPECT_NEAR(st::block_variance_correction(e, 16) / exact, 1.0, 0.06);
+    // And applied to the blocked error at L = 16 it recovers the true error to a few per cent.
+    const auto curve = st::blocking_curve(x);
+    const double corrected = curve[4].sem * std::sqrt(st::block_variance_correction(e, 16));
+    EXPECT_NEAR(corrected / std::sqrt(ar1_var_of_mean(x.size(), 0.9)), 1.0, 0.08);
+    // Long blocks need almost none.
+    EXPECT_LT(st::block_variance_correction(e, 1024), 1.02);
+}
