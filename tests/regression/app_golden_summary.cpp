@@ -1,0 +1,104 @@
+// Outputs stay the same: re-runs the scenes of tests/data/golden/ (a short DEM + compare run
+// and a short two-fluid run, a few seconds each on one core) and compares their summary.json
+// recursively with the golden files written by an earlier build (tests/data/golden/README.md).
+// Numbers agree to 1e-12 relative, strings and booleans exactly, integers exactly; the keys
+// that vary from run to run (timings, the version) are skipped.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/json.hpp"
+
+namespace fs = std::filesystem;
+namespace json = bedwave::json;
+
+namespace {
+
+const std::set<std::string> kVarying = {"wall_s", "particle_steps_per_s", "version",
+                                        "stage_wall_s"};
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+        s.replace(at, from.size(), to);
+    return s;
+}
+
+// Appends one line per difference between got and want below `path`.
+void diff(const json::Value& got, const json::Value& want, const std::string& path,
+          const std::string& out_dir, std::vector<std::string>& d) {
+    if (want.is_number() && got.is_number()) {
+        if (want.is_integer() && got.is_integer()) {
+            if (want.as_int() != got.as_int()) d.push_back(path + ": integer differs");
+            return;
+        }
+        const double a = got.as_number(), b = want.as_number();
+        if (!(std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b))))
+            d.push_back(path + ": " + json::format_number(a) + " != golden " +
+                        json::format_number(b));
+        return;
+    }
+    if (got.type() != want.type()) {
+        d.push_back(path + ": type differs (" + json::dump(got, 0) + " vs golden " +
+                    json::dump(want, 0) + ")");
+        return;
+    }
+    if (want.is_string()) {
+        if (replace_all(got.as_string(), out_dir, "@OUT@") != want.as_string())
+            d.push_back(path + ": \"" + got.as_string() + "\" != golden \"" + want.as_string() + "\"");
+    } else if (want.is_bool()) {
+        if (got.as_bool() != want.as_bool()) d.push_back(path + ": bool differs");
+    } else if (want.is_array()) {
+        if (got.size() != want.size()) {
+            d.push_back(path + ": " + std::to_string(got.size()) + " elements, golden " +
+                        std::to_string(want.size()));
+            return;
+        }
+        for (std::size_t i = 0; i < want.size(); ++i)
+            diff(got.at(i), want.at(i), path + "[" + std::to_string(i) + "]", out_dir, d);
+    } else if (want.is_object()) {
+        std::vector<std::string> gk, wk;
+        for (const auto& [k, v] : got.as_object())
+            if (!kVarying.count(k)) gk.push_back(k);
+        for (const auto& [k, v] : want.as_object())
+            if (!kVarying.count(k)) wk.push_back(k);
+        if (gk != wk) d.push_back(path + ": keys or their order differ");
+        for (const auto& k : wk)
+            if (got.contains(k)) diff(got.at(k), want.at(k), path + "." + k, out_dir, d);
+    }
+}
+
+json::Value run(const std::string& name) {
+    const fs::path dir = fs::path(::testing::TempDir()) / ("bedwave_golden_" + name);
+    fs::remove_all(dir);
+    const std::string scene = std::string(BEDWAVE_SOURCE_DIR) + "/tests/data/golden/" + name + ".toml";
+    const std::string cmd = std::string(BEDWAVE_BINARY) + " --quiet run " + scene + " --out " +
+                            dir.string() + " 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return json::parse_file((dir / "summary.json").string());
+}
+
+void check(const std::string& name) {
+    const json::Value want = json::parse_file(std::string(BEDWAVE_SOURCE_DIR) +
+                                              "/tests/data/golden/" + name + ".summary.json");
+    const json::Value got = run(name);
+    std::vector<std::string> d;
+    diff(got, want, name, (fs::path(::testing::TempDir()) / ("bedwave_golden_" + name)).string(),
+         d);
+    for (const auto& line : d) ADD_FAILURE() << line;
+}
+
+}  // namespace
+
+TEST(GoldenSummary, ShortDemAndCompareRun) {
+    check("dem_short");
+}
+
+TEST(GoldenSummary, ShortTwoFluidRun) {
+    check("tfm_short");
+}
