@@ -39,6 +39,8 @@ find_package(CLI11 REQUIRED CONFIG)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
 find_package(SUNDIALS 6 REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
 
 # HDF5's C++ API as one imported target.
 add_library(bedwave_hdf5 INTERFACE)

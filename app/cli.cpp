@@ -66,8 +66,8 @@ int closures_command(double phi, double T, double e, const std::string& g0_name,
     if (as_json) {
         std::cout << json::dump(out) << "\n";
     } else {
-        for (const auto& [k, val] : out.as_object()) {
-            std::cout << k << " = " << (val.is_string() ? val.as_string() : json::dump(val, 0))
+        for (const auto& [k, val] : out.items()) {
+            std::cout << k << " = " << (val.is_string() ? val.get<std::string>() : json::dump(val, 0))
                       << "\n";
         }
     }

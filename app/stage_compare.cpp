@@ -59,7 +59,7 @@ void stage_closed_loop(StageContext& ctx, const compare::DemProfiles& prof,
     const std::string own = (ctx.out / "results.h5").string();
     Scene dem_scene = ctx.scene;
     json::Value dem_summary;
-    const json::Value* dem = ctx.summary.find("dem");
+    const json::Value* dem = json::find(ctx.summary, "dem");
     if (input != own) {
         const std::string text = compare::read_scene_text(input);
         if (!text.empty()) dem_scene = parse_scene_string(text, {}, input + ":/scene");
@@ -67,7 +67,7 @@ void stage_closed_loop(StageContext& ctx, const compare::DemProfiles& prof,
         dem = nullptr;
         if (std::filesystem::exists(sj)) {
             dem_summary = json::parse_file(sj.string());
-            dem = dem_summary.find("dem");
+            dem = json::find(dem_summary, "dem");
         }
     }
     dem_scene.tfm.model = "ktgm";  // the closed loop is of the KTGM closures

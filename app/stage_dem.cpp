@@ -76,7 +76,7 @@ json::Value wave_json(const dem::WaveSummary& s, const dem::WaveProfiles& p) {
     w["phi_min"] = s.phi_min;
     w["waves_in_box"] = s.waves_in_box;
     w["wavelength"] = s.wavelength;
-    w["mode_spectrum"] = json::Value::from(s.mode_spectrum);
+    w["mode_spectrum"] = json::Value(s.mode_spectrum);
     w["mode_changed"] = s.mode_changed;
     w["count_disagrees"] = s.count_disagrees;
     w["snapshots_used"] = static_cast<long long>(s.snapshots_used);

@@ -37,7 +37,7 @@ void uniform_json(StageContext& ctx, const continuum::TfmParams& p) {
 
 void add_wall(StageContext& ctx, double w) {
     json::Value& t = ctx.summary["tfm"];
-    const double before = t.contains("wall_s") ? t.at("wall_s").as_number() : 0.0;
+    const double before = t.contains("wall_s") ? t.at("wall_s").get<double>() : 0.0;
     t["wall_s"] = before + w;
 }
 
@@ -53,9 +53,9 @@ void stage_tfm(StageContext& ctx) {
     continuum::write_tfm_results(ctx.results, r);
     ctx.results.flush();
     json::Value& js = ctx.summary["tfm"];
-    const double wall_before = js.contains("wall_s") ? js.at("wall_s").as_number() : 0.0;
+    const double wall_before = js.contains("wall_s") ? js.at("wall_s").get<double>() : 0.0;
     const json::Value run_summary = continuum::tfm_summary(r);  // owned: iterated below
-    for (const auto& [k, v] : run_summary.as_object()) js[k] = v;
+    for (const auto& [k, v] : run_summary.items()) js[k] = v;
     js["wall_s"] = wall_before + r.wall_s;
     js["integrator"] = r.integrator;
     js["completed"] = r.completed;
@@ -95,7 +95,7 @@ void stage_stability(StageContext& ctx) {
     js["k_critical"] = r.k_critical ? json::Value(*r.k_critical) : json::Value();
     js["lambda_critical"] = r.lambda_critical ? json::Value(*r.lambda_critical) : json::Value();
     js["phase_speed_critical"] = r.k_critical ? json::Value(r.phase_speed_critical) : json::Value();
-    js["k_range"] = json::Value::from({r.k_min, r.k_max});
+    js["k_range"] = json::Value::array({r.k_min, r.k_max});
     js["message"] = r.message;
 }
 

@@ -127,14 +127,14 @@ json::Value earlier_summary_to_keep(const Scene& scene, const fs::path& out) {
     if (!old.is_object()) return keep;
     const auto runs = [&](const std::string& st) { return has_stage(scene, st); };
     const bool tfm_again = runs("tfm") || runs("stability") || runs("continuation");
-    if (old.find("dem") && !runs("dem")) keep["dem"] = old.at("dem");
-    if (old.find("tfm") && !tfm_again) keep["tfm"] = old.at("tfm");
-    if (const json::Value* w = old.find("stage_wall_s"); w && w->is_object()) {
-        for (const auto& [st, v] : w->as_object()) {
+    if (json::find(old, "dem") && !runs("dem")) keep["dem"] = old.at("dem");
+    if (json::find(old, "tfm") && !tfm_again) keep["tfm"] = old.at("tfm");
+    if (const json::Value* w = json::find(old, "stage_wall_s"); w && w->is_object()) {
+        for (const auto& [st, v] : w->items()) {
             if (!runs(st)) keep["stage_wall_s"][st] = v;
         }
     }
-    if (const json::Value* st = old.find("stages")) keep["earlier_stages"] = *st;
+    if (const json::Value* st = json::find(old, "stages")) keep["earlier_stages"] = *st;
     return keep;
 }
 
@@ -146,11 +146,11 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     json::Value kept = json::Value::object();
     if (!opt.resume && reanalysis_in_place(scene, out)) {
         kept = earlier_summary_to_keep(scene, out);
-        if (fs::exists(out / "scene.toml") && kept.find("earlier_stages")) {
+        if (fs::exists(out / "scene.toml") && json::find(kept, "earlier_stages")) {
             const auto& es = kept.at("earlier_stages");
             const std::string first =
-                es.is_array() && !es.as_array().empty() && es.as_array().front().is_string()
-                    ? es.as_array().front().as_string()
+                es.is_array() && !es.empty() && es.front().is_string()
+                    ? es.front().get<std::string>()
                     : std::string("earlier");
             const fs::path keep_as = out / ("scene_" + first + ".toml");
             if (!fs::exists(keep_as)) fs::copy_file(out / "scene.toml", keep_as);
@@ -159,7 +159,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     write_text_atomic(out / "scene.toml", write_scene_toml(scene));
 
     StageContext ctx{scene, opt, out, json::Value::object(), {}, {}};
-    for (const auto& [k, v] : kept.as_object()) ctx.summary[k] = v;
+    for (const auto& [k, v] : kept.items()) ctx.summary[k] = v;
     ctx.summary["scene"] = scene.scene.name;
     ctx.summary["version"] = version();
     ctx.summary["stages"] = json::Value::array();

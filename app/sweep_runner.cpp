@@ -112,13 +112,13 @@ json::Value to_json(const PointRecord& r) {
 
 PointRecord point_record_from_json(const json::Value& v) {
     PointRecord r;
-    r.index = static_cast<std::size_t>(v.at("index").as_int());
-    r.label = v.at("label").as_string();
-    r.dir = v.at("dir").as_string();
-    r.status = v.at("status").as_string();
-    r.failure = v.at("failure").as_string();
-    r.wall_s = v.at("wall_s").as_number();
-    r.worker = static_cast<int>(v.at("worker").as_int());
+    r.index = static_cast<std::size_t>(v.at("index").get<std::int64_t>());
+    r.label = v.at("label").get<std::string>();
+    r.dir = v.at("dir").get<std::string>();
+    r.status = v.at("status").get<std::string>();
+    r.failure = v.at("failure").get<std::string>();
+    r.wall_s = v.at("wall_s").get<double>();
+    r.worker = static_cast<int>(v.at("worker").get<std::int64_t>());
     return r;
 }
 
@@ -140,8 +140,8 @@ bool point_is_complete(const fs::path& dir, const Scene& scene) {
     try {
         if (!fs::exists(dir / "summary.json") || !fs::exists(dir / "scene.toml")) return false;
         const json::Value s = json::parse_file((dir / "summary.json").string());
-        const json::Value* st = s.find("status");
-        if (st == nullptr || !st->is_string() || st->as_string() != "complete") return false;
+        const json::Value* st = json::find(s, "status");
+        if (st == nullptr || !st->is_string() || st->get<std::string>() != "complete") return false;
         return without_version(read_text(dir / "scene.toml")) ==
                without_version(write_scene_toml(scene));
     } catch (const std::exception&) {

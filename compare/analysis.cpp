@@ -286,7 +286,7 @@ json::Value branch_json(const BranchComparison& b) {
         if (m.fit_pressure) fits["pressure"] = fit_json(*m.fit_pressure);
         if (m.fit_mu_s) fits["mu_s"] = fit_json(*m.fit_mu_s);
         if (m.fit_mu_b) fits["mu_b"] = fit_json(*m.fit_mu_b);
-        if (!fits.as_object().empty()) mv["rate_correction_fits"] = std::move(fits);
+        if (!fits.empty()) mv["rate_correction_fits"] = std::move(fits);
         models[m.ktgm.g0_model] = std::move(mv);
     }
     v["g0_models"] = std::move(models);

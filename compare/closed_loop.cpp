@@ -25,8 +25,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double num_or_nan(const json::Value* o, std::string_view key) {
     if (!o) return kNaN;
-    const json::Value* v = o->find(key);
-    return v && v->is_number() ? v->as_number() : kNaN;
+    const json::Value* v = json::find(*o, key);
+    return v && v->is_number() ? v->get<double>() : kNaN;
 }
 
 double mean(const std::vector<double>& x) {
@@ -85,10 +85,10 @@ DemWave dem_wave_from(const DemProfiles& p, const json::Value* dem, double box_l
     w.phi = p.phi.mean;
     w.u_z = p.u_z.mean;
     w.T = p.T.mean;
-    const json::Value* wave = dem ? dem->find("wave") : nullptr;
+    const json::Value* wave = dem ? json::find(*dem, "wave") : nullptr;
     if (wave) {
-        if (const json::Value* pr = wave->find("present"); pr && pr->is_bool())
-            w.present = pr->as_bool();
+        if (const json::Value* pr = json::find(*wave, "present"); pr && pr->is_boolean())
+            w.present = pr->get<bool>();
         w.speed = num_or_nan(wave, "speed");
         w.amplitude = num_or_nan(wave, "amplitude");
         w.phi_plateau = num_or_nan(wave, "phi_plateau");

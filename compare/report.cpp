@@ -91,12 +91,12 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
         figs.push_back(std::move(f));
     }
     // From /compare: per branch, the measured values against each g0 model.
-    const json::Value* cmp = summary.find("compare");
+    const json::Value* cmp = json::find(summary, "compare");
     std::vector<std::string> models;
-    if (cmp && cmp->find("branches")) {
+    if (cmp && json::find(*cmp, "branches")) {
         const auto& br = cmp->at("branches");
-        if (br.find("compaction") && br.at("compaction").find("g0_models"))
-            for (const auto& [m, v] : br.at("compaction").at("g0_models").as_object())
+        if (json::find(br, "compaction") && json::find(br.at("compaction"), "g0_models"))
+            for (const auto& [m, v] : br.at("compaction").at("g0_models").items())
                 models.push_back(m);
     }
     {
@@ -172,12 +172,12 @@ Table stats_table(const json::Value& branches) {
     Table t{{"branch", "g0 model", "quantity", "median |rel err|", "mean |rel err|",
              "mean rel err", "count"},
             {}};
-    for (const auto& [b, bv] : branches.as_object()) {
-        const json::Value* models = bv.find("g0_models");
+    for (const auto& [b, bv] : branches.items()) {
+        const json::Value* models = json::find(bv, "g0_models");
         if (!models) continue;
-        for (const auto& [m, mv] : models->as_object()) {
+        for (const auto& [m, mv] : models->items()) {
             for (const char* q : {"pressure", "mu_s", "mu_b_compute", "mu_b_compute2"}) {
-                const json::Value* s = mv.find(q);
+                const json::Value* s = json::find(mv, q);
                 if (!s) continue;
                 t.rows.push_back({b, m, q, num(number_at(*s, "median_abs_rel_error")),
                                   num(number_at(*s, "mean_abs_rel_error")),
@@ -192,39 +192,39 @@ Table stats_table(const json::Value& branches) {
 void fit_row(Table& t, const std::string& scope, const std::string& model,
              const std::string& quantity, const json::Value& f) {
     std::string params;
-    const json::Value* e = f.find("errors");
-    for (const auto& [k, v] : f.at("params").as_object()) {
+    const json::Value* e = json::find(f, "errors");
+    for (const auto& [k, v] : f.at("params").items()) {
         if (!params.empty()) params += "; ";
-        params += k + " = " + num(v.as_number_or_nan());
-        if (e && e->find(k)) params += " ± " + num(e->at(k).as_number_or_nan());
+        params += k + " = " + num(json::number_or_nan(v));
+        if (e && json::find(*e, k)) params += " ± " + num(json::number_or_nan(e->at(k)));
     }
-    if (f.find("phi_max"))
+    if (json::find(f, "phi_max"))
         params += "; phi_max = " + num(number_at(f, "phi_max")) + " ± " +
                   num(number_at(f, "phi_max_std"));
     t.rows.push_back({scope, model, quantity, params, num(number_at(f, "chi2_dof")),
                       num(number_at(f, "r2")), value_text(f.at("n")),
-                      f.find("status") ? value_text(f.at("status")) : ""});
+                      json::find(f, "status") ? value_text(f.at("status")) : ""});
 }
 
 Table fits_table(const json::Value& cmp) {
     Table t{{"scope", "g0 model", "quantity", "parameters (± 1 sigma)", "chi2/dof", "r2", "n",
              "status"},
             {}};
-    if (const json::Value* br = cmp.find("branches")) {
-        for (const auto& [b, bv] : br->as_object()) {
-            const json::Value* models = bv.find("g0_models");
+    if (const json::Value* br = json::find(cmp, "branches")) {
+        for (const auto& [b, bv] : br->items()) {
+            const json::Value* models = json::find(bv, "g0_models");
             if (!models) continue;
-            for (const auto& [m, mv] : models->as_object()) {
-                const json::Value* fits = mv.find("rate_correction_fits");
+            for (const auto& [m, mv] : models->items()) {
+                const json::Value* fits = json::find(mv, "rate_correction_fits");
                 if (!fits) continue;
-                for (const auto& [q, f] : fits->as_object())
+                for (const auto& [q, f] : fits->items())
                     fit_row(t, b + " (rate correction)", m, q, f);
             }
         }
     }
-    if (const json::Value* pm = cmp.find("phi_max_fits")) {
-        for (const auto& [scope, sv] : pm->as_object())
-            for (const auto& [m, f] : sv.as_object())
+    if (const json::Value* pm = json::find(cmp, "phi_max_fits")) {
+        for (const auto& [scope, sv] : pm->items())
+            for (const auto& [m, f] : sv.items())
                 fit_row(t, "phi_max fit (" + scope + ")", m, "pressure EOS", f);
     }
     return t;
@@ -247,39 +247,39 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
     ReportResult res;
     std::vector<Section> secs;
     const std::string scene =
-        summary.find("scene") ? value_text(summary.at("scene")) : std::string("(unnamed)");
+        json::find(summary, "scene") ? value_text(summary.at("scene")) : std::string("(unnamed)");
     {
         Section s{"Run", {}};
         Table t{{"key", "value"}, {}};
         t.rows.push_back({"scene", scene});
-        if (summary.find("version")) t.rows.push_back({"version", value_text(summary.at("version"))});
-        if (summary.find("stages")) t.rows.push_back({"stages", value_text(summary.at("stages"))});
-        if (summary.find("failed_stage"))
+        if (json::find(summary, "version")) t.rows.push_back({"version", value_text(summary.at("version"))});
+        if (json::find(summary, "stages")) t.rows.push_back({"stages", value_text(summary.at("stages"))});
+        if (json::find(summary, "failed_stage"))
             t.rows.push_back({"failed_stage", value_text(summary.at("failed_stage"))});
         s.add(std::move(t));
-        if (const json::Value* w = summary.find("stage_wall_s"); w && w->is_object()) {
+        if (const json::Value* w = json::find(summary, "stage_wall_s"); w && w->is_object()) {
             Table tw{{"stage", "wall time / s"}, {}};
-            for (const auto& [k, v] : w->as_object()) tw.rows.push_back({k, value_text(v)});
+            for (const auto& [k, v] : w->items()) tw.rows.push_back({k, value_text(v)});
             s.text("Stage wall times:");
             s.add(std::move(tw));
         }
         secs.push_back(std::move(s));
     }
-    const json::Value* dem = summary.find("dem");
-    if (dem && dem->find("wave") && dem->at("wave").is_object()) {
+    const json::Value* dem = json::find(summary, "dem");
+    if (dem && json::find(*dem, "wave") && dem->at("wave").is_object()) {
         Section s{"DEM wave", {}};
         Table t{{"dem.wave key", "value"}, {}};
         flatten(dem->at("wave"), "dem.wave", t);
         s.add(std::move(t));
         secs.push_back(std::move(s));
     }
-    const json::Value* cmp = summary.find("compare");
+    const json::Value* cmp = json::find(summary, "compare");
     if (cmp && cmp->is_object()) {
         Section s{"Comparison with KTGM", {}};
-        if (cmp->find("restitution"))
+        if (json::find(*cmp, "restitution"))
             s.text("Restitution e = " + value_text(cmp->at("restitution")) +
                    "; relative errors are (KTGM - DEM)/DEM at the DEM points of each branch.");
-        if (const json::Value* br = cmp->find("branches")) {
+        if (const json::Value* br = json::find(*cmp, "branches")) {
             s.text("Discrepancy metrics per branch and g0 model:");
             s.add(stats_table(*br));
         }

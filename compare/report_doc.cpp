@@ -40,15 +40,15 @@ std::string num(double x) {
 }
 
 std::string value_text(const json::Value& v) {
-    if (v.is_number()) return v.is_integer() ? std::to_string(v.as_int()) : num(v.as_number());
-    if (v.is_string()) return v.as_string();
-    if (v.is_bool()) return v.as_bool() ? "true" : "false";
+    if (v.is_number()) return v.is_number_integer() ? std::to_string(v.get<std::int64_t>()) : num(v.get<double>());
+    if (v.is_string()) return v.get<std::string>();
+    if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
     if (v.is_null()) return "n/a";
     return json::dump(v, 0);
 }
 
 void flatten(const json::Value& v, const std::string& prefix, Table& t) {
-    for (const auto& [k, m] : v.as_object()) {
+    for (const auto& [k, m] : v.items()) {
         const std::string key = prefix.empty() ? k : prefix + "." + k;
         if (m.is_object()) {
             flatten(m, key, t);
@@ -59,19 +59,8 @@ void flatten(const json::Value& v, const std::string& prefix, Table& t) {
 }
 
 double number_at(const json::Value& v, std::string_view key) {
-    const json::Value* m = v.is_object() ? v.find(key) : nullptr;
-    return m && (m->is_number() || m->is_null()) ? m->as_number_or_nan() : std::nan("");
-}
-
-const json::Value* find_path(const json::Value& v, std::string_view dotted) {
-    const json::Value* cur = &v;
-    while (cur && !dotted.empty()) {
-        const auto dot = dotted.find('.');
-        const std::string_view key = dotted.substr(0, dot);
-        cur = cur->is_object() ? cur->find(key) : nullptr;
-        dotted = dot == std::string_view::npos ? std::string_view{} : dotted.substr(dot + 1);
-    }
-    return cur;
+    const json::Value* m = json::find(v, key);
+    return m && (m->is_number() || m->is_null()) ? json::number_or_nan(*m) : std::nan("");
 }
 
 std::vector<double> H5Reader::get(const std::string& p) const {

@@ -49,8 +49,6 @@ std::string value_text(const json::Value& v);
 void flatten(const json::Value& v, const std::string& prefix, Table& t);
 // Number member (NaN when missing or null).
 double number_at(const json::Value& v, std::string_view key);
-// Dotted path lookup without throwing (nullptr when absent).
-const json::Value* find_path(const json::Value& v, std::string_view dotted);
 
 struct Series {
     Series(std::string label_, std::vector<double> x_, std::vector<double> y_,

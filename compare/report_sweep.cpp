@@ -47,15 +47,15 @@ std::vector<Point> find_points(const fs::path& d, json::Value* sweep) {
     std::vector<Point> pts;
     if (fs::exists(d / "sweep.json")) {
         *sweep = json::parse_file((d / "sweep.json").string());
-        if (const json::Value* arr = sweep->find("points"); arr && arr->is_array()) {
-            for (const auto& p : arr->as_array()) {
+        if (const json::Value* arr = json::find(*sweep, "points"); arr && arr->is_array()) {
+            for (const auto& p : *arr) {
                 Point q;
-                if (const json::Value* v = p.find("index"); v && v->is_number())
-                    q.index = static_cast<long>(v->as_number());
-                if (const json::Value* v = p.find("label"); v && v->is_string()) q.label = v->as_string();
-                if (const json::Value* v = p.find("dir"); v && v->is_string()) q.dir = v->as_string();
-                if (const json::Value* v = p.find("status"); v && v->is_string()) q.status = v->as_string();
-                if (const json::Value* v = p.find("failure"); v && v->is_string()) q.failure = v->as_string();
+                if (const json::Value* v = json::find(p, "index"); v && v->is_number())
+                    q.index = static_cast<long>(v->get<double>());
+                if (const json::Value* v = json::find(p, "label"); v && v->is_string()) q.label = v->get<std::string>();
+                if (const json::Value* v = json::find(p, "dir"); v && v->is_string()) q.dir = v->get<std::string>();
+                if (const json::Value* v = json::find(p, "status"); v && v->is_string()) q.status = v->get<std::string>();
+                if (const json::Value* v = json::find(p, "failure"); v && v->is_string()) q.failure = v->get<std::string>();
                 if (!q.dir.empty()) pts.push_back(std::move(q));
             }
         }
@@ -97,17 +97,17 @@ void load(const fs::path& d, Point& p) {
         }
     }
     if (!std::isfinite(p.phi_avg) && p.summary.is_object())
-        if (const json::Value* v = find_path(p.summary, "dem.box_average.phi")) p.phi_avg = v->as_number_or_nan();
+        if (const json::Value* v = json::find_path(p.summary, "dem.box_average.phi")) p.phi_avg = json::number_or_nan(*v);
 }
 
 std::string path_text(const json::Value& s, const char* path) {
-    const json::Value* v = s.is_object() ? find_path(s, path) : nullptr;
+    const json::Value* v = s.is_object() ? json::find_path(s, path) : nullptr;
     return v ? value_text(*v) : "";
 }
 
 double path_number(const json::Value& s, const char* path) {
-    const json::Value* v = s.is_object() ? find_path(s, path) : nullptr;
-    return v && (v->is_number() || v->is_null()) ? v->as_number_or_nan() : std::nan("");
+    const json::Value* v = s.is_object() ? json::find_path(s, path) : nullptr;
+    return v && (v->is_number() || v->is_null()) ? json::number_or_nan(*v) : std::nan("");
 }
 
 std::string point_name(const Point& p) {
@@ -183,8 +183,8 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
     res.points = pts.size();
     std::vector<Section> secs;
     std::string scene = "(sweep)";
-    if (const json::Value* s = sweep.find("scene")) scene = value_text(*s);
-    else if (pts.front().summary.is_object() && pts.front().summary.find("scene"))
+    if (const json::Value* s = json::find(sweep, "scene")) scene = value_text(*s);
+    else if (pts.front().summary.is_object() && json::find(pts.front().summary, "scene"))
         scene = value_text(pts.front().summary.at("scene"));
     {
         Section s{"Sweep", {}};
@@ -193,8 +193,8 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         t.rows.push_back({"points", std::to_string(pts.size())});
         if (sweep.is_object()) {
             for (const char* k : {"scene", "runner", "workers", "wall_s"})
-                if (sweep.find(k)) t.rows.push_back({k, value_text(sweep.at(k))});
-            if (const json::Value* c = sweep.find("counts")) flatten(*c, "counts", t);
+                if (json::find(sweep, k)) t.rows.push_back({k, value_text(sweep.at(k))});
+            if (const json::Value* c = json::find(sweep, "counts")) flatten(*c, "counts", t);
         } else {
             t.rows.push_back({"sweep.json", "absent: points found by scanning subdirectories"});
         }
@@ -214,10 +214,10 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         for (const Point& p : pts) {
             const json::Value& sm = p.summary;
             std::string closed;
-            if (const json::Value* sets = sm.is_object() ? find_path(sm, "compare.closed_loop.sets") : nullptr) {
-                for (const auto& [name, sv] : sets->as_object()) {
+            if (const json::Value* sets = sm.is_object() ? json::find_path(sm, "compare.closed_loop.sets") : nullptr) {
+                for (const auto& [name, sv] : sets->items()) {
                     if (name.rfind("ktgm_", 0) != 0) continue;
-                    const json::Value* r = find_path(sv, "runs.dem_profile");
+                    const json::Value* r = json::find_path(sv, "runs.dem_profile");
                     if (!r) continue;
                     closed = name + ": wave " + value_text(r->at("present")) + ", L1 " +
                              num(number_at(*r, "l1"));
@@ -302,10 +302,10 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
                     tfm.x.push_back(p.phi_avg);
                     tfm.y.push_back(yt);
                 }
-                const json::Value* sets = find_path(p.summary, "compare.closed_loop.sets");
+                const json::Value* sets = json::find_path(p.summary, "compare.closed_loop.sets");
                 if (!sets) continue;
-                for (const auto& [name, sv] : sets->as_object()) {
-                    const json::Value* r = find_path(sv, "runs.dem_profile");
+                for (const auto& [name, sv] : sets->items()) {
+                    const json::Value* r = json::find_path(sv, "runs.dem_profile");
                     if (!r) continue;
                     const double y = number_at(*r, key);
                     if (!std::isfinite(y)) continue;

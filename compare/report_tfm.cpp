@@ -23,7 +23,7 @@ std::vector<double> row_of(const std::vector<double>& flat, std::size_t cols, st
 Table flat_table(const json::Value& obj, const std::string& prefix,
                  const std::vector<std::string>& skip, const std::string& key_header) {
     Table t{{key_header, "value"}, {}};
-    for (const auto& [k, v] : obj.as_object()) {
+    for (const auto& [k, v] : obj.items()) {
         if (std::find(skip.begin(), skip.end(), k) != skip.end()) continue;
         if (v.is_object()) {
             flatten(v, prefix + "." + k, t);
@@ -36,7 +36,7 @@ Table flat_table(const json::Value& obj, const std::string& prefix,
 
 // The DEM wave as a point on (lambda, quantity) axes, when summary.json has it.
 Series dem_point(const json::Value& summary, const char* key) {
-    const json::Value* w = find_path(summary, "dem.wave");
+    const json::Value* w = json::find_path(summary, "dem.wave");
     Series s{"DEM", {}, {}, {}, false};
     if (!w) return s;
     const double lam = number_at(*w, "wavelength"), y = number_at(*w, key);
@@ -51,8 +51,8 @@ Series dem_point(const json::Value& summary, const char* key) {
 
 void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
                       std::vector<Section>& secs) {
-    const json::Value* tfm = summary.find("tfm");
-    const bool ran_tfm = h5.has("/tfm/phi") || (tfm && tfm->find("solver"));
+    const json::Value* tfm = json::find(summary, "tfm");
+    const bool ran_tfm = h5.has("/tfm/phi") || (tfm && json::find(*tfm, "solver"));
     if (ran_tfm) {
         Section s{"Two-fluid model", {}};
         if (tfm && tfm->is_object()) {
@@ -86,7 +86,7 @@ void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink
         }
         secs.push_back(std::move(s));
     }
-    const json::Value* st = tfm ? tfm->find("stability") : nullptr;
+    const json::Value* st = tfm ? json::find(*tfm, "stability") : nullptr;
     if (st || h5.has("/tfm/stability/k")) {
         Section s{"Two-fluid stability", {}};
         s.text("Linear stability of the uniform state: s(k) of modes exp(i k z + s t); the Hopf "
@@ -108,7 +108,7 @@ void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink
         sink.add(s, c);
         secs.push_back(std::move(s));
     }
-    const json::Value* co = tfm ? tfm->find("continuation") : nullptr;
+    const json::Value* co = tfm ? json::find(*tfm, "continuation") : nullptr;
     if (co || h5.has("/tfm/continuation/lambda")) {
         Section s{"Two-fluid continuation", {}};
         s.text("Travelling-wave branch in the wavelength lambda (pseudo-arclength), with the "
@@ -151,7 +151,7 @@ void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink
 
 void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
                              std::vector<Section>& secs) {
-    const json::Value* cl = find_path(summary, "compare.closed_loop");
+    const json::Value* cl = json::find_path(summary, "compare.closed_loop");
     if (!cl || !cl->is_object()) return;
     Section s{"Closed loop: two-fluid model with the measured closures", {}};
     s.text("The two-fluid (ktgm) model run with each closure set at the DEM's phi_avg = " +
@@ -166,8 +166,8 @@ void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, Fig
            "shift. Ill-posed r range: rates r = (dv/dz)/sqrt(T) where the corrected stress "
            "rises with dv/dz at the uniform state (backward diffusion; 'none' = well-posed on "
            "[-3, 3]). Wall time " + num(number_at(*cl, "wall_s")) + " s.");
-    if (const json::Value* note = cl->find("note")) s.text("Note: " + value_text(*note) + ".");
-    if (const json::Value* f = cl->find("flux")) {
+    if (const json::Value* note = json::find(*cl, "note")) s.text("Note: " + value_text(*note) + ".");
+    if (const json::Value* f = json::find(*cl, "flux")) {
         s.text("Flux check of the DEM start (mixture flux j from the constraint for the DEM "
                "state against the DEM's superficial velocity U_s):");
         Table t{{"compare.closed_loop.flux key", "value"}, {}};
@@ -178,30 +178,30 @@ void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, Fig
              "ill-posed r range", "start", "completed", "wave", "speed", "amplitude", "plateau phi", "L1 to DEM",
              "note"},
             {}};
-    if (const json::Value* d = cl->find("dem")) {
-        const json::Value* pr = d->find("present");
-        t.rows.push_back({"DEM", "", "", "", pr ? (pr->as_bool() ? "(DEM shows a wave)" : "(no DEM wave)") : "",
+    if (const json::Value* d = json::find(*cl, "dem")) {
+        const json::Value* pr = json::find(*d, "present");
+        t.rows.push_back({"DEM", "", "", "", pr ? (pr->get<bool>() ? "(DEM shows a wave)" : "(no DEM wave)") : "",
                           "", "", "", pr ? value_text(*pr) : "", num(number_at(*d, "speed")),
                           num(number_at(*d, "amplitude")), num(number_at(*d, "phi_plateau")), "",
                           ""});
     }
-    if (const json::Value* sets = cl->find("sets")) {
-        for (const auto& [name, sv] : sets->as_object()) {
-            const json::Value* st = sv.find("stability");
+    if (const json::Value* sets = json::find(*cl, "sets")) {
+        for (const auto& [name, sv] : sets->items()) {
+            const json::Value* st = json::find(sv, "stability");
             const std::string growth = st ? num(number_at(*st, "growth_at_lambda")) : "n/a";
             const std::string lc = st ? num(number_at(*st, "lambda_critical")) : "n/a";
             const std::string pred =
-                st && st->find("predicts_instability") ? value_text(st->at("predicts_instability"))
+                st && json::find(*st, "predicts_instability") ? value_text(st->at("predicts_instability"))
                                                        : "n/a";
-            const std::string note = sv.find("note") ? value_text(sv.at("note")) : "";
+            const std::string note = json::find(sv, "note") ? value_text(sv.at("note")) : "";
             std::string ill = "none";
-            if (st && st->find("well_posed") && !st->at("well_posed").as_bool())
+            if (st && json::find(*st, "well_posed") && !st->at("well_posed").get<bool>())
                 ill = num(number_at(*st, "ill_posed_r_min")) + " .. " +
                       num(number_at(*st, "ill_posed_r_max"));
-            const json::Value* runs = sv.find("runs");
-            if (!runs || runs->as_object().empty()) {
+            const json::Value* runs = json::find(sv, "runs");
+            if (!runs || runs->empty()) {
                 std::string why = note;
-                if (st && st->find("message")) {
+                if (st && json::find(*st, "message")) {
                     why += ' ';
                     why += value_text(st->at("message"));
                 }
@@ -209,9 +209,9 @@ void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, Fig
                                   "", "", "", "", "", "", why});
                 continue;
             }
-            for (const auto& [start, r] : runs->as_object()) {
+            for (const auto& [start, r] : runs->items()) {
                 std::string why = note;
-                if (const json::Value* f = r.find("failure"); f && !value_text(*f).empty())
+                if (const json::Value* f = json::find(r, "failure"); f && !value_text(*f).empty())
                     why += (why.empty() ? "" : "; ") + value_text(*f);
                 if (ill != "none" && value_text(r.at("present")) == "true")
                     why += std::string(why.empty() ? "" : "; ") +

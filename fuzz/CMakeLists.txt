@@ -18,11 +18,6 @@ target_compile_options(scene_fuzz PRIVATE ${_bedwave_sanitize} -fsanitize=fuzzer
 target_link_options(scene_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(scene_fuzz PRIVATE bedwave_core bedwave_closures bedwave_warnings)
 
-add_executable(json_fuzz json_fuzz.cpp)
-target_compile_options(json_fuzz PRIVATE ${_bedwave_sanitize} -fsanitize=fuzzer)
-target_link_options(json_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(json_fuzz PRIVATE bedwave_core bedwave_warnings)
-
 add_executable(override_fuzz override_fuzz.cpp)
 target_compile_options(override_fuzz PRIVATE ${_bedwave_sanitize} -fsanitize=fuzzer)
 target_link_options(override_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
-# Fuzz the scene parser (or the JSON parser) with libFuzzer + ASan + UBSan.
+# Fuzz the scene parser (and the --set override parser) with libFuzzer + ASan + UBSan.
 #
 #   scripts/fuzz.sh [SECONDS] [TARGET]    SECONDS default 60; TARGET one of
 #       scene_fuzz     (default) scene TOML text      fuzz/scene_fuzz.cpp     seeds fuzz/corpus
 #       override_fuzz  --set key=value lines           fuzz/override_fuzz.cpp  fuzz/corpus_override
-#       json_fuzz      summary.json reader             fuzz/json_fuzz.cpp      fuzz/corpus_json
-#       all            each of the three for SECONDS
+#       all            each of the two for SECONDS
 #
 # Configures a separate clang build in build-fuzz/ (BUILD_DIR to change), builds only the
 # fuzz target, and runs it for SECONDS, reading the committed seeds and writing new inputs to a
@@ -17,21 +16,20 @@ set -euo pipefail
 
 seconds="${1:-60}"
 if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -lt 1 ]; then
-  echo "usage: $0 [SECONDS] [scene_fuzz|override_fuzz|json_fuzz|all]   (SECONDS a positive integer, default 60)" >&2
+  echo "usage: $0 [SECONDS] [scene_fuzz|override_fuzz|all]   (SECONDS a positive integer, default 60)" >&2
   exit 2
 fi
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 target="${2:-scene_fuzz}"
 if [ "$target" = all ]; then
   status=0
-  for t in scene_fuzz override_fuzz json_fuzz; do "$0" "$seconds" "$t" || status=1; done
+  for t in scene_fuzz override_fuzz; do "$0" "$seconds" "$t" || status=1; done
   exit "$status"
 fi
 case "$target" in
   scene_fuzz) seeds=corpus; dict_opt=(-dict="$root/fuzz/scene.dict") ;;
   override_fuzz) seeds=corpus_override; dict_opt=(-dict="$root/fuzz/scene.dict") ;;
-  json_fuzz) seeds=corpus_json; dict_opt=() ;;
-  *) echo "$0: unknown target '$target' (scene_fuzz, override_fuzz, json_fuzz or all)" >&2; exit 2 ;;
+  *) echo "$0: unknown target '$target' (scene_fuzz, override_fuzz or all)" >&2; exit 2 ;;
 esac
 
 build="${BUILD_DIR:-$root/build-fuzz}"

@@ -4,7 +4,7 @@
 set -euo pipefail
 PKGS=(build-essential cmake pkg-config git
       libeigen3-dev libsundials-dev petsc-dev libhdf5-dev libgsl-dev
-      libgtest-dev libtomlplusplus-dev libcli11-dev gnuplot-nox openmpi-bin
+      libgtest-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev gnuplot-nox openmpi-bin
       liblammps-dev)  # liblammps-dev: optional DEM backend (dem.backend = "lammps")
 # chromium (optional, for the render check only) is installed on demand by
 # scripts/render_report.sh, not here: it is large and nothing else needs it.

@@ -33,14 +33,13 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
 void diff(const json::Value& got, const json::Value& want, const std::string& path,
           const std::string& out_dir, std::vector<std::string>& d) {
     if (want.is_number() && got.is_number()) {
-        if (want.is_integer() && got.is_integer()) {
-            if (want.as_int() != got.as_int()) d.push_back(path + ": integer differs");
+        if (want.is_number_integer() && got.is_number_integer()) {
+            if (want.get<std::int64_t>() != got.get<std::int64_t>()) d.push_back(path + ": integer differs");
             return;
         }
-        const double a = got.as_number(), b = want.as_number();
+        const double a = got.get<double>(), b = want.get<double>();
         if (!(std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b))))
-            d.push_back(path + ": " + json::format_number(a) + " != golden " +
-                        json::format_number(b));
+            d.push_back(path + ": " + json::dump(got) + " != golden " + json::dump(want));
         return;
     }
     if (got.type() != want.type()) {
@@ -49,10 +48,10 @@ void diff(const json::Value& got, const json::Value& want, const std::string& pa
         return;
     }
     if (want.is_string()) {
-        if (replace_all(got.as_string(), out_dir, "@OUT@") != want.as_string())
-            d.push_back(path + ": \"" + got.as_string() + "\" != golden \"" + want.as_string() + "\"");
-    } else if (want.is_bool()) {
-        if (got.as_bool() != want.as_bool()) d.push_back(path + ": bool differs");
+        if (replace_all(got.get<std::string>(), out_dir, "@OUT@") != want.get<std::string>())
+            d.push_back(path + ": \"" + got.get<std::string>() + "\" != golden \"" + want.get<std::string>() + "\"");
+    } else if (want.is_boolean()) {
+        if (got.get<bool>() != want.get<bool>()) d.push_back(path + ": bool differs");
     } else if (want.is_array()) {
         if (got.size() != want.size()) {
             d.push_back(path + ": " + std::to_string(got.size()) + " elements, golden " +
@@ -63,9 +62,9 @@ void diff(const json::Value& got, const json::Value& want, const std::string& pa
             diff(got.at(i), want.at(i), path + "[" + std::to_string(i) + "]", out_dir, d);
     } else if (want.is_object()) {
         std::vector<std::string> gk, wk;
-        for (const auto& [k, v] : got.as_object())
+        for (const auto& [k, v] : got.items())
             if (!kVarying.count(k)) gk.push_back(k);
-        for (const auto& [k, v] : want.as_object())
+        for (const auto& [k, v] : want.items())
             if (!kVarying.count(k)) wk.push_back(k);
         if (gk != wk) d.push_back(path + ": keys or their order differ");
         for (const auto& k : wk)
@@ -83,7 +82,9 @@ json::Value run(const std::string& name) {
     return json::parse_file((dir / "summary.json").string());
 }
 
-void check(const std::string& name) {
+// The golden files were written by a writer that printed 6.0 as 6, so the comparison cannot
+// tell integers from integral doubles; the counts are checked to be integers here.
+void check(const std::string& name, const std::vector<std::string>& integer_paths) {
     const json::Value want = json::parse_file(std::string(BEDWAVE_SOURCE_DIR) +
                                               "/tests/data/golden/" + name + ".summary.json");
     const json::Value got = run(name);
@@ -91,14 +92,17 @@ void check(const std::string& name) {
     diff(got, want, name, (fs::path(::testing::TempDir()) / ("bedwave_golden_" + name)).string(),
          d);
     for (const auto& line : d) ADD_FAILURE() << line;
+    for (const auto& p : integer_paths)
+        EXPECT_TRUE(json::at_path(got, p).is_number_integer()) << p << " is not an integer";
 }
 
 }  // namespace
 
 TEST(GoldenSummary, ShortDemAndCompareRun) {
-    check("dem_short");
+    check("dem_short", {"dem.particles", "dem.steps", "dem.wave.waves_in_box",
+                       "dem.wave.branches.compaction_points"});
 }
 
 TEST(GoldenSummary, ShortTwoFluidRun) {
-    check("tfm_short");
+    check("tfm_short", {"tfm.cells", "tfm.solver.steps", "tfm.continuation.points"});
 }

@@ -105,7 +105,7 @@ void make_run(const fs::path& d, double dphi, bool with_tfm, bool with_loop) {
         o.cells = 24;
         o.t_end = 4.0;
         o.output_interval = 0.5;
-        const auto dem = compare::dem_wave_from(prof, sum.find("dem"), syn.L);
+        const auto dem = compare::dem_wave_from(prof, json::find(sum, "dem"), syn.L);
         const auto sets = compare::closure_sets(&res, opt.g0_models, o);
         const auto cl = compare::run_closed_loop(base, dem, sets, o);
         compare::write_closed_loop(out, cl);
@@ -163,11 +163,11 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
         EXPECT_NE(md.find(cell), std::string::npos) << cell;
     // Every closed-loop number shown is the one in summary.json and in results.h5.
     const json::Value sum = json::parse_file((d / "summary.json").string());
-    const json::Value& run = sum.at_path("compare.closed_loop.sets.ktgm_bagnold.runs.dem_profile");
+    const json::Value& run = json::at_path(sum, "compare.closed_loop.sets.ktgm_bagnold.runs.dem_profile");
     H5In in((d / "results.h5").string());
     const double l1_h5 = in.read("/compare/closed_loop/sets/ktgm_bagnold/dem_profile/l1").at(0);
     if (run.at("l1").is_number()) {
-        EXPECT_DOUBLE_EQ(run.at("l1").as_number(), l1_h5);
+        EXPECT_DOUBLE_EQ(run.at("l1").get<double>(), l1_h5);
         char buf[32];
         std::snprintf(buf, sizeof buf, "%.4g", l1_h5);
         EXPECT_NE(md.find(std::string("| ") + buf + " |"), std::string::npos) << buf;
@@ -304,24 +304,24 @@ TEST(AppClosedLoopStage, CompareStageRunsTheClosedLoopOnlyWhenAsked) {
     };
     ASSERT_EQ(run(scene(true), d / "on"), 0) << slurp(d / "on.log");
     const json::Value sum = json::parse_file((d / "on" / "summary.json").string());
-    const json::Value* sets = sum.find("compare") ? sum.at("compare").find("closed_loop") : nullptr;
+    const json::Value* sets = json::find(sum, "compare") ? json::find(sum.at("compare"), "closed_loop") : nullptr;
     ASSERT_NE(sets, nullptr);
     const json::Value& s = sets->at("sets");
-    ASSERT_NE(s.find("ktgm_carnahan-starling"), nullptr);
-    ASSERT_NE(s.find("rate_carnahan-starling"), nullptr);
-    EXPECT_EQ(s.find("phi_max_carnahan-starling"), nullptr);  // CS does not diverge: no fit
+    ASSERT_NE(json::find(s, "ktgm_carnahan-starling"), nullptr);
+    ASSERT_NE(json::find(s, "rate_carnahan-starling"), nullptr);
+    EXPECT_EQ(json::find(s, "phi_max_carnahan-starling"), nullptr);  // CS does not diverge: no fit
     // The DEM wave numbers come from the summary.json next to compare.input.
-    EXPECT_DOUBLE_EQ(sets->at_path("dem.amplitude").as_number(), 0.2);
-    EXPECT_DOUBLE_EQ(sets->at("lambda").as_number(), 10.0);
+    EXPECT_DOUBLE_EQ(json::at_path(*sets, "dem.amplitude").get<double>(), 0.2);
+    EXPECT_DOUBLE_EQ(sets->at("lambda").get<double>(), 10.0);
     H5In in((d / "on" / "results.h5").string());
-    const json::Value& run0 = s.at_path("ktgm_carnahan-starling.runs.dem_profile");
+    const json::Value& run0 = json::at_path(s, "ktgm_carnahan-starling.runs.dem_profile");
     const double amp_h5 =
         in.read("/compare/closed_loop/sets/ktgm_carnahan-starling/dem_profile/amplitude").at(0);
-    EXPECT_DOUBLE_EQ(run0.at("amplitude").as_number(), amp_h5);
+    EXPECT_DOUBLE_EQ(run0.at("amplitude").get<double>(), amp_h5);
     EXPECT_NE(slurp(d / "on" / "report.md").find("## Closed loop"), std::string::npos);
     ASSERT_EQ(run(scene(false), d / "off"), 0) << slurp(d / "off.log");
     const json::Value off = json::parse_file((d / "off" / "summary.json").string());
-    EXPECT_EQ(off.at("compare").find("closed_loop"), nullptr);
+    EXPECT_EQ(json::find(off.at("compare"), "closed_loop"), nullptr);
     EXPECT_FALSE(H5In((d / "off" / "results.h5").string()).exists("/compare/closed_loop"));
     fs::remove_all(d);
 }
@@ -341,7 +341,7 @@ TEST(AppReanalysis, CompareInPlaceKeepsTheDemSummaryAndScene) {
         spit(d / "run" / "scene.toml", "# the DEM scene\n");
     }
     const json::Value before = json::parse_file((d / "run" / "summary.json").string());
-    ASSERT_NE(before.find("dem"), nullptr);
+    ASSERT_NE(json::find(before, "dem"), nullptr);
     const fs::path toml = d / "again.toml";
     spit(toml, std::string("[scene]\nname = \"again\"\nstages = [\"compare\"]\n"
                            "[box]\nsize = [10.0, 10.0, 10.0]\nphi_avg = 0.45\n"
@@ -352,10 +352,10 @@ TEST(AppReanalysis, CompareInPlaceKeepsTheDemSummaryAndScene) {
     const int status = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(d / "log");
     const json::Value after = json::parse_file((d / "run" / "summary.json").string());
-    ASSERT_NE(after.find("dem"), nullptr);
+    ASSERT_NE(json::find(after, "dem"), nullptr);
     EXPECT_EQ(json::dump(after.at("dem")), json::dump(before.at("dem")));
-    EXPECT_DOUBLE_EQ(after.at_path("stage_wall_s.dem").as_number(), 123.0);
-    EXPECT_NE(after.find("compare"), nullptr);
+    EXPECT_DOUBLE_EQ(json::at_path(after, "stage_wall_s.dem").get<double>(), 123.0);
+    EXPECT_NE(json::find(after, "compare"), nullptr);
     EXPECT_EQ(slurp(d / "run" / "scene_dem.toml"), "# the DEM scene\n");
     EXPECT_TRUE(H5In((d / "run" / "results.h5").string()).exists("/dem/profiles/phi"));
     fs::remove_all(d);

@@ -40,7 +40,7 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
 
     const auto s = bedwave::json::parse_file((out / "summary.json").string());
-    EXPECT_EQ(s.at("scene").as_string(), "short-wave");
+    EXPECT_EQ(s.at("scene").get<std::string>(), "short-wave");
     EXPECT_TRUE(s.contains("version"));
     const auto& d = s.at("dem");
     for (const char* k : {"particles", "steps", "dt", "t_collision", "wall_s",
@@ -48,7 +48,7 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
                           "superficial_velocity_grid"}) {
         EXPECT_TRUE(d.contains(k)) << k;
     }
-    EXPECT_EQ(d.at("particles").as_int(), 504);  // round(0.44 * 600 / (pi/6))
+    EXPECT_EQ(d.at("particles").get<std::int64_t>(), 504);  // round(0.44 * 600 / (pi/6))
     for (const char* k : {"phi", "temperature", "pressure"}) {
         EXPECT_TRUE(d.at("box_average").contains(k)) << k;
     }
@@ -57,22 +57,22 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
                           "waves_in_box", "wavelength", "mode_spectrum", "mode_changed"}) {
         EXPECT_TRUE(w.contains(k)) << k;
     }
-    EXPECT_TRUE(w.at("present").as_bool());
-    EXPECT_EQ(w.at("waves_in_box").as_int(), 1);
-    EXPECT_NEAR(w.at("wavelength").as_number(), 6.0, 1e-9);
-    const double speed = w.at("speed").as_number();
-    const double amp = w.at("amplitude").as_number();
+    EXPECT_TRUE(w.at("present").get<bool>());
+    EXPECT_EQ(w.at("waves_in_box").get<std::int64_t>(), 1);
+    EXPECT_NEAR(w.at("wavelength").get<double>(), 6.0, 1e-9);
+    const double speed = w.at("speed").get<double>();
+    const double amp = w.at("amplitude").get<double>();
     EXPECT_GT(speed, 0.2);
     EXPECT_LT(speed, 0.8);
     EXPECT_GT(amp, 0.2);
     EXPECT_LT(amp, 0.5);
-    EXPECT_GT(w.at("phi_plateau").as_number(), 0.54);  // a dense plug
-    EXPECT_GT(w.at("branches").at("compaction_points").as_int(), 0);
-    EXPECT_GT(w.at("branches").at("dilation_points").as_int(), 0);
+    EXPECT_GT(w.at("phi_plateau").get<double>(), 0.54);  // a dense plug
+    EXPECT_GT(w.at("branches").at("compaction_points").get<std::int64_t>(), 0);
+    EXPECT_GT(w.at("branches").at("dilation_points").get<std::int64_t>(), 0);
     // The discrete U_s balance keeps the bed from drifting: its time mean stays near the
     // homogeneous value (the wave changes it by tens of per cent, not by factors).
-    const double us = d.at("superficial_velocity").as_number();
-    const double us0 = d.at("superficial_velocity_uniform").as_number();
+    const double us = d.at("superficial_velocity").get<double>();
+    const double us0 = d.at("superficial_velocity_uniform").get<double>();
     EXPECT_GT(us, 0.3 * us0);
     EXPECT_LT(us, 3.0 * us0);
 
@@ -95,6 +95,6 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
     const auto phi = h5.read("/dem/profiles/phi");
     double mean = 0;
     for (double x : phi) mean += x / static_cast<double>(phi.size());
-    EXPECT_NEAR(mean, d.at("box_average").at("phi").as_number(), 2e-3);
+    EXPECT_NEAR(mean, d.at("box_average").at("phi").get<double>(), 2e-3);
     EXPECT_TRUE(fs::exists(out / "scene.toml"));
 }

@@ -81,7 +81,7 @@ std::string read_text(const fs::path& p) {
 Value without_timings(const Value& v) {
     if (v.is_object()) {
         Value out = Value::object();
-        for (const auto& [k, x] : v.as_object()) {
+        for (const auto& [k, x] : v.items()) {
             if (k.find("wall") != std::string::npos || k == "particle_steps_per_s") continue;
             out[k] = without_timings(x);
         }
@@ -101,8 +101,8 @@ std::vector<std::string> statuses(const fs::path& out) {
     std::vector<std::string> r;
     const Value& pts = s.at("points");
     for (std::size_t i = 0; i < pts.size(); ++i) {
-        EXPECT_EQ(pts.at(i).at("index").as_int(), static_cast<long long>(i));
-        r.push_back(pts.at(i).at("dir").as_string() + "|" + pts.at(i).at("status").as_string());
+        EXPECT_EQ(pts.at(i).at("index").get<std::int64_t>(), static_cast<long long>(i));
+        r.push_back(pts.at(i).at("dir").get<std::string>() + "|" + pts.at(i).at("status").get<std::string>());
     }
     return r;
 }
@@ -138,9 +138,9 @@ TEST(SweepCli, SerialJobsAndMpiGiveIdenticalPoints) {
     expect_same_points(d / "serial", d / "jobs");
     // Two workers really ran: the slots recorded in sweep.json are 0 and 1.
     const Value sj = bedwave::json::parse_file((d / "jobs" / "sweep.json").string());
-    EXPECT_EQ(sj.at("runner").as_string(), "jobs");
+    EXPECT_EQ(sj.at("runner").get<std::string>(), "jobs");
     std::set<long long> slots;
-    for (std::size_t i = 0; i < 4; ++i) slots.insert(sj.at("points").at(i).at("worker").as_int());
+    for (std::size_t i = 0; i < 4; ++i) slots.insert(sj.at("points").at(i).at("worker").get<std::int64_t>());
     EXPECT_EQ(slots, (std::set<long long>{0, 1}));
     EXPECT_FALSE(fs::exists(d / "jobs" / ".workers"));  // worker records cleaned up
 
@@ -149,10 +149,10 @@ TEST(SweepCli, SerialJobsAndMpiGiveIdenticalPoints) {
         << read_text(d / "e3");
     expect_same_points(d / "serial", d / "mpi");
     const Value sm = bedwave::json::parse_file((d / "mpi" / "sweep.json").string());
-    EXPECT_EQ(sm.at("runner").as_string(), "mpi");
+    EXPECT_EQ(sm.at("runner").get<std::string>(), "mpi");
     // Static round-robin: point i on rank i % 2.
     for (std::size_t i = 0; i < 4; ++i) {
-        EXPECT_EQ(sm.at("points").at(i).at("worker").as_int(), static_cast<long long>(i % 2));
+        EXPECT_EQ(sm.at("points").at(i).at("worker").get<std::int64_t>(), static_cast<long long>(i % 2));
     }
 }
 
@@ -198,7 +198,7 @@ TEST(SweepCli, RestartSkipsFinishedPointsAndRerunsTheOthers) {
     EXPECT_EQ(read_text(dir_of(0) / "summary.json"), summary0);  // untouched
     EXPECT_EQ(fs::last_write_time(dir_of(0) / "results.h5"), h5_time0);
     const Value s2 = bedwave::json::parse_file((dir_of(2) / "summary.json").string());
-    EXPECT_EQ(s2.at("status").as_string(), "complete");
+    EXPECT_EQ(s2.at("status").get<std::string>(), "complete");
     // The rerun point 3 gives the numbers it gave the first time.
     EXPECT_TRUE(without_timings(bedwave::json::parse_file((dir_of(3) / "summary.json").string())) ==
                 without_timings(bedwave::json::parse(summary3)));
@@ -206,13 +206,13 @@ TEST(SweepCli, RestartSkipsFinishedPointsAndRerunsTheOthers) {
     // Everything finished: a third run with --jobs 2 --resume starts no worker at all.
     ASSERT_EQ(run(cmd + " --jobs 2 --resume", d / "e3"), 0) << read_text(d / "e3");
     const Value s3 = bedwave::json::parse_file((out / "sweep.json").string());
-    EXPECT_EQ(s3.at("counts").at("skipped-done").as_int(), 4);
-    for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(s3.at("points").at(i).at("worker").as_int(), -1);
+    EXPECT_EQ(s3.at("counts").at("skipped-done").get<std::int64_t>(), 4);
+    for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(s3.at("points").at(i).at("worker").get<std::int64_t>(), -1);
 
     // A changed scene is not "finished": the same directory with another disturbance reruns.
     ASSERT_EQ(run(cmd + " --set tfm.perturbation=0.02", d / "e4"), 0) << read_text(d / "e4");
     EXPECT_EQ(
-        bedwave::json::parse_file((out / "sweep.json").string()).at("counts").at("done").as_int(),
+        bedwave::json::parse_file((out / "sweep.json").string()).at("counts").at("done").get<std::int64_t>(),
         4);
 }
 
@@ -235,19 +235,19 @@ TEST(SweepCli, FailingPointIsReportedAndTheOthersFinish) {
         for (std::size_t i = 0; i < 4; ++i) {
             const Value& p = pts.at(i);
             const Value sum = bedwave::json::parse_file(
-                (out / p.at("dir").as_string() / "summary.json").string());
+                (out / p.at("dir").get<std::string>() / "summary.json").string());
             if (i == 2) {
-                EXPECT_EQ(p.at("status").as_string(), "failed") << name;
-                EXPECT_NE(p.at("failure").as_string().find("phi_max"), std::string::npos);
-                EXPECT_EQ(sum.at("status").as_string(), "failed");
+                EXPECT_EQ(p.at("status").get<std::string>(), "failed") << name;
+                EXPECT_NE(p.at("failure").get<std::string>().find("phi_max"), std::string::npos);
+                EXPECT_EQ(sum.at("status").get<std::string>(), "failed");
             } else {
-                EXPECT_EQ(p.at("status").as_string(), "done") << name << " point " << i;
-                EXPECT_EQ(p.at("failure").as_string(), "");
-                EXPECT_EQ(sum.at("status").as_string(), "complete");
+                EXPECT_EQ(p.at("status").get<std::string>(), "done") << name << " point " << i;
+                EXPECT_EQ(p.at("failure").get<std::string>(), "");
+                EXPECT_EQ(sum.at("status").get<std::string>(), "complete");
             }
         }
-        EXPECT_EQ(s.at("counts").at("failed").as_int(), 1);
-        EXPECT_EQ(s.at("counts").at("done").as_int(), 3);
+        EXPECT_EQ(s.at("counts").at("failed").get<std::int64_t>(), 1);
+        EXPECT_EQ(s.at("counts").at("done").get<std::int64_t>(), 3);
     }
     expect_same_points(d / "serial", d / "jobs");
     if (mpiexec().empty()) GTEST_SKIP() << "no mpiexec";
@@ -274,8 +274,8 @@ TEST(SweepCli, DistributedRealizationsEqualTheSerialEnsemble) {
     const Value ref =
         without_timings(bedwave::json::parse_file((d / "serial" / "summary.json").string()));
     // Both realizations contribute, so the pooling is really exercised.
-    EXPECT_EQ(ref.at("dem").at("wave").at("realizations_used").as_int(), 2);
-    EXPECT_EQ(ref.at("dem").at("realizations").as_int(), 2);
+    EXPECT_EQ(ref.at("dem").at("wave").at("realizations_used").get<std::int64_t>(), 2);
+    EXPECT_EQ(ref.at("dem").at("realizations").get<std::int64_t>(), 2);
     bedwave::H5In a((d / "serial" / "results.h5").string());
     const auto fields = a.list("/dem/profiles");
     ASSERT_GT(fields.size(), 10u);
@@ -321,7 +321,7 @@ TEST(SweepCli, InterruptedSweepResumesToTheUninterruptedResult) {
     const int rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
     if (rc != 0) {
         const Value s = bedwave::json::parse_file((out / "sweep.json").string());
-        EXPECT_LT(s.at("counts").at("done").as_int(), 4) << read_text(d / "e2");
+        EXPECT_LT(s.at("counts").at("done").get<std::int64_t>(), 4) << read_text(d / "e2");
     }
     ASSERT_EQ(run("run " + scene + " -o " + out.string() + " --jobs 2 --resume", d / "e3"), 0)
         << read_text(d / "e3");
@@ -361,6 +361,6 @@ TEST(SweepCli, SingleSceneUnderMpiIsTheSerialRun) {
     const Value b =
         without_timings(bedwave::json::parse_file((d / "mpi" / "summary.json").string()));
     EXPECT_TRUE(a == b) << bedwave::json::dump(b);
-    EXPECT_EQ(b.at("status").as_string(), "complete");
+    EXPECT_EQ(b.at("status").get<std::string>(), "complete");
     EXPECT_FALSE(fs::exists(d / "mpi" / "sweep.json"));  // one point: no sweep file
 }

@@ -72,25 +72,25 @@ TEST(ClosuresCli, AgreesWithIndependentFormulas) {
         const auto v = bedwave::json::parse(o.text);
         const double phi = c.phi, T = c.T, e = c.e;
         const double g = g0_ref(c.g0, phi, c.pm);
-        expect_rel(v.at("g0").as_number(), g, "g0");
-        expect_rel(v.at("pressure").as_number(), phi * T * (1 + 2 * (1 + e) * phi * g), "p_s");
+        expect_rel(v.at("g0").get<double>(), g, "g0");
+        expect_rel(v.at("pressure").get<double>(), phi * T * (1 + 2 * (1 + e) * phi * g), "p_s");
         const double mus = 5 * std::sqrt(kPi) / (48 * (1 + e) * g) * std::sqrt(T) *
                                std::pow(1 + 0.8 * (1 + e) * phi * g, 2) +
                            0.8 * phi * phi * g * (1 + e) * std::sqrt(T / kPi);
-        expect_rel(v.at("shear_viscosity").as_number(), mus, "mu_s");
-        expect_rel(v.at("bulk_viscosity").as_number(),
+        expect_rel(v.at("shear_viscosity").get<double>(), mus, "mu_s");
+        expect_rel(v.at("bulk_viscosity").get<double>(),
                    4.0 / 3 * phi * phi * g * (1 + e) * std::sqrt(T / kPi), "mu_b");
         const double kappa = 150 * std::sqrt(kPi * T) / (384 * (1 + e) * g) *
                                  std::pow(1 + 1.2 * phi * g * (1 + e), 2) +
                              2 * phi * phi * (1 + e) * g * std::sqrt(T / kPi);
-        expect_rel(v.at("conductivity").as_number(), kappa, "kappa");
+        expect_rel(v.at("conductivity").get<double>(), kappa, "kappa");
         const double gam = 12 * (1 - e * e) * g * phi * phi * std::pow(T, 1.5) / std::sqrt(kPi);
         if (e == 1.0) {
-            EXPECT_EQ(v.at("dissipation").as_number(), 0.0);
+            EXPECT_EQ(v.at("dissipation").get<double>(), 0.0);
         } else {
-            expect_rel(v.at("dissipation").as_number(), gam, "Gamma");
+            expect_rel(v.at("dissipation").get<double>(), gam, "Gamma");
         }
-        expect_rel(v.at("drag_beta").as_number(), 18 * phi * std::pow(1 - phi, -2.65) / 55,
+        expect_rel(v.at("drag_beta").get<double>(), 18 * phi * std::pow(1 - phi, -2.65) / 55,
                    "beta");
     }
 }
@@ -154,9 +154,9 @@ TEST(UnitsCli, PaperCollisionTimeAndRoundTrip) {
     Out o = run(args);
     ASSERT_EQ(o.code, 0) << o.text;
     auto v = bedwave::json::parse(o.text);
-    EXPECT_NEAR(v.at("particles.stiffness").as_number(), 2e5, 1e-7);
-    EXPECT_NEAR(v.at("t_collision_s").as_number(), 8.2e-6, 0.05e-6);  // paper: 8.2e-6 s
-    EXPECT_NEAR(v.at("gas.stokes").as_number(), rho * std::sqrt(g) * std::pow(dp, 1.5) / 1.8e-5,
+    EXPECT_NEAR(v.at("particles.stiffness").get<double>(), 2e5, 1e-7);
+    EXPECT_NEAR(v.at("t_collision_s").get<double>(), 8.2e-6, 0.05e-6);  // paper: 8.2e-6 s
+    EXPECT_NEAR(v.at("gas.stokes").get<double>(), rho * std::sqrt(g) * std::pow(dp, 1.5) / 1.8e-5,
                 1e-9);
     std::snprintf(args, sizeof args,
                   "units --d-p %.17g --rho-s %.17g --to-dimensional --stiffness 2e5 --stokes 55 "
@@ -165,8 +165,8 @@ TEST(UnitsCli, PaperCollisionTimeAndRoundTrip) {
     o = run(args);
     ASSERT_EQ(o.code, 0) << o.text;
     v = bedwave::json::parse(o.text);
-    EXPECT_NEAR(v.at("k_n").as_number(), kn, 1e-12 * kn);
-    EXPECT_NEAR(v.at("delta_star").as_number(), 8e-6 * dp, 1e-22);
+    EXPECT_NEAR(v.at("k_n").get<double>(), kn, 1e-12 * kn);
+    EXPECT_NEAR(v.at("delta_star").get<double>(), 8e-6 * dp, 1e-22);
     o = run("units --d-p 5e-5 --rho-s 2500 --mu-g -1");
     EXPECT_EQ(o.code, 2) << o.text;
     EXPECT_NE(o.text.find("mu_g"), std::string::npos) << o.text;

@@ -114,16 +114,16 @@ TEST(CompareAnalysis, WriteAndSummary) {
 
     const json::Value s = compare_summary(r);
     const auto& c = s.at("branches").at("compaction");
-    EXPECT_EQ(c.at("points").as_int(), static_cast<std::int64_t>(r.compaction.data.size()));
-    EXPECT_DOUBLE_EQ(c.at("mean_rate").as_number(), r.compaction.mean_rate);
+    EXPECT_EQ(c.at("points").get<std::int64_t>(), static_cast<std::int64_t>(r.compaction.data.size()));
+    EXPECT_DOUBLE_EQ(c.at("mean_rate").get<double>(), r.compaction.mean_rate);
     const auto& m = c.at("g0_models").at("lun-savage");
-    EXPECT_EQ(m.at("mu_s").at("count").as_int(),
+    EXPECT_EQ(m.at("mu_s").at("count").get<std::int64_t>(),
               static_cast<std::int64_t>(r.compaction.models[0].mu_s.count));
-    EXPECT_NEAR(m.at("rate_correction_fits").at("pressure").at("params").at("a").as_number(),
+    EXPECT_NEAR(m.at("rate_correction_fits").at("pressure").at("params").at("a").get<double>(),
                 r.compaction.models[0].fit_pressure->params[0], 1e-15);
     EXPECT_TRUE(s.at("phi_max_fits").at("dilation").at("lun-savage").at("phi_max").is_number());
     EXPECT_FALSE(
-        s.at("branches").at("dilation").at("g0_models").at("lun-savage").find("mu_b_compute"));
+        json::find(s.at("branches").at("dilation").at("g0_models").at("lun-savage"), "mu_b_compute"));
 }
 
 // No wave (u_z uniform): every point is "neither"; the analysis reports empty branches and
@@ -143,7 +143,7 @@ TEST(CompareAnalysis, NoWaveDegradesGracefully) {
     EXPECT_TRUE(std::isnan(r.phi_max_all[0].phi_max));
     EXPECT_FALSE(r.dilation.models[0].fit_pressure->converged);
     const json::Value sum = compare_summary(r);
-    EXPECT_EQ(sum.at("branches").at("dilation").at("points").as_int(), 0);
+    EXPECT_EQ(sum.at("branches").at("dilation").at("points").get<std::int64_t>(), 0);
     const std::string path = (std::filesystem::temp_directory_path() /
                               ("bedwave_compare_nw_" + std::to_string(::getpid()) + ".h5"))
                                  .string();

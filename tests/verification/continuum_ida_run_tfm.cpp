@@ -80,9 +80,9 @@ TEST(ContinuumRunTfm, UnstableBedGrowsIntoATravellingWave) {
     EXPECT_DOUBLE_EQ(in.read_scalar("/tfm/wave/speed"), w.speed);
     EXPECT_EQ(in.read_attribute_string("/tfm", "integrator"), "ida");
     const json::Value js = tfm_summary(r);
-    EXPECT_EQ(js.at_path("wave.present").as_bool(), true);
-    EXPECT_DOUBLE_EQ(js.at_path("uniform.superficial_velocity").as_number(), r.j0);
-    EXPECT_EQ(js.at_path("solver.steps").as_int(), r.stats.steps);
+    EXPECT_EQ(json::at_path(js, "wave.present").get<bool>(), true);
+    EXPECT_DOUBLE_EQ(json::at_path(js, "uniform.superficial_velocity").get<double>(), r.j0);
+    EXPECT_EQ(json::at_path(js, "solver.steps").get<std::int64_t>(), r.stats.steps);
 }
 
 TEST(ContinuumRunTfm, StableBedLetsTheDisturbanceDecay) {
