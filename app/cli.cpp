@@ -8,6 +8,7 @@
 #include "app/stages.hpp"
 #include "closures/registry.hpp"
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "core/json.hpp"
 #include "core/progress.hpp"
 #include "core/units.hpp"
@@ -29,22 +30,22 @@ int closures_command(double phi, double T, double e, const std::string& g0_name,
     }
     p.g0 = model->kind;
     p.phi_max = phi_max > 0 ? phi_max : model->phi_max_default;
-    if (!(e >= 0.0 && e <= 1.0)) throw InputError("--restitution", std::to_string(e), "[0, 1]");
-    if (!(phi >= 0.0 && phi < 1.0)) throw InputError("--phi", std::to_string(phi), "[0, 1)");
-    if (!(T >= 0.0)) throw InputError("--temperature", std::to_string(T), "[0, inf)");
+    if (!(e >= 0.0 && e <= 1.0)) throw InputError("--restitution", shortest(e), "[0, 1]");
+    if (!(phi >= 0.0 && phi < 1.0)) throw InputError("--phi", shortest(phi), "[0, 1)");
+    if (!(T >= 0.0)) throw InputError("--temperature", shortest(T), "[0, inf)");
     if (!(p.phi_max > 0.0 && p.phi_max < 1.0)) {
-        throw InputError("--phi-max", std::to_string(p.phi_max), "(0, 1)");
+        throw InputError("--phi-max", shortest(p.phi_max), "(0, 1)");
     }
     std::optional<double> st;
     if (stokes >= 0.0) {
-        if (!(stokes > 0.0)) throw InputError("--stokes", std::to_string(stokes), "(0, inf)");
+        if (!(stokes > 0.0)) throw InputError("--stokes", shortest(stokes), "(0, inf)");
         st = stokes;
     }
     closures::ClosureValues v;
     try {
         v = closures::evaluate_all(phi, T, p, st);
     } catch (const closures::DomainError& ex) {
-        throw InputError("--phi", std::to_string(phi),
+        throw InputError("--phi", shortest(phi),
                          std::string("[0, phi_max) for g0 model '") + g0_name + "': " + ex.what());
     }
     json::Value out = json::Value::object();
@@ -67,7 +68,10 @@ int closures_command(double phi, double T, double e, const std::string& g0_name,
         std::cout << json::dump(out) << "\n";
     } else {
         for (const auto& [k, val] : out.items()) {
-            std::cout << k << " = " << (val.is_string() ? val.get<std::string>() : json::dump(val, 0))
+            std::cout << k << " = "
+                      << (val.is_string()         ? val.get<std::string>()
+                          : val.is_number_float() ? shortest(val.get<double>())
+                                                  : json::dump(val, 0))
                       << "\n";
         }
     }

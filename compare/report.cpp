@@ -8,6 +8,7 @@
 
 #include "compare/analysis.hpp"
 #include "compare/report_doc.hpp"
+#include "core/format.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
@@ -179,9 +180,9 @@ Table stats_table(const json::Value& branches) {
             for (const char* q : {"pressure", "mu_s", "mu_b_compute", "mu_b_compute2"}) {
                 const json::Value* s = json::find(mv, q);
                 if (!s) continue;
-                t.rows.push_back({b, m, q, num(number_at(*s, "median_abs_rel_error")),
-                                  num(number_at(*s, "mean_abs_rel_error")),
-                                  num(number_at(*s, "mean_rel_error")),
+                t.rows.push_back({b, m, q, rounded(number_at(*s, "median_abs_rel_error"), 4),
+                                  rounded(number_at(*s, "mean_abs_rel_error"), 4),
+                                  rounded(number_at(*s, "mean_rel_error"), 4),
                                   value_text(s->at("count"))});
             }
         }
@@ -195,14 +196,14 @@ void fit_row(Table& t, const std::string& scope, const std::string& model,
     const json::Value* e = json::find(f, "errors");
     for (const auto& [k, v] : f.at("params").items()) {
         if (!params.empty()) params += "; ";
-        params += k + " = " + num(json::number_or_nan(v));
-        if (e && json::find(*e, k)) params += " ± " + num(json::number_or_nan(e->at(k)));
+        params += k + " = " + rounded(json::number_or_nan(v), 4);
+        if (e && json::find(*e, k)) params += " ± " + rounded(json::number_or_nan(e->at(k)), 4);
     }
     if (json::find(f, "phi_max"))
-        params += "; phi_max = " + num(number_at(f, "phi_max")) + " ± " +
-                  num(number_at(f, "phi_max_std"));
-    t.rows.push_back({scope, model, quantity, params, num(number_at(f, "chi2_dof")),
-                      num(number_at(f, "r2")), value_text(f.at("n")),
+        params += "; phi_max = " + rounded(number_at(f, "phi_max"), 4) + " ± " +
+                  rounded(number_at(f, "phi_max_std"), 4);
+    t.rows.push_back({scope, model, quantity, params, rounded(number_at(f, "chi2_dof"), 4),
+                      rounded(number_at(f, "r2"), 4), value_text(f.at("n")),
                       json::find(f, "status") ? value_text(f.at("status")) : ""});
 }
 
@@ -312,10 +313,10 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
         po.png = options.png;
         const SnapshotPictureResult pr = draw_snapshot_picture(dir, sink.figdir.string(), po);
         if (pr.drawn) {
-            ps.text("The last particle snapshot (t = " + num(pr.time) + ", " +
+            ps.text("The last particle snapshot (t = " + rounded(pr.time, 4) + ", " +
                     std::to_string(pr.particles) + " particles) seen from the side, spheres "
                     "shaded and coloured by u_z (blue falling, red rising, scale +-" +
-                    num(pr.umax) + ")" +
+                    rounded(pr.umax, 4) + ")" +
                     (pr.shift != 0.0 ? ", shifted into the wave frame" : ", lab frame") +
                     ", beside the co-travelling phi and u_z profiles:");
             ps.figure(po.name);

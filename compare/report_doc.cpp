@@ -1,4 +1,5 @@
 #include "compare/report_doc.hpp"
+#include "core/format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -32,15 +33,8 @@ std::string html_escape(const std::string& s) {
 
 namespace bedwave::compare::report_detail {
 
-std::string num(double x) {
-    if (!std::isfinite(x)) return "n/a";
-    char b[32];
-    std::snprintf(b, sizeof b, "%.4g", x);
-    return b;
-}
-
 std::string value_text(const json::Value& v) {
-    if (v.is_number()) return v.is_number_integer() ? std::to_string(v.get<std::int64_t>()) : num(v.get<double>());
+    if (v.is_number()) return v.is_number_integer() ? std::to_string(v.get<std::int64_t>()) : rounded(v.get<double>(), 4);
     if (v.is_string()) return v.get<std::string>();
     if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
     if (v.is_null()) return "n/a";

@@ -41,9 +41,7 @@ struct Section {
     }
 };
 
-// %.4g, "n/a" for NaN / inf.
-std::string num(double x);
-// A JSON scalar as table text (numbers %.4g, null "n/a").
+// A JSON scalar as table text (numbers rounded(x, 4), null "n/a").
 std::string value_text(const json::Value& v);
 // Nested objects as dotted keys, one row each.
 void flatten(const json::Value& v, const std::string& prefix, Table& t);

@@ -20,6 +20,7 @@
 #include "compare/profiles.hpp"
 #include "compare/analysis.hpp"
 #include "compare/report_doc.hpp"
+#include "core/format.hpp"
 #include "core/errors.hpp"
 #include "core/scene.hpp"
 
@@ -111,7 +112,7 @@ double path_number(const json::Value& s, const char* path) {
 }
 
 std::string point_name(const Point& p) {
-    return "phi_avg = " + num(p.phi_avg);
+    return "phi_avg = " + rounded(p.phi_avg, 4);
 }
 
 // Per point: branch split of a /dem/profiles field against phi.
@@ -220,22 +221,22 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
                     const json::Value* r = json::find_path(sv, "runs.dem_profile");
                     if (!r) continue;
                     closed = name + ": wave " + value_text(r->at("present")) + ", L1 " +
-                             num(number_at(*r, "l1"));
+                             rounded(number_at(*r, "l1"), 4);
                     break;
                 }
             }
             std::string status = p.status;
             if (!p.failure.empty()) status += ": " + p.failure;
             t.rows.push_back(
-                {p.index >= 0 ? std::to_string(p.index) : "", p.label, status, num(p.phi_avg),
-                 path_text(sm, "dem.wave.present"), num(path_number(sm, "dem.wave.amplitude")),
-                 num(path_number(sm, "dem.wave.phi_plateau")),
-                 num(path_number(sm, "dem.wave.speed")), path_text(sm, "dem.wave.waves_in_box"),
-                 num(path_number(sm, "compare.branches.compaction.compaction_over_dilation.T_median")),
-                 num(path_number(sm, "compare.branches.compaction.compaction_over_dilation.pressure_median")),
-                 num(path_number(sm, "compare.branches.compaction.median_mu_b_over_sqrtT")),
-                 num(path_number(sm, "compare.branches.dilation.median_mu_s_over_sqrtT")),
-                 path_text(sm, "tfm.wave.present"), num(path_number(sm, "tfm.wave.amplitude")),
+                {p.index >= 0 ? std::to_string(p.index) : "", p.label, status, rounded(p.phi_avg, 4),
+                 path_text(sm, "dem.wave.present"), rounded(path_number(sm, "dem.wave.amplitude"), 4),
+                 rounded(path_number(sm, "dem.wave.phi_plateau"), 4),
+                 rounded(path_number(sm, "dem.wave.speed"), 4), path_text(sm, "dem.wave.waves_in_box"),
+                 rounded(path_number(sm, "compare.branches.compaction.compaction_over_dilation.T_median"), 4),
+                 rounded(path_number(sm, "compare.branches.compaction.compaction_over_dilation.pressure_median"), 4),
+                 rounded(path_number(sm, "compare.branches.compaction.median_mu_b_over_sqrtT"), 4),
+                 rounded(path_number(sm, "compare.branches.dilation.median_mu_s_over_sqrtT"), 4),
+                 path_text(sm, "tfm.wave.present"), rounded(path_number(sm, "tfm.wave.amplitude"), 4),
                  closed});
         }
         s.add(std::move(t));

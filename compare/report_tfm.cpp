@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "compare/report_doc.hpp"
+#include "core/format.hpp"
 
 namespace bedwave::compare::report_detail {
 
@@ -66,9 +67,9 @@ void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink
         if (rows > 0) {
             Figure f{"tfm_phi_final", "two-fluid phi profile: first and last snapshot", "z / d_p",
                      "phi", {}};
-            f.series.push_back({"t = " + num(t.empty() ? 0.0 : t.front()), z, row_of(phi, cols, 0),
+            f.series.push_back({"t = " + rounded(t.empty() ? 0.0 : t.front(), 4), z, row_of(phi, cols, 0),
                                 {}, true});
-            f.series.push_back({"t = " + num(t.empty() ? 0.0 : t.back()), z,
+            f.series.push_back({"t = " + rounded(t.empty() ? 0.0 : t.back(), 4), z,
                                 row_of(phi, cols, rows - 1), {}, true});
             sink.add(s, f);
             if (t.size() == rows) {
@@ -155,17 +156,17 @@ void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, Fig
     if (!cl || !cl->is_object()) return;
     Section s{"Closed loop: two-fluid model with the measured closures", {}};
     s.text("The two-fluid (ktgm) model run with each closure set at the DEM's phi_avg = " +
-           num(number_at(*cl, "phi_avg")) + ", St = " + num(number_at(*cl, "stokes")) +
-           ", e = " + num(number_at(*cl, "restitution")) + " and wavelength lambda = " +
-           num(number_at(*cl, "lambda")) + " (" + value_text(cl->at("cells")) + " cells, IDA, t_end = " +
-           num(number_at(*cl, "t_end")) + ", gas production " +
+           rounded(number_at(*cl, "phi_avg"), 4) + ", St = " + rounded(number_at(*cl, "stokes"), 4) +
+           ", e = " + rounded(number_at(*cl, "restitution"), 4) + " and wavelength lambda = " +
+           rounded(number_at(*cl, "lambda"), 4) + " (" + value_text(cl->at("cells")) + " cells, IDA, t_end = " +
+           rounded(number_at(*cl, "t_end"), 4) + ", gas production " +
            value_text(cl->at("gas_production")) + "), started from a small disturbance and from "
            "the DEM's averaged profile. Sets: ktgm_<g0> plain KTGM; phi_max_<g0> with the fitted "
            "effective phi_max; rate_<g0> with the fitted rate corrections Q_KTGM (1 + a|r| + b "
            "r^2) per branch. L1 = (1/lambda) Int |phi_TFM - phi_DEM| dz after the best phase "
            "shift. Ill-posed r range: rates r = (dv/dz)/sqrt(T) where the corrected stress "
            "rises with dv/dz at the uniform state (backward diffusion; 'none' = well-posed on "
-           "[-3, 3]). Wall time " + num(number_at(*cl, "wall_s")) + " s.");
+           "[-3, 3]). Wall time " + rounded(number_at(*cl, "wall_s"), 4) + " s.");
     if (const json::Value* note = json::find(*cl, "note")) s.text("Note: " + value_text(*note) + ".");
     if (const json::Value* f = json::find(*cl, "flux")) {
         s.text("Flux check of the DEM start (mixture flux j from the constraint for the DEM "
@@ -181,23 +182,23 @@ void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, Fig
     if (const json::Value* d = json::find(*cl, "dem")) {
         const json::Value* pr = json::find(*d, "present");
         t.rows.push_back({"DEM", "", "", "", pr ? (pr->get<bool>() ? "(DEM shows a wave)" : "(no DEM wave)") : "",
-                          "", "", "", pr ? value_text(*pr) : "", num(number_at(*d, "speed")),
-                          num(number_at(*d, "amplitude")), num(number_at(*d, "phi_plateau")), "",
+                          "", "", "", pr ? value_text(*pr) : "", rounded(number_at(*d, "speed"), 4),
+                          rounded(number_at(*d, "amplitude"), 4), rounded(number_at(*d, "phi_plateau"), 4), "",
                           ""});
     }
     if (const json::Value* sets = json::find(*cl, "sets")) {
         for (const auto& [name, sv] : sets->items()) {
             const json::Value* st = json::find(sv, "stability");
-            const std::string growth = st ? num(number_at(*st, "growth_at_lambda")) : "n/a";
-            const std::string lc = st ? num(number_at(*st, "lambda_critical")) : "n/a";
+            const std::string growth = st ? rounded(number_at(*st, "growth_at_lambda"), 4) : "n/a";
+            const std::string lc = st ? rounded(number_at(*st, "lambda_critical"), 4) : "n/a";
             const std::string pred =
                 st && json::find(*st, "predicts_instability") ? value_text(st->at("predicts_instability"))
                                                        : "n/a";
             const std::string note = json::find(sv, "note") ? value_text(sv.at("note")) : "";
             std::string ill = "none";
             if (st && json::find(*st, "well_posed") && !st->at("well_posed").get<bool>())
-                ill = num(number_at(*st, "ill_posed_r_min")) + " .. " +
-                      num(number_at(*st, "ill_posed_r_max"));
+                ill = rounded(number_at(*st, "ill_posed_r_min"), 4) + " .. " +
+                      rounded(number_at(*st, "ill_posed_r_max"), 4);
             const json::Value* runs = json::find(sv, "runs");
             if (!runs || runs->empty()) {
                 std::string why = note;
@@ -205,7 +206,7 @@ void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, Fig
                     why += ' ';
                     why += value_text(st->at("message"));
                 }
-                t.rows.push_back({name, num(number_at(sv, "phi_max")), growth, lc, pred, ill, "-",
+                t.rows.push_back({name, rounded(number_at(sv, "phi_max"), 4), growth, lc, pred, ill, "-",
                                   "", "", "", "", "", "", why});
                 continue;
             }
@@ -216,13 +217,13 @@ void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, Fig
                 if (ill != "none" && value_text(r.at("present")) == "true")
                     why += std::string(why.empty() ? "" : "; ") +
                            "ill-posed set: the wave may be a grid-scale artefact";
-                t.rows.push_back({name, num(number_at(sv, "phi_max")), growth, lc, pred, ill, start,
+                t.rows.push_back({name, rounded(number_at(sv, "phi_max"), 4), growth, lc, pred, ill, start,
                                   value_text(r.at("completed")), value_text(r.at("present")),
                                   // The phase speed of a decayed disturbance is no wave speed.
                                   value_text(r.at("present")) == "true"
-                                      ? num(number_at(r, "speed"))
-                                      : std::string("(decayed)"), num(number_at(r, "amplitude")),
-                                  num(number_at(r, "phi_plateau")), num(number_at(r, "l1")), why});
+                                      ? rounded(number_at(r, "speed"), 4)
+                                      : std::string("(decayed)"), rounded(number_at(r, "amplitude"), 4),
+                                  rounded(number_at(r, "phi_plateau"), 4), rounded(number_at(r, "l1"), 4), why});
             }
         }
     }

@@ -9,17 +9,10 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "core/scene.hpp"
 
 namespace bedwave::continuum {
-
-namespace {
-std::string num(double x) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.6g", x);
-    return buf;
-}
-}  // namespace
 
 TfmParams TfmParams::from_scene(const Scene& s) {
     TfmParams p;
@@ -53,45 +46,45 @@ TfmParams TfmParams::from_scene(const Scene& s) {
 
 void TfmParams::validate() const {
     if (!(ktgm.restitution > 0.0 && ktgm.restitution <= 1.0)) {
-        throw InputError("particles.restitution", num(ktgm.restitution), "(0, 1]");
+        throw InputError("particles.restitution", shortest(ktgm.restitution), "(0, 1]");
     }
     if (!(ktgm.phi_max > 0.0 && ktgm.phi_max < 1.0)) {
-        throw InputError("tfm.phi_max", num(ktgm.phi_max), "(0, 1)");
+        throw InputError("tfm.phi_max", shortest(ktgm.phi_max), "(0, 1)");
     }
     if (!(phi_avg > 0.0 && phi_avg < ktgm.phi_max)) {
-        throw InputError("box.phi_avg", num(phi_avg),
-                         "(0, tfm.phi_max = " + num(ktgm.phi_max) + ")");
+        throw InputError("box.phi_avg", shortest(phi_avg),
+                         "(0, tfm.phi_max = " + shortest(ktgm.phi_max) + ")");
     }
     if (!(stokes > 0.0) || !std::isfinite(stokes)) {
-        throw InputError("gas.stokes", num(stokes), "> 0");
+        throw InputError("gas.stokes", shortest(stokes), "> 0");
     }
     if (!(length > 0.0) || !std::isfinite(length)) {
-        throw InputError("box.size", num(length), "L_z > 0");
+        throw InputError("box.size", shortest(length), "L_z > 0");
     }
     if (!(gravity >= 0.0) || !std::isfinite(gravity)) {
-        throw InputError("box.gravity", num(gravity), ">= 0");
+        throw InputError("box.gravity", shortest(gravity), ">= 0");
     }
     if (model == TfmModel::Isothermal && !(T_iso > 0.0 && std::isfinite(T_iso))) {
-        throw InputError("tfm.temperature", num(T_iso), "> 0 (isothermal model)");
+        throw InputError("tfm.temperature", shortest(T_iso), "> 0 (isothermal model)");
     }
     if (correction) {
         // Not scene keys (set by the closed loop), hence the field names.
         const ClosureCorrection& c = *correction;
         if (!(c.eps > 0.0) || !std::isfinite(c.eps)) {
-            throw InputError("correction.eps", num(c.eps), "> 0");
+            throw InputError("correction.eps", shortest(c.eps), "> 0");
         }
         if (!(c.floor >= 0.0 && c.floor < 1.0)) {
-            throw InputError("correction.floor", num(c.floor), "[0, 1)");
+            throw InputError("correction.floor", shortest(c.floor), "[0, 1)");
         }
         for (const RateCorrection* q : {&c.pressure, &c.shear, &c.bulk}) {
             if (!(q->scale > 0.0) || !std::isfinite(q->scale)) {
-                throw InputError("correction.scale", num(q->scale), "> 0");
+                throw InputError("correction.scale", shortest(q->scale), "> 0");
             }
         }
     }
     if (frictional && !(fric.phi_min < fric.phi_max)) {
-        throw InputError("tfm.phi_max", num(fric.phi_max),
-                         "> frictional phi_min = " + num(fric.phi_min));
+        throw InputError("tfm.phi_max", shortest(fric.phi_max),
+                         "> frictional phi_min = " + shortest(fric.phi_min));
     }
 }
 
@@ -112,14 +105,14 @@ double uniform_flux(const TfmParams& p, double phi) {
 
 void check_state(const TfmParams& p, double phi, double T, int cell) {
     if (!(phi > 0.0) || !std::isfinite(phi)) {
-        throw closures::DomainError("phi = " + num(phi) + " <= 0 in cell " + std::to_string(cell));
+        throw closures::DomainError("phi = " + shortest(phi) + " <= 0 in cell " + std::to_string(cell));
     }
     if (phi >= p.ktgm.phi_max) {
-        throw closures::DomainError("phi reached phi_max: phi = " + num(phi) + " >= phi_max = " +
-                                    num(p.ktgm.phi_max) + " in cell " + std::to_string(cell));
+        throw closures::DomainError("phi reached phi_max: phi = " + shortest(phi) + " >= phi_max = " +
+                                    shortest(p.ktgm.phi_max) + " in cell " + std::to_string(cell));
     }
     if (!p.isothermal() && (!(T > 0.0) || !std::isfinite(T))) {
-        throw closures::DomainError("granular temperature T = " + num(T) + " <= 0 in cell " +
+        throw closures::DomainError("granular temperature T = " + shortest(T) + " <= 0 in cell " +
                                     std::to_string(cell));
     }
 }

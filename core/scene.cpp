@@ -17,6 +17,7 @@
 #include "closures/drag.hpp"
 #include "closures/g0.hpp"
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "core/version.hpp"
 
 namespace bedwave {
@@ -44,18 +45,10 @@ std::string join(const std::vector<std::string>& v, const std::string& sep = ", 
     return s;
 }
 
-// Shortest decimal form that reads back to the same double ("0.36", "2e+05", "inf").
-std::string num(double x) {
-    if (std::isnan(x)) return "nan";
-    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    char buf[64];
-    auto r = std::to_chars(buf, buf + sizeof buf, x);
-    return std::string(buf, r.ptr);
-}
 
 // The same, always a TOML float (so an integral value reads back as a float).
 std::string fmt(double x) {
-    std::string s = num(x);
+    std::string s = shortest(x);
     if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
     return s;
 }
@@ -66,7 +59,7 @@ std::string show(const toml::node& n) {
     if (auto s = n.as_string()) {
         o << '"' << s->get() << '"';
     } else if (auto f = n.as_floating_point()) {
-        o << num(f->get());
+        o << shortest(f->get());
     } else if (auto a = n.as_array()) {
         o << '[';
         for (std::size_t i = 0; i < a->size(); ++i) o << (i ? ", " : "") << show(*a->get(i));
@@ -175,7 +168,7 @@ public:
     void number3(const std::string& key, std::array<double, 3>& out, double lo) {
         const toml::node* n = take(key);
         if (!n) return;
-        const std::string want = "an array of 3 numbers, each >= " + num(lo);
+        const std::string want = "an array of 3 numbers, each >= " + shortest(lo);
         const toml::array* a = n->as_array();
         if (!a || a->size() != 3) throw InputError(full(key), show(*n), want);
         for (std::size_t i = 0; i < 3; ++i) {
@@ -193,7 +186,7 @@ public:
         if (!n) return false;
         if (n->is_string()) {
             if (n->value<std::string>().value() == word) return true;
-            throw InputError(full(key), show(*n), "a number in [" + num(lo) + ", " + num(hi) +
+            throw InputError(full(key), show(*n), "a number in [" + shortest(lo) + ", " + shortest(hi) +
                                                       "] or \"" + word + "\"");
         }
         if (!n->is_number()) wrong_type(key, *n, "a number or \"" + word + "\"");
@@ -241,10 +234,10 @@ private:
         const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) &&
                         (hi_open ? v < hi : v <= hi);
         if (!ok) {
-            std::string range = std::string(lo_open ? "(" : "[") + num(lo) + ", " +
-                                (hi == kInf ? std::string("inf") : num(hi)) +
+            std::string range = std::string(lo_open ? "(" : "[") + shortest(lo) + ", " +
+                                (hi == kInf ? std::string("inf") : shortest(hi)) +
                                 (hi_open || hi == kInf ? ")" : "]");
-            throw InputError(full(key), num(v), range);
+            throw InputError(full(key), shortest(v), range);
         }
     }
 
@@ -423,33 +416,33 @@ void check_consistency(const Scene& s) {
         // dem.backend = "lammps": what that backend cannot run is refused when the run starts
         // (dem_lammps/lammps_scene_check.cpp), where it is known whether LAMMPS was built in.
         if (d.coupling_dz > b.size[2] / 3.0) {
-            throw InputError("dem.coupling_dz", num(d.coupling_dz),
-                             "(0, box.size[2]/3 = " + num(b.size[2] / 3.0) +
+            throw InputError("dem.coupling_dz", shortest(d.coupling_dz),
+                             "(0, box.size[2]/3 = " + shortest(b.size[2] / 3.0) +
                                  "] (at least 3 coupling cells)");
         }
         if (s.coarse.dz > b.size[2] / 2.0) {
-            throw InputError("coarse.dz", num(s.coarse.dz),
-                             "(0, box.size[2]/2 = " + num(b.size[2] / 2.0) + "]");
+            throw InputError("coarse.dz", shortest(s.coarse.dz),
+                             "(0, box.size[2]/2 = " + shortest(b.size[2] / 2.0) + "]");
         }
         if (d.coupling_filter == "gaussian" && d.coupling_width > b.size[2] / 4.0) {
-            throw InputError("dem.coupling_width", num(d.coupling_width),
-                             "(0, box.size[2]/4 = " + num(b.size[2] / 4.0) + "]");
+            throw InputError("dem.coupling_width", shortest(d.coupling_width),
+                             "(0, box.size[2]/4 = " + shortest(b.size[2] / 4.0) + "]");
         }
         if (d.t_average > 0 && d.snapshot_interval > d.t_average) {
-            throw InputError("dem.snapshot_interval", num(d.snapshot_interval),
-                             "(0, dem.t_average = " + num(d.t_average) + "]");
+            throw InputError("dem.snapshot_interval", shortest(d.snapshot_interval),
+                             "(0, dem.t_average = " + shortest(d.t_average) + "]");
         }
         if (d.t_spinup_auto && d.t_spinup_max < 150.0) {
-            throw InputError("dem.t_spinup_max", num(d.t_spinup_max),
+            throw InputError("dem.t_spinup_max", shortest(d.t_spinup_max),
                              "[150, inf) with t_spinup = \"auto\" (three 50-unit windows)");
         }
         if (d.initial_state == "plug" && b.phi_avg >= 0.6) {
-            throw InputError("box.phi_avg", num(b.phi_avg),
+            throw InputError("box.phi_avg", shortest(b.phi_avg),
                              "(0, 0.6) with dem.initial_state = \"plug\" (the plug is at 0.60)");
         }
         if (b.phi_avg > 0.62 && d.initial_state == "random") {
             // The relaxation protocol reaches ~0.62 at best; beyond it the start jams.
-            throw InputError("box.phi_avg", num(b.phi_avg),
+            throw InputError("box.phi_avg", shortest(b.phi_avg),
                              "(0, 0.62] for a random start (denser packings jam)");
         }
         if (b.shear_rate != 0.0 && s.gas.enabled && s.box.gravity == 0.0) {
@@ -460,29 +453,29 @@ void check_consistency(const Scene& s) {
                            s.scene.has_stage("continuation");
     if (tfm_stage) {
         if (s.tfm.phi_max <= b.phi_avg) {
-            throw InputError("tfm.phi_max", num(s.tfm.phi_max),
-                             "(box.phi_avg = " + num(b.phi_avg) + ", 1)");
+            throw InputError("tfm.phi_max", shortest(s.tfm.phi_max),
+                             "(box.phi_avg = " + shortest(b.phi_avg) + ", 1)");
         }
         const auto& m = closures::g0_model(s.tfm.g0);
         if (s.tfm.frictional && !(s.tfm.frictional_phi_min < s.tfm.phi_max)) {
-            throw InputError("tfm.frictional_phi_min", num(s.tfm.frictional_phi_min),
-                             "[0, tfm.phi_max = " + num(s.tfm.phi_max) + ")");
+            throw InputError("tfm.frictional_phi_min", shortest(s.tfm.frictional_phi_min),
+                             "[0, tfm.phi_max = " + shortest(s.tfm.phi_max) + ")");
         }
         if (!m.diverges && !s.tfm.frictional && s.tfm.model == "ktgm") {
             // Carnahan-Starling does not bound phi: allowed, but the integrator checks phi.
         }
         if (s.tfm.output_interval > s.tfm.t_end) {
-            throw InputError("tfm.output_interval", num(s.tfm.output_interval),
-                             "(0, tfm.t_end = " + num(s.tfm.t_end) + "]");
+            throw InputError("tfm.output_interval", shortest(s.tfm.output_interval),
+                             "(0, tfm.t_end = " + shortest(s.tfm.t_end) + "]");
         }
     }
     if (s.stability.k_max <= s.stability.k_min) {
-        throw InputError("stability.k_max", num(s.stability.k_max),
-                         "(stability.k_min = " + num(s.stability.k_min) + ", inf)");
+        throw InputError("stability.k_max", shortest(s.stability.k_max),
+                         "(stability.k_min = " + shortest(s.stability.k_min) + ", inf)");
     }
     if (s.continuation.lambda_max <= s.continuation.lambda_min) {
-        throw InputError("continuation.lambda_max", num(s.continuation.lambda_max),
-                         "(continuation.lambda_min = " + num(s.continuation.lambda_min) +
+        throw InputError("continuation.lambda_max", shortest(s.continuation.lambda_max),
+                         "(continuation.lambda_min = " + shortest(s.continuation.lambda_min) +
                              ", inf)");
     }
     if (s.scene.has_stage("compare") && !s.scene.has_stage("dem") && s.compare.input.empty()) {
@@ -694,7 +687,7 @@ void derive(Scene& s) {
     const double V = s.box.volume();
     d.particles = std::llround(s.box.phi_avg * V / d.mass);
     if (d.particles < 2 && s.scene.has_stage("dem")) {
-        throw InputError("box.phi_avg", num(s.box.phi_avg),
+        throw InputError("box.phi_avg", shortest(s.box.phi_avg),
                          "a value giving at least 2 particles in the box (N = " +
                              std::to_string(d.particles) + ")");
     }

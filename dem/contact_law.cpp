@@ -4,28 +4,21 @@
 #include <string>
 
 #include "core/errors.hpp"
+#include "core/format.hpp"
 
 namespace bedwave::dem {
 
-namespace {
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return buf;
-}
-}  // namespace
-
 ContactParams ContactParams::derive(const ParticlesConfig& c) {
     if (!(c.restitution > 0.0 && c.restitution <= 1.0))
-        throw InputError("particles.restitution", num(c.restitution), "(0, 1]");
-    if (!(c.friction >= 0.0)) throw InputError("particles.friction", num(c.friction), ">= 0");
+        throw InputError("particles.restitution", shortest(c.restitution), "(0, 1]");
+    if (!(c.friction >= 0.0)) throw InputError("particles.friction", shortest(c.friction), ">= 0");
     if (!(c.poisson >= 0.0 && c.poisson < 0.5))
-        throw InputError("particles.poisson", num(c.poisson), "[0, 0.5)");
-    if (!(c.stiffness > 0.0)) throw InputError("particles.stiffness", num(c.stiffness), "> 0");
+        throw InputError("particles.poisson", shortest(c.poisson), "[0, 0.5)");
+    if (!(c.stiffness > 0.0)) throw InputError("particles.stiffness", shortest(c.stiffness), "> 0");
     if (!(c.bond_number >= 0.0))
-        throw InputError("particles.bond_number", num(c.bond_number), ">= 0");
+        throw InputError("particles.bond_number", shortest(c.bond_number), ">= 0");
     if (!(c.min_separation > 0.0))
-        throw InputError("particles.min_separation", num(c.min_separation), "> 0");
+        throw InputError("particles.min_separation", shortest(c.min_separation), "> 0");
     ContactParams p;
     p.k_n = c.stiffness;
     p.gamma_n = damping_for_restitution(c.stiffness, c.restitution);

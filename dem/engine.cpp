@@ -8,17 +8,12 @@
 #include <utility>
 
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "dem/initial_state.hpp"
 
 namespace bedwave::dem {
 
 namespace {
-
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
 
 // Particles per chunk of the partial sums (gas grid, U_s balance): small enough for a
 // balanced split of a 1500-particle box over 2 threads, and at most kMaxChunks chunks so the
@@ -83,7 +78,7 @@ std::size_t particle_count(const Scene& scene) {
 double time_step(const Scene& scene, const ContactParams& cp) {
     const double f = scene.dem.dt_factor;
     if (!(f > 0.0 && f <= 0.2)) {
-        throw InputError("dem.dt_factor", num(f),
+        throw InputError("dem.dt_factor", shortest(f),
                          "(0, 0.2]: dt = dt_factor t_c must resolve the contact");
     }
     return f * cp.t_collision;
@@ -117,18 +112,18 @@ void Engine::setup(const Scene& scene, std::size_t n) {
         // which grows with the cohesion cut-off (Bo > 0).
         const double bound = 2.0 * cp_.cutoff() + 0.02;
         if (!(b.size[d] > bound)) {
-            throw InputError("box.size", num(b.size[d]),
-                             "every edge > " + num(bound) +
-                                 " (twice the interaction range " + num(cp_.cutoff()) +
+            throw InputError("box.size", shortest(b.size[d]),
+                             "every edge > " + shortest(bound) +
+                                 " (twice the interaction range " + shortest(cp_.cutoff()) +
                                  " plus 0.02, for the minimum image)");
         }
     }
-    if (!(b.gravity >= 0.0)) throw InputError("box.gravity", num(b.gravity), ">= 0");
+    if (!(b.gravity >= 0.0)) throw InputError("box.gravity", shortest(b.gravity), ">= 0");
     if (!std::isfinite(b.shear_rate))
-        throw InputError("box.shear_rate", num(b.shear_rate), "finite");
-    if (scene.dem.threads < 0) throw InputError("dem.threads", num(scene.dem.threads), ">= 0");
+        throw InputError("box.shear_rate", shortest(b.shear_rate), "finite");
+    if (scene.dem.threads < 0) throw InputError("dem.threads", shortest(scene.dem.threads), ">= 0");
     if (!(scene.dem.initial_temperature >= 0.0))
-        throw InputError("dem.initial_temperature", num(scene.dem.initial_temperature), ">= 0");
+        throw InputError("dem.initial_temperature", shortest(scene.dem.initial_temperature), ">= 0");
     st_.box = PeriodicBox{b.size[0], b.size[1], b.size[2], b.shear_rate, 0.0};
     gravity_ = b.gravity;
     gas_on_ = scene.gas.enabled;
@@ -651,7 +646,7 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
 
 void Engine::report_blow_up(long long step) const {
     const std::string where = "DEM blow-up at step " + std::to_string(step) +
-                              " (t = " + num(time()) + ", dt = " + num(dt_) + "): ";
+                              " (t = " + shortest(time()) + ", dt = " + shortest(dt_) + "): ";
     for (const auto& t : flags_[step & 1]) {
         if (t.bad_particle >= 0) {
             const auto p = static_cast<std::size_t>(t.bad_particle);
@@ -662,8 +657,8 @@ void Engine::report_blow_up(long long step) const {
                                " has a non-finite velocity; likely cause: an unstable time step "
                                "(reduce dem.dt_factor) or an invalid initial state");
             }
-            throw RunError(where + "particle " + std::to_string(p) + " moves at |v| = " + num(v) +
-                           ", more than 0.1 d_p per step (bound " + num(0.1 / dt_) +
+            throw RunError(where + "particle " + std::to_string(p) + " moves at |v| = " + shortest(v) +
+                           ", more than 0.1 d_p per step (bound " + shortest(0.1 / dt_) +
                            "); likely cause: dem.dt_factor too large for these velocities, or "
                            "energy injected by an unstable force (gas drag with too small "
                            "gas.stokes for this dt)");
@@ -672,7 +667,7 @@ void Engine::report_blow_up(long long step) const {
     for (const auto& t : flags_[step & 1]) {
         if (t.worst_overlap > 0.5) {
             throw RunError(where + "particles " + std::to_string(t.worst_i) + " and " +
-                           std::to_string(t.worst_j) + " overlap by " + num(t.worst_overlap) +
+                           std::to_string(t.worst_j) + " overlap by " + shortest(t.worst_overlap) +
                            " d_p (> 0.5); likely cause: particles.stiffness too low for the "
                            "impact speeds, or dem.dt_factor too large");
         }

@@ -6,17 +6,10 @@
 #include <string>
 
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "dem/contact_law.hpp"
 
 namespace bedwave::dem {
-
-namespace {
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return buf;
-}
-}  // namespace
 
 void GasCoupling::configure(const Scene& scene, const PeriodicBox& box, std::size_t particles,
                             int threads, int slots) {
@@ -24,9 +17,9 @@ void GasCoupling::configure(const Scene& scene, const PeriodicBox& box, std::siz
     const auto& g = scene.gas;
     const auto& d = scene.dem;
     if (!(g.stokes > 0.0))
-        throw InputError("gas.stokes", num(g.stokes), "> 0 (St -> 0 is infinite drag)");
+        throw InputError("gas.stokes", shortest(g.stokes), "> 0 (St -> 0 is infinite drag)");
     if (!(g.density_ratio > 0.0))
-        throw InputError("gas.density_ratio", num(g.density_ratio), "> 0");
+        throw InputError("gas.density_ratio", shortest(g.density_ratio), "> 0");
     try {
         drag_ = closures::drag_kind(g.drag);
     } catch (const std::exception&) {
@@ -41,14 +34,14 @@ void GasCoupling::configure(const Scene& scene, const PeriodicBox& box, std::siz
     if (d.coupling_filter == "hat") {
         filter_ = Filter::Hat;
         if (!(d.coupling_dz > 0.0 && d.coupling_dz <= box.lz))
-            throw InputError("dem.coupling_dz", num(d.coupling_dz), "(0, L_z]");
+            throw InputError("dem.coupling_dz", shortest(d.coupling_dz), "(0, L_z]");
         k_ = std::max(1, static_cast<int>(std::lround(box.lz / d.coupling_dz)));
         h_ = box.lz / k_;
         nw_ = 2;
     } else if (d.coupling_filter == "gaussian") {
         filter_ = Filter::Gaussian;
         if (!(d.coupling_width > 0.0 && d.coupling_width <= box.lz))
-            throw InputError("dem.coupling_width", num(d.coupling_width), "(0, L_z]");
+            throw InputError("dem.coupling_width", shortest(d.coupling_width), "(0, L_z]");
         sigma_ = d.coupling_width;
         k_ = std::max(4, static_cast<int>(std::lround(box.lz / (0.25 * sigma_))));
         h_ = box.lz / k_;

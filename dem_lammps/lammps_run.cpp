@@ -7,6 +7,7 @@
 // (the native engine carries the half-step-velocity forces over): the dashpot, drag and U_s of
 // that one step differ by O(dt) every snapshot interval, so the trajectories of the two backends
 // differ by more than round-off even with the same initial state. They agree statistically.
+#include "core/format.hpp"
 #include "dem_lammps/lammps_backend.hpp"
 
 #include "core/errors.hpp"
@@ -36,12 +37,6 @@
 namespace bedwave::dem {
 
 namespace {
-
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return buf;
-}
 
 // Verlet skin of LAMMPS's neighbour list (distance units = d_p). LAMMPS's default for lj units
 // is 0.3; 0.1 keeps the lists short for these dense packings while rebuilds stay rare.
@@ -119,7 +114,7 @@ std::string input_deck(const Scene& scene, const ContactParams& cp, double dt,
 // Blow-up checks of the native engine (dem/engine.cpp report_blow_up) at a snapshot.
 void check_blow_up(const ParticleState& s, const std::vector<PairForce>& pairs, double dt,
                    double t, bool phi_bad) {
-    const std::string where = "DEM blow-up (LAMMPS backend) by t = " + num(t) + ": ";
+    const std::string where = "DEM blow-up (LAMMPS backend) by t = " + shortest(t) + ": ";
     const double bound = 0.1 / dt;
     for (std::size_t p = 0; p < s.size(); ++p) {
         const double v = std::sqrt(s.vx[p] * s.vx[p] + s.vy[p] * s.vy[p] + s.vz[p] * s.vz[p]);
@@ -129,7 +124,7 @@ void check_blow_up(const ParticleState& s, const std::vector<PairForce>& pairs, 
                            "(reduce dem.dt_factor)");
         }
         if (v > bound) {
-            throw RunError(where + "particle " + std::to_string(p) + " moves at |v| = " + num(v) +
+            throw RunError(where + "particle " + std::to_string(p) + " moves at |v| = " + shortest(v) +
                            ", more than 0.1 d_p per step; likely cause: dem.dt_factor too large, "
                            "or gas.stokes too small for this dt");
         }
@@ -157,21 +152,21 @@ DemRunResult run_dem_lammps(const Scene& scene, const DemRunIo& io, SnapshotSink
     const auto wall0 = std::chrono::steady_clock::now();
     const auto& d = scene.dem;
     if (!(d.snapshot_interval > 0.0))
-        throw InputError("dem.snapshot_interval", num(d.snapshot_interval), "> 0");
-    if (!(d.t_average >= 0.0)) throw InputError("dem.t_average", num(d.t_average), ">= 0");
-    if (!(d.t_spinup >= 0.0)) throw InputError("dem.t_spinup", num(d.t_spinup), ">= 0");
+        throw InputError("dem.snapshot_interval", shortest(d.snapshot_interval), "> 0");
+    if (!(d.t_average >= 0.0)) throw InputError("dem.t_average", shortest(d.t_average), ">= 0");
+    if (!(d.t_spinup >= 0.0)) throw InputError("dem.t_spinup", shortest(d.t_spinup), ">= 0");
     const ContactParams cp = ContactParams::derive(scene.particles);
     const double dt = time_step(scene, cp);
     const auto& b = scene.box;
     for (int k = 0; k < 3; ++k) {
         if (!(b.size[static_cast<std::size_t>(k)] > 2.0 * cp.cutoff() + 0.02)) {
-            throw InputError("box.size", num(b.size[static_cast<std::size_t>(k)]),
+            throw InputError("box.size", shortest(b.size[static_cast<std::size_t>(k)]),
                              "every edge > 2.02 (twice the interaction range, minimum image)");
         }
     }
-    if (!(b.gravity >= 0.0)) throw InputError("box.gravity", num(b.gravity), ">= 0");
+    if (!(b.gravity >= 0.0)) throw InputError("box.gravity", shortest(b.gravity), ">= 0");
     if (!(d.initial_temperature >= 0.0))
-        throw InputError("dem.initial_temperature", num(d.initial_temperature), ">= 0");
+        throw InputError("dem.initial_temperature", shortest(d.initial_temperature), ">= 0");
     const PeriodicBox box{b.size[0], b.size[1], b.size[2], 0.0, 0.0};
     const std::size_t n = particle_count(scene);
 

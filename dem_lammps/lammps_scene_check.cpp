@@ -4,17 +4,10 @@
 #include <string>
 
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "dem_lammps/lammps_backend.hpp"
 
 namespace bedwave::dem {
-
-namespace {
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return buf;
-}
-}  // namespace
 
 bool lammps_backend_available() {
 #if defined(BEDWAVE_HAVE_LAMMPS)
@@ -33,14 +26,14 @@ void check_lammps_scene(const Scene& scene, const DemRunIo& io) {
     if (scene.particles.bond_number > 0.0) {
         // Cohesion would need a tabulated pair added to gran/hooke/history (pair_style hybrid
         // /overlay): not implemented.
-        throw InputError("particles.bond_number", num(scene.particles.bond_number),
+        throw InputError("particles.bond_number", shortest(scene.particles.bond_number),
                          "0 with dem.backend = \"lammps\" (cohesion is not implemented in the "
                          "LAMMPS backend; use dem.backend = \"native\")");
     }
     if (scene.box.shear_rate != 0.0) {
         // Lees-Edwards would need fix deform with remap v and the gas drag on the peculiar
         // velocity: not implemented.
-        throw InputError("box.shear_rate", num(scene.box.shear_rate),
+        throw InputError("box.shear_rate", shortest(scene.box.shear_rate),
                          "0 with dem.backend = \"lammps\" (Lees-Edwards shear is not implemented "
                          "in the LAMMPS backend; use dem.backend = \"native\")");
     }
@@ -50,7 +43,7 @@ void check_lammps_scene(const Scene& scene, const DemRunIo& io) {
                          "checkpoints)");
     }
     if (scene.dem.checkpoint_interval > 0.0 && !io.output_dir.empty()) {
-        throw InputError("dem.checkpoint_interval", num(scene.dem.checkpoint_interval),
+        throw InputError("dem.checkpoint_interval", shortest(scene.dem.checkpoint_interval),
                          "0 with dem.backend = \"lammps\" (checkpoints are not implemented in the "
                          "LAMMPS backend)");
     }

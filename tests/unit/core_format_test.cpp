@@ -1,0 +1,52 @@
+// Numbers as text (core/format.hpp): the shortest round-trip form for messages and printed
+// values, a rounded form for report tables.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <string>
+
+#include "core/errors.hpp"
+#include "core/format.hpp"
+#include "core/scene.hpp"
+
+using bedwave::rounded;
+using bedwave::shortest;
+
+TEST(Format, ShortestRoundTrips) {
+    EXPECT_EQ(shortest(0.062), "0.062");
+    EXPECT_EQ(shortest(0.2), "0.2");
+    EXPECT_EQ(shortest(0.25), "0.25");
+    EXPECT_EQ(shortest(0.06199999999999999), "0.06199999999999999");  // another double
+    EXPECT_EQ(shortest(0.1 + 0.2), "0.30000000000000004");
+    EXPECT_EQ(shortest(2e5), "200000");
+    EXPECT_EQ(shortest(55.0), "55");
+    EXPECT_EQ(shortest(-0.36), "-0.36");
+    EXPECT_EQ(shortest(1e-7), "1e-07");
+    EXPECT_EQ(shortest(std::numeric_limits<double>::quiet_NaN()), "nan");
+    EXPECT_EQ(shortest(std::numeric_limits<double>::infinity()), "inf");
+    EXPECT_EQ(shortest(-std::numeric_limits<double>::infinity()), "-inf");
+    for (double x : {0.1, 1.0 / 3.0, 7.192722130995228e-05, 5e-324, 1e300})
+        EXPECT_EQ(std::strtod(shortest(x).c_str(), nullptr), x) << shortest(x);
+}
+
+TEST(Format, RoundedForTables) {
+    EXPECT_EQ(rounded(0.123456, 4), "0.1235");
+    EXPECT_EQ(rounded(123456.0, 4), "1.235e+05");
+    EXPECT_EQ(rounded(0.5, 4), "0.5");
+    EXPECT_EQ(rounded(std::nan(""), 4), "n/a");
+    EXPECT_EQ(rounded(std::numeric_limits<double>::infinity(), 4), "n/a");
+}
+
+TEST(Format, SceneErrorsPrintTheValueAsWritten) {
+    try {
+        bedwave::parse_scene_string("[dem]\ndt_factor = 0.25\n");
+        ADD_FAILURE() << "dt_factor 0.25 accepted";
+    } catch (const bedwave::InputError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("0.25"), std::string::npos) << msg;
+        EXPECT_EQ(msg.find("0.25000000000000001"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("0.2]"), std::string::npos) << msg;  // the bound, not 0.20000000000000001
+    }
+}
