@@ -4,7 +4,6 @@
 #include "core/scene.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cstdio>
 #include <cmath>
 #include <fstream>
@@ -45,13 +44,6 @@ std::string join(const std::vector<std::string>& v, const std::string& sep = ", 
     return s;
 }
 
-
-// The same, always a TOML float (so an integral value reads back as a float).
-std::string fmt(double x) {
-    std::string s = shortest(x);
-    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-    return s;
-}
 
 // Text of a node for messages: the TOML form of the value, with its type for non-scalars.
 std::string show(const toml::node& n) {
@@ -730,94 +722,118 @@ std::vector<SweepPoint> expand_sweep_file(const std::string& path,
 }
 
 std::string write_scene_toml(const Scene& s) {
+    // toml++ writes the tables (keys sorted within each table) and the escapes; the comments
+    // are prepended as text. [derived] is written on its own, after its comment.
+    const auto strings = [](const std::vector<std::string>& v) {
+        toml::array a;
+        for (const auto& x : v) a.push_back(x);
+        return a;
+    };
+    const auto integer = [](auto i) { return static_cast<std::int64_t>(i); };
+    const auto& p = s.particles;
+    const auto& g = s.gas;
+    const auto& bx = s.box;
+    const auto& d = s.dem;
+    const auto& c = s.coarse;
+    const auto& t = s.tfm;
+    const auto& st = s.stability;
+    const auto& ct = s.continuation;
+    const auto& cm = s.compare;
+    toml::table dem{{"dt_factor", d.dt_factor},
+                    {"t_spinup_max", d.t_spinup_max},
+                    {"t_average", d.t_average},
+                    {"snapshot_interval", d.snapshot_interval},
+                    {"seed", integer(d.seed)},
+                    {"initial_temperature", d.initial_temperature},
+                    {"coupling_dz", d.coupling_dz},
+                    {"coupling_filter", d.coupling_filter},
+                    {"coupling_width", d.coupling_width},
+                    {"threads", integer(d.threads)},
+                    {"initial_state", d.initial_state},
+                    {"realizations", integer(d.realizations)},
+                    {"backend", d.backend},
+                    {"checkpoint_interval", d.checkpoint_interval},
+                    {"particle_snapshot_interval", d.particle_snapshot_interval}};
+    if (d.t_spinup_auto) {
+        dem.insert("t_spinup", "auto");
+    } else {
+        dem.insert("t_spinup", d.t_spinup);
+    }
+    const toml::table scene{
+        {"scene", toml::table{{"name", s.scene.name},
+                              {"stages", strings(s.scene.stages)},
+                              {"version", std::string(version())}}},
+        {"particles", toml::table{{"restitution", p.restitution},
+                                  {"friction", p.friction},
+                                  {"poisson", p.poisson},
+                                  {"stiffness", p.stiffness},
+                                  {"bond_number", p.bond_number},
+                                  {"min_separation", p.min_separation},
+                                  {"clamp_normal", p.clamp_normal}}},
+        {"gas", toml::table{{"enabled", g.enabled},
+                            {"stokes", g.stokes},
+                            {"density_ratio", g.density_ratio},
+                            {"drag", g.drag}}},
+        {"box", toml::table{{"size", toml::array{bx.size[0], bx.size[1], bx.size[2]}},
+                            {"phi_avg", bx.phi_avg},
+                            {"gravity", bx.gravity},
+                            {"shear_rate", bx.shear_rate}}},
+        {"dem", dem},
+        {"coarse", toml::table{{"dz", c.dz},
+                               {"subgrid", integer(c.subgrid)},
+                               {"observables", strings(c.observables)},
+                               {"stress_weighting", c.stress_weighting}}},
+        {"tfm", toml::table{{"model", t.model},
+                            {"temperature", t.temperature},
+                            {"g0", t.g0},
+                            {"phi_max", t.phi_max},
+                            {"frictional", t.frictional},
+                            {"frictional_phi_min", t.frictional_phi_min},
+                            {"frictional_fr", t.frictional_fr},
+                            {"gas_production", t.gas_production},
+                            {"cells", integer(t.cells)},
+                            {"integrator", t.integrator},
+                            {"petsc_scheme", t.petsc_scheme},
+                            {"rtol", t.rtol},
+                            {"atol", t.atol},
+                            {"t_end", t.t_end},
+                            {"output_interval", t.output_interval},
+                            {"initial_profile", t.initial_profile},
+                            {"perturbation", t.perturbation},
+                            {"seed", integer(t.seed)}}},
+        {"stability", toml::table{{"k_min", st.k_min},
+                                  {"k_max", st.k_max},
+                                  {"points", integer(st.points)}}},
+        {"continuation", toml::table{{"lambda_min", ct.lambda_min},
+                                     {"lambda_max", ct.lambda_max},
+                                     {"max_points", integer(ct.max_points)},
+                                     {"step", ct.step}}},
+        {"compare", toml::table{{"g0_models", strings(cm.g0_models)},
+                                {"fits", cm.fits},
+                                {"closed_loop", cm.closed_loop},
+                                {"input", cm.input}}},
+        {"report", toml::table{{"formats", strings(s.report.formats)}, {"png", s.report.png}}},
+    };
+    const auto& dv = s.derived;
+    const toml::table derived{
+        {"derived", toml::table{{"mass", dv.mass},
+                                {"m_eff", dv.m_eff},
+                                {"inertia", dv.inertia},
+                                {"gamma_n", dv.gamma_n},
+                                {"k_t", dv.k_t},
+                                {"t_collision", dv.t_collision},
+                                {"dt", dv.dt},
+                                {"particles", integer(dv.particles)},
+                                {"phi_actual", dv.phi_actual},
+                                {"steps", integer(dv.steps)},
+                                {"superficial_velocity_uniform", dv.superficial_velocity_uniform},
+                                {"cohesion_cutoff", dv.cohesion_cutoff}}}};
     std::ostringstream o;
-    auto q = [](const std::string& x) {
-        std::string r = "\"";
-        for (char c : x) {
-            const auto u = static_cast<unsigned char>(c);
-            if (c == '"' || c == '\\') {
-                r += '\\';
-                r += c;
-            } else if (u < 0x20 || u == 0x7F) {  // control characters: TOML needs escapes
-                char buf[8];
-                std::snprintf(buf, sizeof buf, "\\u%04x", u);
-                r += buf;
-            } else {
-                r += c;
-            }
-        }
-        return r + "\"";
-    };
-    auto list = [&](const std::vector<std::string>& v) {
-        std::string r = "[";
-        for (std::size_t i = 0; i < v.size(); ++i) r += (i ? ", " : "") + q(v[i]);
-        return r + "]";
-    };
-    auto b = [](bool x) { return x ? "true" : "false"; };
     o << "# Effective scene written by bedwave " << version() << "\n";
     o << "# (every key with its value in force; [derived] is computed, not read)\n\n";
-    o << "[scene]\nname = " << q(s.scene.name) << "\nstages = " << list(s.scene.stages)
-      << "\nversion = " << q(version()) << "\n\n";
-    const auto& p = s.particles;
-    o << "[particles]\nrestitution = " << fmt(p.restitution) << "\nfriction = " << fmt(p.friction)
-      << "\npoisson = " << fmt(p.poisson) << "\nstiffness = " << fmt(p.stiffness)
-      << "\nbond_number = " << fmt(p.bond_number) << "\nmin_separation = "
-      << fmt(p.min_separation) << "\nclamp_normal = " << b(p.clamp_normal) << "\n\n";
-    const auto& g = s.gas;
-    o << "[gas]\nenabled = " << b(g.enabled) << "\nstokes = " << fmt(g.stokes)
-      << "\ndensity_ratio = " << fmt(g.density_ratio) << "\ndrag = " << q(g.drag) << "\n\n";
-    const auto& bx = s.box;
-    o << "[box]\nsize = [" << fmt(bx.size[0]) << ", " << fmt(bx.size[1]) << ", "
-      << fmt(bx.size[2]) << "]\nphi_avg = " << fmt(bx.phi_avg) << "\ngravity = "
-      << fmt(bx.gravity) << "\nshear_rate = " << fmt(bx.shear_rate) << "\n\n";
-    const auto& d = s.dem;
-    o << "[dem]\ndt_factor = " << fmt(d.dt_factor) << "\nt_spinup = "
-      << (d.t_spinup_auto ? std::string("\"auto\"") : fmt(d.t_spinup))
-      << "\nt_spinup_max = " << fmt(d.t_spinup_max) << "\nt_average = " << fmt(d.t_average)
-      << "\nsnapshot_interval = " << fmt(d.snapshot_interval) << "\nseed = " << d.seed
-      << "\ninitial_temperature = " << fmt(d.initial_temperature)
-      << "\ncoupling_dz = " << fmt(d.coupling_dz) << "\ncoupling_filter = "
-      << q(d.coupling_filter) << "\ncoupling_width = " << fmt(d.coupling_width)
-      << "\nthreads = " << d.threads << "\ninitial_state = " << q(d.initial_state)
-      << "\nrealizations = " << d.realizations << "\nbackend = " << q(d.backend)
-      << "\ncheckpoint_interval = " << fmt(d.checkpoint_interval)
-      << "\nparticle_snapshot_interval = " << fmt(d.particle_snapshot_interval) << "\n\n";
-    const auto& c = s.coarse;
-    o << "[coarse]\ndz = " << fmt(c.dz) << "\nsubgrid = " << c.subgrid
-      << "\nobservables = " << list(c.observables) << "\nstress_weighting = "
-      << q(c.stress_weighting) << "\n\n";
-    const auto& t = s.tfm;
-    o << "[tfm]\nmodel = " << q(t.model) << "\ntemperature = " << fmt(t.temperature)
-      << "\ng0 = " << q(t.g0) << "\nphi_max = " << fmt(t.phi_max) << "\nfrictional = "
-      << b(t.frictional) << "\nfrictional_phi_min = " << fmt(t.frictional_phi_min)
-      << "\nfrictional_fr = " << fmt(t.frictional_fr) << "\ngas_production = " << b(t.gas_production)
-      << "\ncells = " << t.cells << "\nintegrator = " << q(t.integrator)
-      << "\npetsc_scheme = " << q(t.petsc_scheme) << "\nrtol = " << fmt(t.rtol)
-      << "\natol = " << fmt(t.atol) << "\nt_end = " << fmt(t.t_end)
-      << "\noutput_interval = " << fmt(t.output_interval) << "\ninitial_profile = "
-      << q(t.initial_profile) << "\nperturbation = " << fmt(t.perturbation)
-      << "\nseed = " << t.seed << "\n\n";
-    const auto& st = s.stability;
-    o << "[stability]\nk_min = " << fmt(st.k_min) << "\nk_max = " << fmt(st.k_max)
-      << "\npoints = " << st.points << "\n\n";
-    const auto& ct = s.continuation;
-    o << "[continuation]\nlambda_min = " << fmt(ct.lambda_min) << "\nlambda_max = "
-      << fmt(ct.lambda_max) << "\nmax_points = " << ct.max_points << "\nstep = " << fmt(ct.step)
-      << "\n\n";
-    const auto& cm = s.compare;
-    o << "[compare]\ng0_models = " << list(cm.g0_models) << "\nfits = " << b(cm.fits)
-      << "\nclosed_loop = " << b(cm.closed_loop) << "\ninput = " << q(cm.input) << "\n\n";
-    o << "[report]\nformats = " << list(s.report.formats) << "\npng = " << b(s.report.png)
-      << "\n\n";
-    const auto& dv = s.derived;
+    o << scene << "\n\n";
     o << "# Computed by bedwave from the keys above; ignored (recomputed) when read back.\n";
-    o << "[derived]\nmass = " << fmt(dv.mass) << "\nm_eff = " << fmt(dv.m_eff)
-      << "\ninertia = " << fmt(dv.inertia) << "\ngamma_n = " << fmt(dv.gamma_n)
-      << "\nk_t = " << fmt(dv.k_t) << "\nt_collision = " << fmt(dv.t_collision)
-      << "\ndt = " << fmt(dv.dt) << "\nparticles = " << dv.particles
-      << "\nphi_actual = " << fmt(dv.phi_actual) << "\nsteps = " << dv.steps
-      << "\nsuperficial_velocity_uniform = " << fmt(dv.superficial_velocity_uniform)
-      << "\ncohesion_cutoff = " << fmt(dv.cohesion_cutoff) << "\n";
+    o << derived << "\n";
     return o.str();
 }
 
