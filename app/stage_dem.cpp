@@ -106,7 +106,7 @@ json::Value wave_json(const dem::WaveSummary& s, const dem::WaveProfiles& p) {
     w["phi_min"] = s.phi_min;
     w["waves_in_box"] = s.waves_in_box;
     w["wavelength"] = s.wavelength;
-    w["mode_spectrum"] = json::Value::from(s.mode_spectrum);
+    w["mode_spectrum"] = json::Value(s.mode_spectrum);
     w["mode_changed"] = s.mode_changed;
     w["count_disagrees"] = s.count_disagrees;
     w["snapshots_used"] = static_cast<long long>(s.snapshots_used);
@@ -229,14 +229,14 @@ void write_convergence(StageContext& ctx, json::Value& js,
     }
     const double target = ctx.scene.dem.target_error;
     json::Value c = json::Value::object();
-    c["fractions"] = json::Value::from({0.125, 0.25, 0.5, 1.0});
+    c["fractions"] = json::Value::array({0.125, 0.25, 0.5, 1.0});
     std::vector<double> t_avg, wall;
     for (double f : fractions) {
         t_avg.push_back(f * t_average_total);
         wall.push_back(f * wall_average_total);
     }
-    c["t_average"] = json::Value::from(t_avg);
-    c["wall_s"] = json::Value::from(wall);
+    c["t_average"] = json::Value(t_avg);
+    c["wall_s"] = json::Value(wall);
     c["target_error"] = target;
     double worst_wall = 0.0, worst_t = 0.0;
     for (const auto& ob : table) {
@@ -248,8 +248,8 @@ void write_convergence(StageContext& ctx, json::Value& js,
         sem.push_back(full.errors.jackknife.*ob.sem);
         val.push_back(full.summary.*ob.value);
         json::Value& o = c["observables"][ob.name];
-        o["value"] = json::Value::from(val);
-        o["sem"] = json::Value::from(sem);
+        o["value"] = json::Value(val);
+        o["sem"] = json::Value(sem);
         // Log-log slope of sem against averaging time over the four points (-1/2 expected).
         double sx = 0, sy = 0, sxx = 0, sxy = 0;
         int n = 0;

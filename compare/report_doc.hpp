@@ -41,16 +41,12 @@ struct Section {
     }
 };
 
-// %.4g, "n/a" for NaN / inf.
-std::string num(double x);
-// A JSON scalar as table text (numbers %.4g, null "n/a").
+// A JSON scalar as table text (numbers rounded(x, 4), null "n/a").
 std::string value_text(const json::Value& v);
 // Nested objects as dotted keys, one row each.
 void flatten(const json::Value& v, const std::string& prefix, Table& t);
 // Number member (NaN when missing or null).
 double number_at(const json::Value& v, std::string_view key);
-// Dotted path lookup without throwing (nullptr when absent).
-const json::Value* find_path(const json::Value& v, std::string_view dotted);
 
 struct Series {
     Series(std::string label_, std::vector<double> x_, std::vector<double> y_,

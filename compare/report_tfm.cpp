@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "compare/report_doc.hpp"
+#include "core/format.hpp"
 
 namespace bedwave::compare::report_detail {
 
@@ -23,7 +24,7 @@ std::vector<double> row_of(const std::vector<double>& flat, std::size_t cols, st
 Table flat_table(const json::Value& obj, const std::string& prefix,
                  const std::vector<std::string>& skip, const std::string& key_header) {
     Table t{{key_header, "value"}, {}};
-    for (const auto& [k, v] : obj.as_object()) {
+    for (const auto& [k, v] : obj.items()) {
         if (std::find(skip.begin(), skip.end(), k) != skip.end()) continue;
         if (v.is_object()) {
             flatten(v, prefix + "." + k, t);
@@ -36,7 +37,7 @@ Table flat_table(const json::Value& obj, const std::string& prefix,
 
 // The DEM wave as a point on (lambda, quantity) axes, when summary.json has it.
 Series dem_point(const json::Value& summary, const char* key) {
-    const json::Value* w = find_path(summary, "dem.wave");
+    const json::Value* w = json::find_path(summary, "dem.wave");
     Series s{"DEM", {}, {}, {}, false};
     if (!w) return s;
     const double lam = number_at(*w, "wavelength"), y = number_at(*w, key);
@@ -51,8 +52,8 @@ Series dem_point(const json::Value& summary, const char* key) {
 
 void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
                       std::vector<Section>& secs) {
-    const json::Value* tfm = summary.find("tfm");
-    const bool ran_tfm = h5.has("/tfm/phi") || (tfm && tfm->find("solver"));
+    const json::Value* tfm = json::find(summary, "tfm");
+    const bool ran_tfm = h5.has("/tfm/phi") || (tfm && json::find(*tfm, "solver"));
     if (ran_tfm) {
         Section s{"Two-fluid model", {}};
         if (tfm && tfm->is_object()) {
@@ -66,9 +67,9 @@ void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink
         if (rows > 0) {
             Figure f{"tfm_phi_final", "two-fluid phi profile: first and last snapshot", "z / d_p",
                      "phi", {}};
-            f.series.push_back({"t = " + num(t.empty() ? 0.0 : t.front()), z, row_of(phi, cols, 0),
+            f.series.push_back({"t = " + rounded(t.empty() ? 0.0 : t.front(), 4), z, row_of(phi, cols, 0),
                                 {}, true});
-            f.series.push_back({"t = " + num(t.empty() ? 0.0 : t.back()), z,
+            f.series.push_back({"t = " + rounded(t.empty() ? 0.0 : t.back(), 4), z,
                                 row_of(phi, cols, rows - 1), {}, true});
             sink.add(s, f);
             if (t.size() == rows) {
@@ -86,7 +87,7 @@ void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink
         }
         secs.push_back(std::move(s));
     }
-    const json::Value* st = tfm ? tfm->find("stability") : nullptr;
+    const json::Value* st = tfm ? json::find(*tfm, "stability") : nullptr;
     if (st || h5.has("/tfm/stability/k")) {
         Section s{"Two-fluid stability", {}};
         s.text("Linear stability of the uniform state: s(k) of modes exp(i k z + s t); the Hopf "
@@ -108,7 +109,7 @@ void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink
         sink.add(s, c);
         secs.push_back(std::move(s));
     }
-    const json::Value* co = tfm ? tfm->find("continuation") : nullptr;
+    const json::Value* co = tfm ? json::find(*tfm, "continuation") : nullptr;
     if (co || h5.has("/tfm/continuation/lambda")) {
         Section s{"Two-fluid continuation", {}};
         s.text("Travelling-wave branch in the wavelength lambda (pseudo-arclength), with the "
@@ -151,23 +152,23 @@ void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink
 
 void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
                              std::vector<Section>& secs) {
-    const json::Value* cl = find_path(summary, "compare.closed_loop");
+    const json::Value* cl = json::find_path(summary, "compare.closed_loop");
     if (!cl || !cl->is_object()) return;
     Section s{"Closed loop: two-fluid model with the measured closures", {}};
     s.text("The two-fluid (ktgm) model run with each closure set at the DEM's phi_avg = " +
-           num(number_at(*cl, "phi_avg")) + ", St = " + num(number_at(*cl, "stokes")) +
-           ", e = " + num(number_at(*cl, "restitution")) + " and wavelength lambda = " +
-           num(number_at(*cl, "lambda")) + " (" + value_text(cl->at("cells")) + " cells, IDA, t_end = " +
-           num(number_at(*cl, "t_end")) + ", gas production " +
+           rounded(number_at(*cl, "phi_avg"), 4) + ", St = " + rounded(number_at(*cl, "stokes"), 4) +
+           ", e = " + rounded(number_at(*cl, "restitution"), 4) + " and wavelength lambda = " +
+           rounded(number_at(*cl, "lambda"), 4) + " (" + value_text(cl->at("cells")) + " cells, IDA, t_end = " +
+           rounded(number_at(*cl, "t_end"), 4) + ", gas production " +
            value_text(cl->at("gas_production")) + "), started from a small disturbance and from "
            "the DEM's averaged profile. Sets: ktgm_<g0> plain KTGM; phi_max_<g0> with the fitted "
            "effective phi_max; rate_<g0> with the fitted rate corrections Q_KTGM (1 + a|r| + b "
            "r^2) per branch. L1 = (1/lambda) Int |phi_TFM - phi_DEM| dz after the best phase "
            "shift. Ill-posed r range: rates r = (dv/dz)/sqrt(T) where the corrected stress "
            "rises with dv/dz at the uniform state (backward diffusion; 'none' = well-posed on "
-           "[-3, 3]). Wall time " + num(number_at(*cl, "wall_s")) + " s.");
-    if (const json::Value* note = cl->find("note")) s.text("Note: " + value_text(*note) + ".");
-    if (const json::Value* f = cl->find("flux")) {
+           "[-3, 3]). Wall time " + rounded(number_at(*cl, "wall_s"), 4) + " s.");
+    if (const json::Value* note = json::find(*cl, "note")) s.text("Note: " + value_text(*note) + ".");
+    if (const json::Value* f = json::find(*cl, "flux")) {
         s.text("Flux check of the DEM start (mixture flux j from the constraint for the DEM "
                "state against the DEM's superficial velocity U_s):");
         Table t{{"compare.closed_loop.flux key", "value"}, {}};
@@ -178,51 +179,51 @@ void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, Fig
              "ill-posed r range", "start", "completed", "wave", "speed", "amplitude", "plateau phi", "L1 to DEM",
              "note"},
             {}};
-    if (const json::Value* d = cl->find("dem")) {
-        const json::Value* pr = d->find("present");
-        t.rows.push_back({"DEM", "", "", "", pr ? (pr->as_bool() ? "(DEM shows a wave)" : "(no DEM wave)") : "",
-                          "", "", "", pr ? value_text(*pr) : "", num(number_at(*d, "speed")),
-                          num(number_at(*d, "amplitude")), num(number_at(*d, "phi_plateau")), "",
+    if (const json::Value* d = json::find(*cl, "dem")) {
+        const json::Value* pr = json::find(*d, "present");
+        t.rows.push_back({"DEM", "", "", "", pr ? (pr->get<bool>() ? "(DEM shows a wave)" : "(no DEM wave)") : "",
+                          "", "", "", pr ? value_text(*pr) : "", rounded(number_at(*d, "speed"), 4),
+                          rounded(number_at(*d, "amplitude"), 4), rounded(number_at(*d, "phi_plateau"), 4), "",
                           ""});
     }
-    if (const json::Value* sets = cl->find("sets")) {
-        for (const auto& [name, sv] : sets->as_object()) {
-            const json::Value* st = sv.find("stability");
-            const std::string growth = st ? num(number_at(*st, "growth_at_lambda")) : "n/a";
-            const std::string lc = st ? num(number_at(*st, "lambda_critical")) : "n/a";
+    if (const json::Value* sets = json::find(*cl, "sets")) {
+        for (const auto& [name, sv] : sets->items()) {
+            const json::Value* st = json::find(sv, "stability");
+            const std::string growth = st ? rounded(number_at(*st, "growth_at_lambda"), 4) : "n/a";
+            const std::string lc = st ? rounded(number_at(*st, "lambda_critical"), 4) : "n/a";
             const std::string pred =
-                st && st->find("predicts_instability") ? value_text(st->at("predicts_instability"))
+                st && json::find(*st, "predicts_instability") ? value_text(st->at("predicts_instability"))
                                                        : "n/a";
-            const std::string note = sv.find("note") ? value_text(sv.at("note")) : "";
+            const std::string note = json::find(sv, "note") ? value_text(sv.at("note")) : "";
             std::string ill = "none";
-            if (st && st->find("well_posed") && !st->at("well_posed").as_bool())
-                ill = num(number_at(*st, "ill_posed_r_min")) + " .. " +
-                      num(number_at(*st, "ill_posed_r_max"));
-            const json::Value* runs = sv.find("runs");
-            if (!runs || runs->as_object().empty()) {
+            if (st && json::find(*st, "well_posed") && !st->at("well_posed").get<bool>())
+                ill = rounded(number_at(*st, "ill_posed_r_min"), 4) + " .. " +
+                      rounded(number_at(*st, "ill_posed_r_max"), 4);
+            const json::Value* runs = json::find(sv, "runs");
+            if (!runs || runs->empty()) {
                 std::string why = note;
-                if (st && st->find("message")) {
+                if (st && json::find(*st, "message")) {
                     why += ' ';
                     why += value_text(st->at("message"));
                 }
-                t.rows.push_back({name, num(number_at(sv, "phi_max")), growth, lc, pred, ill, "-",
+                t.rows.push_back({name, rounded(number_at(sv, "phi_max"), 4), growth, lc, pred, ill, "-",
                                   "", "", "", "", "", "", why});
                 continue;
             }
-            for (const auto& [start, r] : runs->as_object()) {
+            for (const auto& [start, r] : runs->items()) {
                 std::string why = note;
-                if (const json::Value* f = r.find("failure"); f && !value_text(*f).empty())
+                if (const json::Value* f = json::find(r, "failure"); f && !value_text(*f).empty())
                     why += (why.empty() ? "" : "; ") + value_text(*f);
                 if (ill != "none" && value_text(r.at("present")) == "true")
                     why += std::string(why.empty() ? "" : "; ") +
                            "ill-posed set: the wave may be a grid-scale artefact";
-                t.rows.push_back({name, num(number_at(sv, "phi_max")), growth, lc, pred, ill, start,
+                t.rows.push_back({name, rounded(number_at(sv, "phi_max"), 4), growth, lc, pred, ill, start,
                                   value_text(r.at("completed")), value_text(r.at("present")),
                                   // The phase speed of a decayed disturbance is no wave speed.
                                   value_text(r.at("present")) == "true"
-                                      ? num(number_at(r, "speed"))
-                                      : std::string("(decayed)"), num(number_at(r, "amplitude")),
-                                  num(number_at(r, "phi_plateau")), num(number_at(r, "l1")), why});
+                                      ? rounded(number_at(r, "speed"), 4)
+                                      : std::string("(decayed)"), rounded(number_at(r, "amplitude"), 4),
+                                  rounded(number_at(r, "phi_plateau"), 4), rounded(number_at(r, "l1"), 4), why});
             }
         }
     }

@@ -4,7 +4,6 @@
 #include "core/scene.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cstdio>
 #include <cmath>
 #include <fstream>
@@ -18,6 +17,7 @@
 #include "closures/drag.hpp"
 #include "closures/g0.hpp"
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "core/version.hpp"
 
 namespace bedwave {
@@ -45,21 +45,6 @@ std::string join(const std::vector<std::string>& v, const std::string& sep = ", 
     return s;
 }
 
-// Shortest decimal form that reads back to the same double ("0.36", "2e+05", "inf").
-std::string num(double x) {
-    if (std::isnan(x)) return "nan";
-    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    char buf[64];
-    auto r = std::to_chars(buf, buf + sizeof buf, x);
-    return std::string(buf, r.ptr);
-}
-
-// The same, always a TOML float (so an integral value reads back as a float).
-std::string fmt(double x) {
-    std::string s = num(x);
-    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-    return s;
-}
 
 // Text of a node for messages: the TOML form of the value, with its type for non-scalars.
 std::string show(const toml::node& n) {
@@ -67,7 +52,7 @@ std::string show(const toml::node& n) {
     if (auto s = n.as_string()) {
         o << '"' << s->get() << '"';
     } else if (auto f = n.as_floating_point()) {
-        o << num(f->get());
+        o << shortest(f->get());
     } else if (auto a = n.as_array()) {
         o << '[';
         for (std::size_t i = 0; i < a->size(); ++i) o << (i ? ", " : "") << show(*a->get(i));
@@ -176,7 +161,7 @@ public:
     void number3(const std::string& key, std::array<double, 3>& out, double lo) {
         const toml::node* n = take(key);
         if (!n) return;
-        const std::string want = "an array of 3 numbers, each >= " + num(lo);
+        const std::string want = "an array of 3 numbers, each >= " + shortest(lo);
         const toml::array* a = n->as_array();
         if (!a || a->size() != 3) throw InputError(full(key), show(*n), want);
         for (std::size_t i = 0; i < 3; ++i) {
@@ -194,7 +179,7 @@ public:
         if (!n) return false;
         if (n->is_string()) {
             if (n->value<std::string>().value() == word) return true;
-            throw InputError(full(key), show(*n), "a number in [" + num(lo) + ", " + num(hi) +
+            throw InputError(full(key), show(*n), "a number in [" + shortest(lo) + ", " + shortest(hi) +
                                                       "] or \"" + word + "\"");
         }
         if (!n->is_number()) wrong_type(key, *n, "a number or \"" + word + "\"");
@@ -242,10 +227,10 @@ private:
         const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) &&
                         (hi_open ? v < hi : v <= hi);
         if (!ok) {
-            std::string range = std::string(lo_open ? "(" : "[") + num(lo) + ", " +
-                                (hi == kInf ? std::string("inf") : num(hi)) +
+            std::string range = std::string(lo_open ? "(" : "[") + shortest(lo) + ", " +
+                                (hi == kInf ? std::string("inf") : shortest(hi)) +
                                 (hi_open || hi == kInf ? ")" : "]");
-            throw InputError(full(key), num(v), range);
+            throw InputError(full(key), shortest(v), range);
         }
     }
 
@@ -428,33 +413,33 @@ void check_consistency(const Scene& s) {
         // dem.backend = "lammps": what that backend cannot run is refused when the run starts
         // (dem_lammps/lammps_scene_check.cpp), where it is known whether LAMMPS was built in.
         if (d.coupling_dz > b.size[2] / 3.0) {
-            throw InputError("dem.coupling_dz", num(d.coupling_dz),
-                             "(0, box.size[2]/3 = " + num(b.size[2] / 3.0) +
+            throw InputError("dem.coupling_dz", shortest(d.coupling_dz),
+                             "(0, box.size[2]/3 = " + shortest(b.size[2] / 3.0) +
                                  "] (at least 3 coupling cells)");
         }
         if (s.coarse.dz > b.size[2] / 2.0) {
-            throw InputError("coarse.dz", num(s.coarse.dz),
-                             "(0, box.size[2]/2 = " + num(b.size[2] / 2.0) + "]");
+            throw InputError("coarse.dz", shortest(s.coarse.dz),
+                             "(0, box.size[2]/2 = " + shortest(b.size[2] / 2.0) + "]");
         }
         if (d.coupling_filter == "gaussian" && d.coupling_width > b.size[2] / 4.0) {
-            throw InputError("dem.coupling_width", num(d.coupling_width),
-                             "(0, box.size[2]/4 = " + num(b.size[2] / 4.0) + "]");
+            throw InputError("dem.coupling_width", shortest(d.coupling_width),
+                             "(0, box.size[2]/4 = " + shortest(b.size[2] / 4.0) + "]");
         }
         if (d.t_average > 0 && d.snapshot_interval > d.t_average) {
-            throw InputError("dem.snapshot_interval", num(d.snapshot_interval),
-                             "(0, dem.t_average = " + num(d.t_average) + "]");
+            throw InputError("dem.snapshot_interval", shortest(d.snapshot_interval),
+                             "(0, dem.t_average = " + shortest(d.t_average) + "]");
         }
         if (d.t_spinup_auto && d.t_spinup_max < 150.0) {
-            throw InputError("dem.t_spinup_max", num(d.t_spinup_max),
+            throw InputError("dem.t_spinup_max", shortest(d.t_spinup_max),
                              "[150, inf) with t_spinup = \"auto\" (three 50-unit windows)");
         }
         if (d.initial_state == "plug" && b.phi_avg >= 0.6) {
-            throw InputError("box.phi_avg", num(b.phi_avg),
+            throw InputError("box.phi_avg", shortest(b.phi_avg),
                              "(0, 0.6) with dem.initial_state = \"plug\" (the plug is at 0.60)");
         }
         if (b.phi_avg > 0.62 && d.initial_state == "random") {
             // The relaxation protocol reaches ~0.62 at best; beyond it the start jams.
-            throw InputError("box.phi_avg", num(b.phi_avg),
+            throw InputError("box.phi_avg", shortest(b.phi_avg),
                              "(0, 0.62] for a random start (denser packings jam)");
         }
         if (b.shear_rate != 0.0 && s.gas.enabled && s.box.gravity == 0.0) {
@@ -465,29 +450,29 @@ void check_consistency(const Scene& s) {
                            s.scene.has_stage("continuation");
     if (tfm_stage) {
         if (s.tfm.phi_max <= b.phi_avg) {
-            throw InputError("tfm.phi_max", num(s.tfm.phi_max),
-                             "(box.phi_avg = " + num(b.phi_avg) + ", 1)");
+            throw InputError("tfm.phi_max", shortest(s.tfm.phi_max),
+                             "(box.phi_avg = " + shortest(b.phi_avg) + ", 1)");
         }
         const auto& m = closures::g0_model(s.tfm.g0);
         if (s.tfm.frictional && !(s.tfm.frictional_phi_min < s.tfm.phi_max)) {
-            throw InputError("tfm.frictional_phi_min", num(s.tfm.frictional_phi_min),
-                             "[0, tfm.phi_max = " + num(s.tfm.phi_max) + ")");
+            throw InputError("tfm.frictional_phi_min", shortest(s.tfm.frictional_phi_min),
+                             "[0, tfm.phi_max = " + shortest(s.tfm.phi_max) + ")");
         }
         if (!m.diverges && !s.tfm.frictional && s.tfm.model == "ktgm") {
             // Carnahan-Starling does not bound phi: allowed, but the integrator checks phi.
         }
         if (s.tfm.output_interval > s.tfm.t_end) {
-            throw InputError("tfm.output_interval", num(s.tfm.output_interval),
-                             "(0, tfm.t_end = " + num(s.tfm.t_end) + "]");
+            throw InputError("tfm.output_interval", shortest(s.tfm.output_interval),
+                             "(0, tfm.t_end = " + shortest(s.tfm.t_end) + "]");
         }
     }
     if (s.stability.k_max <= s.stability.k_min) {
-        throw InputError("stability.k_max", num(s.stability.k_max),
-                         "(stability.k_min = " + num(s.stability.k_min) + ", inf)");
+        throw InputError("stability.k_max", shortest(s.stability.k_max),
+                         "(stability.k_min = " + shortest(s.stability.k_min) + ", inf)");
     }
     if (s.continuation.lambda_max <= s.continuation.lambda_min) {
-        throw InputError("continuation.lambda_max", num(s.continuation.lambda_max),
-                         "(continuation.lambda_min = " + num(s.continuation.lambda_min) +
+        throw InputError("continuation.lambda_max", shortest(s.continuation.lambda_max),
+                         "(continuation.lambda_min = " + shortest(s.continuation.lambda_min) +
                              ", inf)");
     }
     if (s.scene.has_stage("compare") && !s.scene.has_stage("dem") && s.compare.input.empty()) {
@@ -705,11 +690,11 @@ std::string gib(double bytes) {
 
 void check_dem_fits_in_memory(const BoxConfig& b, long long particles) {
     std::string size = "[";  // (built by appends: GCC 12 warns falsely on "[" + std::string)
-    size += num(b.size[0]);
+    size += shortest(b.size[0]);
     size += ", ";
-    size += num(b.size[1]);
+    size += shortest(b.size[1]);
     size += ", ";
-    size += num(b.size[2]);
+    size += shortest(b.size[2]);
     size += "]";
     const double need = kDemBytesPerParticle * static_cast<double>(particles);
     const double have = physical_memory_bytes();
@@ -717,7 +702,7 @@ void check_dem_fits_in_memory(const BoxConfig& b, long long particles) {
         throw InputError("box.size", size,
                          "a box whose N = " + std::to_string(particles) +
                              " particles fit this machine: they need about " + gib(need) +
-                             " (" + num(kDemBytesPerParticle) + " bytes each), the machine has " +
+                             " (" + shortest(kDemBytesPerParticle) + " bytes each), the machine has " +
                              gib(have) + ", and N may be at most " +
                              std::to_string(std::min<long long>(
                                  kDemMaxParticles,
@@ -746,7 +731,7 @@ void derive(Scene& s) {
     const double V = s.box.volume();
     d.particles = std::llround(s.box.phi_avg * V / d.mass);
     if (d.particles < 2 && s.scene.has_stage("dem")) {
-        throw InputError("box.phi_avg", num(s.box.phi_avg),
+        throw InputError("box.phi_avg", shortest(s.box.phi_avg),
                          "a value giving at least 2 particles in the box (N = " +
                              std::to_string(d.particles) + ")");
     }
@@ -789,96 +774,156 @@ std::vector<SweepPoint> expand_sweep_file(const std::string& path,
     return expand(read_file(path), overrides, path);
 }
 
-std::string write_scene_toml(const Scene& s) {
+namespace {
+
+// One TOML value as text. Strings (and string arrays) go through toml++'s formatter, which owns
+// the escaping. Floats are written in their shortest round-trip form (toml++ as packaged by
+// Debian prints 17 significant digits, 0.1 as 0.10000000000000001, which nobody wants to read
+// in a scene file), always with a '.', 'e', "inf" or "nan" so they read back as floats.
+std::string toml_text(const toml::node& n) {
+    if (const auto* f = n.as_floating_point()) {
+        std::string t = shortest(f->get());
+        if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
+        return t;
+    }
+    if (const auto* a = n.as_array()) {
+        std::string t = "[";
+        for (std::size_t i = 0; i < a->size(); ++i) t += (i ? ", " : "") + toml_text(*a->get(i));
+        return t + "]";
+    }
     std::ostringstream o;
-    auto q = [](const std::string& x) {
-        std::string r = "\"";
-        for (char c : x) {
-            const auto u = static_cast<unsigned char>(c);
-            if (c == '"' || c == '\\') {
-                r += '\\';
-                r += c;
-            } else if (u < 0x20 || u == 0x7F) {  // control characters: TOML needs escapes
-                char buf[8];
-                std::snprintf(buf, sizeof buf, "\\u%04x", u);
-                r += buf;
-            } else {
-                r += c;
-            }
-        }
-        return r + "\"";
+    o << toml::toml_formatter{n, toml::toml_formatter::default_flags &
+                                     ~toml::format_flags::allow_literal_strings};
+    return o.str();
+}
+
+// The sections of `root` in the scene's section order (kSections), keys sorted within each.
+void write_sections(std::ostream& o, const toml::table& root) {
+    for (const auto& name : kSections) {
+        const toml::table* t = root.get_as<toml::table>(name);
+        if (!t) continue;
+        o << "[" << name << "]\n";
+        for (auto&& [k, v] : *t) o << k.str() << " = " << toml_text(v) << "\n";
+        o << "\n";
+    }
+}
+
+}  // namespace
+
+std::string write_scene_toml(const Scene& s) {
+    // One toml::table holds every key; write_sections() prints it in section order with keys
+    // sorted, strings escaped by toml++. [derived] is written on its own, after its comment.
+    const auto strings = [](const std::vector<std::string>& v) {
+        toml::array a;
+        for (const auto& x : v) a.push_back(x);
+        return a;
     };
-    auto list = [&](const std::vector<std::string>& v) {
-        std::string r = "[";
-        for (std::size_t i = 0; i < v.size(); ++i) r += (i ? ", " : "") + q(v[i]);
-        return r + "]";
+    const auto integer = [](auto i) { return static_cast<std::int64_t>(i); };
+    const auto& p = s.particles;
+    const auto& g = s.gas;
+    const auto& bx = s.box;
+    const auto& d = s.dem;
+    const auto& c = s.coarse;
+    const auto& t = s.tfm;
+    const auto& st = s.stability;
+    const auto& ct = s.continuation;
+    const auto& cm = s.compare;
+    toml::table dem{{"dt_factor", d.dt_factor},
+                    {"t_spinup_max", d.t_spinup_max},
+                    {"t_average", d.t_average},
+                    {"snapshot_interval", d.snapshot_interval},
+                    {"seed", integer(d.seed)},
+                    {"initial_temperature", d.initial_temperature},
+                    {"coupling_dz", d.coupling_dz},
+                    {"coupling_filter", d.coupling_filter},
+                    {"coupling_width", d.coupling_width},
+                    {"threads", integer(d.threads)},
+                    {"initial_state", d.initial_state},
+                    {"realizations", integer(d.realizations)},
+                    {"backend", d.backend},
+                    {"checkpoint_interval", d.checkpoint_interval},
+                    {"particle_snapshot_interval", d.particle_snapshot_interval},
+                    {"target_error", d.target_error}};
+    if (d.t_spinup_auto) {
+        dem.insert("t_spinup", "auto");
+    } else {
+        dem.insert("t_spinup", d.t_spinup);
+    }
+    const toml::table scene{
+        {"scene", toml::table{{"name", s.scene.name},
+                              {"stages", strings(s.scene.stages)},
+                              {"version", std::string(version())}}},
+        {"particles", toml::table{{"restitution", p.restitution},
+                                  {"friction", p.friction},
+                                  {"poisson", p.poisson},
+                                  {"stiffness", p.stiffness},
+                                  {"bond_number", p.bond_number},
+                                  {"min_separation", p.min_separation},
+                                  {"clamp_normal", p.clamp_normal}}},
+        {"gas", toml::table{{"enabled", g.enabled},
+                            {"stokes", g.stokes},
+                            {"density_ratio", g.density_ratio},
+                            {"drag", g.drag}}},
+        {"box", toml::table{{"size", toml::array{bx.size[0], bx.size[1], bx.size[2]}},
+                            {"phi_avg", bx.phi_avg},
+                            {"gravity", bx.gravity},
+                            {"shear_rate", bx.shear_rate}}},
+        {"dem", dem},
+        {"coarse", toml::table{{"dz", c.dz},
+                               {"subgrid", integer(c.subgrid)},
+                               {"observables", strings(c.observables)},
+                               {"stress_weighting", c.stress_weighting}}},
+        {"tfm", toml::table{{"model", t.model},
+                            {"temperature", t.temperature},
+                            {"g0", t.g0},
+                            {"phi_max", t.phi_max},
+                            {"frictional", t.frictional},
+                            {"frictional_phi_min", t.frictional_phi_min},
+                            {"frictional_fr", t.frictional_fr},
+                            {"gas_production", t.gas_production},
+                            {"cells", integer(t.cells)},
+                            {"integrator", t.integrator},
+                            {"petsc_scheme", t.petsc_scheme},
+                            {"rtol", t.rtol},
+                            {"atol", t.atol},
+                            {"t_end", t.t_end},
+                            {"output_interval", t.output_interval},
+                            {"initial_profile", t.initial_profile},
+                            {"perturbation", t.perturbation},
+                            {"seed", integer(t.seed)}}},
+        {"stability", toml::table{{"k_min", st.k_min},
+                                  {"k_max", st.k_max},
+                                  {"points", integer(st.points)}}},
+        {"continuation", toml::table{{"lambda_min", ct.lambda_min},
+                                     {"lambda_max", ct.lambda_max},
+                                     {"max_points", integer(ct.max_points)},
+                                     {"step", ct.step}}},
+        {"compare", toml::table{{"g0_models", strings(cm.g0_models)},
+                                {"fits", cm.fits},
+                                {"closed_loop", cm.closed_loop},
+                                {"input", cm.input}}},
+        {"report", toml::table{{"formats", strings(s.report.formats)}, {"png", s.report.png}}},
     };
-    auto b = [](bool x) { return x ? "true" : "false"; };
+    const auto& dv = s.derived;
+    const toml::table derived{
+        {"derived", toml::table{{"mass", dv.mass},
+                                {"m_eff", dv.m_eff},
+                                {"inertia", dv.inertia},
+                                {"gamma_n", dv.gamma_n},
+                                {"k_t", dv.k_t},
+                                {"t_collision", dv.t_collision},
+                                {"dt", dv.dt},
+                                {"particles", integer(dv.particles)},
+                                {"phi_actual", dv.phi_actual},
+                                {"steps", integer(dv.steps)},
+                                {"superficial_velocity_uniform", dv.superficial_velocity_uniform},
+                                {"cohesion_cutoff", dv.cohesion_cutoff}}}};
+    std::ostringstream o;
     o << "# Effective scene written by bedwave " << version() << "\n";
     o << "# (every key with its value in force; [derived] is computed, not read)\n\n";
-    o << "[scene]\nname = " << q(s.scene.name) << "\nstages = " << list(s.scene.stages)
-      << "\nversion = " << q(version()) << "\n\n";
-    const auto& p = s.particles;
-    o << "[particles]\nrestitution = " << fmt(p.restitution) << "\nfriction = " << fmt(p.friction)
-      << "\npoisson = " << fmt(p.poisson) << "\nstiffness = " << fmt(p.stiffness)
-      << "\nbond_number = " << fmt(p.bond_number) << "\nmin_separation = "
-      << fmt(p.min_separation) << "\nclamp_normal = " << b(p.clamp_normal) << "\n\n";
-    const auto& g = s.gas;
-    o << "[gas]\nenabled = " << b(g.enabled) << "\nstokes = " << fmt(g.stokes)
-      << "\ndensity_ratio = " << fmt(g.density_ratio) << "\ndrag = " << q(g.drag) << "\n\n";
-    const auto& bx = s.box;
-    o << "[box]\nsize = [" << fmt(bx.size[0]) << ", " << fmt(bx.size[1]) << ", "
-      << fmt(bx.size[2]) << "]\nphi_avg = " << fmt(bx.phi_avg) << "\ngravity = "
-      << fmt(bx.gravity) << "\nshear_rate = " << fmt(bx.shear_rate) << "\n\n";
-    const auto& d = s.dem;
-    o << "[dem]\ndt_factor = " << fmt(d.dt_factor) << "\nt_spinup = "
-      << (d.t_spinup_auto ? std::string("\"auto\"") : fmt(d.t_spinup))
-      << "\nt_spinup_max = " << fmt(d.t_spinup_max) << "\nt_average = " << fmt(d.t_average)
-      << "\nsnapshot_interval = " << fmt(d.snapshot_interval) << "\nseed = " << d.seed
-      << "\ninitial_temperature = " << fmt(d.initial_temperature)
-      << "\ncoupling_dz = " << fmt(d.coupling_dz) << "\ncoupling_filter = "
-      << q(d.coupling_filter) << "\ncoupling_width = " << fmt(d.coupling_width)
-      << "\nthreads = " << d.threads << "\ninitial_state = " << q(d.initial_state)
-      << "\nrealizations = " << d.realizations << "\nbackend = " << q(d.backend)
-      << "\ncheckpoint_interval = " << fmt(d.checkpoint_interval)
-      << "\nparticle_snapshot_interval = " << fmt(d.particle_snapshot_interval)
-      << "\ntarget_error = " << fmt(d.target_error) << "\n\n";
-    const auto& c = s.coarse;
-    o << "[coarse]\ndz = " << fmt(c.dz) << "\nsubgrid = " << c.subgrid
-      << "\nobservables = " << list(c.observables) << "\nstress_weighting = "
-      << q(c.stress_weighting) << "\n\n";
-    const auto& t = s.tfm;
-    o << "[tfm]\nmodel = " << q(t.model) << "\ntemperature = " << fmt(t.temperature)
-      << "\ng0 = " << q(t.g0) << "\nphi_max = " << fmt(t.phi_max) << "\nfrictional = "
-      << b(t.frictional) << "\nfrictional_phi_min = " << fmt(t.frictional_phi_min)
-      << "\nfrictional_fr = " << fmt(t.frictional_fr) << "\ngas_production = " << b(t.gas_production)
-      << "\ncells = " << t.cells << "\nintegrator = " << q(t.integrator)
-      << "\npetsc_scheme = " << q(t.petsc_scheme) << "\nrtol = " << fmt(t.rtol)
-      << "\natol = " << fmt(t.atol) << "\nt_end = " << fmt(t.t_end)
-      << "\noutput_interval = " << fmt(t.output_interval) << "\ninitial_profile = "
-      << q(t.initial_profile) << "\nperturbation = " << fmt(t.perturbation)
-      << "\nseed = " << t.seed << "\n\n";
-    const auto& st = s.stability;
-    o << "[stability]\nk_min = " << fmt(st.k_min) << "\nk_max = " << fmt(st.k_max)
-      << "\npoints = " << st.points << "\n\n";
-    const auto& ct = s.continuation;
-    o << "[continuation]\nlambda_min = " << fmt(ct.lambda_min) << "\nlambda_max = "
-      << fmt(ct.lambda_max) << "\nmax_points = " << ct.max_points << "\nstep = " << fmt(ct.step)
-      << "\n\n";
-    const auto& cm = s.compare;
-    o << "[compare]\ng0_models = " << list(cm.g0_models) << "\nfits = " << b(cm.fits)
-      << "\nclosed_loop = " << b(cm.closed_loop) << "\ninput = " << q(cm.input) << "\n\n";
-    o << "[report]\nformats = " << list(s.report.formats) << "\npng = " << b(s.report.png)
-      << "\n\n";
-    const auto& dv = s.derived;
+    write_sections(o, scene);
     o << "# Computed by bedwave from the keys above; ignored (recomputed) when read back.\n";
-    o << "[derived]\nmass = " << fmt(dv.mass) << "\nm_eff = " << fmt(dv.m_eff)
-      << "\ninertia = " << fmt(dv.inertia) << "\ngamma_n = " << fmt(dv.gamma_n)
-      << "\nk_t = " << fmt(dv.k_t) << "\nt_collision = " << fmt(dv.t_collision)
-      << "\ndt = " << fmt(dv.dt) << "\nparticles = " << dv.particles
-      << "\nphi_actual = " << fmt(dv.phi_actual) << "\nsteps = " << dv.steps
-      << "\nsuperficial_velocity_uniform = " << fmt(dv.superficial_velocity_uniform)
-      << "\ncohesion_cutoff = " << fmt(dv.cohesion_cutoff) << "\n";
+    write_sections(o, derived);
     return o.str();
 }
 

@@ -4,7 +4,8 @@
 set -euo pipefail
 PKGS=(build-essential cmake pkg-config git
       libeigen3-dev libsundials-dev petsc-dev libhdf5-dev libgsl-dev
-      libgtest-dev libtomlplusplus-dev libcli11-dev gnuplot-nox openmpi-bin
+      libgtest-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
+      gnuplot-nox openmpi-bin
       liblammps-dev lammps)
 # liblammps-dev + lammps: the optional DEM backend (dem.backend = "lammps"). Both are needed:
 # Debian's liblammps-dev ships a CMake package whose LAMMPS::lmp target points at /usr/bin/lmp,
