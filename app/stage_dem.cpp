@@ -478,6 +478,12 @@ void stage_dem(StageContext& ctx) {
     }
     write_convergence(ctx, js, obs, wave, t_avg_total, wall_avg_total);
     js["realizations"] = R;
+    if (!ctx.opt.realizations_choice.empty()) {
+        js["realizations_choice"]["mode"] = "auto";
+        js["realizations_choice"]["realizations"] = R;
+        js["realizations_choice"]["cores"] = ctx.opt.realizations_cores;
+        js["realizations_choice"]["reason"] = ctx.opt.realizations_choice;
+    }
     js["t_spinup_used"] = tspin;
     js["spinup_converged"] = spin_ok;
     js["completed"] = true;

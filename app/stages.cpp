@@ -7,8 +7,11 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <thread>
 
+#include "app/headline.hpp"
 #include "app/mpi_env.hpp"
+#include "app/realizations_auto.hpp"
 #include "app/stage_impl.hpp"
 #include "app/sweep_realizations.hpp"
 #include "app/sweep_runner.hpp"
@@ -41,6 +44,10 @@ std::string output_root(const std::vector<SweepPoint>& points, const RunOptions&
 int run_reporting(const Scene& scene, const RunOptions& o) {
     try {
         run_scene(scene, o);
+        if (!o.quiet) {
+            const std::string h = headline(o.out_dir);
+            if (!h.empty()) std::printf("bedwave: %s -> %s\n%s", scene.scene.name.c_str(), o.out_dir.c_str(), h.c_str());
+        }
         return 0;
     } catch (const RunError& e) {
         std::fprintf(stderr, "bedwave: run failed (%s): %s\n", o.out_dir.c_str(), e.what());
@@ -202,7 +209,7 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
                    const RunOptions& opt_in) {
     RunOptions opt = opt_in;
     if (opt.worker.scene_path.empty()) opt.worker.scene_path = path;
-    const auto points = expand_sweep_file(path, overrides);  // validates every point first
+    auto points = expand_sweep_file(path, overrides);  // validates every point first
     const std::string base = output_root(points, opt);
     const MpiWorld w = mpi_world();
     if (w.active && opt.jobs > 1) {
@@ -235,6 +242,25 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
         return run_sweep(points, base, opt, how);
     }
 
+    if (points.front().scene.dem.realizations_auto && has_stage(points.front().scene, "dem")) {
+        // dem.realizations = "auto": decide once here, then run the scene as if the number had
+        // been given (the workers and the written scene see the same number).
+        const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+        const RealizationsChoice c =
+            choose_realizations(points.front().scene, cores, w.active ? w.size : 1);
+        std::vector<Override> ov = overrides;
+        std::vector<std::string> sets = {"dem.realizations=" + std::to_string(c.realizations)};
+        if (c.one_thread) sets.emplace_back("dem.threads=1");
+        for (const auto& s : sets) {
+            ov.push_back(parse_override(s));
+            opt.worker.sets.push_back(s);
+        }
+        if (!w.active) opt.jobs = std::max(opt.jobs, c.jobs);
+        opt.realizations_choice = c.reason;
+        opt.realizations_cores = static_cast<int>(cores);
+        if (!opt.quiet) std::fprintf(stderr, "bedwave: dem.realizations = auto: %s\n", c.reason.c_str());
+        points = expand_sweep_file(path, ov);
+    }
     const Scene& scene = points.front().scene;
     opt.out_dir = base;
     if (w.active && w.size > 1) return run_single_mpi(scene, opt, w);

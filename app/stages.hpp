@@ -35,6 +35,10 @@ struct RunOptions {
     int jobs = 1;                                      // --jobs K (local worker processes)
     Distribution realizations = Distribution::Serial;  // how stage "dem" runs realizations
     WorkerCommand worker;
+    // dem.realizations = "auto": what was chosen and why (app/realizations_auto.hpp); recorded
+    // in summary.json "dem.realizations_choice". Empty when the scene gave a number.
+    std::string realizations_choice;
+    int realizations_cores = 0;
 };
 
 // True when the scene's engine is itself parallel over MPI_COMM_WORLD (tfm.integrator =

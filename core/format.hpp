@@ -17,4 +17,10 @@ inline std::string shortest(double x) { return fmt::format("{}", x); }
 // that are read back.
 std::string rounded(double x, int sig);
 
+// A value with its standard error, the value rounded to the error's last digit: the error to
+// two significant digits when they start with 1 or 2, else one (0.40654 +- 0.00306 ->
+// "0.407 ± 0.003", 0.61056 +- 0.00146 -> "0.6106 ± 0.0015"). A missing error (NaN) prints the
+// value to 4 significant digits and "± n/a".
+std::string with_error(double value, double sem);
+
 }  // namespace bedwave

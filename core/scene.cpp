@@ -188,6 +188,20 @@ public:
         out = v;
         return false;
     }
+    // An integer in [lo, hi] or the string `word` (returns true for the word).
+    bool integer_or_word(const std::string& key, int& out, const std::string& word, int lo,
+                         int hi) {
+        const toml::node* n = tbl_ ? tbl_->get(key) : nullptr;
+        if (n && n->is_string()) {
+            take(key);
+            if (n->value<std::string>().value() == word) return true;
+            throw InputError(full(key), show(*n),
+                             "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                                 "] or \"" + word + "\"");
+        }
+        integer(key, out, lo, hi);
+        return false;
+    }
     bool has(const std::string& key) const { return tbl_ && tbl_->get(key); }
 
     // Every key of the section must have been read.
@@ -326,7 +340,7 @@ void read_sections(const toml::table& root, Scene& s) {
         r.number("coupling_width", d.coupling_width, 0.0, 1e4, true, false);
         r.integer("threads", d.threads, 0, 1024);
         r.string("initial_state", d.initial_state, {"random", "plug", "wave"});
-        r.integer("realizations", d.realizations, 1, 100000);
+        d.realizations_auto = r.integer_or_word("realizations", d.realizations, "auto", 1, 100000);
         r.string("backend", d.backend, {"native", "lammps"});
         // The default follows the backend: the LAMMPS backend writes no checkpoints, so a
         // backend switch alone must not be refused for a default the user never set.
@@ -839,11 +853,16 @@ std::string write_scene_toml(const Scene& s) {
                     {"coupling_width", d.coupling_width},
                     {"threads", integer(d.threads)},
                     {"initial_state", d.initial_state},
-                    {"realizations", integer(d.realizations)},
+
                     {"backend", d.backend},
                     {"checkpoint_interval", d.checkpoint_interval},
                     {"particle_snapshot_interval", d.particle_snapshot_interval},
                     {"target_error", d.target_error}};
+    if (d.realizations_auto) {
+        dem.insert("realizations", "auto");
+    } else {
+        dem.insert("realizations", integer(d.realizations));
+    }
     if (d.t_spinup_auto) {
         dem.insert("t_spinup", "auto");
     } else {

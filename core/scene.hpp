@@ -61,6 +61,9 @@ struct DemConfig {
     int threads = 0;                // 0 = auto (all cores, at least 1000 particles each)
     std::string initial_state = "random";  // "random" | "plug" | "wave"
     int realizations = 1;           // independent seeds averaged together
+    // "auto": as many realizations side by side as the machine has cores, where threads do
+    // not pay (app/realizations_auto.cpp decides, logs and records the choice).
+    bool realizations_auto = false;
     std::string backend = "native"; // "native" | "lammps"
     double checkpoint_interval = 100.0;  // time units between checkpoints (0 = only at exit);
                                          // default 0 with backend = "lammps" (no checkpoints)

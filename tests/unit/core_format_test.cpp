@@ -50,3 +50,12 @@ TEST(Format, SceneErrorsPrintTheValueAsWritten) {
         EXPECT_NE(msg.find("0.2]"), std::string::npos) << msg;  // the bound, not 0.20000000000000001
     }
 }
+
+TEST(Format, ValueWithItsError) {
+    EXPECT_EQ(bedwave::with_error(0.40654, 0.00306), "0.407 ± 0.003");
+    EXPECT_EQ(bedwave::with_error(0.61056, 0.00146), "0.6106 ± 0.0015");
+    EXPECT_EQ(bedwave::with_error(123.4, 12.0), "123 ± 12");
+    EXPECT_EQ(bedwave::with_error(0.5, 0.25), "0.50 ± 0.25");
+    EXPECT_EQ(bedwave::with_error(0.5, std::nan("")), "0.5 ± n/a");
+    EXPECT_EQ(bedwave::with_error(std::nan(""), 0.1), "n/a");
+}

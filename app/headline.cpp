@@ -1,0 +1,74 @@
+#include "app/headline.hpp"
+
+#include <cmath>
+
+#include "core/format.hpp"
+#include "core/json.hpp"
+
+namespace bedwave::app {
+
+namespace {
+
+double number(const json::Value* v) {
+    return v && v->is_number() ? v->get<double>() : std::nan("");
+}
+
+// "0.407 ± 0.003" from dem.estimates.<name>, or the plain value without an estimate.
+std::string estimate(const json::Value& dem, const std::string& name, const std::string& plain) {
+    const json::Value* e = json::find_path(dem, "estimates." + name);
+    if (e) return with_error(number(json::find(*e, "value")), number(json::find(*e, "sem")));
+    return rounded(number(json::find_path(dem, "wave." + plain)), 4);
+}
+
+}  // namespace
+
+std::string headline(const std::filesystem::path& out) {
+    const auto path = out / "summary.json";
+    if (!std::filesystem::exists(path)) return "";
+    const json::Value s = json::parse_file(path.string());
+    std::string h;
+    if (const json::Value* dem = json::find(s, "dem")) {
+        const json::Value* wave = json::find(*dem, "wave");
+        if (wave) {
+            const json::Value* present = json::find(*wave, "present");
+            const bool yes = present && present->is_boolean() && present->get<bool>();
+            h += "  wave present   " + std::string(yes ? "yes" : "no");
+            const double k = number(json::find(*wave, "waves_in_box"));
+            if (std::isfinite(k)) {
+                h += " (" + shortest(k) + (k == 1 ? " wave" : " waves") + " in the box, wavelength " +
+                     rounded(number(json::find(*wave, "wavelength")), 4) + ")";
+            }
+            h += "\n";
+            h += "  speed          " + estimate(*dem, "speed", "speed") + "\n";
+            h += "  amplitude      " + estimate(*dem, "amplitude", "amplitude") + "\n";
+            h += "  plateau phi    " + estimate(*dem, "phi_plateau", "phi_plateau") + "\n";
+        }
+        if (const json::Value* e = json::find(*dem, "errors")) {
+            const double blocks = number(json::find(*e, "blocks"));
+            h += "  (± standard errors: block jackknife over " + shortest(blocks) + " blocks of " +
+                 rounded(number(json::find(*e, "block_time")), 3) + " time units";
+            const json::Value* r = json::find(*dem, "realizations");
+            if (r && r->is_number_integer() && r->get<int>() > 1)
+                h += ", " + std::to_string(r->get<int>()) + " realizations";
+            h += ")\n";
+            const json::Value* lb = json::find(*e, "lower_bound");
+            if (lb && lb->is_boolean() && lb->get<bool>()) {
+                h += "  WARNING: the averaging window is short for its correlation time "
+                     "(tau_int = " + rounded(number(json::find(*e, "tau_int_time")), 3) +
+                     " time units): the errors are lower bounds\n";
+            }
+        }
+        if (const json::Value* st = json::find_path(*dem, "stationarity.stationary")) {
+            if (st->is_boolean() && !st->get<bool>()) {
+                h += "  WARNING: not stationary: the second half of the averaging window differs "
+                     "from the first by more than 3 standard errors (dem.stationarity); a longer "
+                     "dem.t_spinup is needed for a window-independent mean\n";
+            }
+        }
+    }
+    const auto report = out / "report.html";
+    if (std::filesystem::exists(report)) h += "  report         " + report.string() + "\n";
+    return h;
+}
+
+}  // namespace bedwave::app

@@ -1,0 +1,31 @@
+// dem.realizations = "auto": how many independent realizations to run side by side.
+//
+// On this project's 2-core machine two threads give 1.0x on the 1513-particle box, 1.15x at
+// 3000, 1.3-1.5x at 6000-24000 and 2.4x at 97000 particles (docs/performance.md), while two
+// realizations on two cores give about 2x the results per wall hour. So below
+// kThreadsPayParticles the cores go to realizations (one thread each, as worker processes),
+// which halves the squared standard error at no extra wall time; above it one realization uses
+// the threads. The choice is logged on stderr and recorded in summary.json.
+#pragma once
+
+#include <string>
+
+#include "core/scene.hpp"
+
+namespace bedwave::app {
+
+inline constexpr long long kThreadsPayParticles = 20000;
+inline constexpr int kMaxAutoRealizations = 8;
+
+struct RealizationsChoice {
+    int realizations = 1;
+    int jobs = 1;          // worker processes side by side
+    bool one_thread = false;  // each realization on one thread (dem.threads = 1)
+    std::string reason;
+};
+
+// `cores`: the machine's cores (std::thread::hardware_concurrency); `mpi`: under mpirun with
+// more than one rank (the ranks are then the workers: one realization per rank).
+RealizationsChoice choose_realizations(const Scene& scene, unsigned cores, int mpi_ranks);
+
+}  // namespace bedwave::app

@@ -1,0 +1,58 @@
+// dem.realizations = "auto" (issue 13 item 2): the scene key, and the choice between
+// realizations side by side and threads, by box size, cores, backend and MPI ranks.
+#include <gtest/gtest.h>
+
+#include "app/realizations_auto.hpp"
+#include "core/errors.hpp"
+#include "core/scene.hpp"
+
+namespace {
+
+bedwave::Scene scene_with(const std::string& size, const std::string& extra = "") {
+    return bedwave::parse_scene_string("[scene]\nname = \"a\"\nstages = [\"dem\"]\n[box]\nsize = " +
+                                           size + "\nphi_avg = 0.44\n[dem]\nrealizations = \"auto\"\n" +
+                                           extra,
+                                       {}, "a.toml");
+}
+
+}  // namespace
+
+TEST(RealizationsAuto, SceneKeyTakesAutoOrAnInteger) {
+    const auto s = scene_with("[10.0, 10.0, 6.0]");
+    EXPECT_TRUE(s.dem.realizations_auto);
+    const auto n = bedwave::parse_scene_string(
+        "[scene]\nname = \"a\"\n[dem]\nrealizations = 3\n", {}, "a.toml");
+    EXPECT_FALSE(n.dem.realizations_auto);
+    EXPECT_EQ(n.dem.realizations, 3);
+    try {
+        (void)bedwave::parse_scene_string("[scene]\nname = \"a\"\n[dem]\nrealizations = \"many\"\n",
+                                          {}, "a.toml");
+        FAIL() << "\"many\" accepted";
+    } catch (const bedwave::InputError& e) {
+        EXPECT_EQ(e.key(), "dem.realizations");
+        EXPECT_NE(std::string(e.what()).find("\"auto\""), std::string::npos) << e.what();
+    }
+    // The written scene keeps "auto" and reads back the same.
+    const auto again = bedwave::parse_scene_string(bedwave::write_scene_toml(s), {}, "w.toml");
+    EXPECT_TRUE(again.dem.realizations_auto);
+}
+
+TEST(RealizationsAuto, SmallBoxesUseTheCoresForRealizations) {
+    using bedwave::app::choose_realizations;
+    const auto small = scene_with("[10.0, 10.0, 6.0]");  // 504 particles
+    auto c = choose_realizations(small, 2, 1);
+    EXPECT_EQ(c.realizations, 2);
+    EXPECT_EQ(c.jobs, 2);
+    EXPECT_TRUE(c.one_thread);
+    EXPECT_NE(c.reason.find("504 particles"), std::string::npos) << c.reason;
+    EXPECT_EQ(choose_realizations(small, 1, 1).realizations, 1);    // one core
+    EXPECT_EQ(choose_realizations(small, 64, 1).realizations, 8);   // capped
+    EXPECT_EQ(choose_realizations(small, 2, 4).realizations, 4);    // one per MPI rank
+    EXPECT_EQ(choose_realizations(small, 2, 4).jobs, 1);
+    const auto big = scene_with("[40.0, 40.0, 40.0]");  // 53 782 particles: threads pay
+    c = choose_realizations(big, 2, 1);
+    EXPECT_EQ(c.realizations, 1);
+    EXPECT_FALSE(c.one_thread);
+    const auto lmp = scene_with("[10.0, 10.0, 6.0]", "backend = \"lammps\"\n");
+    EXPECT_EQ(choose_realizations(lmp, 2, 1).realizations, 1);
+}
