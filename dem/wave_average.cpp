@@ -592,6 +592,31 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
         *e *= c;
     for (auto& named : out.profiles.fields())
         for (double& v : named.second->sem) v *= c;
+    // The speed's error from the phase increments. c = -(lambda/2 pi) <d theta>/dt: the mean
+    // increment is a plain mean of a (weakly) correlated series, so the windowed tau_int of that
+    // series gives its error directly (core/statistics.hpp). The jackknife of the regression
+    // slope above is not used for it: leaving a block out of a wandering phase leaves a jump
+    // that the per-realization intercept cannot absorb, and over 8 independent runs that error
+    // was 1.6x too small (tests/verification/dem_error_honesty.cpp). The value stays the
+    // least-squares slope; for a phase that drifts like a random walk both estimate the same
+    // mean velocity.
+    {
+        double var = 0.0, n_all = 0.0;
+        std::vector<std::pair<double, double>> per;  // (increments, sem of mean increment / dt)
+        for (const auto& ph : out.phases) {
+            if (ph.size() < 3) continue;
+            std::vector<double> inc;
+            for (std::size_t q = 1; q < ph.size(); ++q)
+                inc.push_back((ph[q].theta_unwrapped - ph[q - 1].theta_unwrapped) /
+                              (ph[q].t - ph[q - 1].t));
+            const stats::SeriesError e = stats::series_error(inc);
+            per.emplace_back(static_cast<double>(inc.size()), e.sem);
+            n_all += static_cast<double>(inc.size());
+            info.converged = info.converged && e.converged;
+        }
+        for (const auto& [n, sem] : per) var += (n / n_all) * (n / n_all) * sem * sem;
+        if (!per.empty()) info.jackknife.speed = fold.lambda / two_pi * std::sqrt(var);
+    }
     // Between realizations: each realization's own summary, sd/sqrt(R).
     if (used.size() >= 2) {
         std::vector<WaveSummary> per;
