@@ -74,6 +74,8 @@ void write_wave(H5Out& h5, const dem::WaveResult& w) {
                          "leave-one-block-out means: sem^2 = (B-1)/B Sum_j (f_j - mean f)^2");
         h5.set_attribute("/dem/jackknife", "blocks", static_cast<long long>(B));
         h5.set_attribute("/dem/jackknife", "block_time", w.errors.block_time);
+        // compare/ scales the jackknife errors of its own numbers by the same factor.
+        h5.set_attribute("/dem/jackknife", "variance_correction", w.errors.variance_correction);
     }
     h5.write("/dem/profiles/branch", p.branch, "-1 compaction, +1 dilation, 0 neither");
     if (!p.g_shells.empty() && !p.g_shells.front().empty()) {

@@ -1,6 +1,8 @@
 #include "compare/profiles.hpp"
 
 #include <cmath>
+#include <cstddef>
+#include <utility>
 
 #include "core/errors.hpp"
 #include "core/h5.hpp"
@@ -101,35 +103,27 @@ void DemProfiles::validate() const {
     }
 }
 
-DemProfiles read_dem_profiles(const std::string& results_h5) {
-    const H5In in(results_h5);
-    const std::string base = "/dem/profiles/";
-    if (!in.is_dataset(base + "z")) {
-        throw InputError("compare input", results_h5,
-                         "a results.h5 with /dem/profiles (run the dem stage first)");
-    }
-    DemProfiles p;
-    p.z = in.read(base + "z");
-    auto get = [&](ProfileField& f, const std::string& name) {
-        if (in.is_dataset(base + name)) f.mean = in.read(base + name);
-        if (in.is_dataset(base + name + "_std")) f.std = in.read(base + name + "_std");
-    };
-    get(p.phi, "phi");
-    get(p.u_z, "u_z");
-    get(p.T, "T");
-    get(p.T_xx, "T_xx");
-    get(p.T_yy, "T_yy");
-    get(p.T_zz, "T_zz");
-    get(p.sigma_xx, "sigma_xx");
-    get(p.sigma_yy, "sigma_yy");
-    get(p.sigma_zz, "sigma_zz");
-    get(p.pressure, "pressure");
-    get(p.g_contact, "g_contact");
-    get(p.dudz, "dudz");
-    get(p.dudz_over_sqrtT, "dudz_over_sqrtT");
-    if (in.is_dataset(base + "branch")) {
-        for (auto b : in.read_ints(base + "branch")) p.branch.push_back(static_cast<int>(b));
-    }
+namespace {
+
+// The fields of /dem/profiles (and of the replica rows in /dem/jackknife) as compare/ reads them.
+const std::pair<const char*, ProfileField DemProfiles::*> kFields[] = {
+    {"phi", &DemProfiles::phi},
+    {"u_z", &DemProfiles::u_z},
+    {"T", &DemProfiles::T},
+    {"T_xx", &DemProfiles::T_xx},
+    {"T_yy", &DemProfiles::T_yy},
+    {"T_zz", &DemProfiles::T_zz},
+    {"sigma_xx", &DemProfiles::sigma_xx},
+    {"sigma_yy", &DemProfiles::sigma_yy},
+    {"sigma_zz", &DemProfiles::sigma_zz},
+    {"pressure", &DemProfiles::pressure},
+    {"g_contact", &DemProfiles::g_contact},
+    {"dudz", &DemProfiles::dudz},
+    {"dudz_over_sqrtT", &DemProfiles::dudz_over_sqrtT}};
+
+// Rebuilds what an older file does not store (pressure from the sigmas, du_z/dz from u_z, the
+// rate), then validates, naming the file (and replica) on failure.
+void complete(DemProfiles& p, const std::string& what) {
     const std::size_t n = p.size();
     if (p.pressure.mean.empty() && p.sigma_xx.mean.size() == n && p.sigma_yy.mean.size() == n &&
         p.sigma_zz.mean.size() == n) {
@@ -143,9 +137,83 @@ DemProfiles read_dem_profiles(const std::string& results_h5) {
     try {
         p.validate();
     } catch (const InputError& e) {
-        throw InputError(results_h5 + ": " + e.what());
+        throw InputError(what + ": " + e.what());
     }
+}
+
+}  // namespace
+
+DemProfiles read_dem_profiles(const std::string& results_h5) {
+    const H5In in(results_h5);
+    const std::string base = "/dem/profiles/";
+    if (!in.is_dataset(base + "z")) {
+        throw InputError("compare input", results_h5,
+                         "a results.h5 with /dem/profiles (run the dem stage first)");
+    }
+    DemProfiles p;
+    p.z = in.read(base + "z");
+    for (const auto& [name, member] : kFields) {
+        ProfileField& f = p.*member;
+        if (in.is_dataset(base + name)) f.mean = in.read(base + name);
+        if (in.is_dataset(base + name + "_std")) f.std = in.read(base + name + "_std");
+    }
+    if (in.is_dataset(base + "branch")) {
+        for (auto b : in.read_ints(base + "branch")) p.branch.push_back(static_cast<int>(b));
+    }
+    complete(p, results_h5);
     return p;
+}
+
+std::vector<DemProfiles> read_dem_jackknife(const std::string& results_h5) {
+    const DemProfiles full = read_dem_profiles(results_h5);
+    const H5In in(results_h5);
+    const std::string base = "/dem/jackknife/";
+    if (!in.is_group("/dem/jackknife")) return {};
+    const std::size_t n = full.size();
+    std::size_t B = 0;
+    for (const auto& [name, member] : kFields) {
+        if (!in.is_dataset(base + name)) continue;
+        const auto shape = in.shape(base + name);
+        if (shape.size() != 2 || shape[1] != n || (B != 0 && shape[0] != B)) {
+            throw InputError(results_h5 + ": " + base + name + " is not (replicas x " +
+                             std::to_string(n) + " points) like the other replicas");
+        }
+        B = shape[0];
+    }
+    if (B == 0) return {};
+    // Each replica repeats the full analysis with its own means and branch labels; the
+    // spreads (*_std, the weights of the fits) stay those of the full profile, so that a
+    // replica differs from the full analysis only by the block it leaves out.
+    std::vector<DemProfiles> reps(B, DemProfiles{});
+    for (auto& r : reps) r.z = full.z;
+    for (const auto& [name, member] : kFields) {
+        if (!in.is_dataset(base + name)) continue;
+        const H5Matrix m = in.read_2d(base + name);
+        for (std::size_t j = 0; j < B; ++j) {
+            ProfileField& f = reps[j].*member;
+            f.mean.assign(m.data.begin() + static_cast<std::ptrdiff_t>(j * n),
+                          m.data.begin() + static_cast<std::ptrdiff_t>((j + 1) * n));
+            f.std = (full.*member).std;
+        }
+    }
+    if (in.is_dataset(base + "branch")) {
+        const H5Matrix m = in.read_2d(base + "branch");
+        if (m.rows == B && m.cols == n)
+            for (std::size_t j = 0; j < B; ++j)
+                for (std::size_t i = 0; i < n; ++i)
+                    reps[j].branch.push_back(static_cast<int>(std::lround(m(j, i))));
+    }
+    for (std::size_t j = 0; j < B; ++j)
+        complete(reps[j], results_h5 + " (jackknife replica " + std::to_string(j) + ")");
+    return reps;
+}
+
+double read_jackknife_variance_correction(const std::string& results_h5) {
+    const H5In in(results_h5);
+    if (in.is_group("/dem/jackknife") &&
+        in.has_attribute("/dem/jackknife", "variance_correction"))
+        return in.read_attribute_double("/dem/jackknife", "variance_correction");
+    return std::nan("");
 }
 
 std::string read_scene_text(const std::string& results_h5) {
