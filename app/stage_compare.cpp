@@ -4,6 +4,7 @@
 // With compare.closed_loop = true it then runs the closed loop (compare/closed_loop.hpp): the
 // two-fluid model with the measured and fitted closures against the DEM wave,
 // /compare/closed_loop/... and summary "compare.closed_loop".
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -11,6 +12,7 @@
 #include "closures/scalar.hpp"
 #include "compare/analysis.hpp"
 #include "compare/closed_loop.hpp"
+#include "compare/jackknife.hpp"
 #include "continuum/model.hpp"
 #include "core/errors.hpp"
 
@@ -19,18 +21,39 @@ namespace bedwave::app {
 namespace {
 void stage_closed_loop(StageContext& ctx, const compare::DemProfiles& prof,
                        const compare::CompareResult& res, const std::string& input);
+
+// dem.errors.variance_correction of the DEM run behind `input` when its results.h5 does not
+// carry it (files written before the attribute): this run's summary, or the summary.json next
+// to compare.input. NaN when neither has it (the jackknife errors are then not corrected).
+double dem_variance_correction(const StageContext& ctx, const std::string& input) {
+    const std::string own = (ctx.out / "results.h5").string();
+    json::Value other;
+    const json::Value* s = &ctx.summary;
+    if (input != own) {
+        const auto sj = std::filesystem::path(input).parent_path() / "summary.json";
+        if (!std::filesystem::exists(sj)) return std::nan("");
+        other = json::parse_file(sj.string());
+        s = &other;
+    }
+    const json::Value* v = json::find_path(*s, "dem.errors.variance_correction");
+    return v && v->is_number() ? v->get<double>() : std::nan("");
 }
+}  // namespace
 
 void stage_compare(StageContext& ctx) {
     const std::string own = (ctx.out / "results.h5").string();
     const std::string input = ctx.scene.compare.input.empty() ? own : ctx.scene.compare.input;
     compare::DemProfiles prof;
+    std::vector<compare::DemProfiles> replicas;
+    double variance_correction = std::nan("");
     compare::CompareOptions opt;
     {
         // HDF5 refuses a second handle on a file open for writing: close ours while reading.
         const bool same = input == own;
         if (same) ctx.results.close();
         prof = compare::read_dem_profiles(input);
+        replicas = compare::read_dem_jackknife(input);
+        variance_correction = compare::read_jackknife_variance_correction(input);
         opt = compare::options_from_scene(ctx.scene);
         if (!ctx.scene.compare.input.empty()) {
             // The DEM's own restitution: the comparison is of that DEM run.
@@ -45,8 +68,24 @@ void stage_compare(StageContext& ctx) {
         throw InputError("compare.g0_models", "", std::string("known g0 models: ") + e.what());
     }
     compare::write_compare(ctx.results, res);
+    json::Value summary = compare::compare_summary(res);
+    // Standard errors of every number above: the same analysis on each leave-one-block-out
+    // replica of the DEM profiles (compare/jackknife.hpp). Files without replicas (older
+    // runs, a single block) get no "sem".
+    if (!replicas.empty()) {
+        if (!std::isfinite(variance_correction))
+            variance_correction = dem_variance_correction(ctx, input);
+        if (!ctx.opt.quiet)
+            std::fprintf(stderr, "compare: standard errors from %zu jackknife replicas\n",
+                         replicas.size());
+        const compare::CompareErrors err =
+            compare::compare_errors(summary, replicas, opt, variance_correction);
+        compare::write_compare_sem(ctx.results, res, err);
+        summary["sem"] = err.sem;
+        summary["errors"] = compare::compare_errors_json(err);
+    }
     ctx.results.flush();
-    ctx.summary["compare"] = compare::compare_summary(res);
+    ctx.summary["compare"] = std::move(summary);
     ctx.summary["compare"]["input"] = input;
     if (ctx.scene.compare.closed_loop) stage_closed_loop(ctx, prof, res, input);
 }

@@ -95,6 +95,53 @@ CompareResult analyse(const DemProfiles& profiles, const CompareOptions& o) {
     return r;
 }
 
+std::vector<BranchArray> branch_arrays(const BranchComparison& b) {
+    const Branch& d = b.data;
+    std::vector<BranchArray> a = {{"phi", &d.phi, &d.phi_std},
+                                  {"T", &d.T, &d.T_std},
+                                  {"pressure", &d.pressure, &d.pressure_std},
+                                  {"reduced_pressure", &d.reduced_pressure, &d.reduced_pressure_std},
+                                  {"sigma_zz_minus_p", &d.sigma_zz_minus_p, &d.sigma_zz_minus_p_std},
+                                  {"normal_difference", &d.normal_difference,
+                                   &d.normal_difference_std},
+                                  {"g_contact", &d.g_contact, &d.g_contact_std},
+                                  {"dudz", &d.dudz, &d.dudz_std},
+                                  {"dudz_over_sqrtT", &d.rate, &d.rate_std},
+                                  {"mu_s", &b.shear.mu_s, &b.shear.mu_s_std},
+                                  {"mu_s_over_sqrtT", &b.shear.mu_s_over_sqrtT,
+                                   &b.shear.mu_s_over_sqrtT_std}};
+    if (b.bulk) {
+        const BulkEstimate& e = *b.bulk;
+        a.push_back({"pressure_dil", &e.pressure_dil, nullptr});
+        a.push_back({"T_dil", &e.T_dil, nullptr});
+        a.push_back({"mu_b", &e.mu_b, &e.mu_b_std});
+        a.push_back({"mu_b_over_sqrtT", &e.mu_b_over_sqrtT, &e.mu_b_over_sqrtT_std});
+        a.push_back({"mu_b2", &e.mu_b2, &e.mu_b2_std});
+        a.push_back({"mu_b2_over_sqrtT", &e.mu_b2_over_sqrtT, &e.mu_b2_over_sqrtT_std});
+    }
+    if (b.ratios) {
+        a.push_back({"T_ratio", &b.ratios->T_ratio, nullptr});
+        a.push_back({"pressure_ratio", &b.ratios->pressure_ratio, nullptr});
+    }
+    for (const auto& m : b.models) {
+        const std::string k = "ktgm/" + m.ktgm.g0_model + "/";
+        a.push_back({k + "g0", &m.ktgm.g0, nullptr});
+        a.push_back({k + "p_s", &m.ktgm.pressure, nullptr});
+        a.push_back({k + "mu_s", &m.ktgm.shear_viscosity, nullptr});
+        a.push_back({k + "mu_b", &m.ktgm.bulk_viscosity, nullptr});
+        a.push_back({k + "eos_factor", &m.ktgm.eos_factor, nullptr});
+        a.push_back({k + "eos_factor_measured", &m.ktgm.eos_factor_measured,
+                     &m.ktgm.eos_factor_measured_std});
+        a.push_back({k + "rel_error_pressure", &m.rel_pressure, nullptr});
+        a.push_back({k + "rel_error_mu_s", &m.rel_mu_s, nullptr});
+        if (b.bulk) {
+            a.push_back({k + "rel_error_mu_b", &m.rel_mu_b, nullptr});
+            a.push_back({k + "rel_error_mu_b2", &m.rel_mu_b2, nullptr});
+        }
+    }
+    return a;
+}
+
 // ---------------------------------------------------------------- HDF5 output
 
 namespace {
@@ -120,66 +167,14 @@ void write_branch(H5Out& out, const std::string& g, const BranchComparison& b) {
     const Branch& d = b.data;
     std::vector<std::int64_t> idx(d.index.begin(), d.index.end());
     out.write(g + "/index", idx);
-    const std::pair<const char*, const std::vector<double>*> fields[] = {
-        {"phi", &d.phi},
-        {"phi_std", &d.phi_std},
-        {"T", &d.T},
-        {"T_std", &d.T_std},
-        {"pressure", &d.pressure},
-        {"pressure_std", &d.pressure_std},
-        {"reduced_pressure", &d.reduced_pressure},
-        {"reduced_pressure_std", &d.reduced_pressure_std},
-        {"sigma_zz_minus_p", &d.sigma_zz_minus_p},
-        {"sigma_zz_minus_p_std", &d.sigma_zz_minus_p_std},
-        {"normal_difference", &d.normal_difference},
-        {"normal_difference_std", &d.normal_difference_std},
-        {"g_contact", &d.g_contact},
-        {"g_contact_std", &d.g_contact_std},
-        {"dudz", &d.dudz},
-        {"dudz_std", &d.dudz_std},
-        {"dudz_over_sqrtT", &d.rate},
-        {"dudz_over_sqrtT_std", &d.rate_std},
-        {"mu_s", &b.shear.mu_s},
-        {"mu_s_std", &b.shear.mu_s_std},
-        {"mu_s_over_sqrtT", &b.shear.mu_s_over_sqrtT},
-        {"mu_s_over_sqrtT_std", &b.shear.mu_s_over_sqrtT_std}};
-    for (const auto& [name, v] : fields) out.write(g + "/" + name, *v);
-    if (b.bulk) {
-        const BulkEstimate& e = *b.bulk;
-        const std::pair<const char*, const std::vector<double>*> bulk[] = {
-            {"pressure_dil", &e.pressure_dil},
-            {"T_dil", &e.T_dil},
-            {"mu_b", &e.mu_b},
-            {"mu_b_std", &e.mu_b_std},
-            {"mu_b_over_sqrtT", &e.mu_b_over_sqrtT},
-            {"mu_b_over_sqrtT_std", &e.mu_b_over_sqrtT_std},
-            {"mu_b2", &e.mu_b2},
-            {"mu_b2_std", &e.mu_b2_std},
-            {"mu_b2_over_sqrtT", &e.mu_b2_over_sqrtT},
-            {"mu_b2_over_sqrtT_std", &e.mu_b2_over_sqrtT_std}};
-        for (const auto& [name, v] : bulk) out.write(g + "/" + name, *v);
-        out.write(g + "/in_dilation_range", e.in_range);
+    for (const auto& a : branch_arrays(b)) {
+        out.write(g + "/" + a.name, *a.value);
+        if (a.std) out.write(g + "/" + a.name + "_std", *a.std);
     }
-    if (b.ratios) {
-        out.write(g + "/T_ratio", b.ratios->T_ratio);
-        out.write(g + "/pressure_ratio", b.ratios->pressure_ratio);
-    }
+    if (b.bulk) out.write(g + "/in_dilation_range", b.bulk->in_range);
     for (const auto& m : b.models) {
         const std::string k = g + "/ktgm/" + m.ktgm.g0_model;
-        out.write(k + "/g0", m.ktgm.g0);
-        out.write(k + "/p_s", m.ktgm.pressure);
-        out.write(k + "/mu_s", m.ktgm.shear_viscosity);
-        out.write(k + "/mu_b", m.ktgm.bulk_viscosity);
-        out.write(k + "/eos_factor", m.ktgm.eos_factor);
-        out.write(k + "/eos_factor_measured", m.ktgm.eos_factor_measured);
-        out.write(k + "/eos_factor_measured_std", m.ktgm.eos_factor_measured_std);
         out.write(k + "/valid", m.ktgm.valid);
-        out.write(k + "/rel_error_pressure", m.rel_pressure);
-        out.write(k + "/rel_error_mu_s", m.rel_mu_s);
-        if (b.bulk) {
-            out.write(k + "/rel_error_mu_b", m.rel_mu_b);
-            out.write(k + "/rel_error_mu_b2", m.rel_mu_b2);
-        }
         out.set_attribute(k, "phi_max", m.ktgm.phi_max);
         if (m.fit_pressure) write_fit(out, k + "/fits/pressure", *m.fit_pressure);
         if (m.fit_mu_s) write_fit(out, k + "/fits/mu_s", *m.fit_mu_s);

@@ -76,6 +76,16 @@ struct CompareResult {
     std::vector<PhiMaxFit> phi_max_dilation, phi_max_all;
 };
 
+// The per-point arrays of a branch as written under /compare/<branch>/<name> (with <name>_std
+// when `std` is set; ktgm/<g0 model>/... for each model). One table for the writer of the
+// values and the writer of their standard errors (compare/jackknife.hpp).
+struct BranchArray {
+    std::string name;
+    const std::vector<double>* value = nullptr;
+    const std::vector<double>* std = nullptr;  // snapshot-spread propagation, or none
+};
+std::vector<BranchArray> branch_arrays(const BranchComparison& b);
+
 // Throws InputError for inconsistent profiles, closures::DomainError for an unknown g0 name.
 CompareResult analyse(const DemProfiles& profiles, const CompareOptions& options);
 
