@@ -37,13 +37,41 @@ void by_branch(const std::vector<double>& x, const std::vector<double>& y,
     f.series.push_back(std::move(d));
 }
 
+// Error bars of the DEM quantity stored at `path`: its standard error (<path>_sem, the block
+// jackknife of the dem and compare stages) where the file has one; in older files the
+// snapshot standard deviation (<path>_std), and the caption then says so.
+struct ErrorBars {
+    const H5Reader& h5;
+    bool used_sem = false, used_std = false;
+    std::vector<double> operator()(const std::string& path) {
+        if (h5.has(path + "_sem")) {
+            used_sem = true;
+            return h5.get(path + "_sem");
+        }
+        std::vector<double> sd = h5.get(path + "_std");
+        used_std = used_std || !sd.empty();
+        return sd;
+    }
+    std::string caption() const {
+        if (used_std)
+            return used_sem ? "error bars: standard errors (block jackknife) where the file has "
+                              "them, else snapshot standard deviation (no standard error in "
+                              "this file)"
+                            : "error bars: snapshot standard deviation (no standard error in "
+                              "this file)";
+        return used_sem ? "error bars: standard errors (block jackknife)" : "";
+    }
+};
+
 std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary) {
     std::vector<Figure> figs;
     const std::string P = "/dem/profiles/";
     const auto z = h5.get(P + "z");
     auto profile = [&](const std::string& field, const std::string& label) {
         Figure f{"profile_" + field, label + " vs z (co-travelling frame)", "z / d_p", label, {}};
-        f.series.push_back({label, z, h5.get(P + field), h5.get(P + field + "_std"), false});
+        ErrorBars eb{h5};
+        f.series.push_back({label, z, h5.get(P + field), eb(P + field), false});
+        f.caption = eb.caption();
         figs.push_back(std::move(f));
     };
     profile("phi", "phi");
@@ -53,15 +81,19 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
     {
         Figure f{"normal_stresses", "normal stresses sigma_zz and sigma_xx vs z", "z / d_p",
                  "stress", {}};
-        f.series.push_back({"sigma_zz", z, h5.get(P + "sigma_zz"), h5.get(P + "sigma_zz_std")});
-        f.series.push_back({"sigma_xx", z, h5.get(P + "sigma_xx"), h5.get(P + "sigma_xx_std")});
+        ErrorBars eb{h5};
+        f.series.push_back({"sigma_zz", z, h5.get(P + "sigma_zz"), eb(P + "sigma_zz")});
+        f.series.push_back({"sigma_xx", z, h5.get(P + "sigma_xx"), eb(P + "sigma_xx")});
+        f.caption = eb.caption();
         figs.push_back(std::move(f));
     }
     {
         Figure f{"temperature_tensor", "granular temperature tensor components vs z", "z / d_p",
                  "T_ii", {}};
+        ErrorBars eb{h5};
         for (const char* c : {"T_xx", "T_yy", "T_zz"})
-            f.series.push_back({c, z, h5.get(P + c), h5.get(P + c + "_std")});
+            f.series.push_back({c, z, h5.get(P + c), eb(P + c)});
+        f.caption = eb.caption();
         figs.push_back(std::move(f));
     }
     const auto phi = h5.get(P + "phi"), T = h5.get(P + "T"), p = h5.get(P + "pressure");
@@ -87,8 +119,10 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
     }
     {
         Figure f{"dudz_over_sqrtT", "(du_z/dz)/sqrt(T) vs z", "z / d_p", "(du_z/dz)/sqrt(T)", {}};
+        ErrorBars eb{h5};
         f.series.push_back({"(du_z/dz)/sqrt(T)", z, h5.get(P + "dudz_over_sqrtT"),
-                            h5.get(P + "dudz_over_sqrtT_std")});
+                            eb(P + "dudz_over_sqrtT")});
+        f.caption = eb.caption();
         figs.push_back(std::move(f));
     }
     // From /compare: per branch, the measured values against each g0 model.
@@ -103,6 +137,7 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
     {
         Figure f{"rdf_factor_vs_phi", "1 + 2(1+e) phi g_contact vs phi, DEM and g0 models",
                  "phi", "1 + 2(1+e) phi g0", {}};
+        ErrorBars eb{h5};
         for (const char* b : {"compaction", "dilation"}) {
             const std::string g = std::string("/compare/") + b;
             const auto bphi = h5.get(g + "/phi");
@@ -112,24 +147,26 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
                 if (first) {
                     f.series.push_back({std::string("DEM ") + b, bphi,
                                         h5.get(k + "/eos_factor_measured"),
-                                        h5.get(k + "/eos_factor_measured_std")});
+                                        eb(k + "/eos_factor_measured")});
                     first = false;
                 }
                 if (std::string(b) == "compaction")
                     f.series.push_back({m, bphi, h5.get(k + "/eos_factor"), {}, true});
             }
         }
+        f.caption = eb.caption();
         figs.push_back(std::move(f));
     }
     {
         Figure f{"mu_s_over_sqrtT", "mu_s/sqrt(T) vs phi: DEM estimate (|du_z/dz|/sqrt(T) >= 0.1) and KTGM (g0 models)",
                  "phi", "mu_s/sqrt(T)", {}};
+        ErrorBars eb{h5};
         for (const char* b : {"compaction", "dilation"}) {
             const std::string g = std::string("/compare/") + b;
             const auto rate = h5.get(g + "/dudz_over_sqrtT");
             f.series.push_back({std::string("DEM ") + b, h5.get(g + "/phi"),
                                 mask_ill_conditioned(h5.get(g + "/mu_s_over_sqrtT"), rate),
-                                h5.get(g + "/mu_s_over_sqrtT_std")});
+                                eb(g + "/mu_s_over_sqrtT")});
         }
         // KTGM mu_s is proportional to sqrt(T) at fixed phi: divided by the DEM's sqrt(T) it is
         // a function of phi alone, comparable across branches. Drawn from the dilation points.
@@ -142,23 +179,26 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
             f.series.push_back({"KTGM " + m, bphi, mu, {}, true});
         }
         f.range_from_values = true;
+        f.caption = eb.caption();
         figs.push_back(std::move(f));
     }
     {
         Figure f{"mu_b_over_sqrtT", "mu_b/sqrt(T) vs phi, estimates [compute] and [compute2] of the paper (|du_z/dz|/sqrt(T) >= 0.1)", "phi",
                  "mu_b/sqrt(T)", {}};
+        ErrorBars eb{h5};
         for (const char* b : {"compaction", "dilation"}) {
             const std::string g = std::string("/compare/") + b;
             const auto bphi = h5.get(g + "/phi");
             const auto rate = h5.get(g + "/dudz_over_sqrtT");
             f.series.push_back({std::string("[compute] ") + b, bphi,
                                 mask_ill_conditioned(h5.get(g + "/mu_b_over_sqrtT"), rate),
-                                h5.get(g + "/mu_b_over_sqrtT_std")});
+                                eb(g + "/mu_b_over_sqrtT")});
             f.series.push_back({std::string("[compute2] ") + b, bphi,
                                 mask_ill_conditioned(h5.get(g + "/mu_b2_over_sqrtT"), rate),
-                                h5.get(g + "/mu_b2_over_sqrtT_std")});
+                                eb(g + "/mu_b2_over_sqrtT")});
         }
         f.range_from_values = true;
+        f.caption = eb.caption();
         figs.push_back(std::move(f));
     }
     std::vector<Figure> kept;
@@ -169,7 +209,23 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
 
 // ------------------------------------------------------------------ tables
 
-Table stats_table(const json::Value& branches) {
+// The member `key` of v with its sem from the parallel tree `sem` (compare.sem), as text.
+std::string cell(const json::Value& v, const json::Value* sem, const char* key) {
+    const double x = number_at(v, key);
+    return sem ? with_error(x, number_at(*sem, key)) : rounded(x, 4);
+}
+
+// sem.<keys...>, or nullptr.
+const json::Value* sub(const json::Value* v, std::initializer_list<std::string_view> keys) {
+    for (const auto k : keys) {
+        if (!v) return nullptr;
+        v = json::find(*v, k);
+    }
+    return v;
+}
+
+// Discrepancy metrics; with `sem` (compare.sem.branches) each number ± its standard error.
+Table stats_table(const json::Value& branches, const json::Value* sem) {
     Table t{{"branch", "g0 model", "quantity", "median |rel err|", "mean |rel err|",
              "mean rel err", "count"},
             {}};
@@ -180,14 +236,155 @@ Table stats_table(const json::Value& branches) {
             for (const char* q : {"pressure", "mu_s", "mu_b_compute", "mu_b_compute2"}) {
                 const json::Value* s = json::find(mv, q);
                 if (!s) continue;
-                t.rows.push_back({b, m, q, rounded(number_at(*s, "median_abs_rel_error"), 4),
-                                  rounded(number_at(*s, "mean_abs_rel_error"), 4),
-                                  rounded(number_at(*s, "mean_rel_error"), 4),
-                                  value_text(s->at("count"))});
+                const json::Value* e = sub(sem, {b, "g0_models", m, q});
+                t.rows.push_back({b, m, q, cell(*s, e, "median_abs_rel_error"),
+                                  cell(*s, e, "mean_abs_rel_error"),
+                                  cell(*s, e, "mean_rel_error"), value_text(s->at("count"))});
             }
         }
     }
     return t;
+}
+
+// Headline numbers with their standard errors: dem.estimates and the per-branch numbers of
+// the comparison (compare.sem).
+Table headline_table(const json::Value* dem, const json::Value* cmp) {
+    Table t{{"number", "value ± standard error", "relative error",
+             "± between realizations"},
+            {}};
+    if (const json::Value* est = dem ? json::find(*dem, "estimates") : nullptr) {
+        for (const auto& [k, e] : est->items()) {
+            const double v = number_at(e, "value"), se = number_at(e, "sem");
+            t.rows.push_back({"dem." + k, with_error(v, se), rounded(number_at(e, "relative_sem"), 2),
+                              rounded(number_at(e, "sem_between_realizations"), 2)});
+        }
+    }
+    const json::Value* sem = cmp ? json::find(*cmp, "sem") : nullptr;
+    if (const json::Value* br = cmp ? json::find(*cmp, "branches") : nullptr; br && sem) {
+        for (const auto& [b, bv] : br->items()) {
+            const json::Value* bs = sub(sem, {"branches", b});
+            for (const std::string key :
+                 {"median_mu_s_over_sqrtT", "median_mu_b_over_sqrtT", "median_mu_b2_over_sqrtT",
+                  "compaction_over_dilation.T_median", "compaction_over_dilation.pressure_median"}) {
+                const json::Value* v = json::find_path(bv, key);
+                if (!v) continue;
+                const json::Value* e = bs ? json::find_path(*bs, key) : nullptr;
+                const double x = json::number_or_nan(*v);
+                const double se = e ? json::number_or_nan(*e) : std::nan("");
+                t.rows.push_back({"compare." + b + "." + key, with_error(x, se),
+                                  rounded(x != 0.0 ? se / std::fabs(x) : std::nan(""), 2), ""});
+            }
+        }
+    }
+    return t;
+}
+
+std::vector<double> numbers(const json::Value* a) {
+    std::vector<double> v;
+    if (a && a->is_array())
+        for (const auto& x : *a) v.push_back(x.is_number() || x.is_null() ? json::number_or_nan(x) : std::nan(""));
+    return v;
+}
+
+// Error against wall time (SPEC 2.6; summary dem.convergence): the sem of each headline
+// observable from 1/8, 1/4, 1/2 and all of the averaging window against the wall time, the
+// 1/sqrt(t) line through the last point and the target sem, extended to the projected wall
+// time (at most 1000 times the run's) so that the line is seen to meet its target there.
+Figure convergence_figure(const json::Value& conv) {
+    Figure f{"error_vs_wall_time", "standard error vs wall time (log-log)", "wall time / s",
+             "standard error (block jackknife)", {}};
+    f.logscale_x = f.logscale_y = true;
+    const std::vector<double> wall = numbers(json::find(conv, "wall_s"));
+    const json::Value* obs = json::find(conv, "observables");
+    if (!obs || wall.empty()) return f;
+    std::string slopes, projected;
+    int colour = 0;  // one colour per observable: points, dashed 1/sqrt(t), dotted target
+    for (const auto& [name, o] : obs->items()) {
+        const std::vector<double> sem = numbers(json::find(o, "sem"));
+        if (sem.size() != wall.size()) continue;
+        const std::string lc = "lc " + std::to_string(++colour);
+        f.series.push_back({name + " sem", wall, sem, {}, true});
+        f.series.back().style = lc + " pt 7";
+        std::size_t last = sem.size();
+        for (std::size_t i = sem.size(); i-- > 0;)
+            if (std::isfinite(sem[i]) && sem[i] > 0.0 && wall[i] > 0.0) {
+                last = i;
+                break;
+            }
+        slopes += (slopes.empty() ? "" : ", ") + name + " " +
+                  rounded(number_at(o, "loglog_slope"), 2);
+        const double pw = number_at(o, "projected_wall_s");
+        const json::Value* met = json::find(o, "target_met");
+        projected += (projected.empty() ? "" : ", ") + name + " " +
+                     (met && met->is_boolean() && met->get<bool>()
+                          ? std::string("met already")
+                          : rounded(pw, 2) + " s");
+        if (last == sem.size()) continue;
+        const double w0 = wall.front(), wl = wall[last], sl = sem[last];
+        double w1 = wl;
+        if (std::isfinite(pw) && pw > 0.0) w1 = std::clamp(pw, wl, 1e3 * wl);
+        auto line = [&](double w) { return sl * std::sqrt(wl / w); };
+        f.series.push_back({name + " ~ 1/sqrt(t)", {w0, w1}, {line(w0), line(w1)}, {}, true});
+        f.series.back().style = lc + " dt 2 ps 0";
+        const double target = number_at(o, "target_sem");
+        if (std::isfinite(target) && target > 0.0) {
+            f.series.push_back({name + " target", {w0, w1}, {target, target}, {}, true});
+            f.series.back().style = lc + " dt 3 ps 0";
+        }
+    }
+    f.caption = "The standard error of each headline observable from the first 1/8, 1/4, 1/2 "
+                "and all of the averaging window, against the wall time it took (log-log). "
+                "With enough data per correlation time the points follow their 1/sqrt(t) line "
+                "(slope -1/2; measured: " + slopes + "). The horizontal lines are the target "
+                "standard errors (dem.target_error = " +
+                rounded(number_at(conv, "target_error"), 3) +
+                " of |value|); a 1/sqrt(t) line meets its target at the projected wall time (" +
+                projected + ").";
+    return f;
+}
+
+// The standard errors of the run (dem.estimates, dem.errors, dem.stationarity,
+// dem.convergence, compare.sem): a table of the headline numbers, loud lines when the errors
+// are lower bounds or the wave is not stationary, and the error-vs-wall-time figure.
+void add_errors_section(const json::Value* dem, const json::Value* cmp, FigureSink& sink,
+                        std::vector<Section>& secs) {
+    const bool has_dem = dem && (json::find(*dem, "estimates") || json::find(*dem, "convergence"));
+    const bool has_cmp = cmp && json::find(*cmp, "sem");
+    if (!has_dem && !has_cmp) return;
+    Section s{"Standard errors", {}};
+    if (const json::Value* e = dem ? json::find(*dem, "errors") : nullptr) {
+        s.text("Standard errors by the block jackknife over the snapshot series: " +
+               value_text(e->contains("blocks") ? e->at("blocks") : json::Value()) +
+               " blocks of " + rounded(number_at(*e, "block_time"), 3) +
+               " time units, tau_int = " + rounded(number_at(*e, "tau_int_time"), 3) +
+               " time units, variance correction " +
+               rounded(number_at(*e, "variance_correction"), 3) + ".");
+        const json::Value* lb = json::find(*e, "lower_bound");
+        if (lb && lb->is_boolean() && lb->get<bool>())
+            s.text("WARNING: these standard errors are LOWER BOUNDS (dem.errors.lower_bound): the "
+                   "averaging window is too short for the correlation time of the snapshot "
+                   "series. Average longer (dem.t_average) before trusting them.");
+    }
+    if (const json::Value* st = dem ? json::find_path(*dem, "stationarity.stationary") : nullptr;
+        st && st->is_boolean() && !st->get<bool>())
+        s.text("WARNING: the wave is NOT STATIONARY over the averaging window "
+               "(dem.stationarity.stationary = false: the second half differs from the first "
+               "by more than 3 standard errors). Its means depend on the window, whatever "
+               "their standard errors say.");
+    Table t = headline_table(dem, cmp);
+    if (!t.rows.empty()) {
+        s.text("Headline numbers, each rounded to its standard error:");
+        s.add(std::move(t));
+    }
+    if (has_cmp)
+        s.text("Every number of the comparison has its standard error in summary.json "
+               "compare.sem (the same tree as compare) and results.h5 /compare/.../*_sem.");
+    if (const json::Value* conv = dem ? json::find(*dem, "convergence") : nullptr) {
+        const Figure f = convergence_figure(*conv);
+        if (!sink.add(s, f) && !has_data(f))
+            s.text("dem.convergence has no standard errors to draw.");
+    }
+    secs.push_back(std::move(s));
 }
 
 void fit_row(Table& t, const std::string& scope, const std::string& model,
@@ -275,6 +472,8 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
         secs.push_back(std::move(s));
     }
     const json::Value* cmp = json::find(summary, "compare");
+    FigureSink sink = make_sink(d, options.png, &res);
+    add_errors_section(dem, cmp && cmp->is_object() ? cmp : nullptr, sink, secs);
     if (cmp && cmp->is_object()) {
         Section s{"Comparison with KTGM", {}};
         if (json::find(*cmp, "restitution"))
@@ -282,7 +481,7 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
                    "; relative errors are (KTGM - DEM)/DEM at the DEM points of each branch.");
         if (const json::Value* br = json::find(*cmp, "branches")) {
             s.text("Discrepancy metrics per branch and g0 model:");
-            s.add(stats_table(*br));
+            s.add(stats_table(*br, sub(json::find(*cmp, "sem"), {"branches"})));
         }
         Table ft = fits_table(*cmp);
         if (!ft.rows.empty()) {
@@ -294,7 +493,6 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
 
     // Figures of the DEM profiles and the comparison.
     std::vector<Figure> figs = build_figures(h5, summary);
-    FigureSink sink = make_sink(d, options.png, &res);
     Section fsec{"Figures", {}};
     if (figs.empty()) {
         fsec.text("No DEM profile or comparison data in results.h5: no figures here.");

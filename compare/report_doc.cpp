@@ -72,6 +72,20 @@ std::vector<std::string> H5Reader::list(const std::string& group) const {
     return in && in->is_group(group) ? in->list(group) : std::vector<std::string>{};
 }
 
+std::string with_error(double value, double sem) {
+    if (!std::isfinite(value)) return rounded(value, 4);
+    if (!(std::isfinite(sem) && sem > 0.0)) return rounded(value, 4);
+    // Decimal position of the last kept digit of the sem.
+    int last = static_cast<int>(std::floor(std::log10(sem)));
+    if (sem / std::pow(10.0, last) < 2.0) --last;  // leading digit 1: keep two digits
+    if (last >= 0) {
+        const double unit = std::pow(10.0, last);
+        return fmt::format("{:.0f} ± {:.0f}", std::round(value / unit) * unit,
+                           std::round(sem / unit) * unit);
+    }
+    return fmt::format("{:.{}f} ± {:.{}f}", value, -last, sem, -last);
+}
+
 bool has_data(const Figure& f) {
     for (const auto& s : f.series)
         if (!s.x.empty() && s.x.size() == s.y.size()) return true;
@@ -136,7 +150,7 @@ bool draw(const fs::path& figdir, const Figure& f, const std::string& png_termin
                       : (s.lines ? (written < 20 ? " using 1:2 with linespoints lw 2"
                                                  : " using 1:2 with lines lw 2")
                                  : " using 1:2 with points"))
-             << " title '" << label << "'";
+             << (s.style.empty() ? "" : " " + s.style) << " title '" << label << "'";
         ++block;
     }
     dat.close();
@@ -241,6 +255,7 @@ bool FigureSink::add(Section& s, const Figure& f) {
     }
     s.text(f.title + ":");
     s.figure(f.name);
+    if (!f.caption.empty()) s.text(f.caption);
     if (result) result->figures.push_back(f.name);
     return true;
 }

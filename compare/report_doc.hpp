@@ -56,6 +56,7 @@ struct Series {
     std::string label;
     std::vector<double> x, y, err;  // err empty: no error bars
     bool lines = false;
+    std::string style = {};  // extra gnuplot plot options ("lc 2 dt 2"), appended as given
 };
 
 struct Figure {
@@ -66,7 +67,13 @@ struct Figure {
     bool range_from_values = false;
     bool logscale_x = false;  // (work-precision)
     bool logscale_y = false;
+    std::string caption = {};  // printed under the figure when not empty (what the error bars are)
 };
+
+// "value ± sem" with the value rounded to the last digit of its error (the sem to one
+// significant digit, two when that digit is 1): 0.40912, 0.0023 -> "0.409 ± 0.002". Without a
+// finite positive sem: rounded(value, 4).
+std::string with_error(double value, double sem);
 
 // Data read from results.h5, empty when the path does not exist.
 struct H5Reader {
