@@ -143,6 +143,12 @@ TEST(AppReport, SectionsTablesSelfContainedHtmlAndFigures) {
         EXPECT_EQ(html[at + 6], '#') << html.substr(at, 40);
     }
     EXPECT_EQ(r.sections.size(), 4u);
+    // A file with snapshot spreads only (no *_sem, as written before the jackknife) says so.
+    if (r.gnuplot_found) {
+        EXPECT_NE(md.find("error bars: snapshot standard deviation (no standard error in this "
+                          "file)"),
+                  std::string::npos);
+    }
 
     if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
         EXPECT_FALSE(r.gnuplot_found);

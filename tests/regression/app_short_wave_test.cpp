@@ -1,4 +1,5 @@
-// A short DEM wave run through the command line (about a minute on one core): checks the
+// A short DEM wave run through the command line (about a minute on one core), with the compare
+// and report stages after it (their standard errors, issue 13): checks the
 // output contract of SPEC section 6 (summary.json and results.h5 keys other tools rely on) and
 // that a rising wave with one void forms, with speed and amplitude inside a tolerance band.
 //
@@ -13,8 +14,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "core/h5.hpp"
@@ -29,7 +32,7 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
     const fs::path scene = dir / "scene_in.toml";
     {
         std::ofstream o(scene);
-        o << "[scene]\nname = \"short-wave\"\nstages = [\"dem\"]\n"
+        o << "[scene]\nname = \"short-wave\"\nstages = [\"dem\", \"compare\", \"report\"]\n"
              "[box]\nsize = [10.0, 10.0, 6.0]\nphi_avg = 0.44\n"
              "[dem]\ndt_factor = 0.04\nt_spinup = 60.0\nt_average = 20.0\n"
              "snapshot_interval = 0.5\nthreads = 1\nseed = 3\n";
@@ -97,4 +100,50 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
     for (double x : phi) mean += x / static_cast<double>(phi.size());
     EXPECT_NEAR(mean, d.at("box_average").at("phi").get<double>(), 2e-3);
     EXPECT_TRUE(fs::exists(out / "scene.toml"));
+
+    // Standard errors through compare and report (issue 13): compare.sem has the shape of
+    // compare, with numbers where "compare" has them; /compare/<branch>/*_sem beside the
+    // values; the report draws standard errors and the error-vs-wall-time figure.
+    const auto& c = s.at("compare");
+    ASSERT_TRUE(c.contains("sem"));
+    EXPECT_GE(c.at("errors").at("blocks").get<std::int64_t>(), 2);
+    EXPECT_EQ(c.at("errors").at("failed_replicas").get<std::int64_t>(), 0);
+    EXPECT_DOUBLE_EQ(c.at("errors").at("variance_correction").get<double>(),
+                     d.at("errors").at("variance_correction").get<double>());
+    for (const char* b : {"compaction", "dilation"}) {
+        const auto& sb = c.at("sem").at("branches").at(b);
+        const double sem = sb.at("median_mu_s_over_sqrtT").get<double>();
+        EXPECT_GT(sem, 0.0) << b;
+        EXPECT_TRUE(std::isfinite(sem)) << b;
+        for (const auto& [m, mv] : c.at("branches").at(b).at("g0_models").items()) {
+            ASSERT_TRUE(sb.at("g0_models").contains(m)) << b << " " << m;
+            EXPECT_GE(sb.at("g0_models").at(m).at("pressure").at("median_abs_rel_error")
+                          .get<double>(), 0.0) << b << " " << m;
+        }
+        const std::string g = std::string("/compare/") + b + "/";
+        for (const char* f : {"phi", "pressure", "mu_s_over_sqrtT"}) {
+            ASSERT_TRUE(h5.exists(g + f + "_sem")) << g << f;
+            EXPECT_EQ(h5.read(g + f + "_sem").size(), h5.read(g + f).size()) << g << f;
+        }
+    }
+    EXPECT_TRUE(h5.exists("/compare/compaction/mu_b_over_sqrtT_sem"));
+    EXPECT_TRUE(h5.has_attribute("/dem/jackknife", "variance_correction"));
+    std::ifstream md_in(out / "report.md");
+    const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(md.find("## Standard errors"), std::string::npos);
+    EXPECT_NE(md.find("dem.speed | "), std::string::npos);  // value ± sem table
+    EXPECT_NE(md.find(" ± "), std::string::npos);
+    if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+        EXPECT_TRUE(fs::exists(out / "figures" / "error_vs_wall_time.svg"));
+        EXPECT_NE(md.find("figures/error_vs_wall_time.svg"), std::string::npos);
+        EXPECT_NE(md.find("error bars: standard errors (block jackknife)"), std::string::npos);
+        EXPECT_EQ(md.find("no standard error in this file"), std::string::npos);
+        // The figure's data: the sem of each observable at the four window fractions.
+        std::ifstream dat(out / "figures" / "error_vs_wall_time.dat");
+        const std::string text((std::istreambuf_iterator<char>(dat)),
+                               std::istreambuf_iterator<char>());
+        for (const char* o : {"# speed sem", "# amplitude sem", "# phi_plateau sem",
+                              "# speed target"})
+            EXPECT_NE(text.find(o), std::string::npos) << o;
+    }
 }
