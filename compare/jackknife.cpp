@@ -1,5 +1,6 @@
 #include "compare/jackknife.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -75,15 +76,6 @@ std::vector<double> params_sem(const FitResult& f, const json::Value* node) {
     std::vector<double> s;
     for (const auto& n : f.names) s.push_back(number(p ? json::find(*p, n) : nullptr));
     return s;
-}
-
-const json::Value* path(const json::Value& v, std::initializer_list<std::string> keys) {
-    const json::Value* at = &v;
-    for (const auto& k : keys) {
-        at = json::find(*at, k);
-        if (!at) return nullptr;
-    }
-    return at;
 }
 
 }  // namespace
@@ -178,8 +170,9 @@ void write_compare_sem(H5Out& out, const CompareResult& full, const CompareError
         }
         for (const auto& m : fb.models) {
             const std::string k = g + "/ktgm/" + m.ktgm.g0_model;
-            const json::Value* fits = path(e.sem, {"branches", name, "g0_models", m.ktgm.g0_model,
-                                                   "rate_correction_fits"});
+            const json::Value* fits = json::find_path(
+                e.sem, std::string("branches.") + name + ".g0_models." + m.ktgm.g0_model +
+                           ".rate_correction_fits");
             for (const auto& [q, fit] : {std::pair{"pressure", &m.fit_pressure},
                                          std::pair{"mu_s", &m.fit_mu_s},
                                          std::pair{"mu_b", &m.fit_mu_b}}) {
@@ -193,7 +186,8 @@ void write_compare_sem(H5Out& out, const CompareResult& full, const CompareError
          {std::pair{"dilation", &full.phi_max_dilation}, std::pair{"all", &full.phi_max_all}}) {
         for (const auto& f : *fits) {
             const std::string p = std::string("/compare/phi_max_fits/") + scope + "/" + f.g0_model;
-            const json::Value* node = path(e.sem, {"phi_max_fits", scope, f.g0_model});
+            const json::Value* node =
+                json::find_path(e.sem, std::string("phi_max_fits.") + scope + "." + f.g0_model);
             out.write(p + "/params_sem", params_sem(f.fit, node));
             out.write_scalar(p + "/phi_max_sem", number(node ? json::find(*node, "phi_max") : nullptr));
         }

@@ -215,15 +215,6 @@ std::string cell(const json::Value& v, const json::Value* sem, const char* key) 
     return sem ? with_error(x, number_at(*sem, key)) : rounded(x, 4);
 }
 
-// sem.<keys...>, or nullptr.
-const json::Value* sub(const json::Value* v, std::initializer_list<std::string_view> keys) {
-    for (const auto k : keys) {
-        if (!v) return nullptr;
-        v = json::find(*v, k);
-    }
-    return v;
-}
-
 // Discrepancy metrics; with `sem` (compare.sem.branches) each number ± its standard error.
 Table stats_table(const json::Value& branches, const json::Value* sem) {
     Table t{{"branch", "g0 model", "quantity", "median |rel err|", "mean |rel err|",
@@ -236,7 +227,8 @@ Table stats_table(const json::Value& branches, const json::Value* sem) {
             for (const char* q : {"pressure", "mu_s", "mu_b_compute", "mu_b_compute2"}) {
                 const json::Value* s = json::find(mv, q);
                 if (!s) continue;
-                const json::Value* e = sub(sem, {b, "g0_models", m, q});
+                const json::Value* e =
+                    sem ? json::find_path(*sem, b + ".g0_models." + m + "." + q) : nullptr;
                 t.rows.push_back({b, m, q, cell(*s, e, "median_abs_rel_error"),
                                   cell(*s, e, "mean_abs_rel_error"),
                                   cell(*s, e, "mean_rel_error"), value_text(s->at("count"))});
@@ -262,7 +254,7 @@ Table headline_table(const json::Value* dem, const json::Value* cmp) {
     const json::Value* sem = cmp ? json::find(*cmp, "sem") : nullptr;
     if (const json::Value* br = cmp ? json::find(*cmp, "branches") : nullptr; br && sem) {
         for (const auto& [b, bv] : br->items()) {
-            const json::Value* bs = sub(sem, {"branches", b});
+            const json::Value* bs = json::find_path(*sem, "branches." + b);
             for (const std::string key :
                  {"median_mu_s_over_sqrtT", "median_mu_b_over_sqrtT", "median_mu_b2_over_sqrtT",
                   "compaction_over_dilation.T_median", "compaction_over_dilation.pressure_median"}) {
@@ -481,7 +473,7 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
                    "; relative errors are (KTGM - DEM)/DEM at the DEM points of each branch.");
         if (const json::Value* br = json::find(*cmp, "branches")) {
             s.text("Discrepancy metrics per branch and g0 model:");
-            s.add(stats_table(*br, sub(json::find(*cmp, "sem"), {"branches"})));
+            s.add(stats_table(*br, json::find_path(*cmp, "sem.branches")));
         }
         Table ft = fits_table(*cmp);
         if (!ft.rows.empty()) {
