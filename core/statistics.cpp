@@ -95,6 +95,23 @@ SeriesError series_error(std::span<const double> x) {
     r.sem = std::sqrt(2.0 * tau * c0 / N * N / (N - 1.0));
     r.sem_error = 0.5 * r.sem * r.tau_error / tau;
     r.converged = closed && M < r.n / 4 && r.sem_error <= 0.25 * r.sem;
+    // A slow component under fast noise (a weak drift of a wave's amplitude under its
+    // snapshot noise) has a small rho(t) at long lags, and the window closes before reaching
+    // it. The blocking curve sees it: where a level with >= kMinBlocks blocks lies more than
+    // two of its own error bars above the windowed estimate, the largest such level is taken.
+    for (const auto& lv : r.blocking) {
+        if (lv.blocks < kMinBlocks) break;
+        if (lv.sem > r.sem + 2.0 * lv.sem_error) {
+            r.sem = lv.sem;
+            r.sem_error = lv.sem_error;
+            r.slow_component = true;
+        }
+    }
+    if (r.slow_component) {
+        r.tau_int = 0.5 * (r.sem / r.naive_sem) * (r.sem / r.naive_sem);
+        r.tau_error = 2.0 * r.tau_int * r.sem_error / r.sem;
+        r.converged = r.sem_error <= 0.25 * r.sem;
+    }
     return r;
 }
 

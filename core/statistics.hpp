@@ -36,6 +36,10 @@ struct BlockingLevel {
     double sem_error = 0.0;      // sem/sqrt(2 (n_l - 1))
 };
 
+// Blocking levels with fewer block means than this are too noisy to overrule the windowed
+// estimate (relative error of their sem above 1/sqrt(2*15) = 18 %).
+inline constexpr std::size_t kMinBlocks = 16;
+
 // Sokal's window constant, and the block length of the jackknife in units of tau_int.
 inline constexpr double kSokalWindow = 6.0;
 inline constexpr double kJackknifeBlockTaus = 12.0;
@@ -55,6 +59,9 @@ struct SeriesError {
     bool converged = false;
     std::vector<BlockingLevel> blocking;  // the Flyvbjerg-Petersen curve, for diagnostics
     std::vector<double> rho;              // normalised autocorrelation rho(t), t = 0..window
+    // The blocking curve rose significantly above the windowed estimate (a slow component the
+    // window missed): sem, tau_int and their errors are then those of that blocking level.
+    bool slow_component = false;
 };
 
 // Non-finite samples are dropped (a coarse-grained point with no particle under the hat).

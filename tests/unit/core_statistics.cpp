@@ -168,3 +168,20 @@ TEST(Statistics, ShortBlocksAreCorrectedByTheAutocorrelation) {
     // Long blocks need almost none.
     EXPECT_LT(st::block_variance_correction(e, 1024), 1.02);
 }
+
+TEST(Statistics, ASlowComponentUnderFastNoiseIsNotMissed) {
+    // White noise (sd 1) plus a weak AR(1) with tau_int ~ 100 (rho 0.99, sd 0.15): rho(t) of the
+    // sum is below 0.03 at every lag, so Sokal's window closes at once (tau ~ 0.5), while the
+    // slow part carries most of the variance of the mean: 2 * 100 * 0.0225 = 4.5 against 1.
+    std::mt19937_64 rng(18);
+    const std::size_t n = 1 << 15;
+    auto x = ar1(n, 0.0, rng);
+    const auto slow = ar1(n, 0.99, rng);
+    for (std::size_t i = 0; i < n; ++i) x[i] += 0.15 * slow[i];
+    const double exact =
+        std::sqrt(ar1_var_of_mean(n, 0.0) + 0.0225 * ar1_var_of_mean(n, 0.99));
+    const auto e = st::series_error(x);
+    EXPECT_TRUE(e.slow_component);
+    EXPECT_GT(e.sem / exact, 0.75) << e.sem << " vs " << exact;
+    EXPECT_LT(e.sem / exact, 1.3) << e.sem << " vs " << exact;
+}
