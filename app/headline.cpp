@@ -45,7 +45,7 @@ std::string headline(const std::filesystem::path& out) {
         }
         if (const json::Value* e = json::find(*dem, "errors")) {
             const double blocks = number(json::find(*e, "blocks"));
-            h += "  (± standard errors: block jackknife over " + shortest(blocks) + " blocks of " +
+            h += "  (± standard errors: block bootstrap over " + shortest(blocks) + " blocks of " +
                  rounded(number(json::find(*e, "block_time")), 3) + " time units";
             const json::Value* r = json::find(*dem, "realizations");
             if (r && r->is_number_integer() && r->get<int>() > 1)

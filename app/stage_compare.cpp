@@ -12,7 +12,7 @@
 #include "closures/scalar.hpp"
 #include "compare/analysis.hpp"
 #include "compare/closed_loop.hpp"
-#include "compare/jackknife.hpp"
+#include "compare/replica_errors.hpp"
 #include "continuum/model.hpp"
 #include "core/errors.hpp"
 
@@ -24,7 +24,7 @@ void stage_closed_loop(StageContext& ctx, const compare::DemProfiles& prof,
 
 // dem.errors.variance_correction of the DEM run behind `input` when its results.h5 does not
 // carry it (files written before the attribute): this run's summary, or the summary.json next
-// to compare.input. NaN when neither has it (the jackknife errors are then not corrected).
+// to compare.input. NaN when neither has it (the bootstrap errors are then not corrected).
 double dem_variance_correction(const StageContext& ctx, const std::string& input) {
     const std::string own = (ctx.out / "results.h5").string();
     json::Value other;
@@ -52,8 +52,8 @@ void stage_compare(StageContext& ctx) {
         const bool same = input == own;
         if (same) ctx.results.close();
         prof = compare::read_dem_profiles(input);
-        replicas = compare::read_dem_jackknife(input);
-        variance_correction = compare::read_jackknife_variance_correction(input);
+        replicas = compare::read_dem_replicas(input);
+        variance_correction = compare::read_replica_variance_correction(input);
         opt = compare::options_from_scene(ctx.scene);
         if (!ctx.scene.compare.input.empty()) {
             // The DEM's own restitution: the comparison is of that DEM run.
@@ -70,13 +70,13 @@ void stage_compare(StageContext& ctx) {
     compare::write_compare(ctx.results, res);
     json::Value summary = compare::compare_summary(res);
     // Standard errors of every number above: the same analysis on each leave-one-block-out
-    // replica of the DEM profiles (compare/jackknife.hpp). Files without replicas (older
+    // replica of the DEM profiles (compare/replica_errors.hpp). Files without replicas (older
     // runs, a single block) get no "sem".
     if (!replicas.empty()) {
         if (!std::isfinite(variance_correction))
             variance_correction = dem_variance_correction(ctx, input);
         if (!ctx.opt.quiet)
-            std::fprintf(stderr, "compare: standard errors from %zu jackknife replicas\n",
+            std::fprintf(stderr, "compare: standard errors from %zu bootstrap resamples\n",
                          replicas.size());
         const compare::CompareErrors err =
             compare::compare_errors(summary, replicas, opt, variance_correction);

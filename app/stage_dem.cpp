@@ -48,34 +48,37 @@ void write_wave(H5Out& h5, const dem::WaveResult& w) {
         if (!f->sem.empty())
             h5.write("/dem/profiles/" + name + "_sem", f->sem, units_of(name));
     }
-    // The leave-one-block-out profiles (B x points per field), from which compare/ derives the
-    // standard errors of its own numbers (the block jackknife, core/statistics.hpp).
+    // The block-bootstrap resamples' profiles (R x points per field), from which compare/
+    // derives the standard errors of its own numbers (sem = sd over the rows, times
+    // sqrt(variance_correction); core/statistics.hpp).
     if (w.replicas.size() >= 2) {
-        const std::size_t B = w.replicas.size(), n = p.z.size();
+        const std::size_t R = w.replicas.size(), n = p.z.size();
         for (const auto& [name, f] : p.fields()) {
             std::vector<double> flat;
-            flat.reserve(B * n);
+            flat.reserve(R * n);
             for (const auto& rep : w.replicas) {
                 for (const auto& [rn, rf] : rep.fields()) {
                     if (rn != name) continue;
                     flat.insert(flat.end(), rf->mean.begin(), rf->mean.end());
                 }
             }
-            if (flat.size() == B * n)
-                h5.write_2d("/dem/jackknife/" + name, flat, B, n, units_of(name));
+            if (flat.size() == R * n)
+                h5.write_2d("/dem/bootstrap/" + name, flat, R, n, units_of(name));
         }
         std::vector<double> br;
         for (const auto& rep : w.replicas) {
             for (std::size_t i = 0; i < n; ++i)
                 br.push_back(i < rep.branch.size() ? rep.branch[i] : 0.0);
         }
-        h5.write_2d("/dem/jackknife/branch", br, B, n, "-1 compaction, +1 dilation, 0 neither");
-        h5.set_attribute("/dem/jackknife", "method",
-                         "leave-one-block-out means: sem^2 = (B-1)/B Sum_j (f_j - mean f)^2");
-        h5.set_attribute("/dem/jackknife", "blocks", static_cast<long long>(B));
-        h5.set_attribute("/dem/jackknife", "block_time", w.errors.block_time);
-        // compare/ scales the jackknife errors of its own numbers by the same factor.
-        h5.set_attribute("/dem/jackknife", "variance_correction", w.errors.variance_correction);
+        h5.write_2d("/dem/bootstrap/branch", br, R, n, "-1 compaction, +1 dilation, 0 neither");
+        h5.set_attribute("/dem/bootstrap", "method",
+                         "block bootstrap: each row resamples the B blocks with replacement; "
+                         "sem = sqrt(variance_correction) * sd over the rows");
+        h5.set_attribute("/dem/bootstrap", "blocks", static_cast<long long>(w.errors.blocks));
+        h5.set_attribute("/dem/bootstrap", "resamples", static_cast<long long>(R));
+        h5.set_attribute("/dem/bootstrap", "block_time", w.errors.block_time);
+        // compare/ scales the errors of its own numbers by the same factor.
+        h5.set_attribute("/dem/bootstrap", "variance_correction", w.errors.variance_correction);
     }
     h5.write("/dem/profiles/branch", p.branch, "-1 compaction, +1 dilation, 0 neither");
     if (!p.g_shells.empty() && !p.g_shells.front().empty()) {
@@ -173,7 +176,7 @@ SeriesEstimate average_series(const std::vector<dem::DemRunResult>& runs,
 // The wave's headline numbers with their errors (summary.json "dem.estimates").
 json::Value wave_estimates(const dem::WaveResult& w) {
     const auto& s = w.summary;
-    const auto& j = w.errors.jackknife;
+    const auto& j = w.errors.sem;
     const auto& b = w.errors.between;
     json::Value e = json::Value::object();
     e["speed"] = estimate(s.speed, j.speed, b.speed);
@@ -188,7 +191,9 @@ json::Value wave_estimates(const dem::WaveResult& w) {
 
 json::Value errors_json(const dem::WaveErrorInfo& e, double snapshot_interval) {
     json::Value o = json::Value::object();
-    o["method"] = "block jackknife over the snapshot series (core/statistics.hpp)";
+    o["method"] = "block bootstrap over the snapshot series; speed from the phase increments' "
+                  "tau_int (core/statistics.hpp)";
+    o["resamples"] = dem::kBootstrapResamples;
     o["blocks"] = e.blocks;
     o["block_snapshots"] = static_cast<long long>(e.block_snapshots);
     o["block_time"] = e.block_time;
@@ -244,10 +249,10 @@ void write_convergence(StageContext& ctx, json::Value& js,
     for (const auto& ob : table) {
         std::vector<double> sem, val;
         for (const auto& p : parts) {
-            sem.push_back(p.errors.jackknife.*ob.sem);
+            sem.push_back(p.errors.sem.*ob.sem);
             val.push_back(p.summary.*ob.value);
         }
-        sem.push_back(full.errors.jackknife.*ob.sem);
+        sem.push_back(full.errors.sem.*ob.sem);
         val.push_back(full.summary.*ob.value);
         json::Value& o = c["observables"][ob.name];
         o["value"] = json::Value(val);
@@ -296,7 +301,7 @@ void write_convergence(StageContext& ctx, json::Value& js,
     json::Value st = json::Value::object();
     for (const auto& ob : table) {
         const double va = a.summary.*ob.value, vb = b.summary.*ob.value;
-        const double sa = a.errors.jackknife.*ob.sem, sb = b.errors.jackknife.*ob.sem;
+        const double sa = a.errors.sem.*ob.sem, sb = b.errors.sem.*ob.sem;
         const double z = (vb - va) / std::sqrt(sa * sa + sb * sb);
         json::Value& o = st[ob.name];
         o["first_half"] = va;
@@ -463,7 +468,7 @@ void stage_dem(StageContext& ctx) {
     js["box_average"]["temperature"] = bT;
     js["box_average"]["pressure"] = bp;
     js["wave"] = wave_json(wave.summary, wave.profiles);
-    // Standard errors (issue 13): the wave's numbers by the block jackknife, U_s by the
+    // Standard errors (issue 13): the wave's numbers by the block bootstrap, U_s by the
     // windowed tau_int of its series; "lower_bound" when the window is short for its
     // correlation time.
     json::Value est = wave_estimates(wave);

@@ -78,7 +78,7 @@ struct CompareResult {
 
 // The per-point arrays of a branch as written under /compare/<branch>/<name> (with <name>_std
 // when `std` is set; ktgm/<g0 model>/... for each model). One table for the writer of the
-// values and the writer of their standard errors (compare/jackknife.hpp).
+// values and the writer of their standard errors (compare/replica_errors.hpp).
 struct BranchArray {
     std::string name;
     const std::vector<double>* value = nullptr;

@@ -105,7 +105,7 @@ void DemProfiles::validate() const {
 
 namespace {
 
-// The fields of /dem/profiles (and of the replica rows in /dem/jackknife) as compare/ reads them.
+// The fields of /dem/profiles (and of the replica rows in /dem/bootstrap) as compare/ reads them.
 const std::pair<const char*, ProfileField DemProfiles::*> kFields[] = {
     {"phi", &DemProfiles::phi},
     {"u_z", &DemProfiles::u_z},
@@ -164,11 +164,11 @@ DemProfiles read_dem_profiles(const std::string& results_h5) {
     return p;
 }
 
-std::vector<DemProfiles> read_dem_jackknife(const std::string& results_h5) {
+std::vector<DemProfiles> read_dem_replicas(const std::string& results_h5) {
     const DemProfiles full = read_dem_profiles(results_h5);
     const H5In in(results_h5);
-    const std::string base = "/dem/jackknife/";
-    if (!in.is_group("/dem/jackknife")) return {};
+    const std::string base = "/dem/bootstrap/";
+    if (!in.is_group("/dem/bootstrap")) return {};
     const std::size_t n = full.size();
     std::size_t B = 0;
     for (const auto& [name, member] : kFields) {
@@ -204,15 +204,15 @@ std::vector<DemProfiles> read_dem_jackknife(const std::string& results_h5) {
                     reps[j].branch.push_back(static_cast<int>(std::lround(m(j, i))));
     }
     for (std::size_t j = 0; j < B; ++j)
-        complete(reps[j], results_h5 + " (jackknife replica " + std::to_string(j) + ")");
+        complete(reps[j], results_h5 + " (bootstrap resample " + std::to_string(j) + ")");
     return reps;
 }
 
-double read_jackknife_variance_correction(const std::string& results_h5) {
+double read_replica_variance_correction(const std::string& results_h5) {
     const H5In in(results_h5);
-    if (in.is_group("/dem/jackknife") &&
-        in.has_attribute("/dem/jackknife", "variance_correction"))
-        return in.read_attribute_double("/dem/jackknife", "variance_correction");
+    if (in.is_group("/dem/bootstrap") &&
+        in.has_attribute("/dem/bootstrap", "variance_correction"))
+        return in.read_attribute_double("/dem/bootstrap", "variance_correction");
     return std::nan("");
 }
 

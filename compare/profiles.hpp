@@ -46,16 +46,16 @@ struct DemProfiles {
 // is rebuilt from the sigmas, a missing dudz from u_z. Throws InputError naming the file.
 DemProfiles read_dem_profiles(const std::string& results_h5);
 
-// The leave-one-block-out replicas of the profiles (/dem/jackknife/<field>, B rows x points,
-// and /dem/jackknife/branch), one DemProfiles each, as read_dem_profiles() would give for a run
-// without that block; their *_std are the full profile's. Empty when the file has no
-// /dem/jackknife (older files, one block). Throws InputError for inconsistent shapes.
-std::vector<DemProfiles> read_dem_jackknife(const std::string& results_h5);
+// The block-bootstrap resamples of the profiles (/dem/bootstrap/<field>, R rows x points, and
+// /dem/bootstrap/branch), one DemProfiles each, as read_dem_profiles() would give for a run
+// made of those blocks; their *_std are the full profile's. Empty when the file has no
+// /dem/bootstrap (older files, one block). Throws InputError for inconsistent shapes.
+std::vector<DemProfiles> read_dem_replicas(const std::string& results_h5);
 
-// The factor (>= 1) by which the dem stage multiplies every jackknife variance (attribute
-// "variance_correction" on /dem/jackknife, summary dem.errors.variance_correction); NaN when
+// The factor (>= 1) by which the dem stage multiplies every bootstrap variance (attribute
+// "variance_correction" on /dem/bootstrap, summary dem.errors.variance_correction); NaN when
 // the file does not carry it.
-double read_jackknife_variance_correction(const std::string& results_h5);
+double read_replica_variance_correction(const std::string& results_h5);
 
 // The effective scene text stored as the "scene" attribute on "/" ("" when absent).
 std::string read_scene_text(const std::string& results_h5);

@@ -54,12 +54,12 @@ struct ErrorBars {
     }
     std::string caption() const {
         if (used_std)
-            return used_sem ? "error bars: standard errors (block jackknife) where the file has "
+            return used_sem ? "error bars: standard errors (block bootstrap) where the file has "
                               "them, else snapshot standard deviation (no standard error in "
                               "this file)"
                             : "error bars: snapshot standard deviation (no standard error in "
                               "this file)";
-        return used_sem ? "error bars: standard errors (block jackknife)" : "";
+        return used_sem ? "error bars: standard errors (block bootstrap)" : "";
     }
 };
 
@@ -284,7 +284,7 @@ std::vector<double> numbers(const json::Value* a) {
 // time (at most 1000 times the run's) so that the line is seen to meet its target there.
 Figure convergence_figure(const json::Value& conv) {
     Figure f{"error_vs_wall_time", "standard error vs wall time (log-log)", "wall time / s",
-             "standard error (block jackknife)", {}};
+             "standard error (block bootstrap)", {}};
     f.logscale_x = f.logscale_y = true;
     const std::vector<double> wall = numbers(json::find(conv, "wall_s"));
     const json::Value* obs = json::find(conv, "observables");
@@ -345,7 +345,7 @@ void add_errors_section(const json::Value* dem, const json::Value* cmp, FigureSi
     if (!has_dem && !has_cmp) return;
     Section s{"Standard errors", {}};
     if (const json::Value* e = dem ? json::find(*dem, "errors") : nullptr) {
-        s.text("Standard errors by the block jackknife over the snapshot series: " +
+        s.text("Standard errors by the block bootstrap over the snapshot series: " +
                value_text(e->contains("blocks") ? e->at("blocks") : json::Value()) +
                " blocks of " + rounded(number_at(*e, "block_time"), 3) +
                " time units, tau_int = " + rounded(number_at(*e, "tau_int_time"), 3) +

@@ -138,6 +138,13 @@ double jackknife_sem(std::span<const double> f) {
     return std::sqrt(static_cast<double>(B - 1) / static_cast<double>(B) * s);
 }
 
+double bootstrap_sem(std::span<const double> f) {
+    if (f.size() < 2) return nan_value;
+    for (double v : f)
+        if (!std::isfinite(v)) return nan_value;
+    return std::sqrt(static_cast<double>(f.size())) * sem_independent(f);
+}
+
 double jackknife_bias(double full, std::span<const double> f) {
     const std::size_t B = f.size();
     if (B < 2) return nan_value;
@@ -158,9 +165,9 @@ double sem_independent(std::span<const double> v) {
     return std::sqrt(s / static_cast<double>(R - 1) / static_cast<double>(R));
 }
 
-std::size_t jackknife_block_length(double tau, std::size_t n, std::size_t min_blocks,
+std::size_t block_length(double tau, std::size_t n, std::size_t min_blocks,
                                    bool& short_blocks) {
-    const auto want = static_cast<std::size_t>(std::ceil(kJackknifeBlockTaus * std::max(tau, 0.5)));
+    const auto want = static_cast<std::size_t>(std::ceil(kBlockTaus * std::max(tau, 0.5)));
     const std::size_t cap = std::max<std::size_t>(1, n / std::max<std::size_t>(1, min_blocks));
     short_blocks = want > cap;
     return std::max<std::size_t>(1, std::min(want, cap));

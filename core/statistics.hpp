@@ -15,11 +15,12 @@
 //   a plateau picked by Jonsson's test (Phys. Rev. E 98, 043304 (2018)) gave mean z^2 = 1.5,
 //   i.e. errors about 20 % low, because block means of length L keep a deficit of about tau/L
 //   in their variance; the windowed tau_int passes the same test, so it is the one used.
-// - The block jackknife (Quenouille-Tukey; for time series, Kuensch 1989): for a derived
+// - The block bootstrap (Kuensch 1989; non-overlapping blocks, Carlstein 1986): for a derived
 //   number f (wave amplitude, speed, a branch ratio, a KTGM relative error), f is recomputed
-//   from the data with one block left out, B times; sem^2 = (B-1)/B Sum_j (f_j - f_.)^2. For a
-//   plain mean it equals the blocking estimate at that block size. Blocks are made at least
-//   kJackknifeBlockTaus correlation times long (the variance deficit is then <= 1/12).
+//   on resamples of the B blocks drawn with replacement; sem = sd of f over the resamples.
+//   The block jackknife (one block left out, sem^2 = (B-1)/B Sum_j (f_j - f_.)^2) is kept for
+//   smooth statistics and tests. Blocks are made at least kBlockTaus correlation
+//   times long (the variance deficit is then <= 1/12).
 // - Across R independent realizations: sd/sqrt(R) of the per-realization values.
 #pragma once
 
@@ -42,7 +43,7 @@ inline constexpr std::size_t kMinBlocks = 16;
 
 // Sokal's window constant, and the block length of the jackknife in units of tau_int.
 inline constexpr double kSokalWindow = 6.0;
-inline constexpr double kJackknifeBlockTaus = 12.0;
+inline constexpr double kBlockTaus = 12.0;
 
 struct SeriesError {
     std::size_t n = 0;          // finite samples used
@@ -76,6 +77,14 @@ double jackknife_sem(std::span<const double> leave_one_out);
 // (they stay the plain estimate), but reported where the bias is worth a look.
 double jackknife_bias(double full, std::span<const double> leave_one_out);
 
+// Block-bootstrap standard error: the standard deviation (n - 1) of the statistic over the
+// resamples (each a draw of B blocks with replacement). NaN if fewer than 2 or any is NaN.
+// Unlike the delete-one jackknife it stays valid for non-smooth statistics (a maximum, the
+// plateau's point set, a median over a branch), where the jackknife was measured to fail: on
+// a developed quickstart wave it gave the plateau an error 10x smaller than the spread between
+// the two halves of the window.
+double bootstrap_sem(std::span<const double> resampled);
+
 // Standard error of the mean of independent values (realizations): sd/sqrt(R). NaN for R < 2.
 double sem_independent(std::span<const double> values);
 
@@ -87,10 +96,10 @@ double sem_independent(std::span<const double> values);
 double block_variance_correction(const SeriesError& e, std::size_t L);
 
 // The block length (in samples) of a block jackknife over n samples whose slowest series has
-// tau_int = tau (samples): kJackknifeBlockTaus tau, but at most n/min_blocks so that at least
+// tau_int = tau (samples): kBlockTaus tau, but at most n/min_blocks so that at least
 // min_blocks blocks remain. `short_blocks` is set when that cap cut the length (the errors are
 // then lower bounds, and are flagged).
-std::size_t jackknife_block_length(double tau, std::size_t n, std::size_t min_blocks,
+std::size_t block_length(double tau, std::size_t n, std::size_t min_blocks,
                                    bool& short_blocks);
 
 }  // namespace bedwave::stats

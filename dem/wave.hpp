@@ -28,7 +28,7 @@
 // pool all their snapshots (each folded with its own phase); realizations whose dominant mode
 // differs from the majority are excluded and counted. The RDF mean is the ratio of the pooled
 // shell counts to the pooled normalisation (less biased than a mean of noisy ratios).
-// Standard errors: the block jackknife over the snapshot series (WaveErrorInfo); the std is the
+// Standard errors: the block bootstrap over the snapshot series (WaveErrorInfo); the std is the
 // spread of the snapshots, never an error bar.
 #pragma once
 
@@ -72,7 +72,7 @@ struct ModeWindow {
 };
 
 // Per point of a profile: mean over the snapshots, the snapshot-to-snapshot standard deviation
-// (a spread, not an error bar), and the standard error of the mean by the block jackknife over
+// (a spread, not an error bar), and the standard error of the mean by the block bootstrap over
 // the snapshot series (WaveErrorInfo; NaN when the run has too few snapshots for blocks).
 struct FieldStats {
     std::vector<double> mean, std, sem;
@@ -129,26 +129,29 @@ struct WaveErrors {
 
 // How the errors were made (core/statistics.hpp). The snapshots of each used realization are
 // cut into contiguous blocks of `block_snapshots` (the last block takes the remainder); every
-// number is recomputed with one block left out (`replicas`), and the jackknife gives its
-// standard error. The block length is kJackknifeBlockTaus times the largest integrated
-// autocorrelation time of the headline series of any realization (|c_k*|, the phase
-// increment, the box T and Tr(sigma)/3), cut to leave at least kMinJackknifeBlocks blocks.
+// number is recomputed on kBootstrapResamples resamples of the B blocks drawn with replacement
+// (`replicas`), and the standard deviation over them is its standard error (the block
+// bootstrap; the speed's error comes from its phase increments instead, see add_errors). The
+// block length is kBlockTaus times the largest integrated autocorrelation time of the
+// headline series of any realization (|c_k*|, the phase increment, the box T and Tr(sigma)/3),
+// cut to leave at least kMinResampleBlocks blocks.
 struct WaveErrorInfo {
-    WaveErrors jackknife;          // over the blocks of all used realizations
+    WaveErrors sem;                // block bootstrap over the blocks of all used realizations
     WaveErrors between;            // sd/sqrt(R) of the per-realization values (R >= 2)
     int blocks = 0;                // B (0: too few snapshots, no errors)
     std::size_t block_snapshots = 0;
     double block_time = 0.0;       // block_snapshots * snapshot interval
     double tau_int = 0.0;          // the largest tau_int, in snapshots
     std::string tau_series;        // which series it came from
-    bool short_blocks = false;     // blocks shorter than kJackknifeBlockTaus tau
+    bool short_blocks = false;     // blocks shorter than kBlockTaus tau
     bool converged = true;         // every headline series had enough data for its tau_int
-    // Blocks see only part of the correlation; every jackknife variance is multiplied by
+    // Blocks see only part of the correlation; every bootstrap variance is multiplied by
     // tau_int/tau_L of the slowest series (stats::block_variance_correction), >= 1.
     double variance_correction = 1.0;
     std::vector<double> rho;       // that series' autocorrelation, lag 0..window (snapshots)
 };
-inline constexpr int kMinJackknifeBlocks = 10;
+inline constexpr int kMinResampleBlocks = 10;
+inline constexpr int kBootstrapResamples = 200;  // sd estimate to 1/sqrt(2*199) = 5 %
 
 struct PhasePoint {
     double t;
@@ -161,7 +164,7 @@ struct WaveResult {
     WaveSummary summary;
     std::vector<std::vector<PhasePoint>> phases;  // one series per used realization
     WaveErrorInfo errors;
-    // The leave-one-block-out results (profiles without std/sem, and their summaries), for
+    // The bootstrap resamples' results (profiles without std/sem, and their summaries), for
     // callers that derive further numbers from the profiles (compare/ via results.h5).
     std::vector<WaveProfiles> replicas;
     std::vector<WaveSummary> replica_summaries;
@@ -169,7 +172,7 @@ struct WaveResult {
 
 // What combine_wave_results computes beyond the plain averages.
 struct CombineOptions {
-    bool errors = true;  // block jackknife and between-realization errors
+    bool errors = true;  // block bootstrap and between-realization errors
     // Use the part [begin_fraction, fraction) of each realization's averaged segment (error
     // against run time, and the first-half/second-half stationarity check).
     double begin_fraction = 0.0;

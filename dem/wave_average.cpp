@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <random>
 #include <span>
 #include <string>
 
@@ -382,18 +383,20 @@ struct PhaseSums {
     }
 };
 
-// d theta/dt pooled over the blocks with include[b], an intercept per realization.
-void phase_regression(const std::vector<PhaseSums>& blocks, const std::vector<bool>& include,
+// d theta/dt pooled over the blocks, block b taken count[b] times, an intercept per
+// realization.
+void phase_regression(const std::vector<PhaseSums>& blocks, const std::vector<int>& count,
                       std::size_t realizations, double& sxy, double& sxx) {
     std::vector<PhaseSums> per(realizations);
     for (std::size_t b = 0; b < blocks.size(); ++b) {
-        if (!include[b]) continue;
+        if (count[b] == 0) continue;
+        const double w = count[b];
         PhaseSums& p = per[blocks[b].realization];
-        p.n += blocks[b].n;
-        p.st += blocks[b].st;
-        p.sth += blocks[b].sth;
-        p.stt += blocks[b].stt;
-        p.stth += blocks[b].stth;
+        p.n += w * blocks[b].n;
+        p.st += w * blocks[b].st;
+        p.sth += w * blocks[b].sth;
+        p.stt += w * blocks[b].stt;
+        p.stth += w * blocks[b].stth;
     }
     sxy = sxx = 0.0;
     for (const auto& p : per) {
@@ -475,7 +478,7 @@ WaveErrors summary_errors(const std::vector<WaveSummary>& reps,
     return e;
 }
 
-// Per point of every field: the jackknife standard error over the replicas' means.
+// Per point of every field: the bootstrap standard error over the replicas' means.
 void profile_errors(const std::vector<WaveProfiles>& reps, WaveProfiles& prof) {
     auto fields = prof.fields();
     std::vector<std::vector<std::pair<std::string, const FieldStats*>>> rf;
@@ -494,12 +497,12 @@ void profile_errors(const std::vector<WaveProfiles>& reps, WaveProfiles& prof) {
                 ok = rs && m < rs->mean.size();
                 if (ok) v[j] = rs->mean[m];
             }
-            if (ok) dst.sem[m] = stats::jackknife_sem(v);
+            if (ok) dst.sem[m] = stats::bootstrap_sem(v);
         }
     }
 }
 
-// The block jackknife (WaveErrorInfo) and, with >= 2 realizations, their spread. Recomputes
+// The block bootstrap (WaveErrorInfo) and, with >= 2 realizations, their spread. Recomputes
 // the pool block by block; the headline result `out` itself is not touched (its numbers stay
 // those of the one-pass pool), only its errors, sems and replicas are filled in.
 void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
@@ -532,8 +535,8 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
     info.converged = h.converged;
     info.rho = h.slowest.rho;
     bool short_blocks = false;
-    const std::size_t L = stats::jackknife_block_length(
-        h.tau, n_total, static_cast<std::size_t>(kMinJackknifeBlocks), short_blocks);
+    const std::size_t L = stats::block_length(
+        h.tau, n_total, static_cast<std::size_t>(kMinResampleBlocks), short_blocks);
     info.block_snapshots = L;
     info.variance_correction = stats::block_variance_correction(h.slowest, L);
     info.block_time = static_cast<double>(L) * ref.options().snapshot_interval;
@@ -560,18 +563,21 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
     }
     (void)s_phi;
     const std::size_t B = blocks.size();
-    info.short_blocks = short_blocks || B < static_cast<std::size_t>(kMinJackknifeBlocks);
+    info.short_blocks = short_blocks || B < static_cast<std::size_t>(kMinResampleBlocks);
     if (B < 2) return;
     info.blocks = static_cast<int>(B);
-    // Leave-one-block-out replicas.
-    std::vector<bool> include(B, true);
-    for (std::size_t j = 0; j < B; ++j) {
+    // Block-bootstrap replicas: B blocks drawn with replacement, kBootstrapResamples times, from
+    // a fixed seed (the same run gives the same errors).
+    std::mt19937_64 rng(0x62656477617665ULL + B);
+    std::uniform_int_distribution<std::size_t> pick(0, B - 1);
+    std::vector<int> count(B);
+    for (int j = 0; j < kBootstrapResamples; ++j) {
+        count.assign(B, 0);
+        for (std::size_t i = 0; i < B; ++i) ++count[pick(rng)];
         Pool rep(ref, fold);
         for (std::size_t b = 0; b < B; ++b)
-            if (b != j) rep.merge(blocks[b]);
-        include.assign(B, true);
-        include[j] = false;
-        phase_regression(phase_blocks, include, used.size(), rep.sxy, rep.sxx);
+            for (int c = 0; c < count[b]; ++c) rep.merge(blocks[b]);
+        phase_regression(phase_blocks, count, used.size(), rep.sxy, rep.sxx);
         WaveProfiles prof;
         WaveSummary sum;
         fill_profiles(rep, ref.options().rdf, prof);
@@ -581,23 +587,23 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
         out.replicas.push_back(std::move(prof));
         out.replica_summaries.push_back(std::move(sum));
     }
-    info.jackknife = summary_errors(out.replica_summaries, stats::jackknife_sem);
+    info.sem = summary_errors(out.replica_summaries, stats::bootstrap_sem);
     profile_errors(out.replicas, out.profiles);
-    // Short blocks miss part of the correlation: scale every jackknife error by the slowest
+    // Short blocks miss part of the correlation: scale every block error by the slowest
     // series' sqrt(tau_int/tau_L) (1 when the blocks are long).
     const double c = std::sqrt(info.variance_correction);
-    for (double* e : {&info.jackknife.speed, &info.jackknife.amplitude, &info.jackknife.phi_plateau,
-                      &info.jackknife.phi_min, &info.jackknife.phi_max,
-                      &info.jackknife.box_temperature, &info.jackknife.box_pressure})
+    for (double* e : {&info.sem.speed, &info.sem.amplitude, &info.sem.phi_plateau,
+                      &info.sem.phi_min, &info.sem.phi_max,
+                      &info.sem.box_temperature, &info.sem.box_pressure})
         *e *= c;
     for (auto& named : out.profiles.fields())
         for (double& v : named.second->sem) v *= c;
     // The speed's error from the phase increments. c = -(lambda/2 pi) <d theta>/dt: the mean
     // increment is a plain mean of a (weakly) correlated series, so the windowed tau_int of that
-    // series gives its error directly (core/statistics.hpp). The jackknife of the regression
-    // slope above is not used for it: leaving a block out of a wandering phase leaves a jump
-    // that the per-realization intercept cannot absorb, and over 8 independent runs that error
-    // was 1.6x too small (tests/verification/dem_error_honesty.cpp). The value stays the
+    // series gives its error directly (core/statistics.hpp). The block resampling of the
+    // regression slope is not used for it: leaving a block out of a wandering phase leaves a
+    // jump that the per-realization intercept cannot absorb, and over 8 independent runs that
+    // (jackknife) error was 1.6x too small (tests/verification/dem_error_honesty.cpp). The value stays the
     // least-squares slope; for a phase that drifts like a random walk both estimate the same
     // mean velocity.
     {
@@ -615,18 +621,18 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
             info.converged = info.converged && e.converged;
         }
         for (const auto& [n, sem] : per) var += (n / n_all) * (n / n_all) * sem * sem;
-        if (!per.empty()) info.jackknife.speed = fold.lambda / two_pi * std::sqrt(var);
+        if (!per.empty()) info.sem.speed = fold.lambda / two_pi * std::sqrt(var);
     }
     // Between realizations: each realization's own summary, sd/sqrt(R).
     if (used.size() >= 2) {
         std::vector<WaveSummary> per;
         for (std::size_t i = 0; i < used.size(); ++i) {
             Pool one(ref, fold);
-            std::vector<bool> only(B, false);
+            std::vector<int> only(B, 0);
             for (std::size_t b = 0; b < B; ++b)
                 if (phase_blocks[b].realization == i) {
                     one.merge(blocks[b]);
-                    only[b] = true;
+                    only[b] = 1;
                 }
             phase_regression(phase_blocks, only, used.size(), one.sxy, one.sxx);
             WaveProfiles prof;

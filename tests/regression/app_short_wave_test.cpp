@@ -106,7 +106,7 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
     // values; the report draws standard errors and the error-vs-wall-time figure.
     const auto& c = s.at("compare");
     ASSERT_TRUE(c.contains("sem"));
-    EXPECT_GE(c.at("errors").at("blocks").get<std::int64_t>(), 2);
+    EXPECT_GE(c.at("errors").at("resamples").get<std::int64_t>(), 2);
     EXPECT_EQ(c.at("errors").at("failed_replicas").get<std::int64_t>(), 0);
     EXPECT_DOUBLE_EQ(c.at("errors").at("variance_correction").get<double>(),
                      d.at("errors").at("variance_correction").get<double>());
@@ -127,7 +127,7 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
         }
     }
     EXPECT_TRUE(h5.exists("/compare/compaction/mu_b_over_sqrtT_sem"));
-    EXPECT_TRUE(h5.has_attribute("/dem/jackknife", "variance_correction"));
+    EXPECT_TRUE(h5.has_attribute("/dem/bootstrap", "variance_correction"));
     std::ifstream md_in(out / "report.md");
     const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
     EXPECT_NE(md.find("## Standard errors"), std::string::npos);
@@ -136,7 +136,7 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
     if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
         EXPECT_TRUE(fs::exists(out / "figures" / "error_vs_wall_time.svg"));
         EXPECT_NE(md.find("figures/error_vs_wall_time.svg"), std::string::npos);
-        EXPECT_NE(md.find("error bars: standard errors (block jackknife)"), std::string::npos);
+        EXPECT_NE(md.find("error bars: standard errors (block bootstrap)"), std::string::npos);
         EXPECT_EQ(md.find("no standard error in this file"), std::string::npos);
         // The figure's data: the sem of each observable at the four window fractions.
         std::ifstream dat(out / "figures" / "error_vs_wall_time.dat");

@@ -144,9 +144,9 @@ TEST(Statistics, EdgeCases) {
     EXPECT_NEAR(st::sem_independent(std::vector<double>{1.0, 2.0, 3.0}), 1.0 / std::sqrt(3.0),
                 1e-15);
     bool short_blocks = false;
-    EXPECT_EQ(st::jackknife_block_length(5.0, 4096, 16, short_blocks), 60u);  // 12 tau
+    EXPECT_EQ(st::block_length(5.0, 4096, 16, short_blocks), 60u);  // 12 tau
     EXPECT_FALSE(short_blocks);
-    EXPECT_EQ(st::jackknife_block_length(5.0, 512, 16, short_blocks), 32u);  // n/16
+    EXPECT_EQ(st::block_length(5.0, 512, 16, short_blocks), 32u);  // n/16
     EXPECT_TRUE(short_blocks);
 }
 

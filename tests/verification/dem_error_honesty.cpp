@@ -1,5 +1,5 @@
 // Are the DEM's error bars honest (issue 13 item 7)? K = 8 independent realizations (seeds
-// differ) of a small travelling-wave scene, each analysed alone: its block-jackknife standard
+// differ) of a small travelling-wave scene, each analysed alone: its block-bootstrap standard
 // errors (dem/wave_average.cpp) must match the spread of the K means.
 //
 // Statistic: X = Sum_k (x_k - mean x)^2 / mean_k(sem_k^2). With honest errors X follows
@@ -42,7 +42,7 @@ One run_one(const bedwave::Scene& scene, int r) {
     io.quiet = true;
     (void)dem::run_dem(scene, io, &obs);
     const dem::WaveResult w = dem::combine_realizations({&obs});
-    return {w.summary, w.errors.jackknife, !w.errors.converged};
+    return {w.summary, w.errors.sem, !w.errors.converged};
 }
 
 double chi2_statistic(const std::vector<double>& x, const std::vector<double>& sem) {

@@ -1,11 +1,11 @@
 // Standard errors of every comparison number (SPEC 2.6, "every derived number carries its
-// standard error"; issue 13): the block jackknife of the dem stage carried through compare/.
-// The dem stage stores the profiles recomputed with one block of snapshots left out
-// (/dem/jackknife, read by read_dem_jackknife()); analyse() runs on each of those B replicas
-// with the options of the full analysis, and each number f of the comparison gets
-//     sem^2 = c (B-1)/B Sum_j (f_j - mean_j f_j)^2,
+// standard error"; issue 13): the block bootstrap of the dem stage carried through compare/.
+// The dem stage stores the profiles recomputed on R block-bootstrap resamples of its snapshot
+// blocks (/dem/bootstrap, read by read_dem_replicas()); analyse() runs on each of those R
+// replicas with the options of the full analysis, and each number f of the comparison gets
+//     sem = sqrt(c) sd_j(f_j)   (stats::bootstrap_sem),
 // c the dem stage's variance correction for blocks shorter than the correlation time
-// (/dem/jackknife attribute variance_correction, summary dem.errors.variance_correction).
+// (/dem/bootstrap attribute variance_correction, summary dem.errors.variance_correction).
 #pragma once
 
 #include <cstddef>
@@ -21,19 +21,19 @@ class H5Out;
 
 namespace bedwave::compare {
 
-// The jackknife standard errors of the numeric leaves of `full`, from the same trees computed
+// The bootstrap standard errors of the numeric leaves of `full`, from the same trees computed
 // on the B replicas, each multiplied by `scale` (sqrt of the variance correction). The result
 // has the shape of `full`: objects keep their keys, arrays their length (elementwise), and
 // each number becomes its sem. A leaf that is missing, not a number or NaN in `full` or in any
 // replica gives null, and so does every leaf under an object whose "converged" is false in
 // `full` or in any replica (a failed fit). Strings and booleans are left out, and so are
 // objects left with nothing. Fewer than 2 replicas: every sem is null.
-json::Value jackknife_sem_tree(const json::Value& full, const std::vector<json::Value>& replicas,
+json::Value replica_sem_tree(const json::Value& full, const std::vector<json::Value>& replicas,
                                double scale = 1.0);
 
-// Per point of a full-analysis array (profile points `index`), the jackknife sem over the
+// Per point of a full-analysis array (profile points `index`), the bootstrap sem over the
 // replicas' arrays matched by profile index; NaN where any replica lacks the point.
-std::vector<double> jackknife_sem_points(const std::vector<std::size_t>& index,
+std::vector<double> replica_sem_points(const std::vector<std::size_t>& index,
                                          const std::vector<std::vector<std::size_t>>& rep_index,
                                          const std::vector<const std::vector<double>*>& rep_value,
                                          double scale);
@@ -44,7 +44,7 @@ struct CompareErrors {
     std::size_t failed_replicas = 0;  // analyse() threw: every sem is then null
     std::vector<CompareResult> replicas;  // analyse() of each replica (failed ones default)
     std::vector<bool> replica_ok;
-    json::Value sem;   // jackknife_sem_tree of compare_summary()
+    json::Value sem;   // replica_sem_tree of compare_summary()
     double wall_s = 0.0;
 };
 
@@ -56,7 +56,7 @@ CompareErrors compare_errors(const json::Value& full_summary,
 
 // /compare/<branch>/<name>_sem beside every array of branch_arrays(), and for the fits
 // .../fits/<q>/params_sem and /compare/phi_max_fits/<scope>/<model>/{params_sem, phi_max_sem};
-// attributes jackknife_blocks, variance_correction on /compare. Nothing without replicas.
+// attributes bootstrap_blocks, variance_correction on /compare. Nothing without replicas.
 void write_compare_sem(H5Out& out, const CompareResult& full, const CompareErrors& errors);
 
 // summary.json "compare.errors": method, blocks, variance_correction, failed_replicas, wall_s.

@@ -1,6 +1,6 @@
-// The standard errors of the comparison numbers (compare/jackknife.hpp): the generic jackknife
+// The standard errors of the comparison numbers (compare/replica_errors.hpp): the generic replica errors
 // over summary trees on hand-made trees with hand-computed sems, the per-point sems matched by
-// profile index, the replica reader (/dem/jackknife), and compare_errors() end to end.
+// profile index, the replica reader (/dem/bootstrap), and compare_errors() end to end.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "compare/analysis.hpp"
-#include "compare/jackknife.hpp"
+#include "compare/replica_errors.hpp"
 #include "compare/profiles.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
@@ -24,9 +24,10 @@ json::Value parse(const char* s) { return json::parse(s); }
 
 }  // namespace
 
-// B = 4 replicas. "a": 1, 2, 3, 4 -> mean 2.5, Sum (f - mean)^2 = 5, sem^2 = 3/4 * 5 = 3.75.
-// "arr": elementwise, [0] 0, 0, 1, 1 -> sem^2 = 3/4 * 1; [1] 1, 3, 1, 3 -> 3/4 * 4 = 3.
-TEST(CompareJackknife, SemTreeByHand) {
+// R = 4 bootstrap replicas, sem = sd over them (n - 1). "a": 1, 2, 3, 4 -> mean 2.5,
+// Sum (f - mean)^2 = 5, sem^2 = 5/3. "arr": elementwise, [0] 0, 0, 1, 1 -> sem^2 = 1/3;
+// [1] 1, 3, 1, 3 -> 4/3.
+TEST(CompareReplicaErrors, SemTreeByHand) {
     const json::Value full = parse(R"({
         "a": 2.5, "b": {"c": 2, "name": "text", "flag": true},
         "arr": [0.5, 2.0], "missing_in_one": 3.0, "nan_in_one": 1.0,
@@ -50,47 +51,47 @@ TEST(CompareJackknife, SemTreeByHand) {
         r["only_text"]["s"] = "y";
         reps.push_back(r);
     }
-    const json::Value sem = jackknife_sem_tree(full, reps, 2.0);
-    EXPECT_DOUBLE_EQ(sem.at("a").get<double>(), 2.0 * std::sqrt(3.75));
+    const json::Value sem = replica_sem_tree(full, reps, 2.0);
+    EXPECT_DOUBLE_EQ(sem.at("a").get<double>(), 2.0 * std::sqrt(5.0 / 3.0));
     EXPECT_DOUBLE_EQ(sem.at("b").at("c").get<double>(), 0.0);
     EXPECT_FALSE(sem.at("b").contains("name"));  // strings and booleans have no error
     EXPECT_FALSE(sem.at("b").contains("flag"));
     EXPECT_FALSE(sem.contains("only_text"));
     ASSERT_EQ(sem.at("arr").size(), 2u);
-    EXPECT_DOUBLE_EQ(sem.at("arr")[0].get<double>(), 2.0 * std::sqrt(0.75));
-    EXPECT_DOUBLE_EQ(sem.at("arr")[1].get<double>(), 2.0 * std::sqrt(3.0));
+    EXPECT_DOUBLE_EQ(sem.at("arr")[0].get<double>(), 2.0 * std::sqrt(1.0 / 3.0));
+    EXPECT_DOUBLE_EQ(sem.at("arr")[1].get<double>(), 2.0 * std::sqrt(4.0 / 3.0));
     EXPECT_TRUE(sem.at("missing_in_one").is_null());
     EXPECT_TRUE(sem.at("nan_in_one").is_null());
-    // p = 1, 1.5, 2, 2.5: Sum (f - mean)^2 = 1.25, sem^2 = 3/4 * 1.25.
-    EXPECT_DOUBLE_EQ(sem.at("fit").at("p").get<double>(), 2.0 * std::sqrt(0.9375));
+    // p = 1, 1.5, 2, 2.5: Sum (f - mean)^2 = 1.25, sem^2 = 1.25/3.
+    EXPECT_DOUBLE_EQ(sem.at("fit").at("p").get<double>(), 2.0 * std::sqrt(1.25 / 3.0));
     EXPECT_TRUE(sem.at("failed_in_one").at("p").is_null());
     // An array of another length in a replica: its elements have no error.
     reps[0]["arr"] = json::Value::array({0.0});
-    EXPECT_TRUE(jackknife_sem_tree(full, reps).at("arr")[0].is_null());
-    // One replica: no jackknife.
-    EXPECT_TRUE(jackknife_sem_tree(full, {reps[1]}).at("a").is_null());
+    EXPECT_TRUE(replica_sem_tree(full, reps).at("arr")[0].is_null());
+    // One replica: no error.
+    EXPECT_TRUE(replica_sem_tree(full, {reps[1]}).at("a").is_null());
 }
 
 // Per point, replicas are matched by profile index; a point off the branch in one replica has
 // no error.
-TEST(CompareJackknife, PointsMatchedByProfileIndex) {
+TEST(CompareReplicaErrors, PointsMatchedByProfileIndex) {
     const std::vector<std::size_t> index = {4, 7, 9};
     const std::vector<double> r0 = {1.0, 10.0, 5.0}, r1 = {3.0, 5.0}, r2 = {12.0, 2.0, 5.0};
     // r1 has points 7 and 4 (other order) but not 9; r2 has 9, 7, 4.
     const std::vector<std::vector<std::size_t>> ri = {{4, 7, 9}, {7, 4}, {9, 7, 4}};
-    const auto s = jackknife_sem_points(index, ri, {&r0, &r1, &r2}, 1.0);
+    const auto s = replica_sem_points(index, ri, {&r0, &r1, &r2}, 1.0);
     ASSERT_EQ(s.size(), 3u);
-    // Point 4: 1, 5, 5 -> mean 11/3, Sum (f - mean)^2 = 64/9 + 2 * 16/9 = 96/9, times 2/3.
-    EXPECT_DOUBLE_EQ(s[0], std::sqrt(2.0 / 3.0 * 96.0 / 9.0));
+    // Point 4: 1, 5, 5 -> mean 11/3, Sum (f - mean)^2 = 64/9 + 2 * 16/9 = 96/9, over n - 1 = 2.
+    EXPECT_DOUBLE_EQ(s[0], std::sqrt(96.0 / 9.0 / 2.0));
     // Point 7: 10, 3, 2 -> mean 5, Sum = 25 + 4 + 9 = 38.
-    EXPECT_DOUBLE_EQ(s[1], std::sqrt(2.0 / 3.0 * 38.0));
+    EXPECT_DOUBLE_EQ(s[1], std::sqrt(38.0 / 2.0));
     EXPECT_TRUE(std::isnan(s[2]));
 }
 
-// /dem/jackknife as the dem stage writes it reads back as B profiles with the full profile's
+// /dem/bootstrap as the dem stage writes it reads back as B profiles with the full profile's
 // spreads; with every replica equal to the full profile every sem is 0 (or null) and the sem
 // tree has the shape of the summary.
-TEST(CompareJackknife, ReplicasFromResultsAndCompareErrors) {
+TEST(CompareReplicaErrors, ReplicasFromResultsAndCompareErrors) {
     test::Synthetic syn;
     syn.n = 48;
     syn.T_ratio_comp = 1.5;
@@ -116,17 +117,17 @@ TEST(CompareJackknife, ReplicasFromResultsAndCompareErrors) {
             std::vector<double> sd(n, 0.01), rows;
             out.write(b + std::string(name) + "_std", sd);
             for (std::size_t j = 0; j < B; ++j) rows.insert(rows.end(), fld->mean.begin(), fld->mean.end());
-            out.write_2d(std::string("/dem/jackknife/") + name, rows, B, n);
+            out.write_2d(std::string("/dem/bootstrap/") + name, rows, B, n);
         }
         std::vector<double> brr;
         for (std::size_t j = 0; j < B; ++j)
             for (int x : br) brr.push_back(x);
-        out.write_2d("/dem/jackknife/branch", brr, B, n);
-        out.set_attribute("/dem/jackknife", "variance_correction", 1.44);
+        out.write_2d("/dem/bootstrap/branch", brr, B, n);
+        out.set_attribute("/dem/bootstrap", "variance_correction", 1.44);
     }
-    const auto reps = read_dem_jackknife(path);
+    const auto reps = read_dem_replicas(path);
     ASSERT_EQ(reps.size(), B);
-    EXPECT_DOUBLE_EQ(read_jackknife_variance_correction(path), 1.44);
+    EXPECT_DOUBLE_EQ(read_replica_variance_correction(path), 1.44);
     EXPECT_EQ(reps[1].phi.mean, s.phi.mean);
     EXPECT_EQ(reps[1].phi.std, std::vector<double>(n, 0.01));
     EXPECT_EQ(reps[2].branch.size(), n);

@@ -1,4 +1,4 @@
-#include "compare/jackknife.hpp"
+#include "compare/replica_errors.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -32,7 +32,7 @@ std::optional<json::Value> walk(const json::Value& full, const std::vector<const
             if (!r || !r->is_number()) return json::Value();
             v.push_back(r->get<double>());
         }
-        return std::isfinite(f) ? sem_or_null(scale * stats::jackknife_sem(v)) : json::Value();
+        return std::isfinite(f) ? sem_or_null(scale * stats::bootstrap_sem(v)) : json::Value();
     }
     if (full.is_object()) {
         const bool dead = failed_fit(full);
@@ -80,7 +80,7 @@ std::vector<double> params_sem(const FitResult& f, const json::Value* node) {
 
 }  // namespace
 
-json::Value jackknife_sem_tree(const json::Value& full, const std::vector<json::Value>& replicas,
+json::Value replica_sem_tree(const json::Value& full, const std::vector<json::Value>& replicas,
                                double scale) {
     std::vector<const json::Value*> reps;
     for (const auto& r : replicas) reps.push_back(&r);
@@ -88,7 +88,7 @@ json::Value jackknife_sem_tree(const json::Value& full, const std::vector<json::
     return s ? std::move(*s) : json::Value::object();
 }
 
-std::vector<double> jackknife_sem_points(const std::vector<std::size_t>& index,
+std::vector<double> replica_sem_points(const std::vector<std::size_t>& index,
                                          const std::vector<std::vector<std::size_t>>& rep_index,
                                          const std::vector<const std::vector<double>*>& rep_value,
                                          double scale) {
@@ -111,7 +111,7 @@ std::vector<double> jackknife_sem_points(const std::vector<std::size_t>& index,
             ok = q >= 0;
             if (ok) v[j] = (*rep_value[j])[static_cast<std::size_t>(q)];
         }
-        if (ok) sem[i] = scale * stats::jackknife_sem(v);
+        if (ok) sem[i] = scale * stats::bootstrap_sem(v);
     }
     return sem;
 }
@@ -140,7 +140,7 @@ CompareErrors compare_errors(const json::Value& full_summary,
             ++e.failed_replicas;
         }
     }
-    e.sem = jackknife_sem_tree(full_summary, sums, std::sqrt(e.variance_correction));
+    e.sem = replica_sem_tree(full_summary, sums, std::sqrt(e.variance_correction));
     e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return e;
 }
@@ -166,7 +166,7 @@ void write_compare_sem(H5Out& out, const CompareResult& full, const CompareError
                 for (const auto& ra : rep_arrays[j])
                     if (ra.name == a.name) vals[j] = ra.value;
             out.write(g + "/" + a.name + "_sem",
-                      jackknife_sem_points(fb.data.index, rep_index, vals, scale));
+                      replica_sem_points(fb.data.index, rep_index, vals, scale));
         }
         for (const auto& m : fb.models) {
             const std::string k = g + "/ktgm/" + m.ktgm.g0_model;
@@ -192,15 +192,15 @@ void write_compare_sem(H5Out& out, const CompareResult& full, const CompareError
             out.write_scalar(p + "/phi_max_sem", number(node ? json::find(*node, "phi_max") : nullptr));
         }
     }
-    out.set_attribute("/compare", "jackknife_blocks", static_cast<long long>(e.blocks));
+    out.set_attribute("/compare", "bootstrap_blocks", static_cast<long long>(e.blocks));
     out.set_attribute("/compare", "variance_correction", e.variance_correction);
 }
 
 json::Value compare_errors_json(const CompareErrors& e) {
     json::Value v = json::Value::object();
-    v["method"] = "block jackknife: analyse() on each leave-one-block-out replica of the DEM "
-                  "profiles (/dem/jackknife), sem^2 = c (B-1)/B Sum_j (f_j - mean f)^2";
-    v["blocks"] = e.blocks;
+    v["method"] = "block bootstrap: analyse() on each resample of the DEM profiles "
+                  "(/dem/bootstrap), sem = sqrt(c) sd over the resamples";
+    v["resamples"] = e.blocks;
     v["variance_correction"] = e.variance_correction;
     v["failed_replicas"] = e.failed_replicas;
     v["wall_s"] = e.wall_s;
