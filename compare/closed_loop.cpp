@@ -14,6 +14,7 @@
 #include "continuum/stability.hpp"
 #include "continuum/uniform.hpp"
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "core/h5.hpp"
 #include "core/scene.hpp"
 
@@ -244,12 +245,11 @@ ClosedLoopRun integrate(const std::string& name, const continuum::FiniteVolume1D
     io.t_end = opt.t_end;
     io.output_interval = opt.output_interval;
     io.max_steps = opt.max_steps_per_output;
-    // The integrator directly (not run_tfm) for the wall budget: the snapshot callback stops it.
+    // The integrator directly (not run_tfm) for the step budget: the snapshot callback stops it.
     const auto t0 = std::chrono::steady_clock::now();
     bool over_budget = false;
-    auto on_snapshot = [&](const continuum::Snapshot&) {
-        over_budget = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >
-                      opt.wall_budget_s;
+    auto on_snapshot = [&](const continuum::Snapshot& sn) {
+        over_budget = sn.steps > opt.max_total_steps;
         return !over_budget;
     };
     try {
@@ -270,8 +270,8 @@ ClosedLoopRun integrate(const std::string& name, const continuum::FiniteVolume1D
         }
         run.wave = continuum::analyse_wave(snaps, fv.params().length, mx - mn);
         run.completed = ir.completed;
-        run.failure = over_budget ? "wall budget of " + std::to_string(opt.wall_budget_s) +
-                                        " s reached at t = " + std::to_string(ir.t_reached)
+        run.failure = over_budget ? "step budget of " + std::to_string(opt.max_total_steps) +
+                                        " IDA steps reached at t = " + shortest(ir.t_reached)
                                   : ir.failure;
         run.t_reached = ir.t_reached;
         run.steps = ir.stats.steps;

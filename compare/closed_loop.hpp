@@ -85,10 +85,12 @@ struct ClosedLoopOptions {
     // rate-corrected set (ClosureSetResult::well_posed) can need 1300 (measured on the
     // quickstart: 3.9e5 steps, 157 s for one run). IDA's mxstep counts per output interval
     // (per IDASolve call): max_steps_per_output = 5000 leaves room for the start-up transient
-    // from a sharp DEM profile. wall_budget_s stops a run at the first snapshot after that
-    // many seconds: the only machine-dependent stop, so the result says "wall budget".
+    // from a sharp DEM profile. max_total_steps stops a run at the first snapshot past that
+    // many IDA steps: a budget in work, not wall seconds, so the result does not depend on the
+    // machine (it was a 30 s wall budget; 60000 steps is about that on this machine for an
+    // ill-posed set, and far more than a plain set needs: ~10 per output, 3000 in all).
     long max_steps_per_output = 5000;
-    double wall_budget_s = 30.0;
+    long max_total_steps = 60000;
     double perturbation = 0.05;  // relative amplitude of the "disturbance" start
     double k_min = 0.01, k_max = 3.0;
     int k_points = 200;

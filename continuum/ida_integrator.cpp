@@ -255,6 +255,11 @@ IntegrationResult IdaIntegrator::integrate(const FiniteVolume1D& fv, const std::
         s.t = t;
         s.j = y[n];
         s.u.assign(y, y + n);
+        if (t > 0.0) {
+            long nst = 0;
+            IDAGetNumSteps(h.mem, &nst);
+            s.steps = nst;
+        }
         res.snapshots.push_back(std::move(s));
         return !on_snapshot || on_snapshot(res.snapshots.back());
     };

@@ -220,3 +220,23 @@ TEST(ClosedLoop, StressSlopeFlagsAntiDissipativeRateCorrections) {
     // And the uniform-state growth rate is that of the plain set (F(0) = 1, F'(0) = 0).
     EXPECT_DOUBLE_EQ(r.sets[1].growth_at_lambda, r.sets[0].growth_at_lambda);
 }
+
+// The closed loop's cost bound is in integrator steps, not wall seconds (issue 13: results must
+// not depend on the machine): a budget of 20 steps stops the same run at the same t, twice,
+// and says so.
+TEST(ClosedLoop, StepBudgetStopsTheRunTheSameWayEveryTime) {
+    const auto& w = tfm_wave(nullptr);
+    ASSERT_TRUE(w.converged);
+    const DemWave dem = dem_from(w, false);
+    ClosedLoopOptions o = short_options();
+    o.max_total_steps = 20;
+    const auto sets = closure_sets(nullptr, {"lun-savage"}, o);
+    const ClosedLoopResult a = run_closed_loop(ktgm030(), dem, sets, o);
+    const ClosedLoopResult b = run_closed_loop(ktgm030(), dem, sets, o);
+    const ClosedLoopRun& ra = a.sets.at(0).runs.at(0);
+    const ClosedLoopRun& rb = b.sets.at(0).runs.at(0);
+    EXPECT_NE(ra.failure.find("step budget of 20 IDA steps"), std::string::npos) << ra.failure;
+    EXPECT_LT(ra.t_reached, o.t_end);
+    EXPECT_EQ(ra.t_reached, rb.t_reached);
+    EXPECT_EQ(ra.steps, rb.steps);
+}
