@@ -11,6 +11,7 @@
 #include "app/stage_impl.hpp"
 #include "app/sweep_realizations.hpp"
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "core/statistics.hpp"
 #include "dem/observers.hpp"
 #include "dem/run.hpp"
@@ -334,6 +335,7 @@ public:
         }
     }
     bool spinup_complete(double t) override { return obs_.spinup_complete(t); }
+    bool averaging_complete(double t) override { return obs_.averaging_complete(t); }
     std::vector<std::uint8_t> save_state() const override {
         std::vector<std::uint8_t> a = obs_.save_state();
         std::vector<std::uint8_t> b = writer_ ? writer_->save_state() : std::vector<std::uint8_t>{};
@@ -484,6 +486,27 @@ void stage_dem(StageContext& ctx) {
         wall_avg_total += t_end > 0.0 ? run.wall_s * t_avg / t_end : 0.0;
     }
     write_convergence(ctx, js, obs, wave, t_avg_total, wall_avg_total);
+    if (scene.dem.t_average_auto) {
+        // dem.t_average = "auto": how long each realization averaged, and whether it got there.
+        bool all = true;
+        double longest = 0.0;
+        for (const auto& run : runs) {
+            all = all && run.target_reached;
+            longest = std::max(longest, run.t_average_used);
+        }
+        json::Value& a = js["t_average_auto"];
+        a["target_error"] = scene.dem.target_error;
+        a["t_average_min"] = scene.dem.t_average_min;
+        a["t_average_max"] = scene.dem.t_average_max;
+        a["t_average_used"] = longest;
+        a["target_reached"] = all;
+        a["stopped_at_max"] = !all;
+        if (!all && !ctx.opt.quiet)
+            std::fprintf(stderr, "bedwave: dem.t_average = auto stopped at dem.t_average_max = %s "
+                                 "before every realization reached dem.target_error = %s\n",
+                         shortest(scene.dem.t_average_max).c_str(),
+                         shortest(scene.dem.target_error).c_str());
+    }
     js["realizations"] = R;
     if (!ctx.opt.realizations_choice.empty()) {
         js["realizations_choice"]["mode"] = "auto";

@@ -329,7 +329,17 @@ void read_sections(const toml::table& root, Scene& s) {
         r.number("dt_factor", d.dt_factor, 0.0, 0.2, true, false);
         d.t_spinup_auto = r.number_or_word("t_spinup", d.t_spinup, "auto", 0.0, 1e7);
         r.number("t_spinup_max", d.t_spinup_max, 0.0, 1e7, true, false);
-        r.number("t_average", d.t_average, 0.0, 1e7);
+        d.t_average_auto = r.number_or_word("t_average", d.t_average, "auto", 0.0, 1e7);
+        r.number("t_average_min", d.t_average_min, 0.0, 1e7);
+        r.number("t_average_max", d.t_average_max, 0.0, 1e7, true, false);
+        r.number("t_average_check", d.t_average_check, 0.0, 1e7, true, false);
+        if (d.t_average_auto) {
+            if (d.t_average_min > d.t_average_max) {
+                throw InputError("dem.t_average_min", shortest(d.t_average_min),
+                                 "[0, dem.t_average_max = " + shortest(d.t_average_max) + "]");
+            }
+            d.t_average = d.t_average_max;  // the run's upper bound (steps, progress, memory)
+        }
         r.number("snapshot_interval", d.snapshot_interval, 0.0, 1e6, true, false);
         long long seed = static_cast<long long>(d.seed);
         r.integer("seed", seed, 0, std::numeric_limits<long long>::max());
@@ -844,7 +854,9 @@ std::string write_scene_toml(const Scene& s) {
     const auto& cm = s.compare;
     toml::table dem{{"dt_factor", d.dt_factor},
                     {"t_spinup_max", d.t_spinup_max},
-                    {"t_average", d.t_average},
+                    {"t_average_min", d.t_average_min},
+                    {"t_average_max", d.t_average_max},
+                    {"t_average_check", d.t_average_check},
                     {"snapshot_interval", d.snapshot_interval},
                     {"seed", integer(d.seed)},
                     {"initial_temperature", d.initial_temperature},
@@ -858,6 +870,11 @@ std::string write_scene_toml(const Scene& s) {
                     {"checkpoint_interval", d.checkpoint_interval},
                     {"particle_snapshot_interval", d.particle_snapshot_interval},
                     {"target_error", d.target_error}};
+    if (d.t_average_auto) {
+        dem.insert("t_average", "auto");
+    } else {
+        dem.insert("t_average", d.t_average);
+    }
     if (d.realizations_auto) {
         dem.insert("realizations", "auto");
     } else {

@@ -52,6 +52,14 @@ struct DemConfig {
     double t_spinup = 100.0;        // fixed spin-up, or the upper bound when auto
     double t_spinup_max = 2000.0;   // auto spin-up gives up (and says so) after this time
     double t_average = 200.0;       // averaging window after the spin-up
+    // t_average = "auto": average until the relative standard error of every headline wave
+    // number (speed, amplitude, plateau) is at most target_error, checked every
+    // t_average_check time units, from t_average_min up to t_average_max (a run that stops at
+    // the maximum says so). t_average then holds t_average_max (the upper bound of the run).
+    bool t_average_auto = false;
+    double t_average_min = 50.0;
+    double t_average_max = 2000.0;
+    double t_average_check = 25.0;
     double snapshot_interval = 0.5; // observers and time series every this many time units
     unsigned long long seed = 1;
     double initial_temperature = 0.1;

@@ -3,6 +3,9 @@
 
 #include "dem/observers_bytes.hpp"
 
+#include <cmath>
+#include <utility>
+
 namespace bedwave::dem {
 
 namespace {
@@ -27,6 +30,7 @@ WaveObserver::WaveObserver(const Scene& scene, int realization)
 
 WaveObserver::WaveObserver(const Scene& scene, int realization, const WaveOptions& options)
     : realization_(realization),
+      target_(scene.dem.target_error * std::sqrt(static_cast<double>(scene.dem.realizations))),
       grainer_(scene.coarse, box_geometry_for(scene)),
       analyzer_(grainer_.grid(), grainer_.mask(), [&] {
           WaveOptions o = options;
@@ -42,6 +46,18 @@ void WaveObserver::on_snapshot(Phase phase, double t, const ParticleState& state
 
 bool WaveObserver::spinup_complete(double /*t*/) {
     return analyzer_.spinup_complete();
+}
+
+bool WaveObserver::averaging_complete(double /*t*/) {
+    const WaveResult w = analyzer_.result();
+    if (!w.summary.present || w.errors.blocks < kMinResampleBlocks || !w.errors.converged)
+        return false;
+    const std::pair<double, double> headline[] = {{w.summary.speed, w.errors.sem.speed},
+                                                  {w.summary.amplitude, w.errors.sem.amplitude},
+                                                  {w.summary.phi_plateau, w.errors.sem.phi_plateau}};
+    for (const auto& [value, sem] : headline)
+        if (!(sem <= target_ * std::abs(value))) return false;
+    return true;
 }
 
 std::vector<std::uint8_t> WaveObserver::save_state() const {

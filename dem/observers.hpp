@@ -31,6 +31,11 @@ class WaveObserver : public SnapshotSink {
     void on_snapshot(Phase phase, double t, const ParticleState& state, const BoxGeometry& box,
                      const std::vector<PairForce>* pairs) override;
     bool spinup_complete(double t) override;
+    // dem.t_average = "auto": the relative standard error of speed, amplitude and plateau of
+    // this realization alone is at most dem.target_error * sqrt(dem.realizations) (R pooled
+    // realizations then reach the target together), with a wave present, at least
+    // kMinResampleBlocks blocks, and every headline series long enough for its tau_int.
+    bool averaging_complete(double t) override;
     std::vector<std::uint8_t> save_state() const override;
     void restore_state(const std::vector<std::uint8_t>& bytes) override;
 
@@ -44,6 +49,7 @@ class WaveObserver : public SnapshotSink {
 
   private:
     int realization_;
+    double target_ = 0.01;
     CoarseGrainer grainer_;
     WaveAnalyzer analyzer_;
     CoarseProfile last_;

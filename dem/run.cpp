@@ -80,6 +80,11 @@ DemRunResult run_dem(const Scene& scene, const DemRunIo& io, SnapshotSink* sink)
     const long long spin_steps = sched.spinup_steps;
     const long long avg_snaps = sched.average_snapshots;
     const long long ckpt_steps = sched.checkpoint_steps;
+    const bool auto_average = d.t_average_auto && sink != nullptr;
+    const double t_snap = static_cast<double>(n_snap) * dt;
+    const long long min_snaps = std::max<long long>(1, std::llround(d.t_average_min / t_snap));
+    const long long check_snaps =
+        std::max<long long>(1, std::llround(d.t_average_check / t_snap));
     const bool checkpoints = !io.output_dir.empty();
     const std::string ckpt_path = io.output_dir + "/checkpoint.bin";
 
@@ -134,6 +139,7 @@ DemRunResult run_dem(const Scene& scene, const DemRunIo& io, SnapshotSink* sink)
     constexpr long long kChunk = 1000;  // steps between signal checks
 
     bool done = st.phase == 1 && st.average_snapshots >= avg_snaps;
+    bool target_reached = false;
     while (!done) {
         const long long next = (eng.steps_done() / n_snap + 1) * n_snap;
         while (eng.steps_done() < next) {
@@ -179,6 +185,14 @@ DemRunResult run_dem(const Scene& scene, const DemRunIo& io, SnapshotSink* sink)
             st.sum_u_grid += eng.superficial_velocity_grid();
             ++st.average_snapshots;
             done = st.average_snapshots >= avg_snaps;
+            // t_average = "auto": stop at a check point once the sink's errors meet the target
+            // (deterministic in the sink's state, so a resumed run stops at the same step).
+            if (!done && auto_average && st.average_snapshots >= min_snaps &&
+                (st.average_snapshots - min_snaps) % check_snaps == 0 &&
+                sink->averaging_complete(t)) {
+                done = true;
+                target_reached = true;
+            }
         }
         progress.update(t, st.phase == 0 ? "spin-up" : "averaging");
         if (ckpt_steps > 0 && eng.steps_done() - last_ckpt >= ckpt_steps && !done) {
@@ -193,6 +207,8 @@ DemRunResult run_dem(const Scene& scene, const DemRunIo& io, SnapshotSink* sink)
     res.spinup_converged = st.spinup_converged != 0;
     res.t_spinup_used =
         st.average_start_step >= 0 ? static_cast<double>(st.average_start_step) * dt : eng.time();
+    res.t_average_used = static_cast<double>(st.average_snapshots) * t_snap;
+    res.target_reached = target_reached;
     if (st.average_snapshots > 0) {
         const double inv = 1.0 / static_cast<double>(st.average_snapshots);
         res.box_average.temperature = st.sum_temperature * inv;

@@ -50,6 +50,10 @@ struct DemRunResult {
     bool spinup_converged = true;  // false: "auto" hit dem.t_spinup_max (or had no sink)
     bool completed = false;
     std::string stop_reason;  // why it stopped early ("" when completed)
+    // dem.t_average = "auto": the averaging time used, and whether the target was reached
+    // (false: stopped at dem.t_average_max, or no sink to judge it).
+    double t_average_used = 0.0;
+    bool target_reached = false;
 };
 
 // The step counts of a run, shared by every DEM backend so they all take their snapshots and

@@ -25,6 +25,9 @@ public:
                              const BoxGeometry& box, const std::vector<PairForce>* pairs) = 0;
     // For dem.t_spinup = "auto": asked after each spin-up snapshot; true ends the spin-up.
     virtual bool spinup_complete(double t) = 0;
+    // For dem.t_average = "auto": asked at each check point of the averaging phase; true when
+    // the headline numbers have reached the target error (the driver then stops averaging).
+    virtual bool averaging_complete(double /*t*/) { return false; }
     // Checkpoint support: the sink's accumulated state as bytes, and its restoration, so a
     // resumed run produces bit-identical averages.
     virtual std::vector<std::uint8_t> save_state() const = 0;
