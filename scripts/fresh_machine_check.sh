@@ -8,7 +8,7 @@
 # time of each, and keeps the logs.
 #
 #   sudo bash scripts/fresh_machine_check.sh            # about 30-40 min on 2 cores
-#   FRESH_ONLY=1 ...                                     # only the first command
+#   FRESH_COMMANDS=2 ...                                 # only the second command (or "1")
 #
 # The minbase root is downloaded once and cached as a tarball ($FRESH_CACHE), so a rerun starts
 # from the same empty root without the download. Needs root (debootstrap, chroot, mounts) and
@@ -63,8 +63,8 @@ prepare_root() {
 t0=$(date +%s)
 echo "clone: $(git -C "$REPO" log -1 --format='%h %s')"
 status=0
-for i in 0 1; do
-  [ "$i" -eq 1 ] && [ -n "${FRESH_ONLY:-}" ] && break
+for n in ${FRESH_COMMANDS:-1 2}; do
+  i=$((n - 1))
   cmd=${CMDS[$i]}
   prepare_root
   log="$LOGS/command_$((i + 1)).log"

@@ -1,8 +1,9 @@
 // Outputs stay the same: re-runs the scenes of tests/data/golden/ (a short DEM + compare run
 // and a short two-fluid run, a few seconds each on one core) and compares their summary.json
 // recursively with the golden files written by an earlier build (tests/data/golden/README.md).
-// Numbers agree to 1e-12 relative, strings and booleans exactly, integers exactly; the keys
-// that vary from run to run (timings, the version) are skipped.
+// Numbers agree to 1e-12 relative (fits: 1e-5, see tolerance_for), strings and booleans
+// exactly, integers exactly; the keys that vary from run to run (timings, the version) are
+// skipped.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,6 +30,18 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
     return s;
 }
 
+// 1e-12 relative, except the nonlinear least-squares fits (GSL multifit): their iterations run
+// through BLAS, and with OpenBLAS (what apt picks for petsc-dev on an empty Debian 12 root,
+// scripts/fresh_machine_check.sh) instead of the reference BLAS they converge to the same
+// minimum within their tolerance but not to the same bits: up to 2.9e-7 relative measured on
+// the fit parameters, their errors and the fitted phi_max. Everything else, the DEM included,
+// matched to 1e-12 there.
+double tolerance_for(const std::string& path) {
+    const bool fit = path.find("rate_correction_fits") != std::string::npos ||
+                     path.find("phi_max_fits") != std::string::npos;
+    return fit ? 1e-5 : 1e-12;
+}
+
 // Appends one line per difference between got and want below `path`.
 void diff(const json::Value& got, const json::Value& want, const std::string& path,
           const std::string& out_dir, std::vector<std::string>& d) {
@@ -38,7 +51,8 @@ void diff(const json::Value& got, const json::Value& want, const std::string& pa
             return;
         }
         const double a = got.get<double>(), b = want.get<double>();
-        if (!(std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b))))
+        const double tol = tolerance_for(path);
+        if (!(std::abs(a - b) <= tol * std::max(std::abs(a), std::abs(b))))
             d.push_back(path + ": " + json::dump(got) + " != golden " + json::dump(want));
         return;
     }
