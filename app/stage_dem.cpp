@@ -218,15 +218,7 @@ void write_convergence(StageContext& ctx, json::Value& js,
                        const dem::WaveResult& full, double t_average_total,
                        double wall_average_total) {
     const double fractions[] = {0.125, 0.25, 0.5, 1.0};
-    struct Obs {
-        const char* name;
-        double dem::WaveSummary::*value;
-        double dem::WaveErrors::*sem;
-    };
-    const Obs table[] = {{"speed", &dem::WaveSummary::speed, &dem::WaveErrors::speed},
-                         {"amplitude", &dem::WaveSummary::amplitude, &dem::WaveErrors::amplitude},
-                         {"phi_plateau", &dem::WaveSummary::phi_plateau,
-                          &dem::WaveErrors::phi_plateau}};
+    const auto& table = dem::kHeadlineNumbers;
     std::vector<dem::WaveResult> parts;
     for (double f : fractions) {
         if (f == 1.0) break;

@@ -4,7 +4,6 @@
 #include "dem/observers_bytes.hpp"
 
 #include <cmath>
-#include <utility>
 
 namespace bedwave::dem {
 
@@ -52,11 +51,8 @@ bool WaveObserver::averaging_complete(double /*t*/) {
     const WaveResult w = analyzer_.result();
     if (!w.summary.present || w.errors.blocks < kMinResampleBlocks || !w.errors.converged)
         return false;
-    const std::pair<double, double> headline[] = {{w.summary.speed, w.errors.sem.speed},
-                                                  {w.summary.amplitude, w.errors.sem.amplitude},
-                                                  {w.summary.phi_plateau, w.errors.sem.phi_plateau}};
-    for (const auto& [value, sem] : headline)
-        if (!(sem <= target_ * std::abs(value))) return false;
+    for (const auto& h : kHeadlineNumbers)
+        if (!(w.errors.sem.*h.sem <= target_ * std::abs(w.summary.*h.value))) return false;
     return true;
 }
 

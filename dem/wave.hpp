@@ -127,6 +127,18 @@ struct WaveErrors {
     double box_pressure = std::numeric_limits<double>::quiet_NaN();
 };
 
+// The headline numbers of a wave, with their standard errors: what the error against run
+// time, the stationarity check and dem.t_average = "auto" are about.
+struct HeadlineNumber {
+    const char* name;
+    double WaveSummary::*value;
+    double WaveErrors::*sem;
+};
+inline constexpr HeadlineNumber kHeadlineNumbers[] = {
+    {"speed", &WaveSummary::speed, &WaveErrors::speed},
+    {"amplitude", &WaveSummary::amplitude, &WaveErrors::amplitude},
+    {"phi_plateau", &WaveSummary::phi_plateau, &WaveErrors::phi_plateau}};
+
 // How the errors were made (core/statistics.hpp). The snapshots of each used realization are
 // cut into contiguous blocks of `block_snapshots` (the last block takes the remainder); every
 // number is recomputed on kBootstrapResamples resamples of the B blocks drawn with replacement

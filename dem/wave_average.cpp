@@ -406,6 +406,24 @@ void phase_regression(const std::vector<PhaseSums>& blocks, const std::vector<in
     }
 }
 
+// The pool of blocks[b] taken count[b] times, with its phase regression.
+Pool pooled(const WaveAnalyzer& ref, const FoldGrid& fold, const std::vector<Pool>& blocks,
+            const std::vector<PhaseSums>& phase_blocks, const std::vector<int>& count,
+            std::size_t realizations) {
+    Pool p(ref, fold);
+    for (std::size_t b = 0; b < blocks.size(); ++b)
+        for (int c = 0; c < count[b]; ++c) p.merge(blocks[b]);
+    phase_regression(phase_blocks, count, realizations, p.sxy, p.sxx);
+    return p;
+}
+
+// Profiles, derived fields and summary numbers of a pool.
+void summarize(const Pool& pool, const RdfParams& rdf, WaveProfiles& prof, WaveSummary& sum) {
+    fill_profiles(pool, rdf, prof);
+    fill_derived(pool, prof);
+    fill_summary(pool, prof, sum);
+}
+
 // The headline series of one realization's segment whose correlation sets the block length.
 struct HeadlineTau {
     double tau = 0.5;
@@ -574,15 +592,10 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
     for (int j = 0; j < kBootstrapResamples; ++j) {
         count.assign(B, 0);
         for (std::size_t i = 0; i < B; ++i) ++count[pick(rng)];
-        Pool rep(ref, fold);
-        for (std::size_t b = 0; b < B; ++b)
-            for (int c = 0; c < count[b]; ++c) rep.merge(blocks[b]);
-        phase_regression(phase_blocks, count, used.size(), rep.sxy, rep.sxx);
         WaveProfiles prof;
         WaveSummary sum;
-        fill_profiles(rep, ref.options().rdf, prof);
-        fill_derived(rep, prof);
-        fill_summary(rep, prof, sum);
+        summarize(pooled(ref, fold, blocks, phase_blocks, count, used.size()), ref.options().rdf,
+                  prof, sum);
         for (auto& named : prof.fields()) named.second->std.clear();  // replicas: means only
         out.replicas.push_back(std::move(prof));
         out.replica_summaries.push_back(std::move(sum));
@@ -627,19 +640,12 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
     if (used.size() >= 2) {
         std::vector<WaveSummary> per;
         for (std::size_t i = 0; i < used.size(); ++i) {
-            Pool one(ref, fold);
             std::vector<int> only(B, 0);
-            for (std::size_t b = 0; b < B; ++b)
-                if (phase_blocks[b].realization == i) {
-                    one.merge(blocks[b]);
-                    only[b] = 1;
-                }
-            phase_regression(phase_blocks, only, used.size(), one.sxy, one.sxx);
+            for (std::size_t b = 0; b < B; ++b) only[b] = phase_blocks[b].realization == i;
             WaveProfiles prof;
             WaveSummary sum;
-            fill_profiles(one, ref.options().rdf, prof);
-            fill_derived(one, prof);
-            fill_summary(one, prof, sum);
+            summarize(pooled(ref, fold, blocks, phase_blocks, only, used.size()),
+                      ref.options().rdf, prof, sum);
             per.push_back(std::move(sum));
         }
         info.between = summary_errors(per, stats::sem_independent);
@@ -695,9 +701,7 @@ WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizat
         used.push_back(r);
         out.phases.push_back(std::move(phase));
     }
-    fill_profiles(pool, ref.options().rdf, out.profiles);
-    fill_derived(pool, out.profiles);
-    fill_summary(pool, out.profiles, sum);
+    summarize(pool, ref.options().rdf, out.profiles, sum);
     if (options.errors) add_errors(realizations, segs, used, out, pool.fold, options.reference);
     return out;
 }

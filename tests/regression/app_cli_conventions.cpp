@@ -4,6 +4,8 @@
 // form, and a backend switch that works on its own.
 #include <gtest/gtest.h>
 
+#include "tests/unit/app_cli_test_util.hpp"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -17,20 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Out {
-    int code;
-    std::string text;
-};
-
-Out run(const std::string& args) {
-    const std::string cmd = std::string(BEDWAVE_BINARY) + " " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string text;
-    std::array<char, 4096> buf{};
-    while (p && fgets(buf.data(), buf.size(), p)) text += buf.data();
-    const int status = p ? pclose(p) : -1;
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
-}
+using Out = test::CliOut;
+inline Out run(const std::string& args) { return test::run_bedwave(args); }
 
 bool has(const std::string& text, const std::string& what) {
     return text.find(what) != std::string::npos;

@@ -2,6 +2,8 @@
 // here from the formulas (not from closures/), to 1e-12 relative; and the command's exit codes.
 #include <gtest/gtest.h>
 
+#include "tests/unit/app_cli_test_util.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -13,20 +15,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-struct Out {
-    int code;
-    std::string text;
-};
-
-Out run(const std::string& args) {
-    const std::string cmd = std::string(BEDWAVE_BINARY) + " " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string text;
-    std::array<char, 4096> buf{};
-    while (p && fgets(buf.data(), buf.size(), p)) text += buf.data();
-    const int status = p ? pclose(p) : -1;
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
-}
+using Out = test::CliOut;
+inline Out run(const std::string& args) { return test::run_bedwave(args); }
 
 // Independent formulas.
 double g0_ref(const std::string& m, double phi, double pm) {
