@@ -380,6 +380,7 @@ void read_sections(const toml::table& root, Scene& s) {
         r.number("frictional_phi_min", t.frictional_phi_min, 0.0, 1.0, false, false);
         r.number("frictional_fr", t.frictional_fr, 0.0, 1e6, false, false);
         r.boolean("gas_production", t.gas_production);
+        r.boolean("work_precision", t.work_precision);
         r.integer("cells", t.cells, 8, 1 << 20);
         r.string("integrator", t.integrator, {"ida", "petsc"});
         r.string("petsc_scheme", t.petsc_scheme, {"bdf", "arkimex"});
@@ -917,6 +918,7 @@ std::string write_scene_toml(const Scene& s) {
                             {"frictional_phi_min", t.frictional_phi_min},
                             {"frictional_fr", t.frictional_fr},
                             {"gas_production", t.gas_production},
+                            {"work_precision", t.work_precision},
                             {"cells", integer(t.cells)},
                             {"integrator", t.integrator},
                             {"petsc_scheme", t.petsc_scheme},

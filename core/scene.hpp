@@ -100,6 +100,11 @@ struct TfmConfig {
     double frictional_fr = 0.05;      // its prefactor Fr
     bool gas_production = true;     // J_prod source in the energy equation
     int cells = 256;
+    // After a run that ends in a wave, the same scene on cells/2 and cells/4: error against
+    // run time per grid and a Richardson estimate of the reported wave's discretisation error
+    // (/tfm/work_precision, summary tfm.work_precision). Costs about as much again as the run
+    // (ktgm-036: 11.4 s on 128 cells, 6.1 + 4.4 s on 64 and 32); false skips it.
+    bool work_precision = true;
     std::string integrator = "ida"; // "ida" | "petsc"
     std::string petsc_scheme = "bdf";  // "bdf" | "arkimex" (integrator = "petsc")
     double rtol = 1e-6;
