@@ -66,6 +66,20 @@ std::string headline(const std::filesystem::path& out) {
             }
         }
     }
+    if (const json::Value* tw = json::find_path(s, "tfm.wave")) {
+        const json::Value* present = json::find(*tw, "present");
+        const bool yes = present && present->is_boolean() && present->get<bool>();
+        h += "  two-fluid wave " + std::string(yes ? "yes" : "no");
+        if (yes) {
+            const json::Value* wp = json::find_path(s, "tfm.work_precision");
+            const double es = wp ? number(json::find(*wp, "speed_error")) : std::nan("");
+            const double ea = wp ? number(json::find(*wp, "amplitude_error")) : std::nan("");
+            h += ": speed " + with_error(number(json::find(*tw, "speed")), es) + ", amplitude " +
+                 with_error(number(json::find(*tw, "amplitude")), ea) +
+                 " (± grid error by Richardson; n/a: the grids are not in the asymptotic range)";
+        }
+        h += "\n";
+    }
     const auto report = out / "report.html";
     if (std::filesystem::exists(report)) h += "  report         " + report.string() + "\n";
     return h;
