@@ -9,15 +9,14 @@ namespace bedwave::app {
 
 namespace {
 
-double number(const json::Value* v) {
-    return v && v->is_number() ? v->get<double>() : std::nan("");
-}
+using json::number_at;
 
-// "0.407 ± 0.003" from dem.estimates.<name>, or the plain value without an estimate.
-std::string estimate(const json::Value& dem, const std::string& name, const std::string& plain) {
-    const json::Value* e = json::find_path(dem, "estimates." + name);
-    if (e) return with_error(number(json::find(*e, "value")), number(json::find(*e, "sem")));
-    return rounded(number(json::find_path(dem, "wave." + plain)), 4);
+// "0.407 ± 0.003" from dem.estimates.<name>, or the plain dem.wave value without an estimate.
+std::string estimate(const json::Value& dem, const std::string& name) {
+    if (const json::Value* e = json::find_path(dem, "estimates." + name))
+        return with_error(number_at(*e, "value"), number_at(*e, "sem"));
+    const json::Value* w = json::find(dem, "wave");
+    return rounded(w ? number_at(*w, name) : std::nan(""), 4);
 }
 
 }  // namespace
@@ -33,20 +32,20 @@ std::string headline(const std::filesystem::path& out) {
             const json::Value* present = json::find(*wave, "present");
             const bool yes = present && present->is_boolean() && present->get<bool>();
             h += "  wave present   " + std::string(yes ? "yes" : "no");
-            const double k = number(json::find(*wave, "waves_in_box"));
+            const double k = number_at(*wave, "waves_in_box");
             if (std::isfinite(k)) {
                 h += " (" + shortest(k) + (k == 1 ? " wave" : " waves") + " in the box, wavelength " +
-                     rounded(number(json::find(*wave, "wavelength")), 4) + ")";
+                     rounded(number_at(*wave, "wavelength"), 4) + ")";
             }
             h += "\n";
-            h += "  speed          " + estimate(*dem, "speed", "speed") + "\n";
-            h += "  amplitude      " + estimate(*dem, "amplitude", "amplitude") + "\n";
-            h += "  plateau phi    " + estimate(*dem, "phi_plateau", "phi_plateau") + "\n";
+            h += "  speed          " + estimate(*dem, "speed") + "\n";
+            h += "  amplitude      " + estimate(*dem, "amplitude") + "\n";
+            h += "  plateau phi    " + estimate(*dem, "phi_plateau") + "\n";
         }
         if (const json::Value* e = json::find(*dem, "errors")) {
-            const double blocks = number(json::find(*e, "blocks"));
+            const double blocks = number_at(*e, "blocks");
             h += "  (± standard errors: block bootstrap over " + shortest(blocks) + " blocks of " +
-                 rounded(number(json::find(*e, "block_time")), 3) + " time units";
+                 rounded(number_at(*e, "block_time"), 3) + " time units";
             const json::Value* r = json::find(*dem, "realizations");
             if (r && r->is_number_integer() && r->get<int>() > 1)
                 h += ", " + std::to_string(r->get<int>()) + " realizations";
@@ -54,7 +53,7 @@ std::string headline(const std::filesystem::path& out) {
             const json::Value* lb = json::find(*e, "lower_bound");
             if (lb && lb->is_boolean() && lb->get<bool>()) {
                 h += "  WARNING: the averaging window is short for its correlation time "
-                     "(tau_int = " + rounded(number(json::find(*e, "tau_int_time")), 3) +
+                     "(tau_int = " + rounded(number_at(*e, "tau_int_time"), 3) +
                      " time units): the errors are lower bounds\n";
             }
         }
@@ -72,10 +71,10 @@ std::string headline(const std::filesystem::path& out) {
         h += "  two-fluid wave " + std::string(yes ? "yes" : "no");
         if (yes) {
             const json::Value* wp = json::find_path(s, "tfm.work_precision");
-            const double es = wp ? number(json::find(*wp, "speed_error")) : std::nan("");
-            const double ea = wp ? number(json::find(*wp, "amplitude_error")) : std::nan("");
-            h += ": speed " + with_error(number(json::find(*tw, "speed")), es) + ", amplitude " +
-                 with_error(number(json::find(*tw, "amplitude")), ea) +
+            const double es = wp ? number_at(*wp, "speed_error") : std::nan("");
+            const double ea = wp ? number_at(*wp, "amplitude_error") : std::nan("");
+            h += ": speed " + with_error(number_at(*tw, "speed"), es) + ", amplitude " +
+                 with_error(number_at(*tw, "amplitude"), ea) +
                  " (± grid error by Richardson; n/a: the grids are not in the asymptotic range)";
         }
         h += "\n";

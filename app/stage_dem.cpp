@@ -153,7 +153,6 @@ json::Value estimate(double value, double sem, double sem_between) {
 // windowed tau_int of each realization's series, the realizations as independent.
 struct SeriesEstimate {
     double mean = 0.0, sem = 0.0;
-    bool converged = true;
 };
 SeriesEstimate average_series(const std::vector<dem::DemRunResult>& runs,
                               std::vector<double> dem::DemTimeSeries::*series) {
@@ -168,7 +167,6 @@ SeriesEstimate average_series(const std::vector<dem::DemRunResult>& runs,
         const stats::SeriesError e = stats::series_error(x);
         out.mean += e.mean / R;
         var += e.sem * e.sem / (R * R);
-        out.converged = out.converged && e.converged;
     }
     out.sem = std::sqrt(var);
     return out;
@@ -176,17 +174,9 @@ SeriesEstimate average_series(const std::vector<dem::DemRunResult>& runs,
 
 // The wave's headline numbers with their errors (summary.json "dem.estimates").
 json::Value wave_estimates(const dem::WaveResult& w) {
-    const auto& s = w.summary;
-    const auto& j = w.errors.sem;
-    const auto& b = w.errors.between;
     json::Value e = json::Value::object();
-    e["speed"] = estimate(s.speed, j.speed, b.speed);
-    e["amplitude"] = estimate(s.amplitude, j.amplitude, b.amplitude);
-    e["phi_plateau"] = estimate(s.phi_plateau, j.phi_plateau, b.phi_plateau);
-    e["phi_min"] = estimate(s.phi_min, j.phi_min, b.phi_min);
-    e["phi_max"] = estimate(s.phi_max, j.phi_max, b.phi_max);
-    e["box_temperature"] = estimate(s.box_temperature, j.box_temperature, b.box_temperature);
-    e["box_pressure"] = estimate(s.box_pressure, j.box_pressure, b.box_pressure);
+    for (const auto& n : dem::kWaveNumbers)
+        e[n.name] = estimate(w.summary.*n.value, w.errors.sem.*n.sem, w.errors.between.*n.sem);
     return e;
 }
 
@@ -229,7 +219,7 @@ void write_convergence(StageContext& ctx, json::Value& js,
     }
     const double target = ctx.scene.dem.target_error;
     json::Value c = json::Value::object();
-    c["fractions"] = json::Value::array({0.125, 0.25, 0.5, 1.0});
+    c["fractions"] = std::vector<double>(std::begin(fractions), std::end(fractions));
     std::vector<double> t_avg, wall;
     for (double f : fractions) {
         t_avg.push_back(f * t_average_total);
@@ -284,11 +274,11 @@ void write_convergence(StageContext& ctx, json::Value& js,
     // Stationarity: the second half of the window against the first, z = (b - a)/sqrt(sa^2 +
     // sb^2). A wave still growing or coarsening shows |z| > 3: its window mean then depends on
     // the window, whatever its standard error says.
-    dem::CombineOptions first, second;
-    first.fraction = 0.5;
+    // The first half is parts[2] (fraction 1/2, the same reference).
+    dem::CombineOptions second;
     second.begin_fraction = 0.5;
-    first.reference = second.reference = &full.errors;
-    const dem::WaveResult a = dem::combine_realizations(obs, first);
+    second.reference = &full.errors;
+    const dem::WaveResult& a = parts[2];
     const dem::WaveResult b = dem::combine_realizations(obs, second);
     bool stationary = true;
     json::Value st = json::Value::object();

@@ -52,11 +52,6 @@ void flatten(const json::Value& v, const std::string& prefix, Table& t) {
     }
 }
 
-double number_at(const json::Value& v, std::string_view key) {
-    const json::Value* m = json::find(v, key);
-    return m && (m->is_number() || m->is_null()) ? json::number_or_nan(*m) : std::nan("");
-}
-
 std::vector<double> H5Reader::get(const std::string& p) const {
     if (!in || !in->is_dataset(p)) return {};
     if (in->shape(p).size() == 2) return in->read_2d(p).data;  // row-major, flat

@@ -45,8 +45,8 @@ struct Section {
 std::string value_text(const json::Value& v);
 // Nested objects as dotted keys, one row each.
 void flatten(const json::Value& v, const std::string& prefix, Table& t);
-// Number member (NaN when missing or null).
-double number_at(const json::Value& v, std::string_view key);
+// Number member (NaN when missing or null): core/json.hpp.
+using json::number_at;
 
 struct Series {
     Series(std::string label_, std::vector<double> x_, std::vector<double> y_,

@@ -144,4 +144,10 @@ double number_or_nan(const Value& v) {
     return v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>();
 }
 
+double number_at(const Value& v, std::string_view key) {
+    const Value* m = find(v, key);
+    return m && (m->is_number() || m->is_null()) ? number_or_nan(*m)
+                                                 : std::numeric_limits<double>::quiet_NaN();
+}
+
 }  // namespace bedwave::json

@@ -47,5 +47,8 @@ const Value& at_path(const Value& v, std::string_view dotted);
 
 // A number, or NaN for null (how a written NaN reads back); nlohmann type_error otherwise.
 double number_or_nan(const Value& v);
+// Member `key` as a number; NaN when it is missing, null or not a number (also when v is not an
+// object). For readers of summaries, where a missing measurement is not an error.
+double number_at(const Value& v, std::string_view key);
 
 }  // namespace bedwave::json

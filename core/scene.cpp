@@ -707,11 +707,7 @@ double physical_memory_bytes() {
     return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : kInf;
 }
 
-std::string gib(double bytes) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3g GiB", bytes / (1024.0 * 1024.0 * 1024.0));
-    return buf;
-}
+std::string gib(double bytes) { return rounded(bytes / (1024.0 * 1024.0 * 1024.0), 3) + " GiB"; }
 
 void check_dem_fits_in_memory(const BoxConfig& b, long long particles) {
     std::string size = "[";  // (built by appends: GCC 12 warns falsely on "[" + std::string)

@@ -145,15 +145,6 @@ double bootstrap_sem(std::span<const double> f) {
     return std::sqrt(static_cast<double>(f.size())) * sem_independent(f);
 }
 
-double jackknife_bias(double full, std::span<const double> f) {
-    const std::size_t B = f.size();
-    if (B < 2) return nan_value;
-    double m = 0.0;
-    for (double v : f) m += v;
-    m /= static_cast<double>(B);
-    return static_cast<double>(B - 1) * (m - full);
-}
-
 double sem_independent(std::span<const double> v) {
     const std::size_t R = v.size();
     if (R < 2) return nan_value;

@@ -73,9 +73,6 @@ std::vector<BlockingLevel> blocking_curve(std::span<const double> x);
 
 // Jackknife standard error from the B leave-one-out values (NaN if B < 2 or any is NaN).
 double jackknife_sem(std::span<const double> leave_one_out);
-// Jackknife bias-corrected estimate: B f - (B - 1) mean(f_j). Not used for headline values
-// (they stay the plain estimate), but reported where the bias is worth a look.
-double jackknife_bias(double full, std::span<const double> leave_one_out);
 
 // Block-bootstrap standard error: the standard deviation (n - 1) of the statistic over the
 // resamples (each a draw of B blocks with replacement). NaN if fewer than 2 or any is NaN.

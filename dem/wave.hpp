@@ -138,6 +138,16 @@ inline constexpr HeadlineNumber kHeadlineNumbers[] = {
     {"speed", &WaveSummary::speed, &WaveErrors::speed},
     {"amplitude", &WaveSummary::amplitude, &WaveErrors::amplitude},
     {"phi_plateau", &WaveSummary::phi_plateau, &WaveErrors::phi_plateau}};
+// Every summary number that carries an error (WaveErrors), in summary.json dem.estimates order;
+// the headline numbers first.
+inline constexpr HeadlineNumber kWaveNumbers[] = {
+    {"speed", &WaveSummary::speed, &WaveErrors::speed},
+    {"amplitude", &WaveSummary::amplitude, &WaveErrors::amplitude},
+    {"phi_plateau", &WaveSummary::phi_plateau, &WaveErrors::phi_plateau},
+    {"phi_min", &WaveSummary::phi_min, &WaveErrors::phi_min},
+    {"phi_max", &WaveSummary::phi_max, &WaveErrors::phi_max},
+    {"box_temperature", &WaveSummary::box_temperature, &WaveErrors::box_temperature},
+    {"box_pressure", &WaveSummary::box_pressure, &WaveErrors::box_pressure}};
 
 // How the errors were made (core/statistics.hpp). The snapshots of each used realization are
 // cut into contiguous blocks of `block_snapshots` (the last block takes the remainder); every

@@ -60,6 +60,26 @@ struct RunningStats {
     }
 };
 
+// The z-mean of slot `sl` of a stored snapshot over its finite values (NaN: none finite).
+double box_mean(const WaveAnalyzer::Record& r, int sl, std::size_t M) {
+    double acc = 0.0;
+    std::size_t cnt = 0;
+    for (std::size_t k = 0; k < M; ++k) {
+        const double v = r.fields[static_cast<std::size_t>(sl) * M + k];
+        if (std::isfinite(v)) {
+            acc += v;
+            ++cnt;
+        }
+    }
+    return cnt > 0 ? acc / static_cast<double>(cnt) : nan_value;
+}
+
+// The index of field f among the analyzer's slots, -1 if it was not observed.
+int slot_in(const std::vector<int>& slots, F f) {
+    const auto it = std::find(slots.begin(), slots.end(), static_cast<int>(f));
+    return it == slots.end() ? -1 : static_cast<int>(it - slots.begin());
+}
+
 // Periodic linear interpolation of a fine-grid field at any position x.
 double interp_periodic(const double* f, const CoarseGrid& g, double x) {
     double u = std::fmod(x, g.length);
@@ -168,10 +188,7 @@ struct Pool {
           spectrum(static_cast<std::size_t>(ref.max_mode()), 0.0),
           snap(slots.size(), std::vector<double>(static_cast<std::size_t>(fg.points))) {}
 
-    int slot_of(F f) const {
-        const auto it = std::find(slots.begin(), slots.end(), static_cast<int>(f));
-        return it == slots.end() ? -1 : static_cast<int>(it - slots.begin());
-    }
+    int slot_of(F f) const { return slot_in(slots, f); }
 
     // Regression of the unwrapped phase on t with an own intercept per realization, so the
     // pooled slope is the common d theta/dt.
@@ -222,17 +239,9 @@ struct Pool {
         for (int b = 0; b < 3; ++b) {
             const int sl = slot_of(box_fields[b]);
             if (sl < 0) continue;
-            double acc = 0.0;
-            std::size_t cnt = 0;
-            for (std::size_t k = 0; k < M; ++k) {
-                const double v = r.fields[static_cast<std::size_t>(sl) * M + k];
-                if (std::isfinite(v)) {
-                    acc += v;
-                    ++cnt;
-                }
-            }
-            if (cnt > 0) {
-                box_sum[b] += acc / static_cast<double>(cnt);
+            const double v = box_mean(r, sl, M);
+            if (std::isfinite(v)) {
+                box_sum[b] += v;
                 ++box_count[b];
             }
         }
@@ -448,20 +457,10 @@ void headline_tau(const WaveAnalyzer& a, const Segment& seg, const std::vector<P
                                        phase[q - seg.first - 1].theta_unwrapped);
         }
         const int box_slots[2] = {slot_T, slot_p};
-        for (int b = 0; b < 2; ++b) {
-            if (box_slots[b] < 0) continue;
-            double acc = 0.0;
-            std::size_t cnt = 0;
-            for (std::size_t z = 0; z < M; ++z) {
-                const double v = rec[q].fields[static_cast<std::size_t>(box_slots[b]) * M + z];
-                if (std::isfinite(v)) {
-                    acc += v;
-                    ++cnt;
-                }
-            }
-            series[static_cast<std::size_t>(2 + b)].second.push_back(
-                cnt ? acc / static_cast<double>(cnt) : nan_value);
-        }
+        for (int b = 0; b < 2; ++b)
+            if (box_slots[b] >= 0)
+                series[static_cast<std::size_t>(2 + b)].second.push_back(
+                    box_mean(rec[q], box_slots[b], M));
     }
     for (const auto& [name, x] : series) {
         if (x.size() < 4) continue;
@@ -475,23 +474,16 @@ void headline_tau(const WaveAnalyzer& a, const Segment& seg, const std::vector<P
     }
 }
 
-// Jackknife standard errors of the summary numbers from the leave-one-out summaries.
+// Standard errors of the summary numbers (kWaveNumbers) from their values over the replicas,
+// by `sem` (bootstrap or independent realizations), each times `scale`.
 WaveErrors summary_errors(const std::vector<WaveSummary>& reps,
-                          double (*sem)(std::span<const double>)) {
+                          double (*sem)(std::span<const double>), double scale = 1.0) {
     WaveErrors e;
     if (reps.size() < 2) return e;
-    const std::pair<double WaveErrors::*, double WaveSummary::*> table[] = {
-        {&WaveErrors::speed, &WaveSummary::speed},
-        {&WaveErrors::amplitude, &WaveSummary::amplitude},
-        {&WaveErrors::phi_plateau, &WaveSummary::phi_plateau},
-        {&WaveErrors::phi_min, &WaveSummary::phi_min},
-        {&WaveErrors::phi_max, &WaveSummary::phi_max},
-        {&WaveErrors::box_temperature, &WaveSummary::box_temperature},
-        {&WaveErrors::box_pressure, &WaveSummary::box_pressure}};
     std::vector<double> v(reps.size());
-    for (const auto& [err, val] : table) {
-        for (std::size_t j = 0; j < reps.size(); ++j) v[j] = reps[j].*val;
-        e.*err = sem(v);
+    for (const auto& w : kWaveNumbers) {
+        for (std::size_t j = 0; j < reps.size(); ++j) v[j] = reps[j].*w.value;
+        e.*w.sem = sem(v) * scale;
     }
     return e;
 }
@@ -529,18 +521,17 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
     WaveErrorInfo& info = out.errors;
     if (used.empty()) return;
     const WaveAnalyzer& ref = *realizations.front();
-    Pool probe(ref, fold);
-    const int s_phi = probe.slot_of(F::phi), s_T = probe.slot_of(F::T),
-              s_p = probe.slot_of(F::pressure);
-    // Block length from the slowest headline series of any used realization.
+    const int s_T = slot_in(ref.slots(), F::T), s_p = slot_in(ref.slots(), F::pressure);
+    // Block length from the slowest headline series of any used realization, or from the
+    // full window's correlation (reference) instead of this part's own estimate.
     HeadlineTau h;
     std::size_t n_total = 0;
     for (std::size_t i = 0; i < used.size(); ++i) {
         const Segment& seg = segs[used[i]];
-        headline_tau(*realizations[used[i]], seg, out.phases[i], fold.k, s_T, s_p, h);
+        if (!reference) headline_tau(*realizations[used[i]], seg, out.phases[i], fold.k, s_T, s_p, h);
         n_total += seg.last - seg.first;
     }
-    if (reference) {  // the full window's correlation, not this part's own estimate
+    if (reference) {
         h.tau = reference->tau_int;
         h.series = reference->tau_series;
         h.converged = reference->converged;
@@ -579,7 +570,6 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
                                 ph[q].theta_unwrapped - ph.front().theta_unwrapped);
         }
     }
-    (void)s_phi;
     const std::size_t B = blocks.size();
     info.short_blocks = short_blocks || B < static_cast<std::size_t>(kMinResampleBlocks);
     if (B < 2) return;
@@ -600,15 +590,11 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
         out.replicas.push_back(std::move(prof));
         out.replica_summaries.push_back(std::move(sum));
     }
-    info.sem = summary_errors(out.replica_summaries, stats::bootstrap_sem);
-    profile_errors(out.replicas, out.profiles);
-    // Short blocks miss part of the correlation: scale every block error by the slowest
+    // Short blocks miss part of the correlation: every block error is scaled by the slowest
     // series' sqrt(tau_int/tau_L) (1 when the blocks are long).
     const double c = std::sqrt(info.variance_correction);
-    for (double* e : {&info.sem.speed, &info.sem.amplitude, &info.sem.phi_plateau,
-                      &info.sem.phi_min, &info.sem.phi_max,
-                      &info.sem.box_temperature, &info.sem.box_pressure})
-        *e *= c;
+    info.sem = summary_errors(out.replica_summaries, stats::bootstrap_sem, c);
+    profile_errors(out.replicas, out.profiles);
     for (auto& named : out.profiles.fields())
         for (double& v : named.second->sem) v *= c;
     // The speed's error from the phase increments. c = -(lambda/2 pi) <d theta>/dt: the mean
