@@ -316,6 +316,11 @@ public:
             next_dump_ = (std::floor(t / interval_ + 1e-9) + 1.0) * interval_;
         }
     }
+    int samples_per_snapshot() const override { return obs_.samples_per_snapshot(); }
+    void on_sample(double t, const dem::ParticleState& state, const dem::BoxGeometry& box,
+                   const std::vector<dem::PairForce>* pairs) override {
+        obs_.on_sample(t, state, box, pairs);
+    }
     bool spinup_complete(double t) override { return obs_.spinup_complete(t); }
     bool averaging_complete(double t) override { return obs_.averaging_complete(t); }
     std::vector<std::uint8_t> save_state() const override {
@@ -425,11 +430,12 @@ void stage_dem(StageContext& ctx) {
 
     // Sums over realizations: steps and wall time add, the rates are pooled.
     long long steps = 0;
-    double wall = 0, usup = 0, usup_grid = 0, bT = 0, bp = 0, tspin = 0;
+    double wall = 0, observer_wall = 0, usup = 0, usup_grid = 0, bT = 0, bp = 0, tspin = 0;
     bool spin_ok = true;
     for (const auto& run : runs) {
         steps += run.steps;
         wall += run.wall_s;
+        observer_wall += run.observer_wall_s;
         usup += run.superficial_velocity / R;
         usup_grid += run.superficial_velocity_grid / R;
         bT += run.box_average.temperature / R;
@@ -443,6 +449,7 @@ void stage_dem(StageContext& ctx) {
     js["dt"] = r0.dt;
     js["t_collision"] = r0.t_collision;
     js["wall_s"] = wall;
+    js["observer_wall_s"] = observer_wall;
     js["particle_steps_per_s"] =
         wall > 0 ? static_cast<double>(r0.particles) * static_cast<double>(steps) / wall : 0.0;
     js["superficial_velocity"] = usup;

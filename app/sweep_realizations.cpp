@@ -69,6 +69,7 @@ std::vector<std::uint8_t> encode_outcome(const RealizationOutcome& o) {
     w.put(r.t_collision);
     w.put(r.wall_s);
     w.put(r.particle_steps_per_s);
+    w.put(r.observer_wall_s);
     w.put(r.superficial_velocity);
     w.put(r.superficial_velocity_grid);
     w.put(r.box_average);
@@ -102,6 +103,7 @@ RealizationOutcome decode_outcome(const std::vector<std::uint8_t>& bytes, const 
     r.t_collision = rd.get<double>();
     r.wall_s = rd.get<double>();
     r.particle_steps_per_s = rd.get<double>();
+    r.observer_wall_s = rd.get<double>();
     r.superficial_velocity = rd.get<double>();
     r.superficial_velocity_grid = rd.get<double>();
     r.box_average = rd.get<dem::DemBoxAverage>();

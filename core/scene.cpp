@@ -365,6 +365,8 @@ void read_sections(const toml::table& root, Scene& s) {
         SectionReader r(section(root, "coarse"), "coarse");
         r.number("dz", c.dz, 0.0, 1e4, true, false);
         r.integer("subgrid", c.subgrid, 1, 1000);
+        c.samples_per_snapshot_set = r.has("samples_per_snapshot");
+        r.integer("samples_per_snapshot", c.samples_per_snapshot, 1, 1000);
         r.string_list("observables", c.observables, kObservables, true);
         r.string("stress_weighting", c.stress_weighting, {"line", "point"});
         r.finish();
@@ -749,6 +751,18 @@ void derive(Scene& s) {
     const double omega_d = std::sqrt(w0sq - damp * damp);
     d.t_collision = kPi / omega_d;
     d.dt = s.dem.dt_factor * d.t_collision;
+    if (s.scene.has_stage("dem")) {
+        // Every sample on its own step (the run counts snapshots in whole steps, dem/run.cpp).
+        const long long snap_steps = std::max<long long>(1, std::llround(s.dem.snapshot_interval / d.dt));
+        if (!s.coarse.samples_per_snapshot_set)
+            s.coarse.samples_per_snapshot =
+                static_cast<int>(std::min<long long>(s.coarse.samples_per_snapshot, snap_steps));
+        if (s.coarse.samples_per_snapshot > snap_steps) {
+            throw InputError("coarse.samples_per_snapshot", std::to_string(s.coarse.samples_per_snapshot),
+                             "[1, " + std::to_string(snap_steps) +
+                                 "] (the steps in one dem.snapshot_interval)");
+        }
+    }
     const double V = s.box.volume();
     d.particles = std::llround(s.box.phi_avg * V / d.mass);
     if (d.particles < 2 && s.scene.has_stage("dem")) {
@@ -904,6 +918,7 @@ std::string write_scene_toml(const Scene& s) {
         {"dem", dem},
         {"coarse", toml::table{{"dz", c.dz},
                                {"subgrid", integer(c.subgrid)},
+                               {"samples_per_snapshot", integer(c.samples_per_snapshot)},
                                {"observables", strings(c.observables)},
                                {"stress_weighting", c.stress_weighting}}},
         {"tfm", toml::table{{"model", t.model},

@@ -84,6 +84,14 @@ struct DemConfig {
 struct CoarseConfig {
     double dz = 1.5;
     int subgrid = 10;
+    // Coarse-grained samples per snapshot (variance reduction): the fields are also computed
+    // at samples_per_snapshot - 1 evenly spaced steps between snapshots, moved to the wave
+    // position at the snapshot (the phase interpolated linearly between snapshots) and
+    // averaged into the snapshot's record. 1 = snapshots only. The default 10 is chosen by the
+    // measurement in docs/numerics.md ("Variance reduction"); when not set it is cut to the
+    // steps in one snapshot interval (derive()).
+    int samples_per_snapshot = 10;
+    bool samples_per_snapshot_set = false;  // given in the scene (then never cut, but checked)
     std::vector<std::string> observables = {"phi", "velocity", "temperature_tensor", "stress",
                                             "rdf"};
     std::string stress_weighting = "line";  // "line" (branch-line integral) | "point"

@@ -29,6 +29,7 @@ WaveObserver::WaveObserver(const Scene& scene, int realization)
 
 WaveObserver::WaveObserver(const Scene& scene, int realization, const WaveOptions& options)
     : realization_(realization),
+      samples_(scene.coarse.samples_per_snapshot),
       target_(scene.dem.target_error * std::sqrt(static_cast<double>(scene.dem.realizations))),
       grainer_(scene.coarse, box_geometry_for(scene)),
       analyzer_(grainer_.grid(), grainer_.mask(), [&] {
@@ -41,6 +42,11 @@ void WaveObserver::on_snapshot(Phase phase, double t, const ParticleState& state
                                const BoxGeometry& box, const std::vector<PairForce>* pairs) {
     last_ = grainer_.compute(state, box, pairs);
     analyzer_.add(phase, t, last_);
+}
+
+void WaveObserver::on_sample(double t, const ParticleState& state, const BoxGeometry& box,
+                             const std::vector<PairForce>* pairs) {
+    analyzer_.add_sample(t, grainer_.compute(state, box, pairs));
 }
 
 bool WaveObserver::spinup_complete(double /*t*/) {

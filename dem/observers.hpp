@@ -30,6 +30,9 @@ class WaveObserver : public SnapshotSink {
     bool wants_pair_forces() const override { return grainer_.needs_pair_forces(); }
     void on_snapshot(Phase phase, double t, const ParticleState& state, const BoxGeometry& box,
                      const std::vector<PairForce>* pairs) override;
+    int samples_per_snapshot() const override { return samples_; }
+    void on_sample(double t, const ParticleState& state, const BoxGeometry& box,
+                   const std::vector<PairForce>* pairs) override;
     bool spinup_complete(double t) override;
     // dem.t_average = "auto": the relative standard error of speed, amplitude and plateau of
     // this realization alone is at most dem.target_error * sqrt(dem.realizations) (R pooled
@@ -49,6 +52,7 @@ class WaveObserver : public SnapshotSink {
 
   private:
     int realization_;
+    int samples_ = 1;
     double target_ = 0.01;
     CoarseGrainer grainer_;
     WaveAnalyzer analyzer_;

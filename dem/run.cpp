@@ -135,22 +135,45 @@ DemRunResult run_dem(const Scene& scene, const DemRunIo& io, SnapshotSink* sink)
     const bool want_pairs = sink && sink->wants_pair_forces();
     long long stepped = 0;
     double step_wall = 0.0;
+    double observer_wall = 0.0;  // in the sink's snapshots and samples
     long long last_ckpt = eng.steps_done();
     constexpr long long kChunk = 1000;  // steps between signal checks
 
     bool done = st.phase == 1 && st.average_snapshots >= avg_snaps;
     bool target_reached = false;
+    // coarse.samples_per_snapshot: samples at step offsets j n_snap/m of each averaging interval.
+    long long samples = sink ? std::max(1, sink->samples_per_snapshot()) : 1;
+    if (samples > n_snap && !scene.coarse.samples_per_snapshot_set) samples = n_snap;  // default
+    if (samples > n_snap)
+        throw InputError("coarse.samples_per_snapshot", std::to_string(samples),
+                         "[1, " + std::to_string(n_snap) + "] (the steps in one snapshot interval)");
     while (!done) {
         const long long next = (eng.steps_done() / n_snap + 1) * n_snap;
+        const long long base = next - n_snap;
         while (eng.steps_done() < next) {
-            const long long k = std::min(kChunk, next - eng.steps_done());
-            const bool last = eng.steps_done() + k == next;
+            // The next stop: the following sample step (averaging phase only), or the snapshot.
+            long long stop = next;
+            if (st.phase == 1)
+                for (long long j = 1; j < samples; ++j)
+                    if (base + j * n_snap / samples > eng.steps_done()) {
+                        stop = base + j * n_snap / samples;
+                        break;
+                    }
+            const long long k = std::min(kChunk, stop - eng.steps_done());
+            const bool at_stop = eng.steps_done() + k == stop;
             const auto t0 = std::chrono::steady_clock::now();
-            eng.step(k, last, last && want_pairs);
+            eng.step(k, at_stop, at_stop && want_pairs);
             step_wall +=
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             stepped += k;
-            if (g_stop_signal != 0 && !last) break;
+            if (at_stop && stop < next) {
+                const auto s0 = std::chrono::steady_clock::now();
+                sink->on_sample(eng.time(), eng.state(), eng.geometry(),
+                                want_pairs ? &eng.pair_forces() : nullptr);
+                observer_wall +=
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+            }
+            if (g_stop_signal != 0 && eng.steps_done() < next) break;
         }
         if (eng.steps_done() < next) {  // interrupted between snapshots
             break;
@@ -166,8 +189,11 @@ DemRunResult run_dem(const Scene& scene, const DemRunIo& io, SnapshotSink* sink)
         ts.pressure.push_back(bs.pressure);
         const Phase phase = st.phase == 0 ? Phase::Spinup : Phase::Average;
         if (sink) {
+            const auto s0 = std::chrono::steady_clock::now();
             sink->on_snapshot(phase, t, eng.state(), eng.geometry(),
                               want_pairs ? &eng.pair_forces() : nullptr);
+            observer_wall +=
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
         }
         if (st.phase == 0) {
             const bool reached = eng.steps_done() >= spin_steps;
@@ -230,6 +256,7 @@ DemRunResult run_dem(const Scene& scene, const DemRunIo& io, SnapshotSink* sink)
     }
     progress.finish(res.completed ? "" : res.stop_reason);
     res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    res.observer_wall_s = observer_wall;
     res.particle_steps_per_s = step_wall > 0.0 ? static_cast<double>(res.particles) *
                                                      static_cast<double>(stepped) / step_wall
                                                : 0.0;

@@ -42,6 +42,7 @@ struct DemRunResult {
     double t_collision = 0.0;
     double wall_s = 0.0;                     // wall time of this invocation
     double particle_steps_per_s = 0.0;       // of this invocation's stepping
+    double observer_wall_s = 0.0;  // of it, in the sink's snapshots and samples (coarse graining)
     double superficial_velocity = 0.0;       // discrete form, mean over the averaging window
     double superficial_velocity_grid = 0.0;  // grid form, mean over the averaging window
     DemBoxAverage box_average;

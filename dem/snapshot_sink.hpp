@@ -23,6 +23,13 @@ public:
     // One snapshot. pairs is null unless wants_pair_forces(). Called in time order.
     virtual void on_snapshot(Phase phase, double t, const ParticleState& state,
                              const BoxGeometry& box, const std::vector<PairForce>* pairs) = 0;
+    // coarse.samples_per_snapshot: in the averaging phase the driver also calls on_sample at
+    // samples_per_snapshot() - 1 evenly spaced steps between two snapshots (step offsets
+    // j n/m, j = 1..m-1, of the n steps of an interval), with the same arguments as a snapshot.
+    // The trajectory does not change (the steps are the same; only what is collected is).
+    virtual int samples_per_snapshot() const { return 1; }
+    virtual void on_sample(double /*t*/, const ParticleState& /*state*/, const BoxGeometry& /*box*/,
+                           const std::vector<PairForce>* /*pairs*/) {}
     // For dem.t_spinup = "auto": asked after each spin-up snapshot; true ends the spin-up.
     virtual bool spinup_complete(double t) = 0;
     // For dem.t_average = "auto": asked at each check point of the averaging phase; true when

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
+#include <span>
 
 #include "core/errors.hpp"
 #include "dem/observers_bytes.hpp"
@@ -11,7 +14,8 @@
 namespace bedwave::dem {
 
 namespace {
-constexpr std::uint32_t state_magic = 0x42575631;  // "BWV1"
+constexpr std::uint32_t state_magic_v1 = 0x42575631;  // "BWV1": records only
+constexpr std::uint32_t state_magic = 0x42575632;     // "BWV2": + pending samples, last phi
 }  // namespace
 
 std::vector<std::pair<std::string, const FieldStats*>> WaveProfiles::fields() const {
@@ -68,7 +72,78 @@ WaveAnalyzer::Record WaveAnalyzer::make_record(double t, const CoarseProfile& p,
     return r;
 }
 
-void WaveAnalyzer::add(Phase phase, double t, const CoarseProfile& p) {
+void WaveAnalyzer::add_sample(double t, const CoarseProfile& p) {
+    if (p.grid.points != grid_.points || (p.mask & mask_) != mask_)
+        throw RunError("wave analyzer: sample profile does not match the analyzer's grid/fields");
+    Sample s;
+    s.t = t;
+    s.fields.reserve(slots_.size() * static_cast<std::size_t>(grid_.points));
+    for (int f : slots_) {
+        const auto v = p.field(static_cast<CoarseField>(f));
+        s.fields.insert(s.fields.end(), v.begin(), v.end());
+    }
+    pending_.push_back(std::move(s));
+}
+
+CoarseProfile WaveAnalyzer::with_samples(double t, const CoarseProfile& p) {
+    constexpr double two_pi = 2.0 * std::numbers::pi;
+    const auto M = static_cast<std::size_t>(grid_.points);
+    const auto phi = p.field(CoarseField::phi);
+    const auto c = mode_coefficients(phi, nmax_);
+    int k = 1;
+    for (int n = 2; n <= nmax_; ++n)
+        if (std::abs(c[static_cast<std::size_t>(n - 1)]) >
+            std::abs(c[static_cast<std::size_t>(k - 1)]))
+            k = n;
+    const auto s_phi = static_cast<std::size_t>(
+        std::find(slots_.begin(), slots_.end(), static_cast<int>(CoarseField::phi)) -
+        slots_.begin());
+    const bool have_ref = !last_phi_.empty();
+    const double t_ref = have_ref ? last_t_ : pending_.front().t;
+    const std::span<const double> ref_phi =
+        have_ref ? std::span<const double>(last_phi_)
+                 : std::span<const double>(pending_.front().fields.data() + s_phi * M, M);
+    const double d = std::remainder(
+        std::arg(c[static_cast<std::size_t>(k - 1)]) - std::arg(mode_coefficient(ref_phi, k)),
+        two_pi);
+    const double move = -d * (grid_.length / k) / two_pi;  // the wave's displacement t_ref -> t
+    std::vector<double> sum(slots_.size() * M, 0.0);
+    std::vector<int> count(sum.size(), 0);
+    auto accumulate = [&](std::size_t i, double v) {
+        if (!std::isfinite(v)) return;
+        sum[i] += v;
+        ++count[i];
+    };
+    for (std::size_t sl = 0; sl < slots_.size(); ++sl) {
+        const auto v = p.field(static_cast<CoarseField>(slots_[sl]));
+        for (std::size_t m = 0; m < M; ++m) accumulate(sl * M + m, v[m]);
+    }
+    for (const Sample& s : pending_) {
+        const double shift = t > t_ref ? move * (t - s.t) / (t - t_ref) : 0.0;
+        for (std::size_t sl = 0; sl < slots_.size(); ++sl) {
+            const double* f = s.fields.data() + sl * M;
+            for (std::size_t m = 0; m < M; ++m)
+                accumulate(sl * M + m,
+                           interp_periodic(f, grid_, grid_.z(static_cast<int>(m)) - shift));
+        }
+    }
+    CoarseProfile out = p;
+    for (std::size_t sl = 0; sl < slots_.size(); ++sl) {
+        auto v = out.field(static_cast<CoarseField>(slots_[sl]));
+        for (std::size_t m = 0; m < M; ++m) {
+            const std::size_t i = sl * M + m;
+            v[m] = count[i] > 0 ? sum[i] / count[i] : std::numeric_limits<double>::quiet_NaN();
+        }
+    }
+    pending_.clear();
+    return out;
+}
+
+void WaveAnalyzer::add(Phase phase, double t, const CoarseProfile& snapshot) {
+    const bool sampled = !pending_.empty();
+    CoarseProfile averaged;
+    if (sampled) averaged = with_samples(t, snapshot);
+    const CoarseProfile& p = sampled ? averaged : snapshot;
     if (phase == Phase::Spinup) {
         spin_.push_back(make_record(t, p, false));
         const auto P = static_cast<std::size_t>(options_.snapshots_per_window());
@@ -77,6 +152,9 @@ void WaveAnalyzer::add(Phase phase, double t, const CoarseProfile& p) {
     } else {
         avg_.push_back(make_record(t, p, true));
     }
+    last_t_ = t;
+    const auto phi = p.field(CoarseField::phi);
+    last_phi_.assign(phi.begin(), phi.end());
 }
 
 void WaveAnalyzer::rebuild_spin_windows() {
@@ -129,13 +207,22 @@ std::vector<std::uint8_t> WaveAnalyzer::save_state() const {
             w.put_vector(r.fields);
         }
     }
+    w.put<std::uint64_t>(pending_.size());
+    for (const Sample& s : pending_) {
+        w.put(s.t);
+        w.put_vector(s.fields);
+    }
+    w.put(last_t_);
+    w.put_vector(last_phi_);
     return w.take();
 }
 
 void WaveAnalyzer::restore_state(const std::vector<std::uint8_t>& bytes) {
     ByteReader r(bytes, "wave analyzer");
-    if (r.get<std::uint32_t>() != state_magic || r.get<std::int32_t>() != grid_.points ||
-        r.get<std::uint32_t>() != mask_ || r.get<std::int32_t>() != nmax_)
+    const auto magic = r.get<std::uint32_t>();
+    if ((magic != state_magic && magic != state_magic_v1) ||
+        r.get<std::int32_t>() != grid_.points || r.get<std::uint32_t>() != mask_ ||
+        r.get<std::int32_t>() != nmax_)
         r.fail();
     std::vector<Record> lists[2];
     for (auto& list : lists) {
@@ -149,7 +236,24 @@ void WaveAnalyzer::restore_state(const std::vector<std::uint8_t>& bytes) {
             list.push_back(std::move(rec));
         }
     }
+    std::vector<Sample> pending;
+    double last_t = 0.0;
+    std::vector<double> last_phi;
+    if (magic == state_magic) {
+        const auto n = r.get<std::uint64_t>();
+        for (std::uint64_t q = 0; q < n; ++q) {
+            Sample s;
+            s.t = r.get<double>();
+            s.fields = r.get_vector<double>();
+            pending.push_back(std::move(s));
+        }
+        last_t = r.get<double>();
+        last_phi = r.get_vector<double>();
+    }
     if (!r.done()) r.fail();
+    pending_ = std::move(pending);
+    last_t_ = last_t;
+    last_phi_ = std::move(last_phi);
     spin_ = std::move(lists[0]);
     avg_ = std::move(lists[1]);
     rebuild_spin_windows();

@@ -211,7 +211,19 @@ class WaveAnalyzer {
     WaveAnalyzer(const CoarseGrid& grid, std::uint32_t mask, const WaveOptions& options);
 
     // Snapshots must come in time order; the profile must be on this grid with this mask.
+    // Samples added since the last snapshot (add_sample) are moved to the wave position at t
+    // and averaged with it into the snapshot's record (see add_sample).
     void add(Phase phase, double t, const CoarseProfile& profile);
+    // coarse.samples_per_snapshot > 1: a coarse-grained sample between two snapshots, held until
+    // the next add(). There, with k = argmax_n |c_n| of the snapshot's phi and the phase
+    // increment d = arg c_k(snapshot) - arg c_k(reference) wrapped to (-pi, pi] (reference: the
+    // previous record's phi at its time, else the first held sample), the wave is taken to move
+    // at constant speed between the reference and the snapshot, so a sample at t_j is shifted by
+    // -(d lambda/2 pi)(t - t_j)/(t - t_ref) (periodic linear interpolation on the fine grid)
+    // before the point-by-point mean over the samples and the snapshot (non-finite values
+    // skipped). The record's spectrum, void count and phase then come from that mean.
+    void add_sample(double t, const CoarseProfile& profile);
+    std::size_t pending_samples() const { return pending_.size(); }
     bool spinup_complete() const;
 
     const CoarseGrid& grid() const { return grid_; }
@@ -240,6 +252,8 @@ class WaveAnalyzer {
 
   private:
     Record make_record(double t, const CoarseProfile& p, bool keep_fields) const;
+    // The snapshot averaged with the pending samples (add_sample); clears them.
+    CoarseProfile with_samples(double t, const CoarseProfile& p);
     void rebuild_spin_windows();
 
     CoarseGrid grid_;
@@ -249,7 +263,17 @@ class WaveAnalyzer {
     std::vector<int> slots_;  // CoarseField indices present in mask_, ascending
     std::vector<Record> spin_, avg_;
     std::vector<ModeWindow> spin_windows_;  // derived from spin_ (rebuilt on restore)
+    struct Sample {
+        double t = 0.0;
+        std::vector<double> fields;  // slot order, like Record::fields
+    };
+    std::vector<Sample> pending_;  // samples since the last snapshot
+    double last_t_ = 0.0;          // time and phi of the last record (the phase reference)
+    std::vector<double> last_phi_;
 };
+
+// Periodic linear interpolation of a fine-grid field at any position x.
+double interp_periodic(const double* f, const CoarseGrid& g, double x);
 
 // The mode decision over records [first, last).
 ModeWindow decide_mode(const std::vector<WaveAnalyzer::Record>& r, std::size_t first,

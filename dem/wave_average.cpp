@@ -80,7 +80,8 @@ int slot_in(const std::vector<int>& slots, F f) {
     return it == slots.end() ? -1 : static_cast<int>(it - slots.begin());
 }
 
-// Periodic linear interpolation of a fine-grid field at any position x.
+}  // namespace
+
 double interp_periodic(const double* f, const CoarseGrid& g, double x) {
     double u = std::fmod(x, g.length);
     if (u < 0.0) u += g.length;
@@ -91,6 +92,8 @@ double interp_periodic(const double* f, const CoarseGrid& g, double x) {
     if (a == 0.0) return f[k0];
     return (1.0 - a) * f[k0] + a * f[(k0 + 1) % g.points];
 }
+
+namespace {
 
 // Central differences on a periodic profile of spacing h.
 std::vector<double> periodic_derivative(const std::vector<double>& u, double h) {

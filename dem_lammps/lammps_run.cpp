@@ -213,12 +213,38 @@ DemRunResult run_dem_lammps(const Scene& scene, const DemRunIo& io, SnapshotSink
     Progress progress("dem", t_end_est, io.quiet || !root);
     const bool want_pairs = sink && sink->wants_pair_forces();
     double step_wall = 0.0;
+    double observer_wall = 0.0;  // in the sink's samples (gathers included) and snapshots
     bool done = phase == 1 && average_snapshots >= avg_snaps;
+    // coarse.samples_per_snapshot: in the averaging phase each interval runs in m segments,
+    // with a sample (dem/snapshot_sink.hpp) at the end of each but the last.
+    int samples_int = sink ? std::max(1, sink->samples_per_snapshot()) : 1;
+    MPI_Bcast(&samples_int, 1, MPI_INT, 0, lmp.comm());  // every rank runs the same segments
+    long long samples = samples_int;
+    if (samples > n_snap && !scene.coarse.samples_per_snapshot_set) samples = n_snap;  // default
+    if (samples > n_snap)
+        throw InputError("coarse.samples_per_snapshot", std::to_string(samples),
+                         "[1, " + std::to_string(n_snap) + "] (the steps in one snapshot interval)");
     while (!done) {
-        const auto t0 = std::chrono::steady_clock::now();
-        lmp.command("run " + std::to_string(n_snap) + (steps == 0 ? " post no" : " pre no post no"));
-        step_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        steps += n_snap;
+        const long long base = steps;
+        const long long parts = phase == 1 ? samples : 1;
+        for (long long j = 1; j <= parts; ++j) {
+            const long long stop = base + j * n_snap / parts;
+            const auto t0 = std::chrono::steady_clock::now();
+            lmp.command("run " + std::to_string(stop - steps) +
+                        (steps == 0 ? " post no" : " pre no post no"));
+            step_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            steps = stop;
+            if (j < parts) {  // the gathers are collective: every rank takes part
+                const auto s0 = std::chrono::steady_clock::now();
+                const ParticleState s = gather_particles(lmp, n, box);
+                const std::vector<PairForce> pairs = gather_pair_forces(lmp, s, box);
+                if (sink)
+                    sink->on_sample(static_cast<double>(steps) * dt, s, box.geometry(),
+                                    want_pairs ? &pairs : nullptr);
+                observer_wall +=
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+            }
+        }
         const double t = static_cast<double>(steps) * dt;
         const ParticleState s = gather_particles(lmp, n, box);
         const std::vector<PairForce> pairs = gather_pair_forces(lmp, s, box);
@@ -232,8 +258,11 @@ DemRunResult run_dem_lammps(const Scene& scene, const DemRunIo& io, SnapshotSink
         ts.superficial_velocity_grid.push_back(gas.superficial_velocity_grid());
         ts.pressure.push_back(bs.pressure);
         if (sink) {
+            const auto s0 = std::chrono::steady_clock::now();
             sink->on_snapshot(phase == 0 ? Phase::Spinup : Phase::Average, t, s, box.geometry(),
                               want_pairs ? &pairs : nullptr);
+            observer_wall +=
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
         }
         if (phase == 0) {
             const bool reached = steps >= spin_steps;
@@ -265,6 +294,7 @@ DemRunResult run_dem_lammps(const Scene& scene, const DemRunIo& io, SnapshotSink
         res.superficial_velocity_grid = sum_ug * inv;
     }
     res.completed = true;
+    res.observer_wall_s = observer_wall;
     progress.finish();
     res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     res.particle_steps_per_s =

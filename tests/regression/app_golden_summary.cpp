@@ -22,7 +22,8 @@ namespace json = bedwave::json;
 namespace {
 
 const std::set<std::string> kVarying = {"wall_s", "particle_steps_per_s", "version",
-                                        "stage_wall_s"};
+                                        "stage_wall_s", "observer_wall_s",
+                                        "projected_wall_s"};
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
     for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
@@ -120,6 +121,11 @@ void check(const std::string& name, const std::vector<std::string>& integer_path
 TEST(GoldenSummary, ShortDemAndCompareRun) {
     check("dem_short", {"dem.particles", "dem.steps", "dem.wave.waves_in_box",
                        "dem.wave.branches.compaction_points"});
+}
+
+TEST(GoldenSummary, ShortDemRunWithSamplesBetweenSnapshots) {
+    check("dem_sampled", {"dem.particles", "dem.steps", "dem.wave.waves_in_box",
+                          "dem.wave.branches.compaction_points"});
 }
 
 TEST(GoldenSummary, ShortTwoFluidRun) {

@@ -272,6 +272,26 @@ TEST(SceneErrors, StokesMustBePositive) {
 TEST(SceneErrors, SubgridNotInteger) {
     expect_error("[coarse]\nsubgrid = 2.5\n", {"coarse.subgrid", "integer"});
 }
+TEST(SceneErrors, SamplesPerSnapshotOutOfRange) {
+    expect_error("[coarse]\nsamples_per_snapshot = 0\n", {"coarse.samples_per_snapshot", "0", "[1"});
+    // More samples than steps in one snapshot interval (0.001 = 14 steps at dt_factor 0.02).
+    expect_error("[scene]\nstages = [\"dem\"]\n[dem]\nsnapshot_interval = 0.001\n"
+                 "[coarse]\nsamples_per_snapshot = 20\n",
+                 {"coarse.samples_per_snapshot", "20", "steps in one dem.snapshot_interval"});
+}
+TEST(Scene, SamplesPerSnapshotDefaultIsCutToTheStepsOfAnInterval) {
+    const Scene a = parse_scene_string("[scene]\nstages = [\"dem\"]\n");
+    EXPECT_EQ(a.coarse.samples_per_snapshot, 10);
+    EXPECT_FALSE(a.coarse.samples_per_snapshot_set);
+    const Scene b = parse_scene_string(
+        "[scene]\nstages = [\"dem\"]\n[dem]\nsnapshot_interval = 0.0003\n");
+    const long long steps = std::llround(0.0003 / b.derived.dt);
+    ASSERT_LT(steps, 10);
+    EXPECT_EQ(b.coarse.samples_per_snapshot, static_cast<int>(std::max(1LL, steps)));
+    const Scene c = parse_scene_string("[coarse]\nsamples_per_snapshot = 3\n");
+    EXPECT_EQ(c.coarse.samples_per_snapshot, 3);
+    EXPECT_TRUE(c.coarse.samples_per_snapshot_set);
+}
 TEST(SceneErrors, UnknownObservable) {
     expect_error("[coarse]\nobservables = [\"phi\", \"vorticity\"]\n",
                  {"coarse.observables", "vorticity", "rdf"});

@@ -91,7 +91,9 @@ seed = 101
                          {"phi_plateau", &dem::WaveSummary::phi_plateau,
                           &dem::WaveErrors::phi_plateau},
                          {"box_temperature", &dem::WaveSummary::box_temperature,
-                          &dem::WaveErrors::box_temperature}};
+                          &dem::WaveErrors::box_temperature},
+                         {"box_pressure", &dem::WaveSummary::box_pressure,
+                          &dem::WaveErrors::box_pressure}};
     for (const auto& ob : table) {
         std::vector<double> x, s;
         for (const auto& r : runs) {
