@@ -35,6 +35,17 @@ const std::vector<std::string> kSections = {"scene",     "particles",    "gas", 
                                             "derived"};
 const std::vector<std::string> kObservables = {"phi", "velocity", "temperature_tensor", "stress",
                                                "rdf"};
+// The time integrators of the two-fluid model (continuum/integrator.hpp make_integrator) and the
+// schemes of each; tfm_integrator_labels() is derived from this table.
+const std::vector<std::pair<std::string, std::vector<std::string>>> kIntegrators = {
+    {"ida", {}}, {"petsc", {"bdf", "arkimex"}}};
+const std::vector<std::string> kPetscSchemes = kIntegrators[1].second;
+
+std::vector<std::string> integrator_names() {
+    std::vector<std::string> v;
+    for (const auto& [name, schemes] : kIntegrators) v.push_back(name);
+    return v;
+}
 
 std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
     std::string s;
@@ -382,8 +393,11 @@ void read_sections(const toml::table& root, Scene& s) {
         r.boolean("gas_production", t.gas_production);
         r.boolean("work_precision", t.work_precision);
         r.integer("cells", t.cells, 8, 1 << 20);
-        r.string("integrator", t.integrator, {"ida", "petsc"});
-        r.string("petsc_scheme", t.petsc_scheme, {"bdf", "arkimex"});
+        r.string("integrator", t.integrator, integrator_names());
+        r.string("petsc_scheme", t.petsc_scheme, kPetscSchemes);
+        t.work_precision_integrators = {tfm_integrator_label(t)};  // default: the scene's own
+        r.string_list("work_precision_integrators", t.work_precision_integrators,
+                      tfm_integrator_labels(), true);
         r.number("rtol", t.rtol, 0.0, 1.0, true, true);
         r.number("atol", t.atol, 0.0, 1.0, true, true);
         r.number("t_end", t.t_end, 0.0, 1e9, true, false);
@@ -831,6 +845,40 @@ void write_sections(std::ostream& o, const toml::table& root) {
 
 }  // namespace
 
+const std::vector<std::string>& tfm_integrator_labels() {
+    static const std::vector<std::string> labels = [] {
+        std::vector<std::string> v;
+        for (const auto& [name, schemes] : kIntegrators) {
+            if (schemes.empty()) v.push_back(name);
+            for (const auto& sc : schemes) v.push_back(name + "-" + sc);
+        }
+        return v;
+    }();
+    return labels;
+}
+
+std::string tfm_integrator_label(const TfmConfig& t) {
+    for (const auto& [name, schemes] : kIntegrators)
+        if (name == t.integrator) return schemes.empty() ? name : name + "-" + t.petsc_scheme;
+    return t.integrator;
+}
+
+void set_tfm_integrator(TfmConfig& t, const std::string& label, const std::string& key) {
+    for (const auto& [name, schemes] : kIntegrators) {
+        if (schemes.empty() && label == name) {
+            t.integrator = name;
+            return;
+        }
+        for (const auto& sc : schemes) {
+            if (label != name + "-" + sc) continue;
+            t.integrator = name;
+            t.petsc_scheme = sc;
+            return;
+        }
+    }
+    throw InputError(key, '"' + label + '"', "one of " + join(tfm_integrator_labels()));
+}
+
 std::string write_scene_toml(const Scene& s) {
     // One toml::table holds every key; write_sections() prints it in section order with keys
     // sorted, strings escaped by toml++. [derived] is written on its own, after its comment.
@@ -915,6 +963,7 @@ std::string write_scene_toml(const Scene& s) {
                             {"frictional_fr", t.frictional_fr},
                             {"gas_production", t.gas_production},
                             {"work_precision", t.work_precision},
+                            {"work_precision_integrators", strings(t.work_precision_integrators)},
                             {"cells", integer(t.cells)},
                             {"integrator", t.integrator},
                             {"petsc_scheme", t.petsc_scheme},

@@ -105,6 +105,13 @@ struct TfmConfig {
     // (/tfm/work_precision, summary tfm.work_precision). Costs about as much again as the run
     // (ktgm-036: 11.4 s on 128 cells, 6.1 + 4.4 s on 64 and 32); false skips it.
     bool work_precision = true;
+    // With work_precision, also on the scene's own grid: each of these time integrators
+    // (labels of tfm_integrator_labels()) at rtol and atol times 10, 1 and 1/10 against a
+    // reference run of the scene's integrator at 1/100 (/tfm/work_precision_tolerance, summary
+    // tfm.work_precision.tolerance). The parser's default is the scene's own integrator alone
+    // (the reference dominates the cost: about 9x the run with it, each further integrator
+    // 3-10x more); [] skips it.
+    std::vector<std::string> work_precision_integrators = {"ida"};
     std::string integrator = "ida"; // "ida" | "petsc"
     std::string petsc_scheme = "bdf";  // "bdf" | "arkimex" (integrator = "petsc")
     double rtol = 1e-6;
@@ -115,6 +122,15 @@ struct TfmConfig {
     double perturbation = 1e-3;     // relative amplitude of the initial disturbance
     unsigned long long seed = 1;
 };
+
+// A time integrator and its scheme as one word: "ida", "petsc-bdf", "petsc-arkimex" (every
+// allowed tfm.integrator with each of its schemes; the names in tfm.work_precision_integrators
+// and in /tfm/work_precision_tolerance).
+const std::vector<std::string>& tfm_integrator_labels();
+std::string tfm_integrator_label(const TfmConfig& t);
+// Sets t.integrator and t.petsc_scheme from a label; InputError (naming `key`) for another word.
+void set_tfm_integrator(TfmConfig& t, const std::string& label,
+                        const std::string& key = "tfm.work_precision_integrators");
 
 struct StabilityConfig {
     double k_min = 0.01;

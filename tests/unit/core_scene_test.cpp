@@ -154,6 +154,49 @@ TEST(Scene, EffectiveSceneRoundTrips) {
     EXPECT_NE(text.find("particles = "), std::string::npos);
 }
 
+// tfm.work_precision_integrators: labels "ida" and "petsc-<scheme>", by default the scene's
+// own integrator alone, the empty list allowed (no tolerance study), written back as given; a
+// label maps onto tfm.integrator and tfm.petsc_scheme and back.
+TEST(Scene, WorkPrecisionIntegratorsAreLabelsOfIntegratorAndScheme) {
+    const std::vector<std::string> all = {"ida", "petsc-bdf", "petsc-arkimex"};
+    EXPECT_EQ(tfm_integrator_labels(), all);
+    EXPECT_EQ(parse_scene_string("").tfm.work_precision_integrators,
+              std::vector<std::string>{"ida"});
+    EXPECT_EQ(parse_scene_string("[tfm]\nintegrator = \"petsc\"\npetsc_scheme = \"arkimex\"\n")
+                  .tfm.work_precision_integrators,
+              std::vector<std::string>{"petsc-arkimex"});
+    const Scene a = parse_scene_string(
+        "[tfm]\nwork_precision_integrators = [\"petsc-arkimex\", \"ida\"]\n");
+    EXPECT_EQ(a.tfm.work_precision_integrators,
+              (std::vector<std::string>{"petsc-arkimex", "ida"}));
+    const Scene b = parse_scene_string(write_scene_toml(a));
+    EXPECT_EQ(b.tfm.work_precision_integrators, a.tfm.work_precision_integrators);
+    EXPECT_TRUE(parse_scene_string("", {{"tfm.work_precision_integrators", "[]"}})
+                    .tfm.work_precision_integrators.empty());
+    TfmConfig t;
+    EXPECT_EQ(tfm_integrator_label(t), "ida");
+    set_tfm_integrator(t, "petsc-arkimex");
+    EXPECT_EQ(t.integrator, "petsc");
+    EXPECT_EQ(t.petsc_scheme, "arkimex");
+    EXPECT_EQ(tfm_integrator_label(t), "petsc-arkimex");
+    set_tfm_integrator(t, "ida");
+    EXPECT_EQ(t.integrator, "ida");
+    EXPECT_EQ(tfm_integrator_label(t), "ida");
+    // "petsc" alone names no scheme: not a label.
+    EXPECT_THROW(set_tfm_integrator(t, "petsc"), InputError);
+}
+
+TEST(SceneErrors, UnknownWorkPrecisionIntegrator) {
+    expect_error("[tfm]\nwork_precision_integrators = [\"ida\", \"rk4\"]\n",
+                 {"tfm.work_precision_integrators", "rk4", "petsc-arkimex"});
+    expect_error("[tfm]\nwork_precision_integrators = [\"petsc\"]\n",
+                 {"tfm.work_precision_integrators", "\"petsc\"", "petsc-bdf"});
+    expect_error("[tfm]\nwork_precision_integrators = [\"ida\", \"ida\"]\n",
+                 {"tfm.work_precision_integrators", "repeats"});
+    expect_error("[tfm]\nwork_precision_integrators = \"ida\"\n",
+                 {"tfm.work_precision_integrators", "a list of"});
+}
+
 TEST(Scene, SweepIsTheCartesianProduct) {
     const auto pts = expand_sweep_string(
         "[scene]\nname = \"vfs\"\n[sweep]\n\"box.phi_avg\" = [0.36, 0.44, 0.52]\n"
