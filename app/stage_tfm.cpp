@@ -5,12 +5,12 @@
 #include <cmath>
 
 #include "app/stage_impl.hpp"
+#include "app/tfm_work_precision.hpp"
 #include "closures/scalar.hpp"
 #include "continuum/continuation.hpp"
 #include "continuum/stability.hpp"
 #include "continuum/tfm_run.hpp"
 #include "continuum/uniform.hpp"
-#include "compare/closed_loop.hpp"
 #include "core/format.hpp"
 #include "core/errors.hpp"
 
@@ -43,116 +43,6 @@ void add_wall(StageContext& ctx, double w) {
     t["wall_s"] = before + w;
 }
 
-// Cell averages of pairs: a profile on n cells onto n/2 (finite volumes: conservative).
-std::vector<double> restrict_half(const std::vector<double>& f) {
-    std::vector<double> c(f.size() / 2);
-    for (std::size_t i = 0; i < c.size(); ++i) c[i] = 0.5 * (f[2 * i] + f[2 * i + 1]);
-    return c;
-}
-
-// The discretisation error of the stage's wave, with its cost: the scene again on cells/2 and
-// cells/4 (same integrator and tolerances). d1 = phase-aligned L1 distance between the final
-// phi on N and N/2 cells (the finer restricted to the coarser), d2 between N/2 and N/4; the
-// observed order p = log2(d2/d1) and the Richardson estimate of the N-cell error d1/(2^p - 1).
-// l1_error: each coarser grid's distance to the finest, the finest's the Richardson estimate.
-// The same estimate for the speed and the amplitude. A
-// coarse run that fails, or a p <= 0.3 (not in the asymptotic range), leaves the estimate
-// null and says why. The developed wave is an attractor, so the grids' different initial
-// noise does not matter; the time-integration error (rtol) is in every number.
-void tfm_work_precision(StageContext& ctx, const continuum::TfmRunResult& fine) {
-    struct Grid {
-        int cells = 0;
-        double wall = 0.0;
-        std::vector<double> phi;
-        double speed = 0.0, amplitude = 0.0;
-        bool ok = false;
-        std::string failure;
-    };
-    std::vector<Grid> g(1);
-    g[0] = {fine.cells, fine.wall_s, fine.snapshots.back().phi, fine.wave.speed,
-            fine.wave.amplitude, true, ""};
-    for (int n = fine.cells / 2; static_cast<int>(g.size()) < 3 && n >= 16 && n % 2 == 0; n /= 2) {
-        Scene s = ctx.scene;
-        s.tfm.cells = n;
-        continuum::TfmRunOptions o;
-        o.quiet = true;
-        o.throw_on_failure = false;
-        const auto r = continuum::run_tfm(s, o);
-        Grid c;
-        c.cells = n;
-        c.wall = r.wall_s;
-        c.ok = r.completed && !r.snapshots.empty() && r.wave.present;
-        c.failure = !r.completed ? r.failure : (r.wave.present ? "" : "no wave on this grid");
-        if (!r.snapshots.empty()) c.phi = r.snapshots.back().phi;
-        c.speed = r.wave.speed;
-        c.amplitude = r.wave.amplitude;
-        g.push_back(std::move(c));
-        if (!g.back().ok) break;
-        if (fine.cells % (2 * n) != 0) break;
-    }
-    const double L = fine.params.length;
-    std::vector<double> d;  // d[i]: distance between grid i and i+1
-    for (std::size_t i = 0; i + 1 < g.size() && g[i].ok && g[i + 1].ok; ++i)
-        d.push_back(compare::aligned_l1_distance(g[i + 1].phi, restrict_half(g[i].phi), L));
-    json::Value& js = ctx.summary["tfm"]["work_precision"];
-    std::vector<int> cells;
-    std::vector<double> wall, err;
-    for (const auto& x : g) {
-        cells.push_back(x.cells);
-        wall.push_back(x.wall);
-    }
-    auto order = [](double a, double b) {  // a: fine difference, b: coarse difference
-        return a > 0.0 && b > 0.0 ? std::log2(b / a) : std::nan("");
-    };
-    auto richardson = [](double diff, double p) {
-        return std::isfinite(p) && p > 0.3 ? diff / (std::pow(2.0, p) - 1.0) : std::nan("");
-    };
-    double p = std::nan(""), e_fine = std::nan("");
-    std::string note;
-    if (d.size() == 2) {
-        p = order(d[0], d[1]);
-        e_fine = richardson(d[0], p);
-        if (!std::isfinite(e_fine))
-            note = "observed order " + shortest(p) + " <= 0.3: the grids are not in the asymptotic "
-                   "range (or the wave is not yet developed: each grid grows from its own noise); "
-                   "no Richardson estimate";
-    } else {
-        note = "needs three grids with a wave: ";
-        for (const auto& x : g)
-            if (!x.ok) note += std::to_string(x.cells) + " cells: " + x.failure + "; ";
-        if (g.size() < 3) note += "too few cells to halve twice";
-    }
-    // Error of each grid against the finest (restricted onto it); the finest's own is the
-    // Richardson estimate when there is one. This is what the work-precision figure draws.
-    err.push_back(e_fine);
-    for (std::size_t i = 1; i < g.size(); ++i) {
-        std::vector<double> ref = g[0].phi;
-        for (std::size_t k = 0; k < i; ++k) ref = restrict_half(ref);
-        err.push_back(g[i].ok ? compare::aligned_l1_distance(g[i].phi, ref, L) : std::nan(""));
-    }
-    const std::string grp = "/tfm/work_precision/" + fine.integrator;
-    ctx.results.write(grp + "/cells", cells, "1");
-    ctx.results.write(grp + "/wall_s", wall, "s");
-    ctx.results.write(grp + "/l1_error", err,
-                      "1 (phase-aligned L1 distance of phi to the finest grid; finest: Richardson)");
-    js["integrator"] = fine.integrator;
-    js["cells"] = cells;
-    js["wall_s"] = wall;
-    js["l1_error"] = err;
-    js["l1_differences"] = d;
-    js["observed_order"] = p;
-    js["phi_l1_error"] = e_fine;
-    const auto scalar_error = [&](double Grid::*f) {
-        if (g.size() < 3 || !g[1].ok || !g[2].ok) return std::nan("");
-        const double a = std::abs(g[0].*f - g[1].*f), b = std::abs(g[1].*f - g[2].*f);
-        return richardson(a, order(a, b));
-    };
-    js["speed_error"] = scalar_error(&Grid::speed);
-    js["amplitude_error"] = scalar_error(&Grid::amplitude);
-    if (!note.empty()) js["note"] = note;
-    ctx.results.flush();
-}
-
 }  // namespace
 
 void stage_tfm(StageContext& ctx) {
@@ -183,10 +73,11 @@ void stage_tfm(StageContext& ctx) {
     }
     if (ctx.scene.tfm.work_precision && r.wave.present && !r.snapshots.empty()) {
         const auto t0 = std::chrono::steady_clock::now();
-        tfm_work_precision(ctx, r);
+        tfm_grid_work_precision(ctx, r);
         const double w =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ctx.summary["tfm"]["work_precision"]["stage_wall_s"] = w;
+        ctx.summary["tfm"]["work_precision"]["stage_wall_s"] = w;  // the grid study's
+        tfm_tolerance_work_precision(ctx, r);
     }
 }
 
