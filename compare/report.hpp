@@ -10,8 +10,9 @@
 // (report_tfm.cpp): Two-fluid model (tfm stage: final phi profile tfm_phi_final, wave table),
 // Two-fluid stability (tfm_growth_rate, tfm_phase_speed: s(k)), Two-fluid continuation
 // (continuation_{amplitude,speed,plateau}_vs_lambda with the DEM point on the same axes),
-// Two-fluid work-precision (/tfm/work_precision/<integrator>/{wall_s, l1_error}: no stage
-// writes it yet; drawn when a file has it), and Closed loop (closed_loop_phi_<set kind>: phi
+// Two-fluid work-precision (the tfm stage's grid study /tfm/work_precision/<integrator>/{wall_s,
+// l1_error}: tfm_work_precision; its tolerance study /tfm/work_precision_tolerance/<label>/*:
+// tfm_work_precision_tolerance, one curve per integrator, and a table of the runs), and Closed loop (closed_loop_phi_<set kind>: phi
 // profiles of each closure set vs the DEM profile, and the outcome table).
 // Each figure: one gnuplot script figures/<name>.gp with its data in <name>.dat.
 // Every number shown comes from summary.json or results.h5, which hold both.

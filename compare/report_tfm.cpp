@@ -48,6 +48,65 @@ Series dem_point(const json::Value& summary, const char* key) {
     return s;
 }
 
+// The tolerance work-precision of the tfm stage (app/tfm_work_precision.hpp): one curve per
+// integrator label, and a table of every run with its failure.
+constexpr const char* kToleranceGroup = "/tfm/work_precision_tolerance";
+
+void add_tolerance_work_precision(const H5Reader& h5, const json::Value& summary,
+                                  FigureSink& sink, Section& s) {
+    const auto labels = h5.list(kToleranceGroup);
+    if (labels.empty()) return;
+    const json::Value* tol = json::find_path(summary, "tfm.work_precision.tolerance");
+    const json::Value* ref = tol ? json::find(*tol, "reference") : nullptr;
+    const json::Value* ref_name = ref ? json::find(*ref, "integrator") : nullptr;
+    const std::string ref_text =
+        ref_name ? value_text(*ref_name) + " at rtol " + rounded(number_at(*ref, "rtol"), 4) +
+                       " (" + rounded(number_at(*ref, "wall_s"), 4) + " s)"
+                 : "the scene's integrator at rtol/100";
+    const json::Value* cells = tol ? json::find(*tol, "cells") : nullptr;
+    Figure f{"tfm_work_precision_tolerance",
+             "work-precision over tolerances: L1 error of phi vs wall time, per integrator",
+             "wall time / s", "L1 error to the reference", {}};
+    f.logscale_x = f.logscale_y = true;
+    Table t{{"integrator", "rtol", "atol", "wall s", "steps", "L1 error", "|c - c_ref|",
+             "|A - A_ref|", "failure"},
+            {}};
+    const json::Value* runs = tol ? json::find(*tol, "integrators") : nullptr;
+    for (const auto& label : labels) {
+        const std::string g = std::string(kToleranceGroup) + "/" + label;
+        const auto rtol = h5.get(g + "/rtol"), atol = h5.get(g + "/atol"),
+                   wall = h5.get(g + "/wall_s"), steps = h5.get(g + "/steps"),
+                   l1 = h5.get(g + "/l1_error"), dc = h5.get(g + "/speed_error"),
+                   da = h5.get(g + "/amplitude_error");
+        f.series.push_back({label, wall, l1, {}, true});
+        const json::Value* fail =
+            runs && json::find(*runs, label) ? json::find(runs->at(label), "failure") : nullptr;
+        for (std::size_t i = 0; i < rtol.size(); ++i) {
+            const auto at = [&](const std::vector<double>& v) {
+                return i < v.size() ? rounded(v[i], 4) : std::string("n/a");
+            };
+            const std::string why =
+                fail && fail->is_array() && i < fail->size() ? value_text(fail->at(i)) : "";
+            const std::string n = i < steps.size() && std::isfinite(steps[i])
+                                      ? std::to_string(std::llround(steps[i]))
+                                      : std::string("n/a");
+            t.rows.push_back({label, at(rtol), at(atol), at(wall), n, at(l1), at(dc), at(da), why});
+        }
+    }
+    f.caption = "On the scene's own grid (" + (cells ? value_text(*cells) : std::string("N")) +
+                " cells): each integrator at rtol and atol x 10, 1, 1/10 of the scene's, the error "
+                "of the final wave against " + ref_text + ". Lower left is better: at equal "
+                "error the leftmost curve is the cheapest integrator. A curve that falls to the "
+                "right is controlled by its tolerance; one that stays flat is limited by something "
+                "else (the reference, or the wave's own sensitivity). Compare the level with the "
+                "grid figure: time-integration errors far below the grid's mean the tolerance is "
+                "tighter than the grid needs.";
+    sink.add(s, f);
+    s.text("Every run of the tolerance study (/tfm/work_precision_tolerance; reference: " +
+           ref_text + "):");
+    s.add(std::move(t));
+}
+
 }  // namespace
 
 void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
@@ -134,7 +193,8 @@ void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink
         secs.push_back(std::move(s));
     }
     const auto integrators = h5.list("/tfm/work_precision");
-    if (!integrators.empty()) {
+    const auto tolerance_runs = h5.list(kToleranceGroup);
+    if (!integrators.empty() || !tolerance_runs.empty()) {
         Section s{"Two-fluid work-precision", {}};
         s.text("Error of the travelling wave against a fine reference vs wall time "
                "(/tfm/work_precision).");
@@ -145,7 +205,12 @@ void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink
             const std::string g = "/tfm/work_precision/" + name;
             f.series.push_back({name, h5.get(g + "/wall_s"), h5.get(g + "/l1_error"), {}, false});
         }
+        f.caption = "Grids N, N/2, N/4 of the scene (its integrator and tolerances): each coarser "
+                    "grid against the finest, the finest by its Richardson estimate (absent when "
+                    "the grids are not in the asymptotic range). Where these errors lie far above "
+                    "the tolerance figure's, the grid, not the tolerance, limits the wave.";
         sink.add(s, f);
+        add_tolerance_work_precision(h5, summary, sink, s);
         secs.push_back(std::move(s));
     }
 }

@@ -134,6 +134,23 @@ void make_run(const fs::path& d, double dphi, bool with_tfm, bool with_loop) {
         out.write("/tfm/continuation/phi_plateau", std::vector<double>{0.46, 0.5, 0.55});
         out.write("/tfm/work_precision/ida/wall_s", std::vector<double>{0.1, 0.4, 1.6});
         out.write("/tfm/work_precision/ida/l1_error", std::vector<double>{1e-2, 3e-3, 8e-4});
+        for (const char* label : {"ida", "petsc-bdf"}) {
+            const std::string grp = std::string("/tfm/work_precision_tolerance/") + label;
+            out.write(grp + "/rtol", std::vector<double>{1e-5, 1e-6, 1e-7});
+            out.write(grp + "/atol", std::vector<double>{1e-8, 1e-9, 1e-10});
+            out.write(grp + "/wall_s", std::vector<double>{0.2, 0.5, 1.2});
+            out.write(grp + "/steps", std::vector<int>{700, 1400, 2900});
+            out.write(grp + "/l1_error", std::vector<double>{6e-5, 2e-5, std::nan("")});
+            out.write(grp + "/speed_error", std::vector<double>{1e-5, 2e-6, std::nan("")});
+            out.write(grp + "/amplitude_error", std::vector<double>{4e-5, 9e-6, std::nan("")});
+        }
+        json::Value& tol = sum["tfm"]["work_precision"]["tolerance"];
+        tol["cells"] = 20;
+        tol["reference"]["integrator"] = "ida";
+        tol["reference"]["rtol"] = 1e-8;
+        tol["reference"]["wall_s"] = 2.5;
+        tol["integrators"]["petsc-bdf"]["failure"] =
+            json::Value::array({"", "", "tfm stopped: too many steps"});
         sum["tfm"]["solver"]["steps"] = 120;
         sum["tfm"]["wave"]["present"] = true;
         sum["tfm"]["wave"]["amplitude"] = 0.04;
@@ -159,7 +176,10 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
     }
     for (const char* cell : {"ktgm_carnahan-starling", "ktgm_bagnold", "phi_max_bagnold",
                              "rate_bagnold", "dem_profile", "disturbance", "L1 to DEM",
-                             "flux.j_constraint", "tfm.stability.lambda_critical"})
+                             "flux.j_constraint", "tfm.stability.lambda_critical",
+                             "| petsc-bdf | 1e-07 | 1e-10 | 1.2 | 2900 | n/a | n/a | n/a | tfm "
+                             "stopped: too many steps |",
+                             "against ida at rtol 1e-08"})
         EXPECT_NE(md.find(cell), std::string::npos) << cell;
     // Every closed-loop number shown is the one in summary.json and in results.h5.
     const json::Value sum = json::parse_file((d / "summary.json").string());
@@ -180,7 +200,8 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
     for (const char* f : {"tfm_phi_final", "tfm_amplitude_vs_t", "tfm_growth_rate",
                           "tfm_phase_speed", "continuation_amplitude_vs_lambda",
                           "continuation_speed_vs_lambda", "continuation_plateau_vs_lambda",
-                          "tfm_work_precision", "closed_loop_phi_ktgm_dem_profile",
+                          "tfm_work_precision", "tfm_work_precision_tolerance",
+                          "closed_loop_phi_ktgm_dem_profile",
                           "closed_loop_phi_rate_disturbance"}) {
         EXPECT_NE(std::find(r.figures.begin(), r.figures.end(), f), r.figures.end()) << f;
         EXPECT_TRUE(fs::exists(d / "figures" / (std::string(f) + ".svg"))) << f;
