@@ -29,12 +29,13 @@ struct Rerun {
     std::string failure;  // why not ok
 };
 
-Rerun kept(const continuum::TfmRunResult& r) {
+// no_wave: the failure when the run completes without a wave.
+Rerun kept(const continuum::TfmRunResult& r, const std::string& no_wave = "no wave") {
     Rerun k;
     k.wall = r.wall_s;
     k.steps = r.stats.steps;
     k.ok = r.completed && !r.snapshots.empty() && r.wave.present;
-    k.failure = !r.completed ? r.failure : (k.ok ? "" : "no wave at the end of the run");
+    k.failure = !r.completed ? r.failure : (k.ok ? "" : no_wave);
     if (!r.snapshots.empty()) k.phi = r.snapshots.back().phi;
     k.speed = r.wave.speed;
     k.amplitude = r.wave.amplitude;
@@ -42,12 +43,12 @@ Rerun kept(const continuum::TfmRunResult& r) {
 }
 
 // The scene run quietly; a failure (also a thrown one) is kept with its reason.
-Rerun rerun(const Scene& s) {
+Rerun rerun(const Scene& s, const std::string& no_wave) {
     continuum::TfmRunOptions o;
     o.quiet = true;
     o.throw_on_failure = false;
     try {
-        return kept(continuum::run_tfm(s, o));
+        return kept(continuum::run_tfm(s, o), no_wave);
     } catch (const std::exception& e) {
         Rerun k;
         k.failure = e.what();
@@ -92,7 +93,7 @@ void tfm_grid_work_precision(StageContext& ctx, const continuum::TfmRunResult& r
     for (int n = run.cells / 2; static_cast<int>(g.size()) < 3 && n >= 16 && n % 2 == 0; n /= 2) {
         Scene s = ctx.scene;
         s.tfm.cells = n;
-        g.push_back({n, rerun(s)});
+        g.push_back({n, rerun(s, "no wave on this grid")});
         if (!g.back().r.ok) break;
         if (run.cells % (2 * n) != 0) break;
     }
@@ -140,8 +141,9 @@ void tfm_grid_work_precision(StageContext& ctx, const continuum::TfmRunResult& r
     const std::string grp = "/tfm/work_precision/" + run.integrator;
     ctx.results.write(grp + "/cells", cells, "1");
     ctx.results.write(grp + "/wall_s", wall, "s");
-    ctx.results.write(grp + "/l1_error", err,
-                      "1 (phase-aligned L1 distance of phi to the finest grid; finest: Richardson)");
+    ctx.results.write(
+        grp + "/l1_error", err,
+        "1 (phase-aligned L1 distance of phi to the finest grid; finest: Richardson)");
     js["integrator"] = run.integrator;
     js["cells"] = cells;
     js["wall_s"] = wall;
@@ -188,12 +190,12 @@ void tfm_tolerance_work_precision(StageContext& ctx, const continuum::TfmRunResu
     if (any_petsc && !petsc_blocked) continuum::petsc_ensure_initialized();
 
     const Scene ref_scene = scene_at(own, kReferenceFactor);
-    const Rerun ref = rerun(ref_scene);
+    const Rerun ref = rerun(ref_scene, "no wave at the reference tolerance");
     const double L = run.params.length;
     json::Value& js = ctx.summary["tfm"]["work_precision"]["tolerance"];
     js["cells"] = run.cells;
-    js["rtol_factors"] = std::vector<double>(std::begin(kToleranceFactors),
-                                             std::end(kToleranceFactors));
+    js["rtol_factors"] =
+        std::vector<double>(std::begin(kToleranceFactors), std::end(kToleranceFactors));
     json::Value& jr = js["reference"];
     jr["integrator"] = own;
     jr["rtol"] = ref_scene.tfm.rtol;
@@ -221,7 +223,7 @@ void tfm_tolerance_work_precision(StageContext& ctx, const continuum::TfmRunResu
                             scene.tfm.integrator +
                             "\" only rank 0 runs the stage, and PETSc needs every rank";
             } else {
-                r = rerun(s);
+                r = rerun(s, "no wave at this tolerance");
             }
             const bool both = r.ok && ref.ok;
             rtol.push_back(s.tfm.rtol);
