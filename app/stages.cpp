@@ -15,6 +15,7 @@
 #include "app/stage_impl.hpp"
 #include "app/sweep_realizations.hpp"
 #include "app/sweep_runner.hpp"
+#include "app/tfm_work_precision.hpp"
 #include "continuum/petsc_integrator.hpp"
 #include "core/errors.hpp"
 #include "core/version.hpp"
@@ -176,6 +177,11 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
         write_text_atomic(out / "summary.json", json::dump(ctx.summary) + "\n");
     };
     flush_summary();
+    // PETSc initialises MPI, and OpenMPI's singleton start forks a helper process that inherits
+    // every open file descriptor, with HDF5's lock on results.h5: the report stage could then
+    // not reopen the file after closing it ("H5Fopen failed"). So PETSc starts before the file
+    // is open.
+    if (tfm_stage_runs_petsc(scene)) continuum::petsc_ensure_initialized();
     ctx.open_results();
     for (const auto& st : scene.scene.stages) {
         const auto t0 = std::chrono::steady_clock::now();

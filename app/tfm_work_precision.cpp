@@ -2,12 +2,14 @@
 // and over integrators and tolerances (app/tfm_work_precision.hpp).
 #include "app/tfm_work_precision.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <exception>
 #include <iterator>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "app/mpi_env.hpp"
@@ -67,6 +69,14 @@ std::vector<double> restrict_half(const std::vector<double>& f) {
     return c;
 }
 
+// One array of a study, the same in results.h5 (grp/name, with its units) and summary.json.
+template <class T>
+void put(StageContext& ctx, json::Value& js, const std::string& grp, const std::string& name,
+         const std::vector<T>& v, std::string_view units) {
+    ctx.results.write(grp + "/" + name, v, units);
+    js[name] = v;
+}
+
 // Tolerance study: rtol and atol of each run are the scene's times these; the reference's
 // times kReferenceFactor (10x below the tightest, so that its own error is about a tenth of
 // the smallest error measured).
@@ -74,6 +84,18 @@ constexpr double kToleranceFactors[] = {10.0, 1.0, 0.1};
 constexpr double kReferenceFactor = 0.01;
 
 }  // namespace
+
+bool tfm_stage_runs_petsc(const Scene& s) {
+    if (!s.scene.has_stage("tfm")) return false;
+    if (s.tfm.integrator == "petsc") return true;
+    if (!s.tfm.work_precision || mpi_world().size > 1) return false;
+    return std::any_of(s.tfm.work_precision_integrators.begin(),
+                       s.tfm.work_precision_integrators.end(), [&](const std::string& label) {
+                           TfmConfig t = s.tfm;
+                           set_tfm_integrator(t, label);
+                           return t.integrator == "petsc";
+                       });
+}
 
 // The discretisation error of the stage's wave, with its cost: the scene again on cells/2 and
 // cells/4 (same integrator and tolerances). d1 = phase-aligned L1 distance between the final
@@ -139,15 +161,11 @@ void tfm_grid_work_precision(StageContext& ctx, const continuum::TfmRunResult& r
         err.push_back(g[i].r.ok ? compare::aligned_l1_distance(g[i].r.phi, ref, L) : std::nan(""));
     }
     const std::string grp = "/tfm/work_precision/" + run.integrator;
-    ctx.results.write(grp + "/cells", cells, "1");
-    ctx.results.write(grp + "/wall_s", wall, "s");
-    ctx.results.write(
-        grp + "/l1_error", err,
-        "1 (phase-aligned L1 distance of phi to the finest grid; finest: Richardson)");
     js["integrator"] = run.integrator;
-    js["cells"] = cells;
-    js["wall_s"] = wall;
-    js["l1_error"] = err;
+    put(ctx, js, grp, "cells", cells, "1");
+    put(ctx, js, grp, "wall_s", wall, "s");
+    put(ctx, js, grp, "l1_error", err,
+        "1 (phase-aligned L1 distance of phi to the finest grid; finest: Richardson)");
     js["l1_differences"] = d;
     js["observed_order"] = p;
     js["phi_l1_error"] = e_fine;
@@ -183,11 +201,10 @@ void tfm_tolerance_work_precision(StageContext& ctx, const continuum::TfmRunResu
     };
     // PETSc runs are collective over PETSC_COMM_WORLD. Under mpirun with a serial integrator
     // only rank 0 runs this stage (app/stages.cpp), and they would wait for the other ranks.
-    const bool petsc_blocked = scene.tfm.integrator != "petsc" && mpi_world().size > 1;
-    bool any_petsc = false;
-    for (const auto& label : labels) any_petsc |= scene_at(label, 1.0).tfm.integrator == "petsc";
-    // PetscInitialize is no part of the first PETSc point's cost.
-    if (any_petsc && !petsc_blocked) continuum::petsc_ensure_initialized();
+    const bool petsc_blocked = !tfm_stage_runs_petsc(scene);
+    // PetscInitialize is no part of the first PETSc point's cost (run_scene has called it
+    // already; this is for callers that have not).
+    if (!petsc_blocked) continuum::petsc_ensure_initialized();
 
     const Scene ref_scene = scene_at(own, kReferenceFactor);
     const Rerun ref = rerun(ref_scene, "no wave at the reference tolerance");
@@ -238,24 +255,17 @@ void tfm_tolerance_work_precision(StageContext& ctx, const continuum::TfmRunResu
                 failures += "rtol " + shortest(s.tfm.rtol) + ": " + r.failure + "; ";
         }
         const std::string g = top + "/" + label;
-        ctx.results.write(g + "/rtol", rtol, "1");
-        ctx.results.write(g + "/atol", atol, "1");
-        ctx.results.write(g + "/wall_s", wall, "s");
-        ctx.results.write(g + "/steps", steps, "1");
-        ctx.results.write(g + "/l1_error", l1,
-                          "1 (phase-aligned L1 distance of the final phi to the reference run)");
-        ctx.results.write(g + "/speed_error", dc, "sqrt(g d_p)");
-        ctx.results.write(g + "/amplitude_error", da, "1");
-        ctx.results.set_attribute(g, "failures", failures);
         json::Value& ji = js["integrators"][label];
-        ji["rtol"] = rtol;
-        ji["atol"] = atol;
-        ji["wall_s"] = wall;
-        ji["steps"] = steps;
-        ji["l1_error"] = l1;
-        ji["speed_error"] = dc;
-        ji["amplitude_error"] = da;
+        put(ctx, ji, g, "rtol", rtol, "1");
+        put(ctx, ji, g, "atol", atol, "1");
+        put(ctx, ji, g, "wall_s", wall, "s");
+        put(ctx, ji, g, "steps", steps, "1");
+        put(ctx, ji, g, "l1_error", l1,
+            "1 (phase-aligned L1 distance of the final phi to the reference run)");
+        put(ctx, ji, g, "speed_error", dc, "sqrt(g d_p)");
+        put(ctx, ji, g, "amplitude_error", da, "1");
         ji["failure"] = failure;
+        ctx.results.set_attribute(g, "failures", failures);
     }
     ctx.results.set_attribute(top, "cells", run.cells);
     ctx.results.set_attribute(top, "reference_integrator", own);

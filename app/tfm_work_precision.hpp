@@ -15,6 +15,11 @@
 
 namespace bedwave::app {
 
+// Whether the tfm stage runs PETSc in this process: tfm.integrator = "petsc", or a PETSc label in
+// the tolerance study (tfm.work_precision) that is not skipped (under mpirun with a serial
+// integrator only rank 0 runs the stage, and PETSc runs are collective over every rank).
+bool tfm_stage_runs_petsc(const Scene& s);
+
 // `run` is the stage's own run (completed, with a wave).
 void tfm_grid_work_precision(StageContext& ctx, const continuum::TfmRunResult& run);
 void tfm_tolerance_work_precision(StageContext& ctx, const continuum::TfmRunResult& run);
