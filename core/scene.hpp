@@ -103,14 +103,15 @@ struct TfmConfig {
     // After a run that ends in a wave, the same scene on cells/2 and cells/4: error against
     // run time per grid and a Richardson estimate of the reported wave's discretisation error
     // (/tfm/work_precision, summary tfm.work_precision). Costs about as much again as the run
-    // (ktgm-036: 11.4 s on 128 cells, 6.1 + 4.4 s on 64 and 32); false skips it.
+    // (ktgm-036: 11.4 s on 128 cells, 6.1 + 4.4 s on 64 and 32); false skips it and the
+    // tolerance study below.
     bool work_precision = true;
     // With work_precision, also on the scene's own grid: each of these time integrators
     // (labels of tfm_integrator_labels()) at rtol and atol times 10, 1 and 1/10 against a
     // reference run of the scene's integrator at 1/100 (/tfm/work_precision_tolerance, summary
     // tfm.work_precision.tolerance). The parser's default is the scene's own integrator alone
-    // (the reference dominates the cost: about 9x the run with it, each further integrator
-    // 3-10x more); [] skips it.
+    // (the reference dominates the cost: about 10x the run with it, each PETSc scheme 16-23x
+    // the run more: docs/numerics.md); [] skips it.
     std::vector<std::string> work_precision_integrators = {"ida"};
     std::string integrator = "ida"; // "ida" | "petsc"
     std::string petsc_scheme = "bdf";  // "bdf" | "arkimex" (integrator = "petsc")

@@ -7,7 +7,7 @@
 //  - Tolerances: the same run (default: the scene's own integrator, IDA) at rtol x 10, 1, 1/10
 //    against IDA at rtol/100 (/tfm/work_precision_tolerance, tfm.work_precision.tolerance);
 //    and a cheaper scene (T = 0.01, L 18, t = 300, 64 cells) with all three integrators.
-// About 35 s together on the 2-core machine (measured 2026-12-17: 15 s + 16 s).
+// About 30 s together on the shared 2-core machine (measured 2026-12-17: 14 s + 15 s).
 #include <gtest/gtest.h>
 
 #include <cmath>
