@@ -119,7 +119,13 @@ void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink
             s.text("The tfm stage (time integration; speeds in the lab frame, positive = "
                    "rising). Gas production J_prod is part of the model when "
                    "tfm.gas_production is true (the DEM has no such source).");
-            s.add(flat_table(*tfm, "tfm", {"stability", "continuation"}, "tfm key"));
+            // The tolerance study has its own table in the work-precision section.
+            json::Value shown = *tfm;
+            if (json::Value* wp = shown.contains("work_precision") ? &shown["work_precision"]
+                                                                  : nullptr;
+                wp && wp->is_object())
+                wp->erase("tolerance");
+            s.add(flat_table(shown, "tfm", {"stability", "continuation"}, "tfm key"));
         }
         const auto z = h5.get("/tfm/z"), t = h5.get("/tfm/t"), phi = h5.get("/tfm/phi");
         const std::size_t cols = z.size(), rows = cols ? phi.size() / cols : 0;

@@ -181,6 +181,8 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
                              "stopped: too many steps |",
                              "against ida at rtol 1e-08"})
         EXPECT_NE(md.find(cell), std::string::npos) << cell;
+    // The tolerance runs are in their own table, not again as tfm key rows.
+    EXPECT_EQ(md.find("tfm.work_precision.tolerance."), std::string::npos);
     // Every closed-loop number shown is the one in summary.json and in results.h5.
     const json::Value sum = json::parse_file((d / "summary.json").string());
     const json::Value& run = json::at_path(sum, "compare.closed_loop.sets.ktgm_bagnold.runs.dem_profile");
