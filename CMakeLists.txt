@@ -67,6 +67,7 @@ add_subdirectory(dem)
 add_subdirectory(dem_lammps)  # optional LAMMPS backend of the DEM (liblammps-dev)
 add_subdirectory(continuum)
 add_subdirectory(compare)
+add_subdirectory(report)   # rendering of the reports (uses compare/)
 add_subdirectory(app)
 
 # Benchmarks (not tests): bench/CMakeLists.txt (DEM vs LAMMPS) and bench/tfm.cmake (two-fluid

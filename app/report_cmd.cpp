@@ -2,19 +2,19 @@
 
 #include <cstdio>
 
-#include "compare/report.hpp"
+#include "report/report.hpp"
 
 namespace bedwave::app {
 
 int report_command(const std::string& dir) {
     // InputError (no summary.json and not a sweep directory) propagates: exit 2.
-    const compare::ReportResult r = compare::write_report(dir);
+    const report::ReportResult r = report::write_report(dir);
     std::fprintf(stderr, "bedwave report: wrote %s/report.md and %s/report.html (%zu figures%s",
                  dir.c_str(), dir.c_str(), r.figures.size(),
                  r.gnuplot_found ? "" : "; gnuplot not found on PATH");
     if (r.points > 0) std::fprintf(stderr, "; sweep of %zu points", r.points);
     std::fprintf(stderr, ")\n");
-    // The broken-reference check of the written page (compare::check_report_references):
+    // The broken-reference check of the written page (report::check_report_references):
     // a report whose links or figures do not resolve is a failed command.
     for (const auto& p : r.reference_problems)
         std::fprintf(stderr, "bedwave report: broken reference: %s\n", p.c_str());

@@ -4,7 +4,7 @@
 #include <string>
 
 namespace bedwave::app {
-// Writes DIR/report.md, DIR/report.html and DIR/figures (compare/report.hpp): the run report,
+// Writes DIR/report.md, DIR/report.html and DIR/figures (report/report.hpp): the run report,
 // or the sweep report when DIR is a sweep directory. Returns 0, or 1 when the written page has
 // broken references (listed on stderr); InputError (exit 2) if DIR is neither a run directory
 // (summary.json) nor a sweep directory.

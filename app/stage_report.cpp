@@ -1,11 +1,11 @@
-// Stage "report": the comparison report of this run (compare/report.hpp) in ctx.out. It reads
+// Stage "report": the comparison report of this run (report/report.hpp) in ctx.out. It reads
 // summary.json and results.h5 back from disk, as `bedwave report DIR` does, so both write the
 // same report.
 #include <algorithm>
 #include <cstdio>
 
 #include "app/stage_impl.hpp"
-#include "compare/report.hpp"
+#include "report/report.hpp"
 #include "core/errors.hpp"
 #include "core/json.hpp"
 
@@ -18,14 +18,14 @@ void stage_report(StageContext& ctx) {
     const std::string own = (ctx.out / "results.h5").string();
     // HDF5 refuses a second handle on a file open for writing: close ours while reading.
     ctx.results.close();
-    compare::ReportResult r;
+    report::ReportResult r;
     try {
-        compare::ReportOptions opt;
+        report::ReportOptions opt;
         const auto& f = ctx.scene.report.formats;
         opt.html = std::find(f.begin(), f.end(), "html") != f.end();
         opt.markdown = std::find(f.begin(), f.end(), "md") != f.end();
         opt.png = ctx.scene.report.png;
-        r = compare::write_report(ctx.out.string(), opt);
+        r = report::write_report(ctx.out.string(), opt);
     } catch (...) {
         ctx.results.open(own, H5Mode::ReadWrite);
         throw;
@@ -37,7 +37,7 @@ void stage_report(StageContext& ctx) {
     rep["gnuplot_found"] = r.gnuplot_found;
     rep["figures"] = json::Value::array();
     for (const auto& f : r.figures) rep["figures"].push_back(f);
-    // compare::check_report_references of the page: empty when every link and figure resolves.
+    // report::check_report_references of the page: empty when every link and figure resolves.
     rep["reference_problems"] = json::Value::array();
     for (const auto& p : r.reference_problems) {
         rep["reference_problems"].push_back(p);

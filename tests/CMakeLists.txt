@@ -1,6 +1,6 @@
 # Every tests/<kind>/<area>_<name>.cpp is one GoogleTest executable, labelled with its kind
 # (unit, verification, regression) and linked to the library of its area (closures, core, dem,
-# continuum, compare; anything else links the whole app library). Areas with extra needs (MPI runs, data files) add them in
+# continuum, compare, report; anything else links the whole app library). Areas with extra needs (MPI runs, data files) add them in
 # tests/<area>.cmake, included at the end.
 include(GoogleTest)
 set(BEDWAVE_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
@@ -22,6 +22,8 @@ foreach(kind unit verification regression)
       set(lib bedwave_continuum)
     elseif(area STREQUAL "compare")
       set(lib bedwave_compare)
+    elseif(area STREQUAL "report")
+      set(lib bedwave_report)
     else()
       set(lib bedwave_app_lib)
     endif()

@@ -1,4 +1,4 @@
-// The report's two-fluid, closed-loop and sweep parts (compare/report.hpp) and the
+// The report's two-fluid, closed-loop and sweep parts (report/report.hpp) and the
 // broken-reference check, on synthetic run directories:
 //  - a run with dem + compare + closed loop (a real, short closed loop on the synthetic
 //    profiles of tests/unit/compare_synthetic.hpp) + tfm / stability / continuation /
@@ -24,7 +24,7 @@
 #include "compare/analysis.hpp"
 #include "compare/closed_loop.hpp"
 #include "compare/profiles.hpp"
-#include "compare/report.hpp"
+#include "report/report.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
 #include "tests/unit/compare_synthetic.hpp"
@@ -166,7 +166,7 @@ void make_run(const fs::path& d, double dphi, bool with_tfm, bool with_loop) {
 TEST(AppReportSections, TwoFluidAndClosedLoop) {
     const fs::path d = fresh_dir("bedwave_report_tfm");
     make_run(d, 0.0, true, true);
-    const compare::ReportResult r = compare::write_report(d.string());
+    const report::ReportResult r = report::write_report(d.string());
     const std::string md = slurp(d / "report.md");
     for (const char* h : {"Two-fluid model", "Two-fluid stability", "Two-fluid continuation",
                           "Two-fluid work-precision",
@@ -219,9 +219,9 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
     make_run(d / "0_box.phi_avg=0.40", -0.05, false, false);
     make_run(d / "1_box.phi_avg=0.45", 0.0, false, false);
     // Point 1 has its own report: the sweep links to it; point 0 links to its summary.json.
-    compare::write_report((d / "1_box.phi_avg=0.45").string());
-    ASSERT_TRUE(compare::is_sweep_dir(d.string()));
-    auto check = [&](const compare::ReportResult& r, bool with_json) {
+    report::write_report((d / "1_box.phi_avg=0.45").string());
+    ASSERT_TRUE(report::is_sweep_dir(d.string()));
+    auto check = [&](const report::ReportResult& r, bool with_json) {
         EXPECT_EQ(r.points, 2u);
         const std::string md = slurp(d / "report.md");
         for (const char* h : {"Sweep", "Points", "Figures across phi_avg"})
@@ -245,7 +245,7 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
         EXPECT_NE(dat.find("# phi_avg = 0.4 compaction"), std::string::npos);
         EXPECT_NE(dat.find("# phi_avg = 0.45 dilation"), std::string::npos);
     };
-    check(compare::write_report(d.string()), false);
+    check(report::write_report(d.string()), false);
     json::Value sw = json::Value::object();
     sw["scene"] = "synthetic-sweep";
     sw["runner"] = "serial";
@@ -260,7 +260,7 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
         sw["points"].push_back(p);
     }
     json::write_file((d / "sweep.json").string(), sw);
-    check(compare::write_report(d.string()), true);
+    check(report::write_report(d.string()), true);
     // Through the command line too.
     const std::string cmd = std::string(BEDWAVE_BINARY) + " report '" + d.string() + "' > /dev/null 2>&1";
     const int status = std::system(cmd.c_str());
@@ -271,14 +271,14 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
 TEST(AppReportRefs, CleanReportPassesAndPlantedBreaksAreCaught) {
     const fs::path d = fresh_dir("bedwave_report_refs");
     make_run(d, 0.0, true, false);
-    const compare::ReportResult r = compare::write_report(d.string());
-    ASSERT_TRUE(compare::check_report_references(d.string()).empty());
+    const report::ReportResult r = report::write_report(d.string());
+    ASSERT_TRUE(report::check_report_references(d.string()).empty());
     const std::string html = slurp(d / "report.html");
     auto problems_with = [&](const std::string& planted) {
         std::string h = html;
         h.insert(h.find("</body>"), planted);
         spit(d / "report.html", h);
-        const auto p = compare::check_report_references(d.string());
+        const auto p = report::check_report_references(d.string());
         spit(d / "report.html", html);
         return p;
     };
@@ -294,10 +294,10 @@ TEST(AppReportRefs, CleanReportPassesAndPlantedBreaksAreCaught) {
         const fs::path png = d / "figures" / (r.figures.front() + ".png");
         ASSERT_TRUE(fs::exists(png));
         fs::remove(png);
-        const auto p = compare::check_report_references(d.string());
+        const auto p = report::check_report_references(d.string());
         ASSERT_EQ(p.size(), 1u);
         EXPECT_NE(p.front().find(r.figures.front() + ".png"), std::string::npos) << p.front();
-        EXPECT_TRUE(compare::check_report_references(d.string(), false).empty());
+        EXPECT_TRUE(report::check_report_references(d.string(), false).empty());
     }
     fs::remove_all(d);
 }

@@ -1,4 +1,4 @@
-// The report stage (compare/report.hpp, `bedwave report DIR`) on a synthetic run directory:
+// The report stage (report/report.hpp, `bedwave report DIR`) on a synthetic run directory:
 // the synthetic profiles of tests/unit/compare_synthetic.hpp written as the dem stage writes
 // them, compared by the compare library, then reported. Checks the sections and tables, that
 // the HTML is self-contained (no src=, every href= an in-document '#' reference), that every
@@ -20,7 +20,7 @@
 
 #include "compare/analysis.hpp"
 #include "compare/profiles.hpp"
-#include "compare/report.hpp"
+#include "report/report.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
@@ -115,7 +115,7 @@ fs::path make_run_dir() {
 
 TEST(AppReport, SectionsTablesSelfContainedHtmlAndFigures) {
     const fs::path d = make_run_dir();
-    const compare::ReportResult r = compare::write_report(d.string());
+    const report::ReportResult r = report::write_report(d.string());
     const std::string md = slurp(d / "report.md");
     const std::string html = slurp(d / "report.html");
     ASSERT_FALSE(md.empty());
@@ -177,7 +177,7 @@ TEST(AppReport, SectionsTablesSelfContainedHtmlAndFigures) {
     const fs::path empty = d / "empty";
     fs::create_directories(empty);
     EXPECT_EQ(run_cli("report " + empty.string()), 2);
-    EXPECT_THROW(compare::write_report(empty.string()), InputError);
+    EXPECT_THROW(report::write_report(empty.string()), InputError);
     fs::remove_all(d);
 }
 
@@ -192,7 +192,7 @@ TEST(AppReport, OnlySectionsForWhatRan) {
     sum["scene"] = "minimal";
     sum["version"] = "test";
     json::write_file((d / "summary.json").string(), sum);
-    const compare::ReportResult r = compare::write_report(d.string());
+    const report::ReportResult r = report::write_report(d.string());
     const std::string md = slurp(d / "report.md");
     EXPECT_EQ(md.find("## Comparison with KTGM"), std::string::npos);
     EXPECT_EQ(md.find("## DEM wave"), std::string::npos);
@@ -204,10 +204,10 @@ TEST(AppReport, OnlySectionsForWhatRan) {
 // [report] formats = ["md"], png = false: no report.html, SVG figures only.
 TEST(AppReport, FormatsAndPngOptions) {
     const fs::path d = make_run_dir();
-    compare::ReportOptions opt;
+    report::ReportOptions opt;
     opt.html = false;
     opt.png = false;
-    const compare::ReportResult r = compare::write_report(d.string(), opt);
+    const report::ReportResult r = report::write_report(d.string(), opt);
     EXPECT_TRUE(fs::exists(d / "report.md"));
     EXPECT_FALSE(fs::exists(d / "report.html"));
     if (r.gnuplot_found) {

@@ -1,4 +1,4 @@
-// Internal to the report (compare/report*.cpp): the document model (sections of paragraphs,
+// Internal to the report (report/report*.cpp): the document model (sections of paragraphs,
 // tables and figures), gnuplot figures, and the Markdown / self-contained HTML renderers.
 // Not part of the public API of compare/.
 #pragma once
@@ -8,11 +8,11 @@
 #include <string_view>
 #include <vector>
 
-#include "compare/report.hpp"
+#include "report/report.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
 
-namespace bedwave::compare::report_detail {
+namespace bedwave::report::detail {
 
 namespace fs = std::filesystem;
 
@@ -104,6 +104,10 @@ std::string render_md(const std::string& title, const std::vector<Section>& secs
 std::string render_html(const std::string& title, const std::vector<Section>& secs,
                         const fs::path& figdir);
 void write_text(const fs::path& p, const std::string& s);
+// The tail of every report: the section headings into res, d/report.md and d/report.html as
+// the options ask, and the broken-reference check of the written page.
+void write_document(const fs::path& d, const std::string& title, const std::vector<Section>& secs,
+                    const FigureSink& sink, const ReportOptions& options, ReportResult& res);
 
 // ---- the sections of each part (report.cpp, report_tfm.cpp, report_sweep.cpp) -------------
 // Two-fluid stages (tfm, stability, continuation, work-precision), only what is present.
@@ -113,4 +117,4 @@ void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink
 void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
                              std::vector<Section>& secs);
 
-}  // namespace bedwave::compare::report_detail
+}  // namespace bedwave::report::detail

@@ -1,15 +1,15 @@
 // Report sections of the two-fluid stages (tfm, stability, continuation, work-precision) and of
-// the closed loop (compare/closed_loop.hpp); see compare/report.hpp for the list. Each section
+// the closed loop (compare/closed_loop.hpp); see report/report.hpp for the list. Each section
 // only when its data are in summary.json / results.h5.
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include "compare/report_doc.hpp"
+#include "report/report_doc.hpp"
 #include "core/format.hpp"
 
-namespace bedwave::compare::report_detail {
+namespace bedwave::report::detail {
 
 namespace {
 
@@ -333,4 +333,4 @@ void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, Fig
     secs.push_back(std::move(s));
 }
 
-}  // namespace bedwave::compare::report_detail
+}  // namespace bedwave::report::detail

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-namespace bedwave::compare {
+namespace bedwave::report {
 
 struct ReportResult {
     bool gnuplot_found = false;
@@ -65,4 +65,4 @@ std::vector<std::string> check_report_references(const std::string& dir,
 // HTML text escaping (& < > " ').
 std::string html_escape(const std::string& s);
 
-}  // namespace bedwave::compare
+}  // namespace bedwave::report

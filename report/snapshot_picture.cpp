@@ -1,4 +1,5 @@
-#include "compare/snapshot_picture.hpp"
+#include "report/snapshot_picture.hpp"
+#include "report/gnuplot.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +14,7 @@
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 
-namespace bedwave::compare {
+namespace bedwave::report {
 
 namespace fs = std::filesystem;
 
@@ -129,7 +130,7 @@ SnapshotPictureResult draw_snapshot_picture(const std::string& run_dir, const st
         res.note = "no particle snapshots (particles.h5; set dem.particle_snapshot_interval > 0)";
         return res;
     }
-    if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
+    if (!gnuplot_on_path()) {
         res.note = "gnuplot not found on PATH";
         return res;
     }
@@ -240,9 +241,7 @@ SnapshotPictureResult draw_snapshot_picture(const std::string& run_dir, const st
         std::ofstream f(base.string() + ".gp");
         f << script("svg dynamic", o.name + ".svg");
         if (o.png) {
-            const bool cairo =
-                std::system("gnuplot -e 'set terminal' 2>&1 | grep -q pngcairo") == 0;
-            f << script(cairo ? "pngcairo" : "png", o.name + ".png");
+            f << script(gnuplot_png_terminal(), o.name + ".png");
         }
     }
     const std::string cmd = "cd '" + fs::path(figdir).string() + "' && gnuplot '" + o.name +
@@ -256,4 +255,4 @@ SnapshotPictureResult draw_snapshot_picture(const std::string& run_dir, const st
     return res;
 }
 
-}  // namespace bedwave::compare
+}  // namespace bedwave::report

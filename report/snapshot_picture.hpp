@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace bedwave::compare {
+namespace bedwave::report {
 
 // Orthographic view along +y of spheres of diameter 1 in a box [0, Lx) x [0, Ly) x [0, Lz),
 // periodic in x and z (copies across the edges are drawn). Image: width = Lx ppd, height =
@@ -64,4 +64,4 @@ struct SnapshotPictureResult {
 SnapshotPictureResult draw_snapshot_picture(const std::string& run_dir, const std::string& figdir,
                                             const SnapshotPictureOptions& options = {});
 
-}  // namespace bedwave::compare
+}  // namespace bedwave::report

@@ -1,4 +1,5 @@
-#include "compare/report_doc.hpp"
+#include "report/report_doc.hpp"
+#include "report/gnuplot.hpp"
 #include "core/format.hpp"
 
 #include <algorithm>
@@ -11,7 +12,7 @@
 
 #include "core/errors.hpp"
 
-namespace bedwave::compare {
+namespace bedwave::report {
 
 std::string html_escape(const std::string& s) {
     std::string o;
@@ -29,9 +30,9 @@ std::string html_escape(const std::string& s) {
     return o;
 }
 
-}  // namespace bedwave::compare
+}  // namespace bedwave::report
 
-namespace bedwave::compare::report_detail {
+namespace bedwave::report::detail {
 
 std::string value_text(const json::Value& v) {
     if (v.is_number()) return v.is_number_integer() ? std::to_string(v.get<std::int64_t>()) : rounded(v.get<double>(), 4);
@@ -212,14 +213,6 @@ std::string md_cell(const std::string& s) {
     return o;
 }
 
-bool gnuplot_on_path() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
-
-// pngcairo if this gnuplot has it (Debian's gnuplot-nox does), else the libgd png terminal.
-std::string png_terminal() {
-    return std::system("gnuplot -e 'set terminal' 2>&1 | grep -q pngcairo") == 0 ? "pngcairo"
-                                                                                 : "png";
-}
-
 // Anchor of section k (HTML id, table of contents).
 std::string anchor(std::size_t k) { return "sec-" + std::to_string(k + 1); }
 
@@ -233,7 +226,7 @@ FigureSink make_sink(const fs::path& d, bool png, ReportResult* result) {
     if (result) result->gnuplot_found = s.gnuplot_found;
     if (s.gnuplot_found) {
         fs::create_directories(s.figdir);
-        if (png) s.png_terminal = png_terminal();
+        if (png) s.png_terminal = gnuplot_png_terminal();
     }
     return s;
 }
@@ -339,4 +332,14 @@ void write_text(const fs::path& p, const std::string& s) {
     if (!f) throw RunError("cannot write " + p.string());
 }
 
-}  // namespace bedwave::compare::report_detail
+void write_document(const fs::path& d, const std::string& title, const std::vector<Section>& secs,
+                    const FigureSink& sink, const ReportOptions& options, ReportResult& res) {
+    for (const auto& s : secs) res.sections.push_back(s.heading);
+    if (options.markdown) write_text(d / "report.md", render_md(title, secs));
+    if (options.html) {
+        write_text(d / "report.html", render_html(title, secs, sink.figdir));
+        res.reference_problems = check_report_references(d.string(), options.png);
+    }
+}
+
+}  // namespace bedwave::report::detail

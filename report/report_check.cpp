@@ -1,4 +1,4 @@
-// check_report_references (compare/report.hpp): the broken-reference check of a written
+// check_report_references (report/report.hpp): the broken-reference check of a written
 // report, without a browser. A plain scanner over the HTML text, not an HTML parser: the report
 // writes well-formed markup itself, and what is checked is what breaks a page silently
 // (dangling anchors, missing files, external loads, truncated SVG).
@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "compare/report.hpp"
+#include "report/report.hpp"
 
-namespace bedwave::compare {
+namespace bedwave::report {
 
 namespace fs = std::filesystem;
 
@@ -220,4 +220,4 @@ std::vector<std::string> check_report_references(const std::string& dir, bool pn
     return problems;
 }
 
-}  // namespace bedwave::compare
+}  // namespace bedwave::report

@@ -1,4 +1,4 @@
-// The snapshot picture (compare/snapshot_picture.hpp): the sphere renderer's geometry,
+// The snapshot picture (report/snapshot_picture.hpp): the sphere renderer's geometry,
 // occlusion, periodic copies and colour scale, and the picture of a small particles.h5.
 #include <gtest/gtest.h>
 
@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <numbers>
 
-#include "compare/snapshot_picture.hpp"
+#include "report/snapshot_picture.hpp"
 #include "core/h5.hpp"
 
-namespace bc = bedwave::compare;
+namespace bc = bedwave::report;
 namespace fs = std::filesystem;
 
 TEST(SnapshotPicture, ColourScaleIsWhiteAtZeroAndSaturatesAtTheEnds) {

@@ -1,5 +1,5 @@
-#include "compare/report.hpp"
-#include "compare/snapshot_picture.hpp"
+#include "report/report.hpp"
+#include "report/snapshot_picture.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,15 +7,15 @@
 #include <optional>
 
 #include "compare/analysis.hpp"
-#include "compare/report_doc.hpp"
+#include "report/report_doc.hpp"
 #include "core/format.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
 
-namespace bedwave::compare {
+namespace bedwave::report {
 
-using namespace report_detail;
+using namespace detail;
 
 namespace {
 
@@ -165,7 +165,7 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
             const std::string g = std::string("/compare/") + b;
             const auto rate = h5.get(g + "/dudz_over_sqrtT");
             f.series.push_back({std::string("DEM ") + b, h5.get(g + "/phi"),
-                                mask_ill_conditioned(h5.get(g + "/mu_s_over_sqrtT"), rate),
+                                compare::mask_ill_conditioned(h5.get(g + "/mu_s_over_sqrtT"), rate),
                                 eb(g + "/mu_s_over_sqrtT")});
         }
         // KTGM mu_s is proportional to sqrt(T) at fixed phi: divided by the DEM's sqrt(T) it is
@@ -191,10 +191,10 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
             const auto bphi = h5.get(g + "/phi");
             const auto rate = h5.get(g + "/dudz_over_sqrtT");
             f.series.push_back({std::string("[compute] ") + b, bphi,
-                                mask_ill_conditioned(h5.get(g + "/mu_b_over_sqrtT"), rate),
+                                compare::mask_ill_conditioned(h5.get(g + "/mu_b_over_sqrtT"), rate),
                                 eb(g + "/mu_b_over_sqrtT")});
             f.series.push_back({std::string("[compute2] ") + b, bphi,
-                                mask_ill_conditioned(h5.get(g + "/mu_b2_over_sqrtT"), rate),
+                                compare::mask_ill_conditioned(h5.get(g + "/mu_b2_over_sqrtT"), rate),
                                 eb(g + "/mu_b2_over_sqrtT")});
         }
         f.range_from_values = true;
@@ -519,15 +519,8 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
     // Two-fluid stages and the closed loop, each only when present.
     add_tfm_sections(h5, summary, sink, secs);
     add_closed_loop_section(h5, summary, sink, secs);
-    for (const auto& s : secs) res.sections.push_back(s.heading);
-
-    const std::string title = "bedwave report: " + scene;
-    if (options.markdown) write_text(d / "report.md", render_md(title, secs));
-    if (options.html) {
-        write_text(d / "report.html", render_html(title, secs, sink.figdir));
-        res.reference_problems = check_report_references(dir, options.png);
-    }
+    write_document(d, "bedwave report: " + scene, secs, sink, options, res);
     return res;
 }
 
-}  // namespace bedwave::compare
+}  // namespace bedwave::report

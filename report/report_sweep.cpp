@@ -1,4 +1,4 @@
-// The sweep report (compare/report.hpp): DIR/report.{html,md} for a sweep directory
+// The sweep report (report/report.hpp): DIR/report.{html,md} for a sweep directory
 // DIR/<i>_<label>/ (each a run directory with summary.json and results.h5). The points come from
 // DIR/sweep.json (app/sweep_runner.hpp: points[] with index, label, dir, status, failure) when
 // it exists, else from the subdirectories holding a summary.json (sorted by their numeric
@@ -19,14 +19,14 @@
 
 #include "compare/profiles.hpp"
 #include "compare/analysis.hpp"
-#include "compare/report_doc.hpp"
+#include "report/report_doc.hpp"
 #include "core/format.hpp"
 #include "core/errors.hpp"
 #include "core/scene.hpp"
 
-namespace bedwave::compare {
+namespace bedwave::report {
 
-using namespace report_detail;
+using namespace detail;
 
 namespace {
 
@@ -92,7 +92,7 @@ void load(const fs::path& d, Point& p) {
     // phi_avg: the point's effective scene (results.h5 attribute), else its box average.
     if (p.h5) {
         try {
-            const std::string text = read_scene_text((pd / "results.h5").string());
+            const std::string text = compare::read_scene_text((pd / "results.h5").string());
             if (!text.empty()) p.phi_avg = parse_scene_string(text, {}, p.dir).box.phi_avg;
         } catch (const std::exception&) {
         }
@@ -150,7 +150,7 @@ void compare_field(const Point& p, const std::string& branch, const std::string&
         // Viscosity estimates only where they are conditioned (compare/analysis.hpp), and below
         // phi = 0.6: at the plateau the stress grows without bound while du_z/dz stays finite
         // and the few points there would set the scale of the whole figure.
-        y = mask_ill_conditioned(std::move(y), h.get(g + "/dudz_over_sqrtT"));
+        y = compare::mask_ill_conditioned(std::move(y), h.get(g + "/dudz_over_sqrtT"));
         const auto phi = h.get(g + "/phi");
         for (std::size_t i = 0; i < y.size() && i < phi.size(); ++i) {
             if (!(phi[i] <= 0.6)) y[i] = std::nan("");
@@ -328,15 +328,10 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         }
         secs.push_back(std::move(s));
     }
-    for (const auto& s : secs) res.sections.push_back(s.heading);
     // The sweep's name without a point's label ("paper-vfs[box.phi_avg=0.36]" -> "paper-vfs").
-    const std::string title = "bedwave sweep report: " + scene.substr(0, scene.find('['));
-    if (options.markdown) write_text(d / "report.md", render_md(title, secs));
-    if (options.html) {
-        write_text(d / "report.html", render_html(title, secs, sink.figdir));
-        res.reference_problems = check_report_references(dir, options.png);
-    }
+    write_document(d, "bedwave sweep report: " + scene.substr(0, scene.find('[')), secs, sink,
+                   options, res);
     return res;
 }
 
-}  // namespace bedwave::compare
+}  // namespace bedwave::report
