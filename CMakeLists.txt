@@ -68,6 +68,7 @@ add_subdirectory(dem_lammps)  # optional LAMMPS backend of the DEM (liblammps-de
 add_subdirectory(continuum)
 add_subdirectory(compare)
 add_subdirectory(report)   # rendering of the reports (uses compare/)
+add_subdirectory(pipeline) # stages, sweeps, workers, MPI (uses all of the above)
 add_subdirectory(app)
 
 # Benchmarks (not tests): bench/CMakeLists.txt (DEM vs LAMMPS) and bench/tfm.cmake (two-fluid

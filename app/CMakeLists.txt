@@ -10,5 +10,5 @@ endif()
 # Everything but main() is a library so tests can drive the command line in-process.
 add_library(bedwave_app_lib STATIC ${_app_src})
 target_include_directories(bedwave_app_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(bedwave_app_lib PUBLIC bedwave_dem bedwave_dem_lammps bedwave_continuum bedwave_compare bedwave_report
-                      bedwave_core CLI11::CLI11 PRIVATE MPI::MPI_CXX bedwave_warnings)
+target_link_libraries(bedwave_app_lib PUBLIC bedwave_pipeline CLI11::CLI11
+                      PRIVATE MPI::MPI_CXX bedwave_warnings)

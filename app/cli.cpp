@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "app/report_cmd.hpp"
-#include "app/stages.hpp"
+#include "pipeline/stages.hpp"
 #include "closures/registry.hpp"
 #include "core/errors.hpp"
 #include "core/format.hpp"
@@ -133,8 +133,8 @@ int main(int argc, char** argv) {
                     "local worker processes for the sweep points (or, for one scene, its DEM "
                     "realizations); not with mpirun, where the ranks are the workers")
         ->check(CLI::Range(1, 4096));
-    // Hidden: how a --jobs parent starts its workers (app/sweep_workers.hpp).
-    WorkerRole role;
+    // Hidden: how a --jobs parent starts its workers (pipeline/sweep_workers.hpp).
+    pipeline::WorkerRole role;
     run->add_option("--worker-point", role.point)->group("");
     run->add_option("--worker-realization", role.realization)->group("");
     run->add_option("--worker-record", role.record)->group("");
@@ -198,7 +198,7 @@ int main(int argc, char** argv) {
             }
             std::vector<Override> ov;
             for (const auto& s : sets) ov.push_back(parse_override(s));
-            RunOptions opt;
+            pipeline::RunOptions opt;
             opt.out_dir = out_dir;
             opt.resume = resume;
             opt.quiet = quiet;
@@ -207,9 +207,9 @@ int main(int argc, char** argv) {
             opt.worker.sets = sets;
             if (role.point >= 0 || role.realization >= 0) {
                 if (out_dir.empty()) throw InputError("--out", "(missing)", "a directory (worker)");
-                return run_worker(scene_path, ov, opt, role);
+                return pipeline::run_worker(scene_path, ov, opt, role);
             }
-            const int failed = run_scene_file(scene_path, ov, opt);
+            const int failed = pipeline::run_scene_file(scene_path, ov, opt);
             return failed == 0 ? 0 : 1;
         }
     } catch (const InputError& ex) {

@@ -1,5 +1,5 @@
 # LAMMPS backend of the DEM (dem_lammps/): the 2-rank run (mpiexec -n 2) against 1 rank, and the
-# command line under mpiexec once stage "dem" dispatches through app/dem_backend.hpp.
+# command line under mpiexec through stage "dem" (pipeline/dem_backend.hpp).
 if(TARGET test_app_lammps_mpi)
   # The test itself calls MPI (rank, broadcast, barrier).
   target_link_libraries(test_app_lammps_mpi PRIVATE MPI::MPI_CXX)
@@ -22,11 +22,8 @@ if(TARGET test_app_lammps_mpi AND _have_lammps AND MPIEXEC_EXECUTABLE)
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_mpi_yield_when_idle=1")
 endif()
 # `bedwave run` with dem.backend = "lammps" on 1 and 2 ranks (tests/scripts/app_lammps_cli.cmake).
-# It needs stage "dem" to call app::run_dem_backend (app/stage_dem.cpp); registered only once it
-# does, so the suite never carries a test that cannot pass yet.
-file(READ ${PROJECT_SOURCE_DIR}/app/stage_dem.cpp _stage_dem_src)
-string(FIND "${_stage_dem_src}" "run_dem_backend" _dispatch)
-if(_have_lammps AND MPIEXEC_EXECUTABLE AND NOT _dispatch EQUAL -1)
+# Stage "dem" dispatches through pipeline::run_dem_backend (pipeline/dem_backend.hpp).
+if(_have_lammps AND MPIEXEC_EXECUTABLE)
   add_test(NAME app_lammps_cli
            COMMAND ${CMAKE_COMMAND} -DBEDWAVE=$<TARGET_FILE:bedwave> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
                    -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/data/lammps_small_tw.toml

@@ -8,15 +8,15 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/stages.hpp"
-#include "app/sweep_realizations.hpp"
-#include "app/sweep_runner.hpp"
+#include "pipeline/stages.hpp"
+#include "pipeline/sweep_realizations.hpp"
+#include "pipeline/sweep_runner.hpp"
 #include "core/errors.hpp"
 #include "core/scene.hpp"
 
 namespace fs = std::filesystem;
 using namespace bedwave;
-using namespace bedwave::app;
+using namespace bedwave::pipeline;
 
 namespace {
 

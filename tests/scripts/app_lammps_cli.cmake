@@ -2,7 +2,7 @@
 # write summary.json with the same particles and steps, and agree on the box statistics within
 # the statistical tolerance of tests/verification/app_lammps_mpi.cpp (the 2-rank trajectory
 # differs from the 1-rank one by amplified round-off; 10 % on temperature and pressure, 2 % on
-# U_s, which fluctuates least). Only rank 0 writes OUT (app/stages.cpp).
+# U_s, which fluctuates least). Only rank 0 writes OUT (pipeline/stages.cpp).
 file(REMOVE_RECURSE ${OUT}/r1 ${OUT}/r2)
 execute_process(COMMAND ${BEDWAVE} -q run ${SCENE} --out ${OUT}/r1 RESULT_VARIABLE rc1)
 set(ENV{OMPI_ALLOW_RUN_AS_ROOT} 1)

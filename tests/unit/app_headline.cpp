@@ -1,4 +1,4 @@
-// The lines a finished run prints (app/headline.hpp), from a hand-made summary.json: values with
+// The lines a finished run prints (pipeline/headline.hpp), from a hand-made summary.json: values with
 // their standard errors rounded to the error, the loud lines for lower-bound errors and a
 // non-stationary window, and nothing for a directory without a summary.
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/headline.hpp"
+#include "pipeline/headline.hpp"
 
 namespace fs = std::filesystem;
 
@@ -14,7 +14,7 @@ TEST(Headline, ValuesWithErrorsAndWarnings) {
     const fs::path d = fs::path(::testing::TempDir()) / "bedwave_headline";
     fs::remove_all(d);
     fs::create_directories(d);
-    EXPECT_EQ(bedwave::app::headline(d), "");
+    EXPECT_EQ(bedwave::pipeline::headline(d), "");
     std::ofstream(d / "summary.json") << R"({"dem": {
         "realizations": 2,
         "wave": {"present": true, "waves_in_box": 1, "wavelength": 6.0, "speed": 0.39,
@@ -24,7 +24,7 @@ TEST(Headline, ValuesWithErrorsAndWarnings) {
                       "phi_plateau": {"value": 0.61821, "sem": 0.00134}},
         "errors": {"blocks": 54, "block_time": 5.5, "tau_int_time": 0.43, "lower_bound": true},
         "stationarity": {"stationary": false}}})";
-    const std::string h = bedwave::app::headline(d);
+    const std::string h = bedwave::pipeline::headline(d);
     EXPECT_NE(h.find("wave present   yes (1 wave in the box, wavelength 6)"), std::string::npos) << h;
     EXPECT_NE(h.find("speed          0.3921 ± 0.0026"), std::string::npos) << h;
     EXPECT_NE(h.find("amplitude      0.3911 ± 0.0015"), std::string::npos) << h;

@@ -1,12 +1,12 @@
 // The LAMMPS backend's contract (dem_lammps/lammps_backend.hpp) and the backend dispatch
-// (app/dem_backend.hpp): named refusals, the native path unchanged, and a short LAMMPS run that
+// (pipeline/dem_backend.hpp): named refusals, the native path unchanged, and a short LAMMPS run that
 // conserves momentum (the discrete U_s balance of SPEC 2.3 is exact only if the total gas force
 // is N m g: any error would accelerate the whole bed).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "app/dem_backend.hpp"
+#include "pipeline/dem_backend.hpp"
 #include "app_lammps_test_util.hpp"
 #include "core/errors.hpp"
 #include "dem/observers.hpp"
@@ -64,14 +64,14 @@ TEST(LammpsBackend, RefusesWhatItCannotExpressByName) {
     EXPECT_NO_THROW(dem::check_lammps_scene(ck, io));
     // The same refusals through the dispatcher (before any MPI or LAMMPS work).
     coh.dem.backend = "lammps";
-    EXPECT_THROW(app::run_dem_backend(coh, io, nullptr), InputError);
+    EXPECT_THROW(pipeline::run_dem_backend(coh, io, nullptr), InputError);
 }
 
 TEST(LammpsBackend, DispatchUnknownBackendIsNamed) {
     Scene s = small_tw_scene(0, 1);
     s.dem.backend = "gromacs";
     try {
-        app::run_dem_backend(s, {}, nullptr);
+        pipeline::run_dem_backend(s, {}, nullptr);
         FAIL();
     } catch (const InputError& e) {
         EXPECT_EQ(e.key(), "dem.backend");
@@ -84,7 +84,7 @@ TEST(LammpsBackend, DispatchNativeIsTheNativeEngine) {
     s.dem.threads = 1;
     dem::DemRunIo io;
     io.quiet = true;
-    const auto a = app::run_dem_backend(s, io, nullptr);
+    const auto a = pipeline::run_dem_backend(s, io, nullptr);
     const auto b = dem::run_dem(s, io, nullptr);
     ASSERT_EQ(a.timeseries.t.size(), b.timeseries.t.size());
     EXPECT_EQ(a.steps, b.steps);
@@ -101,7 +101,7 @@ TEST(LammpsBackend, ShortRunConservesMomentumWithGasAndGravity) {
     dem::DemRunIo io;
     io.quiet = true;
     RecordingSink sink;
-    const auto r = app::run_dem_backend(s, io, &sink);
+    const auto r = pipeline::run_dem_backend(s, io, &sink);
     const auto native = dem::run_dem(s, io, nullptr);
     // Same N, dt, t_c, step count and snapshot times as the native engine.
     EXPECT_EQ(r.particles, native.particles);
@@ -147,7 +147,7 @@ TEST(LammpsBackend, FeedsTheWaveObserversLikeTheNativeDriver) {
     dem::DemRunIo io;
     io.quiet = true;
     dem::WaveObserver obs(s, 0);
-    const auto r = app::run_dem_backend(s, io, &obs);
+    const auto r = pipeline::run_dem_backend(s, io, &obs);
     const dem::WaveResult w = dem::combine_realizations({&obs});
     ASSERT_FALSE(w.profiles.phi.mean.empty());
     double mean = 0.0;
@@ -175,7 +175,7 @@ TEST(LammpsBackend, GaussianFilterAndClampedNormalForceFollowNative) {
         const auto native = dem::run_dem(s, io, nullptr);
         s.dem.backend = "lammps";
         RecordingSink sink;
-        const auto r = app::run_dem_backend(s, io, &sink);
+        const auto r = pipeline::run_dem_backend(s, io, &sink);
         ASSERT_EQ(r.timeseries.t.size(), 2u) << extra;
         for (double v : sink.mean_v_) EXPECT_LT(v, 1e-9) << extra;
         EXPECT_NEAR(r.timeseries.temperature[0], native.timeseries.temperature[0],

@@ -2,7 +2,7 @@
 // realizations side by side and threads, by box size, cores, backend and MPI ranks.
 #include <gtest/gtest.h>
 
-#include "app/realizations_auto.hpp"
+#include "pipeline/realizations_auto.hpp"
 #include "core/errors.hpp"
 #include "core/scene.hpp"
 
@@ -38,7 +38,7 @@ TEST(RealizationsAuto, SceneKeyTakesAutoOrAnInteger) {
 }
 
 TEST(RealizationsAuto, SmallBoxesUseTheCoresForRealizations) {
-    using bedwave::app::choose_realizations;
+    using bedwave::pipeline::choose_realizations;
     const auto small = scene_with("[10.0, 10.0, 6.0]");  // 504 particles
     auto c = choose_realizations(small, 2, 1);
     EXPECT_EQ(c.realizations, 2);

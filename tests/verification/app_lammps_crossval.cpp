@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "app/dem_backend.hpp"
+#include "pipeline/dem_backend.hpp"
 #include "../unit/app_lammps_test_util.hpp"
 #include "dem/observers.hpp"
 #include "dem_lammps/lammps_backend.hpp"
@@ -44,9 +44,9 @@ TEST(LammpsCrossValidation, BoxStatisticsEqualNative) {
     s.dem.threads = 1;
     dem::DemRunIo io;
     io.quiet = true;
-    const auto nat = app::run_dem_backend(s, io, nullptr);
+    const auto nat = pipeline::run_dem_backend(s, io, nullptr);
     s.dem.backend = "lammps";
-    const auto lmp = app::run_dem_backend(s, io, nullptr);
+    const auto lmp = pipeline::run_dem_backend(s, io, nullptr);
     ASSERT_EQ(nat.timeseries.t.size(), lmp.timeseries.t.size());
     // The averaging window: the time series after the spin-up.
     auto window = [](const std::vector<double>& x) {
@@ -80,7 +80,7 @@ TEST(LammpsCrossValidation, ElasticGasPressureIsCarnahanStarling) {
         "snapshot_interval = 0.02\nt_spinup = 0.4\nt_average = 30.0\ncheckpoint_interval = 0\n");
     dem::DemRunIo io;
     io.quiet = true;
-    const auto r = app::run_dem_backend(s, io, nullptr);
+    const auto r = pipeline::run_dem_backend(s, io, nullptr);
     const double phi = r.box_average.phi;
     std::vector<double> z;
     for (std::size_t k = 20; k < r.timeseries.t.size(); ++k)
@@ -113,10 +113,10 @@ TEST(LammpsCrossValidation, DISABLED_LongWaveComparison) {
     dem::DemRunIo io;
     io.quiet = true;
     dem::WaveObserver on(s, 0);
-    const auto rn = app::run_dem_backend(s, io, &on);
+    const auto rn = pipeline::run_dem_backend(s, io, &on);
     s.dem.backend = "lammps";
     dem::WaveObserver ol(s, 0);
-    const auto rl = app::run_dem_backend(s, io, &ol);
+    const auto rl = pipeline::run_dem_backend(s, io, &ol);
     const auto wn = dem::combine_realizations({&on}), wl = dem::combine_realizations({&ol});
     for (const auto* p : {&wn, &wl}) {
         const auto& w = p->summary;

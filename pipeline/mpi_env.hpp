@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 struct MpiWorld {
     bool active = false;  // started by a launcher (MPI initialised)
@@ -38,4 +38,4 @@ std::vector<std::vector<std::uint8_t>> mpi_gather_bytes(const std::vector<std::u
 // Rank 0's value on every rank.
 int mpi_broadcast_int(int value);
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

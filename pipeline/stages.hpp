@@ -11,7 +11,7 @@
 #include "core/json.hpp"
 #include "core/scene.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 // Who runs the independent pieces (sweep points, DEM realizations) of one invocation.
 enum class Distribution {
@@ -35,7 +35,7 @@ struct RunOptions {
     int jobs = 1;                                      // --jobs K (local worker processes)
     Distribution realizations = Distribution::Serial;  // how stage "dem" runs realizations
     WorkerCommand worker;
-    // dem.realizations = "auto": what was chosen and why (app/realizations_auto.hpp); recorded
+    // dem.realizations = "auto": what was chosen and why (pipeline/realizations_auto.hpp); recorded
     // in summary.json "dem.realizations_choice". Empty when the scene gave a number.
     std::string realizations_choice;
     int realizations_cores = 0;
@@ -50,13 +50,13 @@ bool scene_uses_parallel_engine(const Scene& scene);
 void run_scene(const Scene& scene, const RunOptions& opt);
 
 // Runs every point of a scene file (a [sweep] expands into OUT/<index>_<label>/..., with
-// OUT/sweep.json listing every point's status; see app/sweep_runner.hpp). Under mpirun or
+// OUT/sweep.json listing every point's status; see pipeline/sweep_runner.hpp). Under mpirun or
 // with opt.jobs > 1 the points (or, for one point, its DEM realizations) are distributed.
 // Returns the number of failed points (each reported on stderr); the same on every rank.
 int run_scene_file(const std::string& path, const std::vector<Override>& overrides,
                    const RunOptions& opt);
 
-// The hidden roles of a --jobs parent's children (app/sweep_workers.hpp): run sweep point
+// The hidden roles of a --jobs parent's children (pipeline/sweep_workers.hpp): run sweep point
 // `point` into OUT/<point>_<label>/ (OUT = opt.out_dir, the sweep's root), or realization
 // `realization` of a single-point scene into OUT/realization_<r>/, and write the outcome to
 // `record` for the parent. Returns the exit code.
@@ -68,4 +68,4 @@ struct WorkerRole {
 int run_worker(const std::string& path, const std::vector<Override>& overrides,
                const RunOptions& opt, const WorkerRole& role);
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

@@ -12,7 +12,7 @@
 
 #include "core/scene.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 inline constexpr long long kThreadsPayParticles = 20000;
 inline constexpr int kMaxAutoRealizations = 8;
@@ -28,4 +28,4 @@ struct RealizationsChoice {
 // more than one rank (the ranks are then the workers: one realization per rank).
 RealizationsChoice choose_realizations(const Scene& scene, unsigned cores, int mpi_ranks);
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

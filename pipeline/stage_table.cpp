@@ -1,10 +1,10 @@
 #include <string_view>
 
-#include "app/stage_impl.hpp"
+#include "pipeline/stage_impl.hpp"
 #include "core/errors.hpp"
 #include "core/version.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 namespace {
 struct StageRow {
@@ -44,4 +44,4 @@ void StageContext::open_results() {
     results.flush();
 }
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

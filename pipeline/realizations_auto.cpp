@@ -1,8 +1,8 @@
-#include "app/realizations_auto.hpp"
+#include "pipeline/realizations_auto.hpp"
 
 #include <algorithm>
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 RealizationsChoice choose_realizations(const Scene& scene, unsigned cores, int mpi_ranks) {
     RealizationsChoice c;
@@ -37,4 +37,4 @@ RealizationsChoice choose_realizations(const Scene& scene, unsigned cores, int m
     return c;
 }
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

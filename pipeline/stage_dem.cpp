@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <memory>
 
-#include "app/dem_backend.hpp"
-#include "app/stage_impl.hpp"
-#include "app/sweep_realizations.hpp"
+#include "pipeline/dem_backend.hpp"
+#include "pipeline/stage_impl.hpp"
+#include "pipeline/sweep_realizations.hpp"
 #include "core/errors.hpp"
 #include "core/format.hpp"
 #include "core/statistics.hpp"
@@ -17,7 +17,7 @@
 #include "dem/run.hpp"
 #include "dem/snapshots.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 namespace {
 
@@ -508,4 +508,4 @@ void stage_dem(StageContext& ctx) {
     js["completed"] = true;
 }
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

@@ -7,7 +7,7 @@
 #include "dem/run.hpp"
 #include "dem/snapshot_sink.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 // Dispatches on scene.dem.backend. "lammps" under mpiexec must be called by every rank of
 // MPI_COMM_WORLD (they share one LAMMPS instance). Throws InputError for an unknown backend or a
@@ -15,4 +15,4 @@ namespace bedwave::app {
 dem::DemRunResult run_dem_backend(const Scene& scene, const dem::DemRunIo& io,
                                   dem::SnapshotSink* sink);
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

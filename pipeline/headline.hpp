@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <string>
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 // The headline of a run directory ("" when its summary has nothing to headline).
 std::string headline(const std::filesystem::path& out_dir);
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

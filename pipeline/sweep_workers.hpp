@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "app/stages.hpp"
+#include "pipeline/stages.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 // argv of a worker up to (not including) its worker options:
 // EXE -q run SCENE --out OUT [--set k=v]... [--resume].
@@ -58,4 +58,4 @@ class StopGuard {
 // "exit code 3" / "killed by signal 9 (Killed)" for a WorkerExit::status.
 std::string describe_exit_status(int status);
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

@@ -6,12 +6,12 @@
 #include <vector>
 #include <string>
 
-#include "app/stages.hpp"
+#include "pipeline/stages.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
 #include "core/scene.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 // The last state of the "tfm" stage, for the continuation stage to start from when there is
 // no Hopf point (a finite-amplitude wave found by time integration).
@@ -33,8 +33,8 @@ struct StageContext {
     void open_results();
 };
 
-// How to add a stage: write `void stage_<name>(StageContext&)` in app/stage_<name>.cpp,
-// declare it here and add a row to kStageTable in app/stage_table.cpp; list the name in
+// How to add a stage: write `void stage_<name>(StageContext&)` in pipeline/stage_<name>.cpp,
+// declare it here and add a row to kStageTable in pipeline/stage_table.cpp; list the name in
 // core/scene.cpp kStages (the order there is the run order).
 void stage_dem(StageContext& ctx);
 void stage_tfm(StageContext& ctx);
@@ -45,4 +45,4 @@ void stage_report(StageContext& ctx);
 
 void run_stage(const std::string& name, StageContext& ctx);
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

@@ -10,10 +10,10 @@
 // A re-run that fails is recorded with its reason, never thrown.
 #pragma once
 
-#include "app/stage_impl.hpp"
+#include "pipeline/stage_impl.hpp"
 #include "continuum/tfm_run.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 // Whether the tfm stage runs PETSc in this process: tfm.integrator = "petsc", or a PETSc label in
 // the tolerance study (tfm.work_precision) that is not skipped (under mpirun with a serial
@@ -24,4 +24,4 @@ bool tfm_stage_runs_petsc(const Scene& s);
 void tfm_grid_work_precision(StageContext& ctx, const continuum::TfmRunResult& run);
 void tfm_tolerance_work_precision(StageContext& ctx, const continuum::TfmRunResult& run);
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

@@ -1,4 +1,4 @@
-#include "app/sweep_runner.hpp"
+#include "pipeline/sweep_runner.hpp"
 
 #include <chrono>
 #include <csignal>
@@ -6,11 +6,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/mpi_env.hpp"
-#include "app/sweep_workers.hpp"
+#include "pipeline/mpi_env.hpp"
+#include "pipeline/sweep_workers.hpp"
 #include "core/errors.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 namespace fs = std::filesystem;
 
@@ -295,4 +295,4 @@ int run_sweep(const std::vector<SweepPoint>& points, const fs::path& base, const
     return how == Distribution::Mpi ? mpi_broadcast_int(failed) : failed;
 }
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

@@ -1,4 +1,4 @@
-#include "app/stages.hpp"
+#include "pipeline/stages.hpp"
 
 #include <unistd.h>
 
@@ -9,18 +9,18 @@
 #include <filesystem>
 #include <thread>
 
-#include "app/headline.hpp"
-#include "app/mpi_env.hpp"
-#include "app/realizations_auto.hpp"
-#include "app/stage_impl.hpp"
-#include "app/sweep_realizations.hpp"
-#include "app/sweep_runner.hpp"
-#include "app/tfm_work_precision.hpp"
+#include "pipeline/headline.hpp"
+#include "pipeline/mpi_env.hpp"
+#include "pipeline/realizations_auto.hpp"
+#include "pipeline/stage_impl.hpp"
+#include "pipeline/sweep_realizations.hpp"
+#include "pipeline/sweep_runner.hpp"
+#include "pipeline/tfm_work_precision.hpp"
 #include "continuum/petsc_integrator.hpp"
 #include "core/errors.hpp"
 #include "core/version.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 namespace fs = std::filesystem;
 
@@ -289,4 +289,4 @@ int run_worker(const std::string& path, const std::vector<Override>& overrides,
     return realization_worker_main(points.front().scene, role.realization, opt, role.record);
 }
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

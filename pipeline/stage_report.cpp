@@ -4,12 +4,12 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "app/stage_impl.hpp"
+#include "pipeline/stage_impl.hpp"
 #include "report/report.hpp"
 #include "core/errors.hpp"
 #include "core/json.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 void stage_report(StageContext& ctx) {
     // The summary on disk must hold every stage so far; the stage loop flushes it only after
@@ -46,4 +46,4 @@ void stage_report(StageContext& ctx) {
     ctx.summary["report"] = std::move(rep);
 }
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "app/stages.hpp"
+#include "pipeline/stages.hpp"
 #include "core/scene.hpp"
 #include "dem/observers.hpp"
 #include "dem/run.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 struct RealizationOutcome {
     int index = 0;
@@ -38,7 +38,7 @@ RealizationOutcome decode_outcome(const std::vector<std::uint8_t>& bytes, const 
 // Output directory of realization r of R: the point directory itself when R == 1.
 std::filesystem::path realization_dir(const std::filesystem::path& point_out, int R, int r);
 
-// Runs realization r alone (defined in app/stage_dem.cpp, next to the run sink). Resumes from
+// Runs realization r alone (defined in pipeline/stage_dem.cpp, next to the run sink). Resumes from
 // the realization's checkpoint when opt.resume and the checkpoint exists. Never throws for a
 // failed run: the message goes into error.
 RealizationOutcome run_realization(const Scene& scene, int r,
@@ -66,4 +66,4 @@ void join_mpi_realizations_if_missed();
 int realization_worker_main(const Scene& scene, int r, const RunOptions& opt,
                             const std::string& record_path);
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

@@ -1,6 +1,6 @@
 // The tfm stage's work-precision studies: error of the final wave against run time over grids
-// and over integrators and tolerances (app/tfm_work_precision.hpp).
-#include "app/tfm_work_precision.hpp"
+// and over integrators and tolerances (pipeline/tfm_work_precision.hpp).
+#include "pipeline/tfm_work_precision.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -12,12 +12,12 @@
 #include <string_view>
 #include <vector>
 
-#include "app/mpi_env.hpp"
+#include "pipeline/mpi_env.hpp"
 #include "compare/closed_loop.hpp"
 #include "continuum/petsc_integrator.hpp"
 #include "core/format.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 namespace {
 
@@ -200,7 +200,7 @@ void tfm_tolerance_work_precision(StageContext& ctx, const continuum::TfmRunResu
         return s;
     };
     // PETSc runs are collective over PETSC_COMM_WORLD. Under mpirun with a serial integrator
-    // only rank 0 runs this stage (app/stages.cpp), and they would wait for the other ranks.
+    // only rank 0 runs this stage (pipeline/stages.cpp), and they would wait for the other ranks.
     const bool petsc_blocked = !tfm_stage_runs_petsc(scene);
     // PetscInitialize is no part of the first PETSc point's cost (run_scene has called it
     // already; this is for callers that have not).
@@ -280,4 +280,4 @@ void tfm_tolerance_work_precision(StageContext& ctx, const continuum::TfmRunResu
     ctx.results.flush();
 }
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

@@ -1,4 +1,4 @@
-#include "app/sweep_workers.hpp"
+#include "pipeline/sweep_workers.hpp"
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -15,7 +15,7 @@
 
 extern char** environ;
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 namespace {
 
@@ -161,4 +161,4 @@ std::string describe_exit_status(int status) {
     return "exit code " + std::to_string(status);
 }
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

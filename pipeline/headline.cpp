@@ -1,11 +1,11 @@
-#include "app/headline.hpp"
+#include "pipeline/headline.hpp"
 
 #include <cmath>
 
 #include "core/format.hpp"
 #include "core/json.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 namespace {
 
@@ -84,4 +84,4 @@ std::string headline(const std::filesystem::path& out) {
     return h;
 }
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

@@ -1,9 +1,9 @@
-#include "app/dem_backend.hpp"
+#include "pipeline/dem_backend.hpp"
 
 #include "core/errors.hpp"
 #include "dem_lammps/lammps_backend.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 dem::DemRunResult run_dem_backend(const Scene& scene, const dem::DemRunIo& io,
                                   dem::SnapshotSink* sink) {
@@ -15,4 +15,4 @@ dem::DemRunResult run_dem_backend(const Scene& scene, const dem::DemRunIo& io,
     throw InputError("dem.backend", "\"" + b + "\"", "\"native\" | \"lammps\"");
 }
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

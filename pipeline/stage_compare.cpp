@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "app/stage_impl.hpp"
+#include "pipeline/stage_impl.hpp"
 #include "closures/scalar.hpp"
 #include "compare/analysis.hpp"
 #include "compare/closed_loop.hpp"
@@ -16,7 +16,7 @@
 #include "continuum/model.hpp"
 #include "core/errors.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 namespace {
 void stage_closed_loop(StageContext& ctx, const compare::DemProfiles& prof,
@@ -133,4 +133,4 @@ void stage_closed_loop(StageContext& ctx, const compare::DemProfiles& prof,
 
 }  // namespace
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

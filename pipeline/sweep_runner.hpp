@@ -21,11 +21,11 @@
 #include <string>
 #include <vector>
 
-#include "app/stages.hpp"
+#include "pipeline/stages.hpp"
 #include "core/json.hpp"
 #include "core/scene.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 struct PointRecord {
     std::size_t index = 0;
@@ -67,4 +67,4 @@ int point_worker_main(const std::vector<SweepPoint>& points, std::size_t i,
                       const std::filesystem::path& base, const RunOptions& opt,
                       const std::string& record_path);
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

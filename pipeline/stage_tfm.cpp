@@ -4,8 +4,8 @@
 #include <chrono>
 #include <cmath>
 
-#include "app/stage_impl.hpp"
-#include "app/tfm_work_precision.hpp"
+#include "pipeline/stage_impl.hpp"
+#include "pipeline/tfm_work_precision.hpp"
 #include "closures/scalar.hpp"
 #include "continuum/continuation.hpp"
 #include "continuum/stability.hpp"
@@ -14,7 +14,7 @@
 #include "core/format.hpp"
 #include "core/errors.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 namespace {
 
@@ -184,4 +184,4 @@ void stage_continuation(StageContext& ctx) {
     }
 }
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

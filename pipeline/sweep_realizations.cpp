@@ -1,16 +1,16 @@
-#include "app/sweep_realizations.hpp"
+#include "pipeline/sweep_realizations.hpp"
 
 #include <cstdio>
 #include <fstream>
 #include <iterator>
 
-#include "app/mpi_env.hpp"
-#include "app/sweep_runner.hpp"
-#include "app/sweep_workers.hpp"
+#include "pipeline/mpi_env.hpp"
+#include "pipeline/sweep_runner.hpp"
+#include "pipeline/sweep_workers.hpp"
 #include "core/errors.hpp"
 #include "dem/observers_bytes.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 namespace fs = std::filesystem;
 
@@ -233,4 +233,4 @@ int realization_worker_main(const Scene& scene, int r, const RunOptions& opt,
     return 0;
 }
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline

@@ -1,4 +1,4 @@
-#include "app/mpi_env.hpp"
+#include "pipeline/mpi_env.hpp"
 
 #include <mpi.h>
 
@@ -7,7 +7,7 @@
 
 #include "core/errors.hpp"
 
-namespace bedwave::app {
+namespace bedwave::pipeline {
 
 namespace {
 
@@ -89,4 +89,4 @@ int mpi_broadcast_int(int value) {
     return value;
 }
 
-}  // namespace bedwave::app
+}  // namespace bedwave::pipeline
