@@ -39,7 +39,7 @@ class PetscIntegrator final : public TimeIntegrator {
 void petsc_ensure_initialized();
 // Makes PETSC_COMM_WORLD = MPI_COMM_SELF for this process (PETSc's documented way to run it
 // on a sub-communicator: set before PetscInitialize), so PetscComm::World integrators run on
-// this rank alone. Used by MPI sweeps (app/stages.cpp), where each point runs on one
+// this rank alone. Used by MPI sweeps (pipeline/stages.cpp), where each point runs on one
 // rank. MPI must be initialised already; throws RunError if PETSc is initialised already.
 void petsc_use_comm_self();
 // Rank and size of PETSC_COMM_WORLD (initialises PETSc).

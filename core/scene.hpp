@@ -70,7 +70,7 @@ struct DemConfig {
     std::string initial_state = "random";  // "random" | "plug" | "wave"
     int realizations = 1;           // independent seeds averaged together
     // "auto": as many realizations side by side as the machine has cores, where threads do
-    // not pay (app/realizations_auto.cpp decides, logs and records the choice).
+    // not pay (pipeline/realizations_auto.cpp decides, logs and records the choice).
     bool realizations_auto = false;
     std::string backend = "native"; // "native" | "lammps"
     double checkpoint_interval = 100.0;  // time units between checkpoints (0 = only at exit);

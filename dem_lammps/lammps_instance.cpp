@@ -28,7 +28,7 @@ void ensure_mpi_initialized() {
     MPI_Finalized(&fin);
     if (fin) throw RunError("LAMMPS backend: MPI was finalized already and cannot be restarted");
     int provided = 0;
-    // FUNNELED: only the main thread calls MPI (the same level as app/mpi_env.cpp).
+    // FUNNELED: only the main thread calls MPI (the same level as pipeline/mpi_env.cpp).
     if (MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
         throw RunError("LAMMPS backend: MPI_Init_thread failed");
     std::atexit(finalize_mpi);

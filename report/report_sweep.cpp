@@ -1,6 +1,6 @@
 // The sweep report (report/report.hpp): DIR/report.{html,md} for a sweep directory
 // DIR/<i>_<label>/ (each a run directory with summary.json and results.h5). The points come from
-// DIR/sweep.json (app/sweep_runner.hpp: points[] with index, label, dir, status, failure) when
+// DIR/sweep.json (pipeline/sweep_runner.hpp: points[] with index, label, dir, status, failure) when
 // it exists, else from the subdirectories holding a summary.json (sorted by their numeric
 // prefix). Sections: Sweep (the runner's numbers), Points (one row per point: status, phi_avg,
 // DEM wave, branch means, tfm-stage wave, closed-loop outcome of plain KTGM; a link to the

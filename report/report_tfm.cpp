@@ -48,7 +48,7 @@ Series dem_point(const json::Value& summary, const char* key) {
     return s;
 }
 
-// The tolerance work-precision of the tfm stage (app/tfm_work_precision.hpp): one curve per
+// The tolerance work-precision of the tfm stage (pipeline/tfm_work_precision.hpp): one curve per
 // integrator label, and a table of every run with its failure.
 constexpr const char* kToleranceGroup = "/tfm/work_precision_tolerance";
 
