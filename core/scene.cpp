@@ -16,6 +16,7 @@
 
 #include "closures/drag.hpp"
 #include "closures/g0.hpp"
+#include "core/contact_formulas.hpp"
 #include "core/errors.hpp"
 #include "core/format.hpp"
 #include "core/version.hpp"
@@ -24,7 +25,6 @@ namespace bedwave {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 const std::vector<std::string> kStages = {"dem", "tfm", "stability", "continuation", "compare",
@@ -752,19 +752,14 @@ void check_dem_fits_in_memory(const BoxConfig& b, long long particles) {
 void derive(Scene& s) {
     auto& d = s.derived;
     const auto& p = s.particles;
-    d.mass = kPi / 6.0;
-    d.m_eff = d.mass / 2.0;
-    d.inertia = d.mass / 10.0;
-    const double lne = std::log(p.restitution);
-    d.gamma_n = (p.restitution >= 1.0)
-                    ? 0.0
-                    : 2.0 * std::sqrt(d.m_eff * p.stiffness) * (-lne) / std::sqrt(kPi * kPi + lne * lne);
-    d.k_t = 2.0 * p.stiffness * (1.0 - p.poisson) / (2.0 - p.poisson);
-    const double w0sq = p.stiffness / d.m_eff;
-    const double damp = d.gamma_n / (2.0 * d.m_eff);
-    const double omega_d = std::sqrt(w0sq - damp * damp);
-    d.t_collision = kPi / omega_d;
-    d.dt = s.dem.dt_factor * d.t_collision;
+    // The DEM's own formulas (core/contact_formulas.hpp), so [derived] is what the run uses.
+    d.mass = contact::kMass;
+    d.m_eff = contact::kReducedMass;
+    d.inertia = contact::kInertia;
+    d.gamma_n = contact::damping_for_restitution(p.stiffness, p.restitution);
+    d.k_t = contact::tangential_stiffness(p.stiffness, p.poisson);
+    d.t_collision = contact::collision_time(p.stiffness, d.gamma_n);
+    d.dt = contact::time_step(s.dem.dt_factor, d.t_collision);
     if (s.scene.has_stage("dem")) {
         // Every sample on its own step (the run counts snapshots in whole steps, dem/run.cpp).
         const long long snap_steps = std::max<long long>(1, std::llround(s.dem.snapshot_interval / d.dt));
@@ -778,7 +773,7 @@ void derive(Scene& s) {
         }
     }
     const double V = s.box.volume();
-    d.particles = std::llround(s.box.phi_avg * V / d.mass);
+    d.particles = contact::particle_count(s.box.size, s.box.phi_avg);
     if (d.particles < 2 && s.scene.has_stage("dem")) {
         throw InputError("box.phi_avg", shortest(s.box.phi_avg),
                          "a value giving at least 2 particles in the box (N = " +

@@ -22,7 +22,7 @@ ContactParams ContactParams::derive(const ParticlesConfig& c) {
     ContactParams p;
     p.k_n = c.stiffness;
     p.gamma_n = damping_for_restitution(c.stiffness, c.restitution);
-    p.k_t = 2.0 * c.stiffness * (1.0 - c.poisson) / (2.0 - c.poisson);
+    p.k_t = contact::tangential_stiffness(c.stiffness, c.poisson);
     p.mu = c.friction;
     p.clamp_normal = c.clamp_normal;
     p.cohesion_force = c.bond_number * kMass;  // Bo is the contact force over the weight

@@ -10,14 +10,17 @@
 
 #include <cmath>
 
+#include "core/contact_formulas.hpp"
 #include "core/scene.hpp"
 
 namespace bedwave::dem {
 
-inline constexpr double kPi = 3.14159265358979323846;
-inline constexpr double kMass = kPi / 6.0;         // particle mass = volume (rho_s = 1, d = 1)
-inline constexpr double kInertia = kMass / 10.0;   // I = m d^2 / 10 for a solid sphere
-inline constexpr double kReducedMass = kMass / 2;  // m* of two equal spheres
+// The constants and formulas are defined once in core/contact_formulas.hpp (the scene's
+// [derived] values use them too).
+using contact::kInertia;
+using contact::kMass;
+using contact::kPi;
+using contact::kReducedMass;
 
 struct ContactParams {
     double k_n = 0.0;
@@ -39,18 +42,8 @@ struct ContactParams {
     static ContactParams derive(const ParticlesConfig& p);
 };
 
-// Damping that gives restitution e exactly for the linear spring-dashpot (SPEC 2.1).
-inline double damping_for_restitution(double k_n, double e) {
-    if (e >= 1.0) return 0.0;
-    const double ln_e = std::log(e);
-    return 2.0 * std::sqrt(kReducedMass * k_n) * (-ln_e) / std::sqrt(kPi * kPi + ln_e * ln_e);
-}
-
-// t_c = pi/omega_d, omega_d = sqrt(k_n/m* - (gamma_n/(2 m*))^2) (SPEC 2.1).
-inline double collision_time(double k_n, double gamma_n) {
-    const double g = gamma_n / (2.0 * kReducedMass);
-    return kPi / std::sqrt(k_n / kReducedMass - g * g);
-}
+using contact::collision_time;           // t_c = pi/omega_d (SPEC 2.1)
+using contact::damping_for_restitution;  // gamma_n for restitution e (SPEC 2.1)
 
 // What the evaluator returns for one pair: the force on i (on j it is the negative), the
 // torque on i (equal on j for equal spheres) and the overlap (for blow-up detection).

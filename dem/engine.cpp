@@ -70,9 +70,7 @@ void Engine::bind(Engine& e) {
 }
 
 std::size_t particle_count(const Scene& scene) {
-    const auto& b = scene.box;
-    const double v = b.size[0] * b.size[1] * b.size[2];
-    return static_cast<std::size_t>(std::llround(b.phi_avg * v / kMass));
+    return static_cast<std::size_t>(contact::particle_count(scene.box.size, scene.box.phi_avg));
 }
 
 double time_step(const Scene& scene, const ContactParams& cp) {
@@ -81,7 +79,7 @@ double time_step(const Scene& scene, const ContactParams& cp) {
         throw InputError("dem.dt_factor", shortest(f),
                          "(0, 0.2]: dt = dt_factor t_c must resolve the contact");
     }
-    return f * cp.t_collision;
+    return contact::time_step(f, cp.t_collision);
 }
 
 Engine::Engine(const Scene& scene, int realization) {
