@@ -49,8 +49,15 @@ DragKind drag_kind(std::string_view name) {
     for (const auto& r : kDragTable) {
         if (r.name == name) return r.kind;
     }
-    throw DomainError("unknown drag law '" + std::string(name) +
-                      "' (allowed: wen-yu-stokes, wen-yu)");
+    std::string allowed;
+    for (const auto& n : drag_names()) allowed += (allowed.empty() ? "" : ", ") + n;
+    throw DomainError("unknown drag law '" + std::string(name) + "' (allowed: " + allowed + ")");
+}
+
+std::vector<std::string> drag_names() {
+    std::vector<std::string> v;
+    for (const auto& r : kDragTable) v.emplace_back(r.name);
+    return v;
 }
 
 void KtgmParams::validate() const {

@@ -1,6 +1,6 @@
-// Scene parsing, validation and derived values (SPEC section 6). One reader per section; each
-// key is read once, range-checked, and marked as consumed; whatever is left over in a section
-// is an unknown key. All messages name the key, the value and the allowed range.
+// Scene parsing, overrides, sweeps, cross-key validation and derived values (SPEC section 6).
+// The keys themselves (read, range checks, writer, docs) are the schema's:
+// core/scene_schema.cpp, read and written in core/scene_toml.cpp.
 #include "core/scene.hpp"
 
 #include <algorithm>
@@ -11,14 +11,14 @@
 #include <sstream>
 #include <unistd.h>
 
-#define TOML_EXCEPTIONS 1
-#include <toml++/toml.h>
 
 #include "closures/drag.hpp"
 #include "closures/g0.hpp"
 #include "core/contact_formulas.hpp"
 #include "core/errors.hpp"
 #include "core/format.hpp"
+#include "core/scene_schema.hpp"
+#include "core/scene_toml.hpp"
 #include "core/version.hpp"
 
 namespace bedwave {
@@ -26,424 +26,20 @@ namespace bedwave {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+using scene_toml::join;
+using scene_toml::show;
 
-const std::vector<std::string> kStages = {"dem", "tfm", "stability", "continuation", "compare",
-                                          "report"};
-const std::vector<std::string> kSections = {"scene",     "particles",    "gas",     "box",
-                                            "dem",       "coarse",       "tfm",     "stability",
-                                            "continuation", "compare",   "report",  "sweep",
-                                            "derived"};
-const std::vector<std::string> kObservables = {"phi", "velocity", "temperature_tensor", "stress",
-                                               "rdf"};
-// The time integrators of the two-fluid model (continuum/integrator.hpp make_integrator) and the
-// schemes of each; tfm_integrator_labels() is derived from this table.
-const std::vector<std::pair<std::string, std::vector<std::string>>> kIntegrators = {
-    {"ida", {}}, {"petsc", {"bdf", "arkimex"}}};
-const std::vector<std::string> kPetscSchemes = kIntegrators[1].second;
-
-std::vector<std::string> integrator_names() {
-    std::vector<std::string> v;
-    for (const auto& [name, schemes] : kIntegrators) v.push_back(name);
-    return v;
-}
-
-std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
-    std::string s;
-    for (const auto& x : v) {
-        if (!s.empty()) s += sep;
-        s += x;
-    }
-    return s;
-}
-
-
-// Text of a node for messages: the TOML form of the value, with its type for non-scalars.
-std::string show(const toml::node& n) {
-    std::ostringstream o;
-    if (auto s = n.as_string()) {
-        o << '"' << s->get() << '"';
-    } else if (auto f = n.as_floating_point()) {
-        o << shortest(f->get());
-    } else if (auto a = n.as_array()) {
-        o << '[';
-        for (std::size_t i = 0; i < a->size(); ++i) o << (i ? ", " : "") << show(*a->get(i));
-        o << ']';
-    } else if (n.is_table()) {
-        o << "a table";
-    } else {
-        n.visit([&](auto&& x) { o << x; });
-    }
-    return o.str();
-}
-
-std::string type_name(const toml::node& n) {
-    switch (n.type()) {
-        case toml::node_type::string: return "a string";
-        case toml::node_type::integer: return "an integer";
-        case toml::node_type::floating_point: return "a float";
-        case toml::node_type::boolean: return "a boolean";
-        case toml::node_type::array: return "an array";
-        case toml::node_type::table: return "a table";
-        default: return "a date/time";
-    }
-}
-
-// A TOML number as a double. Integers too large for an exact double are converted (rounded)
-// rather than refused by toml++'s value<double>(), so the range check names them.
-double as_double(const toml::node& n) {
-    if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
-    return n.value<double>().value();
-}
-
-// Reads the keys of one section, remembering which were used.
-class SectionReader {
-public:
-    SectionReader(const toml::table* tbl, std::string section)
-        : tbl_(tbl), section_(std::move(section)) {}
-
-    // Number in a range. lo/hi inclusive unless the *_open flags say otherwise.
-    void number(const std::string& key, double& out, double lo, double hi, bool lo_open = false,
-                bool hi_open = false) {
-        const toml::node* n = take(key);
-        if (!n) return;
-        if (!n->is_number()) wrong_type(key, *n, "a number");
-        const double v = as_double(*n);
-        check_range(key, v, lo, hi, lo_open, hi_open);
-        out = v;
-    }
-    void integer(const std::string& key, long long& out, long long lo, long long hi) {
-        const toml::node* n = take(key);
-        if (!n) return;
-        if (!n->is_integer()) wrong_type(key, *n, "an integer");
-        const long long v = n->value<long long>().value();
-        if (v < lo || v > hi) {
-            throw InputError(full(key), std::to_string(v),
-                             "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                 "]");
-        }
-        out = v;
-    }
-    void integer(const std::string& key, int& out, int lo, int hi) {
-        long long v = out;
-        integer(key, v, lo, hi);
-        out = static_cast<int>(v);
-    }
-    void boolean(const std::string& key, bool& out) {
-        const toml::node* n = take(key);
-        if (!n) return;
-        if (!n->is_boolean()) wrong_type(key, *n, "true or false");
-        out = n->value<bool>().value();
-    }
-    // A string, one of `allowed` unless that is empty.
-    void string(const std::string& key, std::string& out,
-                const std::vector<std::string>& allowed = {}) {
-        const toml::node* n = take(key);
-        if (!n) return;
-        if (!n->is_string()) wrong_type(key, *n, allowed.empty() ? "a string" : one_of(allowed));
-        const std::string v = n->value<std::string>().value();
-        if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
-            throw InputError(full(key), '"' + v + '"', one_of(allowed));
-        }
-        out = v;
-    }
-    // A list of strings, each one of `allowed`, no repeats.
-    void string_list(const std::string& key, std::vector<std::string>& out,
-                     const std::vector<std::string>& allowed, bool allow_empty) {
-        const toml::node* n = take(key);
-        if (!n) return;
-        const std::string want = "a list of " + one_of(allowed);
-        const toml::array* a = n->as_array();
-        if (!a) wrong_type(key, *n, want);
-        std::vector<std::string> v;
-        for (const auto& e : *a) {
-            if (!e.is_string()) throw InputError(full(key), show(*n), want);
-            const std::string s = e.value<std::string>().value();
-            if (std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
-                throw InputError(full(key), '"' + s + '"', want);
-            }
-            if (std::find(v.begin(), v.end(), s) != v.end()) {
-                throw InputError(full(key), show(*n), want + " without repeats");
-            }
-            v.push_back(s);
-        }
-        if (v.empty() && !allow_empty) throw InputError(full(key), "[]", "a non-empty " + want);
-        out = v;
-    }
-    void number3(const std::string& key, std::array<double, 3>& out, double lo) {
-        const toml::node* n = take(key);
-        if (!n) return;
-        const std::string want = "an array of 3 numbers, each >= " + shortest(lo);
-        const toml::array* a = n->as_array();
-        if (!a || a->size() != 3) throw InputError(full(key), show(*n), want);
-        for (std::size_t i = 0; i < 3; ++i) {
-            const toml::node* e = a->get(i);
-            if (!e || !e->is_number()) throw InputError(full(key), show(*n), want);
-            const double v = as_double(*e);
-            if (!(v >= lo) || !std::isfinite(v)) throw InputError(full(key), show(*n), want);
-            out[i] = v;
-        }
-    }
-    // A number, or the string `word` (e.g. "auto").
-    bool number_or_word(const std::string& key, double& out, const std::string& word, double lo,
-                        double hi) {
-        const toml::node* n = take(key);
-        if (!n) return false;
-        if (n->is_string()) {
-            if (n->value<std::string>().value() == word) return true;
-            throw InputError(full(key), show(*n), "a number in [" + shortest(lo) + ", " + shortest(hi) +
-                                                      "] or \"" + word + "\"");
-        }
-        if (!n->is_number()) wrong_type(key, *n, "a number or \"" + word + "\"");
-        const double v = as_double(*n);
-        check_range(key, v, lo, hi, false, false);
-        out = v;
-        return false;
-    }
-    // An integer in [lo, hi] or the string `word` (returns true for the word).
-    bool integer_or_word(const std::string& key, int& out, const std::string& word, int lo,
-                         int hi) {
-        const toml::node* n = tbl_ ? tbl_->get(key) : nullptr;
-        if (n && n->is_string()) {
-            take(key);
-            if (n->value<std::string>().value() == word) return true;
-            throw InputError(full(key), show(*n),
-                             "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                 "] or \"" + word + "\"");
-        }
-        integer(key, out, lo, hi);
-        return false;
-    }
-    bool has(const std::string& key) const { return tbl_ && tbl_->get(key); }
-
-    // Every key of the section must have been read.
-    void finish(const std::vector<std::string>& known_hint = {}) const {
-        if (!tbl_) return;
-        for (auto&& [k, v] : *tbl_) {
-            const std::string key(k.str());
-            if (!used_.count(key)) {
-                std::vector<std::string> known(used_all_.begin(), used_all_.end());
-                known.insert(known.end(), known_hint.begin(), known_hint.end());
-                throw InputError(full(key), show(v),
-                                 "no such key in [" + section_ + "]; known keys: " + join(known));
-            }
-        }
-    }
-
-private:
-    const toml::node* take(const std::string& key) {
-        used_all_.insert(key);
-        if (!tbl_) return nullptr;
-        const toml::node* n = tbl_->get(key);
-        if (n) used_.insert(key);
+// The sections a scene file may hold, in file order: the schema's, [sweep] (expanded by
+// expand()) and [derived] (written by write_scene_toml, recomputed when read).
+const std::vector<std::string>& section_names() {
+    static const std::vector<std::string> v = [] {
+        std::vector<std::string> n;
+        for (const auto& sec : schema::scene_schema()) n.push_back(sec.name);
+        n.push_back("sweep");
+        n.push_back(schema::derived_schema().name);
         return n;
-    }
-    std::string full(const std::string& key) const { return section_ + "." + key; }
-    static std::string one_of(const std::vector<std::string>& allowed) {
-        std::vector<std::string> q;
-        for (const auto& a : allowed) q.push_back('"' + a + '"');
-        return "one of " + join(q);
-    }
-    [[noreturn]] void wrong_type(const std::string& key, const toml::node& n,
-                                 const std::string& want) const {
-        throw InputError(full(key), show(n) + " (" + type_name(n) + ")", want);
-    }
-    void check_range(const std::string& key, double v, double lo, double hi, bool lo_open,
-                     bool hi_open) const {
-        const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) &&
-                        (hi_open ? v < hi : v <= hi);
-        if (!ok) {
-            std::string range = std::string(lo_open ? "(" : "[") + shortest(lo) + ", " +
-                                (hi == kInf ? std::string("inf") : shortest(hi)) +
-                                (hi_open || hi == kInf ? ")" : "]");
-            throw InputError(full(key), shortest(v), range);
-        }
-    }
-
-    const toml::table* tbl_;
-    std::string section_;
-    std::set<std::string> used_, used_all_;
-};
-
-const toml::table* section(const toml::table& root, const std::string& name) {
-    const toml::node* n = root.get(name);
-    if (!n) return nullptr;
-    if (!n->is_table()) {
-        throw InputError(name, show(*n) + " (" + type_name(*n) + ")", "a table [" + name + "]");
-    }
-    return n->as_table();
-}
-
-std::vector<std::string> g0_name_list() {
-    std::vector<std::string> v;
-    for (const auto& m : closures::g0_models()) v.emplace_back(m.name);
+    }();
     return v;
-}
-
-void read_sections(const toml::table& root, Scene& s) {
-    for (auto&& [k, v] : root) {
-        const std::string key(k.str());
-        if (std::find(kSections.begin(), kSections.end(), key) == kSections.end()) {
-            throw InputError(key, show(v), "a section, one of [" + join(kSections, "], [") + "]");
-        }
-    }
-    {
-        SectionReader r(section(root, "scene"), "scene");
-        r.string("name", s.scene.name);
-        std::string ignored_version;  // written by write_scene_toml; informational
-        r.string("version", ignored_version);
-        std::vector<std::string> stages = s.scene.stages;
-        r.string_list("stages", stages, kStages, false);
-        // Canonical run order, whatever order the user wrote.
-        s.scene.stages.clear();
-        for (const auto& st : kStages) {
-            if (std::find(stages.begin(), stages.end(), st) != stages.end()) {
-                s.scene.stages.push_back(st);
-            }
-        }
-        r.finish();
-    }
-    // [derived] (written by write_scene_toml) is recomputed, never read: only its type is checked.
-    section(root, "derived");
-    {
-        auto& p = s.particles;
-        SectionReader r(section(root, "particles"), "particles");
-        r.number("restitution", p.restitution, 0.0, 1.0, true, false);
-        r.number("friction", p.friction, 0.0, 10.0);
-        r.number("poisson", p.poisson, 0.0, 0.5, false, true);
-        r.number("stiffness", p.stiffness, 0.0, 1e12, true, false);
-        r.number("bond_number", p.bond_number, 0.0, 1e4);
-        r.number("min_separation", p.min_separation, 0.0, 0.01, true, false);
-        r.boolean("clamp_normal", p.clamp_normal);
-        r.finish();
-    }
-    {
-        auto& g = s.gas;
-        SectionReader r(section(root, "gas"), "gas");
-        r.boolean("enabled", g.enabled);
-        r.number("stokes", g.stokes, 0.0, 1e8, true, false);
-        r.number("density_ratio", g.density_ratio, 0.0, 1.0, true, true);
-        r.string("drag", g.drag, {"wen-yu-stokes", "wen-yu"});
-        r.finish();
-    }
-    {
-        auto& b = s.box;
-        SectionReader r(section(root, "box"), "box");
-        r.number3("size", b.size, 2.0);
-        r.number("phi_avg", b.phi_avg, 0.0, 0.64, true, true);
-        r.number("gravity", b.gravity, 0.0, 1e3);
-        r.number("shear_rate", b.shear_rate, -10.0, 10.0);
-        r.finish();
-    }
-    {
-        auto& d = s.dem;
-        SectionReader r(section(root, "dem"), "dem");
-        r.number("dt_factor", d.dt_factor, 0.0, 0.2, true, false);
-        d.t_spinup_auto = r.number_or_word("t_spinup", d.t_spinup, "auto", 0.0, 1e7);
-        r.number("t_spinup_max", d.t_spinup_max, 0.0, 1e7, true, false);
-        d.t_average_auto = r.number_or_word("t_average", d.t_average, "auto", 0.0, 1e7);
-        r.number("t_average_min", d.t_average_min, 0.0, 1e7);
-        r.number("t_average_max", d.t_average_max, 0.0, 1e7, true, false);
-        r.number("t_average_check", d.t_average_check, 0.0, 1e7, true, false);
-        if (d.t_average_auto) {
-            if (d.t_average_min > d.t_average_max) {
-                throw InputError("dem.t_average_min", shortest(d.t_average_min),
-                                 "[0, dem.t_average_max = " + shortest(d.t_average_max) + "]");
-            }
-            d.t_average = d.t_average_max;  // the run's upper bound (steps, progress, memory)
-        }
-        r.number("snapshot_interval", d.snapshot_interval, 0.0, 1e6, true, false);
-        long long seed = static_cast<long long>(d.seed);
-        r.integer("seed", seed, 0, std::numeric_limits<long long>::max());
-        d.seed = static_cast<unsigned long long>(seed);
-        r.number("initial_temperature", d.initial_temperature, 0.0, 1e4);
-        r.number("coupling_dz", d.coupling_dz, 0.0, 1e4, true, false);
-        r.string("coupling_filter", d.coupling_filter, {"hat", "gaussian"});
-        r.number("coupling_width", d.coupling_width, 0.0, 1e4, true, false);
-        r.integer("threads", d.threads, 0, 1024);
-        r.string("initial_state", d.initial_state, {"random", "plug", "wave"});
-        d.realizations_auto = r.integer_or_word("realizations", d.realizations, "auto", 1, 100000);
-        r.string("backend", d.backend, {"native", "lammps"});
-        // The default follows the backend: the LAMMPS backend writes no checkpoints, so a
-        // backend switch alone must not be refused for a default the user never set.
-        if (d.backend == "lammps" && !r.has("checkpoint_interval")) d.checkpoint_interval = 0.0;
-        r.number("checkpoint_interval", d.checkpoint_interval, 0.0, 1e7);
-        r.number("particle_snapshot_interval", d.particle_snapshot_interval, 0.0, 1e7);
-        r.number("target_error", d.target_error, 0.0, 1.0, true, false);
-        r.finish();
-    }
-    {
-        auto& c = s.coarse;
-        SectionReader r(section(root, "coarse"), "coarse");
-        r.number("dz", c.dz, 0.0, 1e4, true, false);
-        r.integer("subgrid", c.subgrid, 1, 1000);
-        c.samples_per_snapshot_set = r.has("samples_per_snapshot");
-        r.integer("samples_per_snapshot", c.samples_per_snapshot, 1, 1000);
-        r.string_list("observables", c.observables, kObservables, true);
-        r.string("stress_weighting", c.stress_weighting, {"line", "point"});
-        r.finish();
-    }
-    {
-        auto& t = s.tfm;
-        SectionReader r(section(root, "tfm"), "tfm");
-        r.string("model", t.model, {"ktgm", "isothermal"});
-        r.number("temperature", t.temperature, 0.0, 1e6, true, false);
-        r.string("g0", t.g0, g0_name_list());
-        r.number("phi_max", t.phi_max, 0.0, 1.0, true, true);
-        r.boolean("frictional", t.frictional);
-        r.number("frictional_phi_min", t.frictional_phi_min, 0.0, 1.0, false, false);
-        r.number("frictional_fr", t.frictional_fr, 0.0, 1e6, false, false);
-        r.boolean("gas_production", t.gas_production);
-        r.boolean("work_precision", t.work_precision);
-        r.integer("cells", t.cells, 8, 1 << 20);
-        r.string("integrator", t.integrator, integrator_names());
-        r.string("petsc_scheme", t.petsc_scheme, kPetscSchemes);
-        t.work_precision_integrators = {tfm_integrator_label(t)};  // default: the scene's own
-        r.string_list("work_precision_integrators", t.work_precision_integrators,
-                      tfm_integrator_labels(), true);
-        r.number("rtol", t.rtol, 0.0, 1.0, true, true);
-        r.number("atol", t.atol, 0.0, 1.0, true, true);
-        r.number("t_end", t.t_end, 0.0, 1e9, true, false);
-        r.number("output_interval", t.output_interval, 0.0, 1e9, true, false);
-        r.string("initial_profile", t.initial_profile);
-        r.number("perturbation", t.perturbation, 0.0, 1.0, false, true);
-        long long seed = static_cast<long long>(t.seed);
-        r.integer("seed", seed, 0, std::numeric_limits<long long>::max());
-        t.seed = static_cast<unsigned long long>(seed);
-        r.finish();
-    }
-    {
-        auto& t = s.stability;
-        SectionReader r(section(root, "stability"), "stability");
-        r.number("k_min", t.k_min, 0.0, 1e4, true, false);
-        r.number("k_max", t.k_max, 0.0, 1e4, true, false);
-        r.integer("points", t.points, 2, 1000000);
-        r.finish();
-    }
-    {
-        auto& c = s.continuation;
-        SectionReader r(section(root, "continuation"), "continuation");
-        r.number("lambda_min", c.lambda_min, 0.0, 1e6, true, false);
-        r.number("lambda_max", c.lambda_max, 0.0, 1e6, true, false);
-        r.integer("max_points", c.max_points, 1, 100000);
-        r.number("step", c.step, 0.0, 1e6, true, false);
-        r.finish();
-    }
-    {
-        auto& c = s.compare;
-        SectionReader r(section(root, "compare"), "compare");
-        r.string_list("g0_models", c.g0_models, g0_name_list(), false);
-        r.boolean("fits", c.fits);
-        r.boolean("closed_loop", c.closed_loop);
-        r.string("input", c.input);
-        r.finish();
-    }
-    {
-        auto& c = s.report;
-        SectionReader r(section(root, "report"), "report");
-        r.string_list("formats", c.formats, {"html", "md"}, false);
-        r.boolean("png", c.png);
-        r.finish();
-    }
 }
 
 // Cross-key checks: combinations that are each in range but contradict each other.
@@ -549,7 +145,7 @@ void apply_override(toml::table& root, const std::string& key, const toml::node&
     const auto dot = key.find('.');
     const std::string sec = key.substr(0, dot);
     const std::string name = key.substr(dot + 1);
-    const std::vector<std::string> settable(kSections.begin(), kSections.end() - 2);
+    const std::vector<std::string> settable(section_names().begin(), section_names().end() - 2);
     if (std::find(settable.begin(), settable.end(), sec) == settable.end()) {
         throw InputError("--set " + key, "", "a key section.key with section one of [" +
                                                   join(settable, "], [") + "]");
@@ -585,7 +181,16 @@ std::string read_file(const std::string& path) {
 Scene scene_from_table(const toml::table& root, const std::string& source_name) {
     Scene s;
     s.source_path = source_name;
-    read_sections(root, s);
+    for (auto&& [k, v] : root) {
+        const std::string key(k.str());
+        const auto& known = section_names();
+        if (std::find(known.begin(), known.end(), key) == known.end()) {
+            throw InputError(key, show(v), "a section, one of [" + join(known, "], [") + "]");
+        }
+    }
+    // [derived] (written by write_scene_toml) is recomputed, never read: only its type is checked.
+    scene_toml::section(root, schema::derived_schema().name);
+    scene_toml::read_sections(root, s);
     derive(s);
     check_consistency(s);
     return s;
@@ -820,203 +425,19 @@ std::vector<SweepPoint> expand_sweep_file(const std::string& path,
 
 namespace {
 
-// One TOML value as text. Strings (and string arrays) go through toml++'s formatter, which owns
-// the escaping. Floats are written in their shortest round-trip form (toml++ as packaged by
-// Debian prints 17 significant digits, 0.1 as 0.10000000000000001, which nobody wants to read
-// in a scene file), always with a '.', 'e', "inf" or "nan" so they read back as floats.
-std::string toml_text(const toml::node& n) {
-    if (const auto* f = n.as_floating_point()) {
-        std::string t = shortest(f->get());
-        if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
-        return t;
-    }
-    if (const auto* a = n.as_array()) {
-        std::string t = "[";
-        for (std::size_t i = 0; i < a->size(); ++i) t += (i ? ", " : "") + toml_text(*a->get(i));
-        return t + "]";
-    }
-    std::ostringstream o;
-    o << toml::toml_formatter{n, toml::toml_formatter::default_flags &
-                                     ~toml::format_flags::allow_literal_strings};
-    return o.str();
-}
-
-// The sections of `root` in the scene's section order (kSections), keys sorted within each.
-void write_sections(std::ostream& o, const toml::table& root) {
-    for (const auto& name : kSections) {
-        const toml::table* t = root.get_as<toml::table>(name);
-        if (!t) continue;
-        o << "[" << name << "]\n";
-        for (auto&& [k, v] : *t) o << k.str() << " = " << toml_text(v) << "\n";
-        o << "\n";
-    }
-}
-
 }  // namespace
 
-const std::vector<std::string>& tfm_integrator_labels() {
-    static const std::vector<std::string> labels = [] {
-        std::vector<std::string> v;
-        for (const auto& [name, schemes] : kIntegrators) {
-            if (schemes.empty()) v.push_back(name);
-            for (const auto& sc : schemes) v.push_back(name + "-" + sc);
-        }
-        return v;
-    }();
-    return labels;
-}
-
-std::string tfm_integrator_label(const TfmConfig& t) {
-    for (const auto& [name, schemes] : kIntegrators)
-        if (name == t.integrator) return schemes.empty() ? name : name + "-" + t.petsc_scheme;
-    return t.integrator;
-}
-
-void set_tfm_integrator(TfmConfig& t, const std::string& label, const std::string& key) {
-    for (const auto& [name, schemes] : kIntegrators) {
-        if (schemes.empty() && label == name) {
-            t.integrator = name;
-            return;
-        }
-        for (const auto& sc : schemes) {
-            if (label != name + "-" + sc) continue;
-            t.integrator = name;
-            t.petsc_scheme = sc;
-            return;
-        }
-    }
-    throw InputError(key, '"' + label + '"', "one of " + join(tfm_integrator_labels()));
-}
-
 std::string write_scene_toml(const Scene& s) {
-    // One toml::table holds every key; write_sections() prints it in section order with keys
-    // sorted, strings escaped by toml++. [derived] is written on its own, after its comment.
-    const auto strings = [](const std::vector<std::string>& v) {
-        toml::array a;
-        for (const auto& x : v) a.push_back(x);
-        return a;
-    };
-    const auto integer = [](auto i) { return static_cast<std::int64_t>(i); };
-    const auto& p = s.particles;
-    const auto& g = s.gas;
-    const auto& bx = s.box;
-    const auto& d = s.dem;
-    const auto& c = s.coarse;
-    const auto& t = s.tfm;
-    const auto& st = s.stability;
-    const auto& ct = s.continuation;
-    const auto& cm = s.compare;
-    toml::table dem{{"dt_factor", d.dt_factor},
-                    {"t_spinup_max", d.t_spinup_max},
-                    {"t_average_min", d.t_average_min},
-                    {"t_average_max", d.t_average_max},
-                    {"t_average_check", d.t_average_check},
-                    {"snapshot_interval", d.snapshot_interval},
-                    {"seed", integer(d.seed)},
-                    {"initial_temperature", d.initial_temperature},
-                    {"coupling_dz", d.coupling_dz},
-                    {"coupling_filter", d.coupling_filter},
-                    {"coupling_width", d.coupling_width},
-                    {"threads", integer(d.threads)},
-                    {"initial_state", d.initial_state},
-
-                    {"backend", d.backend},
-                    {"checkpoint_interval", d.checkpoint_interval},
-                    {"particle_snapshot_interval", d.particle_snapshot_interval},
-                    {"target_error", d.target_error}};
-    if (d.t_average_auto) {
-        dem.insert("t_average", "auto");
-    } else {
-        dem.insert("t_average", d.t_average);
-    }
-    if (d.realizations_auto) {
-        dem.insert("realizations", "auto");
-    } else {
-        dem.insert("realizations", integer(d.realizations));
-    }
-    if (d.t_spinup_auto) {
-        dem.insert("t_spinup", "auto");
-    } else {
-        dem.insert("t_spinup", d.t_spinup);
-    }
-    const toml::table scene{
-        {"scene", toml::table{{"name", s.scene.name},
-                              {"stages", strings(s.scene.stages)},
-                              {"version", std::string(version())}}},
-        {"particles", toml::table{{"restitution", p.restitution},
-                                  {"friction", p.friction},
-                                  {"poisson", p.poisson},
-                                  {"stiffness", p.stiffness},
-                                  {"bond_number", p.bond_number},
-                                  {"min_separation", p.min_separation},
-                                  {"clamp_normal", p.clamp_normal}}},
-        {"gas", toml::table{{"enabled", g.enabled},
-                            {"stokes", g.stokes},
-                            {"density_ratio", g.density_ratio},
-                            {"drag", g.drag}}},
-        {"box", toml::table{{"size", toml::array{bx.size[0], bx.size[1], bx.size[2]}},
-                            {"phi_avg", bx.phi_avg},
-                            {"gravity", bx.gravity},
-                            {"shear_rate", bx.shear_rate}}},
-        {"dem", dem},
-        {"coarse", toml::table{{"dz", c.dz},
-                               {"subgrid", integer(c.subgrid)},
-                               {"samples_per_snapshot", integer(c.samples_per_snapshot)},
-                               {"observables", strings(c.observables)},
-                               {"stress_weighting", c.stress_weighting}}},
-        {"tfm", toml::table{{"model", t.model},
-                            {"temperature", t.temperature},
-                            {"g0", t.g0},
-                            {"phi_max", t.phi_max},
-                            {"frictional", t.frictional},
-                            {"frictional_phi_min", t.frictional_phi_min},
-                            {"frictional_fr", t.frictional_fr},
-                            {"gas_production", t.gas_production},
-                            {"work_precision", t.work_precision},
-                            {"work_precision_integrators", strings(t.work_precision_integrators)},
-                            {"cells", integer(t.cells)},
-                            {"integrator", t.integrator},
-                            {"petsc_scheme", t.petsc_scheme},
-                            {"rtol", t.rtol},
-                            {"atol", t.atol},
-                            {"t_end", t.t_end},
-                            {"output_interval", t.output_interval},
-                            {"initial_profile", t.initial_profile},
-                            {"perturbation", t.perturbation},
-                            {"seed", integer(t.seed)}}},
-        {"stability", toml::table{{"k_min", st.k_min},
-                                  {"k_max", st.k_max},
-                                  {"points", integer(st.points)}}},
-        {"continuation", toml::table{{"lambda_min", ct.lambda_min},
-                                     {"lambda_max", ct.lambda_max},
-                                     {"max_points", integer(ct.max_points)},
-                                     {"step", ct.step}}},
-        {"compare", toml::table{{"g0_models", strings(cm.g0_models)},
-                                {"fits", cm.fits},
-                                {"closed_loop", cm.closed_loop},
-                                {"input", cm.input}}},
-        {"report", toml::table{{"formats", strings(s.report.formats)}, {"png", s.report.png}}},
-    };
-    const auto& dv = s.derived;
-    const toml::table derived{
-        {"derived", toml::table{{"mass", dv.mass},
-                                {"m_eff", dv.m_eff},
-                                {"inertia", dv.inertia},
-                                {"gamma_n", dv.gamma_n},
-                                {"k_t", dv.k_t},
-                                {"t_collision", dv.t_collision},
-                                {"dt", dv.dt},
-                                {"particles", integer(dv.particles)},
-                                {"phi_actual", dv.phi_actual},
-                                {"steps", integer(dv.steps)},
-                                {"superficial_velocity_uniform", dv.superficial_velocity_uniform},
-                                {"cohesion_cutoff", dv.cohesion_cutoff}}}};
+    // The schema's sections, then [derived] on its own after its comment; keys sorted within
+    // each section, strings escaped by toml++, floats in their shortest form.
+    std::vector<std::string> order;
+    for (const auto& sec : schema::scene_schema()) order.push_back(sec.name);
     std::ostringstream o;
     o << "# Effective scene written by bedwave " << version() << "\n";
     o << "# (every key with its value in force; [derived] is computed, not read)\n\n";
-    write_sections(o, scene);
+    scene_toml::write_sections(o, scene_toml::sections_table(s), order);
     o << "# Computed by bedwave from the keys above; ignored (recomputed) when read back.\n";
-    write_sections(o, derived);
+    scene_toml::write_sections(o, scene_toml::derived_table(s), {schema::derived_schema().name});
     return o.str();
 }
 

@@ -2,8 +2,9 @@
 // validated and completed with derived values by parse_scene() in scene.cpp. Everything is
 // dimensionless (SPEC section 1): length d_p, time sqrt(d_p/g), density rho_s.
 //
-// To add a key: add the field here with its default, read and range-check it in scene.cpp
-// (read_<section>), write it back in write_scene_toml(), and test its error message.
+// To add a key: add the field here with its default and one row to its section's table in
+// core/scene_schema.cpp (bounds, allowed names, meaning); the row drives the reader, its range
+// checks, write_scene_toml() and docs/scenes.md (regenerate: `bedwave scene-docs`).
 #pragma once
 
 #include <array>
