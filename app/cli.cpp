@@ -12,6 +12,7 @@
 #include "core/format.hpp"
 #include "core/json.hpp"
 #include "core/progress.hpp"
+#include "core/scene_schema.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
 
@@ -175,9 +176,11 @@ int main(int argc, char** argv) {
     auto* rep = app.add_subcommand("report", "write the report of a finished run directory");
     std::string rep_dir;
     rep->add_option("dir", rep_dir, "run directory (with results.h5 and summary.json)")->required();
+    auto* docs = app.add_subcommand(
+        "scene-docs", "print docs/scenes.md, generated from the scene schema (scene_schema.cpp)");
     // -q/--quiet is the top-level flag; each subcommand lets it through, so `bedwave run X -q`
     // and `bedwave -q run X` both work.
-    for (CLI::App* sub : {run, clo, uni, rep}) sub->fallthrough();
+    for (CLI::App* sub : {run, clo, uni, rep, docs}) sub->fallthrough();
 
     try {
         app.parse(argc, argv);
@@ -189,6 +192,10 @@ int main(int argc, char** argv) {
     try {
         if (*clo) return closures_command(phi, T, e, g0_name, phi_max, stokes, as_json);
         if (*rep) return report_command(rep_dir);
+        if (*docs) {
+            std::cout << schema::scene_docs_markdown();
+            return 0;
+        }
         if (*uni) return units_command(dim, dl, to_dim, e_units);
         if (*run) {
             if (!out_dir.empty() && std::filesystem::exists(out_dir) &&
