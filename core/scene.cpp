@@ -42,92 +42,14 @@ const std::vector<std::string>& section_names() {
     return v;
 }
 
-// Cross-key checks: combinations that are each in range but contradict each other.
+// Cross-key checks: combinations that are each in range but contradict each other. Each is a
+// hook on the row of the key it names (.constrained in core/scene_schema.cpp), run in table
+// order. (dem.backend = "lammps": what that backend cannot run is refused when the run starts,
+// dem_lammps/lammps_scene_check.cpp, where it is known whether LAMMPS was built in.)
 void check_consistency(const Scene& s) {
-    const auto& b = s.box;
-    const auto& d = s.dem;
-    if (s.scene.has_stage("dem")) {
-        // dem.backend = "lammps": what that backend cannot run is refused when the run starts
-        // (dem_lammps/lammps_scene_check.cpp), where it is known whether LAMMPS was built in.
-        if (d.coupling_dz > b.size[2] / 3.0) {
-            throw InputError("dem.coupling_dz", shortest(d.coupling_dz),
-                             "(0, box.size[2]/3 = " + shortest(b.size[2] / 3.0) +
-                                 "] (at least 3 coupling cells)");
-        }
-        if (s.coarse.dz > b.size[2] / 2.0) {
-            throw InputError("coarse.dz", shortest(s.coarse.dz),
-                             "(0, box.size[2]/2 = " + shortest(b.size[2] / 2.0) + "]");
-        }
-        if (d.coupling_filter == "gaussian" && d.coupling_width > b.size[2] / 4.0) {
-            throw InputError("dem.coupling_width", shortest(d.coupling_width),
-                             "(0, box.size[2]/4 = " + shortest(b.size[2] / 4.0) + "]");
-        }
-        if (d.t_average > 0 && d.snapshot_interval > d.t_average) {
-            throw InputError("dem.snapshot_interval", shortest(d.snapshot_interval),
-                             "(0, dem.t_average = " + shortest(d.t_average) + "]");
-        }
-        if (d.t_spinup_auto && d.t_spinup_max < 150.0) {
-            throw InputError("dem.t_spinup_max", shortest(d.t_spinup_max),
-                             "[150, inf) with t_spinup = \"auto\" (three 50-unit windows)");
-        }
-        if (d.initial_state == "plug" && b.phi_avg >= 0.6) {
-            throw InputError("box.phi_avg", shortest(b.phi_avg),
-                             "(0, 0.6) with dem.initial_state = \"plug\" (the plug is at 0.60)");
-        }
-        if (b.phi_avg > 0.62 && d.initial_state == "random") {
-            // The relaxation protocol reaches ~0.62 at best; beyond it the start jams.
-            throw InputError("box.phi_avg", shortest(b.phi_avg),
-                             "(0, 0.62] for a random start (denser packings jam)");
-        }
-        if (b.shear_rate != 0.0 && s.gas.enabled && s.box.gravity == 0.0) {
-            // Allowed: a sheared gas-fluidized bed without gravity is odd but well defined.
-        }
-    }
-    const bool tfm_stage = s.scene.has_stage("tfm") || s.scene.has_stage("stability") ||
-                           s.scene.has_stage("continuation");
-    if (tfm_stage) {
-        if (s.tfm.phi_max <= b.phi_avg) {
-            throw InputError("tfm.phi_max", shortest(s.tfm.phi_max),
-                             "(box.phi_avg = " + shortest(b.phi_avg) + ", 1)");
-        }
-        const auto& m = closures::g0_model(s.tfm.g0);
-        if (s.tfm.frictional && !(s.tfm.frictional_phi_min < s.tfm.phi_max)) {
-            throw InputError("tfm.frictional_phi_min", shortest(s.tfm.frictional_phi_min),
-                             "[0, tfm.phi_max = " + shortest(s.tfm.phi_max) + ")");
-        }
-        if (!m.diverges && !s.tfm.frictional && s.tfm.model == "ktgm") {
-            // Carnahan-Starling does not bound phi: allowed, but the integrator checks phi.
-        }
-        if (s.tfm.output_interval > s.tfm.t_end) {
-            throw InputError("tfm.output_interval", shortest(s.tfm.output_interval),
-                             "(0, tfm.t_end = " + shortest(s.tfm.t_end) + "]");
-        }
-    }
-    if (s.stability.k_max <= s.stability.k_min) {
-        throw InputError("stability.k_max", shortest(s.stability.k_max),
-                         "(stability.k_min = " + shortest(s.stability.k_min) + ", inf)");
-    }
-    if (s.continuation.lambda_max <= s.continuation.lambda_min) {
-        throw InputError("continuation.lambda_max", shortest(s.continuation.lambda_max),
-                         "(continuation.lambda_min = " + shortest(s.continuation.lambda_min) +
-                             ", inf)");
-    }
-    if (s.scene.has_stage("compare") && !s.scene.has_stage("dem") && s.compare.input.empty()) {
-        throw InputError("compare.input", "\"\"",
-                         "a results.h5 path when stage \"compare\" runs without stage \"dem\"");
-    }
-    if (s.scene.has_stage("compare") && s.scene.has_stage("dem") && !s.compare.input.empty()) {
-        // Otherwise the comparison would silently read the other file, not this run's DEM.
-        throw InputError("compare.input", "\"" + s.compare.input + "\"",
-                         "empty when stage \"dem\" runs too (the comparison then reads this "
-                         "run's DEM profiles); to compare another run, leave \"dem\" out of "
-                         "scene.stages");
-    }
-    if (s.scene.has_stage("report") && s.scene.stages.size() == 1 && s.compare.input.empty()) {
-        throw InputError("scene.stages", "[\"report\"]",
-                         "\"report\" together with the stages it reports on, or compare.input "
-                         "set (or use `bedwave report DIR` for a finished run)");
-    }
+    for (const auto& sec : schema::scene_schema())
+        for (const auto& k : sec.keys)
+            if (k.cross_check) k.cross_check(s);
 }
 
 // Parse an override value as TOML; a bare word that is not TOML is taken as a string.

@@ -5,9 +5,9 @@
 // How to add a key: one row in its section below (a field with its default in scene.hpp), then
 // `bedwave scene-docs > docs/scenes.md`. Plain values need nothing else. Hooks, for keys that
 // are not plain values: .or_word("auto", flag) (a number or a word), .given_flag(flag) (was it
-// set), .default_from(f, doc) (a default that follows another key), .constrained(doc) (a range
-// that depends on other keys, checked in check_consistency(), core/scene.cpp); a section's
-// after_read ties its keys together.
+// set), .default_from(f, doc) (a default that follows another key), .constrained(doc, check)
+// (a range that depends on other keys: check runs once the whole scene is read and derived,
+// check_consistency() in core/scene.cpp); a section's after_read ties its keys together.
 #include "core/scene_schema.hpp"
 
 #include <algorithm>
@@ -102,6 +102,12 @@ std::vector<std::string> petsc_schemes() {
     return {};
 }
 
+// The stages that run the two-fluid model.
+bool tfm_stages(const Scene& s) {
+    return s.scene.has_stage("tfm") || s.scene.has_stage("stability") ||
+           s.scene.has_stage("continuation");
+}
+
 // ---- section-level hooks ---------------------------------------------------------------
 // The stages run in the canonical order, whatever order the user wrote.
 void canonical_stage_order(Scene& s) {
@@ -157,7 +163,17 @@ std::vector<Section> make_schema() {
                   std::move(version),
                   words("stages", at(&Scene::scene, &SceneSection::stages), fixed(kStages),
                         "the stages to run; they run in the order of the allowed list, whatever "
-                        "the order written")},
+                        "the order written")
+                      .constrained("[\"report\"] alone only with compare.input set",
+                                   [](const Scene& s) {
+                                       if (s.scene.has_stage("report") &&
+                                           s.scene.stages.size() == 1 && s.compare.input.empty())
+                                           throw InputError(
+                                               "scene.stages", "[\"report\"]",
+                                               "\"report\" together with the stages it "
+                                               "reports on, or compare.input set (or use "
+                                               "`bedwave report DIR` for a finished run)");
+                                   })},
                  canonical_stage_order,
                  ""});
 
@@ -196,7 +212,21 @@ std::vector<Section> make_schema() {
           number("phi_avg", b(&B::phi_avg), open(0, 0.64),
                  "N = round(phi_avg V/(pi/6)); the actual phi is in [derived]")
               .constrained("< 0.6 with dem.initial_state = \"plug\", <= 0.62 with "
-                           "\"random\"; at least 2 particles"),
+                           "\"random\"; at least 2 particles",
+                           [](const Scene& s) {
+                               if (!s.scene.has_stage("dem")) return;
+                               const double phi = s.box.phi_avg;
+                               if (s.dem.initial_state == "plug" && phi >= 0.6)
+                                   throw InputError("box.phi_avg", shortest(phi),
+                                                    "(0, 0.6) with dem.initial_state = \"plug\" "
+                                                    "(the plug is at 0.60)");
+                               // The relaxation protocol reaches ~0.62 at best; beyond it the
+                               // start jams.
+                               if (phi > 0.62 && s.dem.initial_state == "random")
+                                   throw InputError("box.phi_avg", shortest(phi),
+                                                    "(0, 0.62] for a random start (denser "
+                                                    "packings jam)");
+                           }),
           number("gravity", b(&B::gravity), closed(0, 1e3), "|g|, pointing to -z"),
           number("shear_rate", b(&B::shear_rate), closed(-10, 10), "Lees-Edwards du_x/dy")},
          {},
@@ -211,7 +241,15 @@ std::vector<Section> make_schema() {
               .or_word("auto", d(&D::t_spinup_auto)),
           number("t_spinup_max", d(&D::t_spinup_max), open_closed(0, 1e7),
                  "upper bound of the automatic spin-up")
-              .constrained(">= 150 with t_spinup = \"auto\""),
+              .constrained(">= 150 with t_spinup = \"auto\"",
+                           [](const Scene& s) {
+                               const auto& dm = s.dem;
+                               if (s.scene.has_stage("dem") && dm.t_spinup_auto &&
+                                   dm.t_spinup_max < 150.0)
+                                   throw InputError("dem.t_spinup_max", shortest(dm.t_spinup_max),
+                                                    "[150, inf) with t_spinup = \"auto\" (three "
+                                                    "50-unit windows)");
+                           }),
           number("t_average", d(&D::t_average), closed(0, 1e7),
                  "averaging window; \"auto\": average until the relative standard error of "
                  "speed, amplitude and plateau is at most `target_error` (each of R "
@@ -228,19 +266,42 @@ std::vector<Section> make_schema() {
                  "with t_average = \"auto\": time between checks of the errors"),
           number("snapshot_interval", d(&D::snapshot_interval), open_closed(0, 1e6),
                  "observers and time series")
-              .constrained("<= dem.t_average"),
+              .constrained("<= dem.t_average",
+                           [](const Scene& s) {
+                               const auto& dm = s.dem;
+                               if (s.scene.has_stage("dem") && dm.t_average > 0 &&
+                                   dm.snapshot_interval > dm.t_average)
+                                   throw InputError(
+                                       "dem.snapshot_interval", shortest(dm.snapshot_interval),
+                                       "(0, dem.t_average = " + shortest(dm.t_average) + "]");
+                           }),
           integer("seed", d(&D::seed), integers(0), "random seed of the initial state"),
           number("initial_temperature", d(&D::initial_temperature), closed(0, 1e4),
                  "Gaussian velocities"),
           number("coupling_dz", d(&D::coupling_dz), open_closed(0, 1e4),
                  "coupling grid spacing (rounded to fit Lz)")
-              .constrained("<= box.size[2]/3 (at least 3 coupling cells)"),
+              .constrained("<= box.size[2]/3 (at least 3 coupling cells)",
+                           [](const Scene& s) {
+                               const double lz = s.box.size[2], x = s.dem.coupling_dz;
+                               if (s.scene.has_stage("dem") && x > lz / 3.0)
+                                   throw InputError("dem.coupling_dz", shortest(x),
+                                                    "(0, box.size[2]/3 = " + shortest(lz / 3.0) +
+                                                        "] (at least 3 coupling cells)");
+                           }),
           word("coupling_filter", d(&D::coupling_filter), fixed({"hat", "gaussian"}),
                "\"hat\": cloud-in-cell on the coupling grid; \"gaussian\": of standard "
                "deviation coupling_width"),
           number("coupling_width", d(&D::coupling_width), open_closed(0, 1e4),
                  "Gaussian standard deviation (grid spacing width/4)")
-              .constrained("<= box.size[2]/4 with coupling_filter = \"gaussian\""),
+              .constrained("<= box.size[2]/4 with coupling_filter = \"gaussian\"",
+                           [](const Scene& s) {
+                               const double lz = s.box.size[2], x = s.dem.coupling_width;
+                               if (s.scene.has_stage("dem") &&
+                                   s.dem.coupling_filter == "gaussian" && x > lz / 4.0)
+                                   throw InputError(
+                                       "dem.coupling_width", shortest(x),
+                                       "(0, box.size[2]/4 = " + shortest(lz / 4.0) + "]");
+                           }),
           integer("threads", d(&D::threads), integers(0, 1024),
                   "0 = auto: all cores, but at least 1000 particles per thread (small boxes "
                   "run as fast on one); any count gives bit-identical results"),
@@ -275,7 +336,14 @@ std::vector<Section> make_schema() {
     v.push_back(
         {"coarse",
          {number("dz", c(&C::dz), open_closed(0, 1e4), "coarse-graining bin width")
-              .constrained("<= box.size[2]/2"),
+              .constrained("<= box.size[2]/2",
+                           [](const Scene& s) {
+                               const double lz = s.box.size[2], x = s.coarse.dz;
+                               if (s.scene.has_stage("dem") && x > lz / 2.0)
+                                   throw InputError(
+                                       "coarse.dz", shortest(x),
+                                       "(0, box.size[2]/2 = " + shortest(lz / 2.0) + "]");
+                           }),
           integer("subgrid", c(&C::subgrid), integers(1, 1000),
                   "sub-bins per bin of the coarse-graining"),
           integer("samples_per_snapshot", c(&C::samples_per_snapshot), integers(1, 1000),
@@ -305,11 +373,25 @@ std::vector<Section> make_schema() {
                  "T of the isothermal model"),
           word("g0", t(&T::g0), g0_names, "radial distribution at contact (closures/g0.hpp)"),
           number("phi_max", t(&T::phi_max), open(0, 1), "packing limit of g0")
-              .constrained("> box.phi_avg"),
+              .constrained("> box.phi_avg",
+                           [](const Scene& s) {
+                               if (tfm_stages(s) && s.tfm.phi_max <= s.box.phi_avg)
+                                   throw InputError(
+                                       "tfm.phi_max", shortest(s.tfm.phi_max),
+                                       "(box.phi_avg = " + shortest(s.box.phi_avg) + ", 1)");
+                           }),
           flag("frictional", t(&T::frictional),
                "Johnson-Jackson frictional pressure Fr (phi - phi_min)^2 / (phi_max - phi)^5"),
           number("frictional_phi_min", t(&T::frictional_phi_min), closed(0, 1), "its onset phi_min")
-              .constrained("< tfm.phi_max with frictional"),
+              .constrained("< tfm.phi_max with frictional",
+                           [](const Scene& s) {
+                               const auto& tf = s.tfm;
+                               if (tfm_stages(s) && tf.frictional &&
+                                   !(tf.frictional_phi_min < tf.phi_max))
+                                   throw InputError(
+                                       "tfm.frictional_phi_min", shortest(tf.frictional_phi_min),
+                                       "[0, tfm.phi_max = " + shortest(tf.phi_max) + ")");
+                           }),
           number("frictional_fr", t(&T::frictional_fr), closed(0, 1e6), "its prefactor Fr"),
           flag("gas_production", t(&T::gas_production), "J_prod source of fluctuation energy"),
           flag("work_precision", t(&T::work_precision),
@@ -344,7 +426,14 @@ std::vector<Section> make_schema() {
           number("t_end", t(&T::t_end), open_closed(0, 1e9), "simulated time"),
           number("output_interval", t(&T::output_interval), open_closed(0, 1e9),
                  "time between snapshots")
-              .constrained("<= tfm.t_end"),
+              .constrained("<= tfm.t_end",
+                           [](const Scene& s) {
+                               const auto& tf = s.tfm;
+                               if (tfm_stages(s) && tf.output_interval > tf.t_end)
+                                   throw InputError("tfm.output_interval",
+                                                    shortest(tf.output_interval),
+                                                    "(0, tfm.t_end = " + shortest(tf.t_end) + "]");
+                           }),
           text("initial_profile", t(&T::initial_profile),
                "results.h5 whose DEM phi profile starts the run (\"\": the uniform state)"),
           number("perturbation", t(&T::perturbation), closed_open(0, 1),
@@ -361,7 +450,14 @@ std::vector<Section> make_schema() {
                  "smallest wave number sampled"),
           number("k_max", at(&Scene::stability, &St::k_max), open_closed(0, 1e4),
                  "largest wave number sampled")
-              .constrained("> k_min"),
+              .constrained("> k_min",
+                           [](const Scene& s) {
+                               const auto& tf = s.stability;
+                               if (tf.k_max <= tf.k_min)
+                                   throw InputError(
+                                       "stability.k_max", shortest(tf.k_max),
+                                       "(stability.k_min = " + shortest(tf.k_min) + ", inf)");
+                           }),
           integer("points", at(&Scene::stability, &St::points), integers(2, 1000000),
                   "samples of the dispersion relation (k_c is found by root finding, not read "
                   "off the samples)")},
@@ -373,7 +469,15 @@ std::vector<Section> make_schema() {
                          open_closed(0, 1e6), "shortest wavelength of the travelling-wave branch"),
                   number("lambda_max", at(&Scene::continuation, &Ct::lambda_max),
                          open_closed(0, 1e6), "longest wavelength")
-                      .constrained("> lambda_min"),
+                      .constrained("> lambda_min",
+                                   [](const Scene& s) {
+                                       const auto& ct = s.continuation;
+                                       if (ct.lambda_max <= ct.lambda_min)
+                                           throw InputError("continuation.lambda_max",
+                                                            shortest(ct.lambda_max),
+                                                            "(continuation.lambda_min = " +
+                                                                shortest(ct.lambda_min) + ", inf)");
+                                   }),
                   integer("max_points", at(&Scene::continuation, &Ct::max_points),
                           integers(1, 100000), "most points on the branch"),
                   number("step", at(&Scene::continuation, &Ct::step), open_closed(0, 1e6),
@@ -394,7 +498,24 @@ std::vector<Section> make_schema() {
                "wavelength, t_end 300, IDA; about a second per run): /compare/closed_loop, "
                "summary compare.closed_loop"),
           text("input", at(&Scene::compare, &Cm::input), "results.h5 to compare")
-              .constrained("required when \"compare\" runs without \"dem\", empty with it")},
+              .constrained("required when \"compare\" runs without \"dem\", empty with it",
+                           [](const Scene& s) {
+                               const bool compare = s.scene.has_stage("compare"),
+                                          dem = s.scene.has_stage("dem");
+                               const std::string& in = s.compare.input;
+                               if (compare && !dem && in.empty())
+                                   throw InputError("compare.input", "\"\"",
+                                                    "a results.h5 path when stage \"compare\" runs "
+                                                    "without stage \"dem\"");
+                               // Otherwise the comparison would silently read the other file, not
+                               // this run's DEM.
+                               if (compare && dem && !in.empty())
+                                   throw InputError(
+                                       "compare.input", "\"" + in + "\"",
+                                       "empty when stage \"dem\" runs too (the comparison "
+                                       "then reads this run's DEM profiles); to compare "
+                                       "another run, leave \"dem\" out of scene.stages");
+                           })},
          {},
          ""});
 

@@ -89,9 +89,11 @@ struct Key {
     std::string default_doc;
     // Written with this value (scene.version), accepted and ignored when read.
     std::function<std::string()> written_as;
-    // A range that depends on other keys, checked in check_consistency() (core/scene.cpp):
-    // said in docs/scenes.md.
+    // A range that depends on other keys: `also` says it in docs/scenes.md and `cross_check`
+    // (if any) refuses a scene outside it, once the whole scene is read and derived
+    // (check_consistency(), core/scene.cpp, runs every row's check in table order).
     std::string also;
+    std::function<void(const Scene&)> cross_check;
 
     Key or_word(std::string w, Access<bool> flag) && {
         word = std::move(w);
@@ -107,8 +109,9 @@ struct Key {
         default_doc = std::move(doc);
         return std::move(*this);
     }
-    Key constrained(std::string text) && {
+    Key constrained(std::string text, std::function<void(const Scene&)> check = {}) && {
         also = std::move(text);
+        cross_check = std::move(check);
         return std::move(*this);
     }
     Key empty_allowed() && {
