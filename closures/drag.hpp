@@ -17,7 +17,7 @@ inline constexpr double kWenYuExponent = 2.65;
 
 enum class DragKind { WenYuStokes, WenYu };
 DragKind drag_kind(std::string_view name);  // "wen-yu-stokes" | "wen-yu"; DomainError otherwise
-std::vector<std::string> drag_names();       // every law of the registry, in table order
+std::vector<std::string> drag_names();      // every law of the registry, in table order
 
 // Wen & Yu (1966) with Rowe's C_D in the Re -> 0 limit (paper eq. [beta] with C_D = 24/Re):
 // beta = 18 phi (1 - phi)^(-2.65) / St.  Valid for Re_g << 1 (fine particles, SPEC 2.3).
