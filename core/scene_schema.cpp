@@ -108,6 +108,16 @@ bool tfm_stages(const Scene& s) {
            s.scene.has_stage("continuation");
 }
 
+// A length refused above box.size[2]/n (the DEM's grids need n cells in the box).
+void at_most_box_fraction(const std::string& key, double v, const Scene& s, int n,
+                          const std::string& why) {
+    const double lz = s.box.size[2], most = lz / static_cast<double>(n);
+    if (v > most)
+        throw InputError(
+            key, shortest(v),
+            "(0, box.size[2]/" + std::to_string(n) + " = " + shortest(most) + "]" + why);
+}
+
 // ---- section-level hooks ---------------------------------------------------------------
 // The stages run in the canonical order, whatever order the user wrote.
 void canonical_stage_order(Scene& s) {
@@ -282,11 +292,9 @@ std::vector<Section> make_schema() {
                  "coupling grid spacing (rounded to fit Lz)")
               .constrained("<= box.size[2]/3 (at least 3 coupling cells)",
                            [](const Scene& s) {
-                               const double lz = s.box.size[2], x = s.dem.coupling_dz;
-                               if (s.scene.has_stage("dem") && x > lz / 3.0)
-                                   throw InputError("dem.coupling_dz", shortest(x),
-                                                    "(0, box.size[2]/3 = " + shortest(lz / 3.0) +
-                                                        "] (at least 3 coupling cells)");
+                               if (s.scene.has_stage("dem"))
+                                   at_most_box_fraction("dem.coupling_dz", s.dem.coupling_dz, s, 3,
+                                                        " (at least 3 coupling cells)");
                            }),
           word("coupling_filter", d(&D::coupling_filter), fixed({"hat", "gaussian"}),
                "\"hat\": cloud-in-cell on the coupling grid; \"gaussian\": of standard "
@@ -295,12 +303,9 @@ std::vector<Section> make_schema() {
                  "Gaussian standard deviation (grid spacing width/4)")
               .constrained("<= box.size[2]/4 with coupling_filter = \"gaussian\"",
                            [](const Scene& s) {
-                               const double lz = s.box.size[2], x = s.dem.coupling_width;
-                               if (s.scene.has_stage("dem") &&
-                                   s.dem.coupling_filter == "gaussian" && x > lz / 4.0)
-                                   throw InputError(
-                                       "dem.coupling_width", shortest(x),
-                                       "(0, box.size[2]/4 = " + shortest(lz / 4.0) + "]");
+                               if (s.scene.has_stage("dem") && s.dem.coupling_filter == "gaussian")
+                                   at_most_box_fraction("dem.coupling_width", s.dem.coupling_width,
+                                                        s, 4, "");
                            }),
           integer("threads", d(&D::threads), integers(0, 1024),
                   "0 = auto: all cores, but at least 1000 particles per thread (small boxes "
@@ -338,11 +343,8 @@ std::vector<Section> make_schema() {
          {number("dz", c(&C::dz), open_closed(0, 1e4), "coarse-graining bin width")
               .constrained("<= box.size[2]/2",
                            [](const Scene& s) {
-                               const double lz = s.box.size[2], x = s.coarse.dz;
-                               if (s.scene.has_stage("dem") && x > lz / 2.0)
-                                   throw InputError(
-                                       "coarse.dz", shortest(x),
-                                       "(0, box.size[2]/2 = " + shortest(lz / 2.0) + "]");
+                               if (s.scene.has_stage("dem"))
+                                   at_most_box_fraction("coarse.dz", s.coarse.dz, s, 2, "");
                            }),
           integer("subgrid", c(&C::subgrid), integers(1, 1000),
                   "sub-bins per bin of the coarse-graining"),
