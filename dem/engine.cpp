@@ -645,77 +645,40 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
 }
 
 void Engine::report_blow_up(long long step) const {
-    const std::string where = "DEM blow-up at step " + std::to_string(step) +
-                              " (t = " + shortest(time()) + ", dt = " + shortest(dt_) + "): ";
-    for (const auto& t : flags_[step & 1]) {
+    BlowUp b;
+    b.step = step;
+    b.t = time();
+    b.dt = dt_;
+    const auto& flags = flags_[step & 1];
+    for (const auto& t : flags) {
         if (t.bad_particle >= 0) {
             const auto p = static_cast<std::size_t>(t.bad_particle);
-            const double v =
-                std::sqrt(s_.vx[p] * s_.vx[p] + s_.vy[p] * s_.vy[p] + s_.vz[p] * s_.vz[p]);
-            if (!std::isfinite(v)) {
-                throw RunError(where + "particle " + std::to_string(p) +
-                               " has a non-finite velocity; likely cause: an unstable time step "
-                               "(reduce dem.dt_factor) or an invalid initial state");
-            }
-            throw RunError(where + "particle " + std::to_string(p) + " moves at |v| = " + shortest(v) +
-                           ", more than 0.1 d_p per step (bound " + shortest(0.1 / dt_) +
-                           "); likely cause: dem.dt_factor too large for these velocities, or "
-                           "energy injected by an unstable force (gas drag with too small "
-                           "gas.stokes for this dt)");
+            b.cause = BlowUp::Cause::Speed;
+            b.particle = p;
+            b.speed = std::sqrt(s_.vx[p] * s_.vx[p] + s_.vy[p] * s_.vy[p] + s_.vz[p] * s_.vz[p]);
+            throw_blow_up(b);
         }
     }
-    for (const auto& t : flags_[step & 1]) {
+    for (const auto& t : flags) {
         if (t.worst_overlap > 0.5) {
-            throw RunError(where + "particles " + std::to_string(t.worst_i) + " and " +
-                           std::to_string(t.worst_j) + " overlap by " + shortest(t.worst_overlap) +
-                           " d_p (> 0.5); likely cause: particles.stiffness too low for the "
-                           "impact speeds, or dem.dt_factor too large");
+            b.cause = BlowUp::Cause::Overlap;
+            b.i = t.worst_i;
+            b.j = t.worst_j;
+            b.overlap = t.worst_overlap;
+            throw_blow_up(b);
         }
     }
-    for (const auto& t : flags_[step & 1]) {
+    for (const auto& t : flags) {
         if (t.gas_bad) {
-            throw RunError(where +
-                           "the coarse-grained volume fraction reached 1 at a particle; "
-                           "likely cause: a collapsed packing (check particles.stiffness) or a "
-                           "coupling grid finer than a particle (dem.coupling_dz, "
-                           "dem.coupling_width)");
+            b.cause = BlowUp::Cause::PhiOne;
+            throw_blow_up(b);
         }
     }
-    throw RunError(where + "unknown cause");
+    throw_blow_up(b);  // Cause::Unknown
 }
 
 BoxStats Engine::stats() const {
-    BoxStats st;
-    const std::size_t n = s_.size();
-    if (n == 0) return st;
-    double mean[3] = {0, 0, 0}, ke = 0, kr = 0;
-    for (std::size_t p = 0; p < n; ++p) {
-        mean[0] += s_.vx[p] - st_.box.mean_flow_x(s_.y[p]);
-        mean[1] += s_.vy[p];
-        mean[2] += s_.vz[p];
-        ke += s_.vx[p] * s_.vx[p] + s_.vy[p] * s_.vy[p] + s_.vz[p] * s_.vz[p];
-        kr += s_.wx[p] * s_.wx[p] + s_.wy[p] * s_.wy[p] + s_.wz[p] * s_.wz[p];
-        st.momentum[0] += kMass * s_.vx[p];
-        st.momentum[1] += kMass * s_.vy[p];
-        st.momentum[2] += kMass * s_.vz[p];
-    }
-    const double inv_n = 1.0 / static_cast<double>(n);
-    for (double& m : mean) m *= inv_n;
-    std::array<double, 9> kin{};
-    for (std::size_t p = 0; p < n; ++p) {
-        const double c[3] = {s_.vx[p] - st_.box.mean_flow_x(s_.y[p]) - mean[0], s_.vy[p] - mean[1],
-                             s_.vz[p] - mean[2]};
-        for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) kin[3 * a + b] += c[a] * c[b];
-    }
-    st.kinetic_translational = 0.5 * kMass * ke;
-    st.kinetic_energy = st.kinetic_translational + 0.5 * kInertia * kr;
-    st.temperature = (kin[0] + kin[4] + kin[8]) * inv_n / 3.0;
-    const double inv_v = 1.0 / st_.box.volume();
-    for (int k = 0; k < 9; ++k) st.stress[k] = (kMass * kin[k] + virial_[k]) * inv_v;
-    st.pressure = (st.stress[0] + st.stress[4] + st.stress[8]) / 3.0;
-    st.potential_energy = potential_;
-    return st;
+    return box_stats(s_, st_.box, virial_, potential_);
 }
 
 Engine::Snapshot Engine::save() const {

@@ -38,23 +38,13 @@
 #include "core/scene.hpp"
 #include "dem/contact_law.hpp"
 #include "dem/contact_list.hpp"
+#include "dem/diagnostics.hpp"
 #include "dem/gas_coupling.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem/periodic_box.hpp"
 #include "dem/state.hpp"
 
 namespace bedwave::dem {
-
-// Box-wide quantities at the current step.
-struct BoxStats {
-    double kinetic_energy = 0.0;  // translational + rotational, lab frame
-    double kinetic_translational = 0.0;
-    double temperature = 0.0;          // (1/3N) Sum |v~ - <v~>|^2, v~ peculiar velocity
-    double pressure = 0.0;             // Tr(sigma)/3, kinetic + contact (needs a collect step)
-    std::array<double, 9> stress{};    // sigma_ab, compression positive (needs a collect step)
-    double potential_energy = 0.0;     // springs (needs a collect step)
-    std::array<double, 3> momentum{};  // Sum m v
-};
 
 class Engine {
   public:
@@ -81,8 +71,12 @@ class Engine {
     bool gas_enabled() const { return gas_on_; }
     const GasCoupling& gas() const { return gas_; }
 
-    // Statistics of the current state; pressure/stress/potential refer to the last collect step.
+    // Statistics of the current state (dem/diagnostics.hpp box_stats); pressure/stress/potential
+    // refer to the last collect step.
     BoxStats stats() const;
+    // The contact virial Sum l f and the spring energy of the last collect step.
+    const std::array<double, 9>& virial() const { return virial_; }
+    double potential_energy() const { return potential_; }
     // Pair forces of the last collect step with pairs = true.
     const std::vector<PairForce>& pair_forces() const { return pairs_out_; }
     // Discrete and grid forms of U_s (z component) at the last force evaluation.

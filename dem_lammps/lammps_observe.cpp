@@ -128,42 +128,6 @@ std::vector<PairForce> gather_pair_forces(LammpsInstance& lmp, const ParticleSta
     return out;
 }
 
-BoxStats box_stats(const ParticleState& s, const std::vector<PairForce>& pairs,
-                   const PeriodicBox& box) {
-    BoxStats st;
-    const std::size_t n = s.size();
-    if (n == 0) return st;
-    double mean[3] = {0, 0, 0}, ke = 0, kr = 0;
-    for (std::size_t p = 0; p < n; ++p) {
-        mean[0] += s.vx[p];
-        mean[1] += s.vy[p];
-        mean[2] += s.vz[p];
-        ke += s.vx[p] * s.vx[p] + s.vy[p] * s.vy[p] + s.vz[p] * s.vz[p];
-        kr += s.wx[p] * s.wx[p] + s.wy[p] * s.wy[p] + s.wz[p] * s.wz[p];
-    }
-    for (int a = 0; a < 3; ++a) st.momentum[static_cast<std::size_t>(a)] = kMass * mean[a];
-    const double inv_n = 1.0 / static_cast<double>(n);
-    for (double& m : mean) m *= inv_n;
-    std::array<double, 9> kin{}, vir{};
-    for (std::size_t p = 0; p < n; ++p) {
-        const double c[3] = {s.vx[p] - mean[0], s.vy[p] - mean[1], s.vz[p] - mean[2]};
-        for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) kin[static_cast<std::size_t>(3 * a + b)] += c[a] * c[b];
-    }
-    for (const auto& pf : pairs)
-        for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b)
-                vir[static_cast<std::size_t>(3 * a + b)] +=
-                    pf.l[static_cast<std::size_t>(a)] * pf.f[static_cast<std::size_t>(b)];
-    st.kinetic_translational = 0.5 * kMass * ke;
-    st.kinetic_energy = st.kinetic_translational + 0.5 * kInertia * kr;
-    st.temperature = (kin[0] + kin[4] + kin[8]) * inv_n / 3.0;
-    const double inv_v = 1.0 / box.volume();
-    for (std::size_t k = 0; k < 9; ++k) st.stress[k] = (kMass * kin[k] + vir[k]) * inv_v;
-    st.pressure = (st.stress[0] + st.stress[4] + st.stress[8]) / 3.0;
-    return st;
-}
-
 }  // namespace bedwave::dem
 
 #endif  // BEDWAVE_HAVE_LAMMPS

@@ -30,12 +30,6 @@ ParticleState gather_particles(LammpsInstance& lmp, std::size_t n, const Periodi
 std::vector<PairForce> gather_pair_forces(LammpsInstance& lmp, const ParticleState& s,
                                           const PeriodicBox& box);
 
-// Temperature (fluctuation about the box-mean velocity), kinetic energy (translational +
-// rotational) and Tr(sigma)/3 = (Sum m c c + Sum l f) / (3 V): the definitions of
-// Engine::stats() (dem/engine.cpp), for a plain periodic box.
-BoxStats box_stats(const ParticleState& s, const std::vector<PairForce>& pairs,
-                   const PeriodicBox& box);
-
 }  // namespace bedwave::dem
 
 #endif  // BEDWAVE_HAVE_LAMMPS

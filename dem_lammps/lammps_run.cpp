@@ -28,6 +28,7 @@
 
 #include "core/progress.hpp"
 #include "dem/contact_law.hpp"
+#include "dem/diagnostics.hpp"
 #include "dem/engine.hpp"
 #include "dem/initial_state.hpp"
 #include "dem_lammps/lammps_gas_fix.hpp"
@@ -109,39 +110,6 @@ std::string input_deck(const Scene& scene, const ContactParams& cp, double dt,
        << "compute bw_prop all property/local patom1 patom2\n"
        << "thermo_modify lost error\n";
     return in.str();
-}
-
-// Blow-up checks of the native engine (dem/engine.cpp report_blow_up) at a snapshot.
-void check_blow_up(const ParticleState& s, const std::vector<PairForce>& pairs, double dt,
-                   double t, bool phi_bad) {
-    const std::string where = "DEM blow-up (LAMMPS backend) by t = " + shortest(t) + ": ";
-    const double bound = 0.1 / dt;
-    for (std::size_t p = 0; p < s.size(); ++p) {
-        const double v = std::sqrt(s.vx[p] * s.vx[p] + s.vy[p] * s.vy[p] + s.vz[p] * s.vz[p]);
-        if (!std::isfinite(v)) {
-            throw RunError(where + "particle " + std::to_string(p) +
-                           " has a non-finite velocity; likely cause: an unstable time step "
-                           "(reduce dem.dt_factor)");
-        }
-        if (v > bound) {
-            throw RunError(where + "particle " + std::to_string(p) + " moves at |v| = " + shortest(v) +
-                           ", more than 0.1 d_p per step; likely cause: dem.dt_factor too large, "
-                           "or gas.stokes too small for this dt");
-        }
-    }
-    for (const auto& pf : pairs) {
-        const double d2 = pf.l[0] * pf.l[0] + pf.l[1] * pf.l[1] + pf.l[2] * pf.l[2];
-        if (d2 < 0.25) {
-            throw RunError(where + "particles " + std::to_string(pf.i) + " and " +
-                           std::to_string(pf.j) + " overlap by more than 0.5 d_p; likely cause: "
-                           "particles.stiffness too low, or dem.dt_factor too large");
-        }
-    }
-    if (phi_bad) {
-        throw RunError(where + "the coarse-grained volume fraction reached 1 at a particle; "
-                               "likely cause: a collapsed packing or a coupling grid finer than a "
-                               "particle (dem.coupling_dz, dem.coupling_width)");
-    }
 }
 
 }  // namespace
@@ -248,8 +216,12 @@ DemRunResult run_dem_lammps(const Scene& scene, const DemRunIo& io, SnapshotSink
         const double t = static_cast<double>(steps) * dt;
         const ParticleState s = gather_particles(lmp, n, box);
         const std::vector<PairForce> pairs = gather_pair_forces(lmp, s, box);
-        check_blow_up(s, pairs, dt, t, gas.phi_reached_one());
-        const BoxStats bs = box_stats(s, pairs, box);
+        // The native engine checks every step; LAMMPS is checked at the snapshots.
+        if (auto bu = find_blow_up(s, pairs, gas.phi_reached_one(), steps, t, dt)) {
+            bu->source = "LAMMPS backend, checked at a snapshot";
+            throw_blow_up(*bu);
+        }
+        const BoxStats bs = box_stats(s, box, pair_virial(pairs), 0.0);
         auto& ts = res.timeseries;
         ts.t.push_back(t);
         ts.temperature.push_back(bs.temperature);
