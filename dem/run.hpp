@@ -1,9 +1,12 @@
-// The DEM run driver: spin-up (fixed dem.t_spinup, or "auto" via the sink), averaging window
-// dem.t_average, a snapshot for the observers and one time-series record every
-// dem.snapshot_interval, checkpoints every dem.checkpoint_interval and on SIGINT/SIGTERM, and
-// bit-exact resume from OUT/checkpoint.bin (same build, same thread count).
+// The DEM run driver, one for every backend (dem/backend.hpp): spin-up (fixed dem.t_spinup, or
+// "auto" via the sink), averaging window dem.t_average (or "auto"), a snapshot for the observers
+// and one time-series record every dem.snapshot_interval with coarse.samples_per_snapshot - 1
+// samples between, blow-up checks, checkpoints every dem.checkpoint_interval and on
+// SIGINT/SIGTERM, and bit-exact resume from OUT/checkpoint.bin (same build, same thread count),
+// for the backends that write checkpoints (the native one).
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -40,8 +43,8 @@ struct DemRunResult {
     long long steps = 0;  // steps taken in total (including before a resume)
     double dt = 0.0;
     double t_collision = 0.0;
-    double wall_s = 0.0;                     // wall time of this invocation
-    double particle_steps_per_s = 0.0;       // of this invocation's stepping
+    double wall_s = 0.0;                // wall time of this invocation
+    double particle_steps_per_s = 0.0;  // of this invocation's stepping
     double observer_wall_s = 0.0;  // of it, in the sink's snapshots and samples (coarse graining)
     double superficial_velocity = 0.0;       // discrete form, mean over the averaging window
     double superficial_velocity_grid = 0.0;  // grid form, mean over the averaging window
@@ -70,9 +73,22 @@ struct RunSchedule {
 };
 RunSchedule run_schedule(const DemConfig& d, double dt, bool have_sink);
 
-// Runs the DEM stage of a scene. sink may be null (no observers; "auto" spin-up then falls
-// back to the fixed dem.t_spinup and says so in spinup_converged). Throws InputError for a bad
-// scene, RunError on a blow-up or an unusable checkpoint.
+class Backend;  // dem/backend.hpp
+
+// The checks of dem's run keys (snapshot_interval > 0, t_average, t_spinup and
+// checkpoint_interval >= 0): InputError naming the key. run_dem calls it; the wrappers call it
+// before building a backend.
+void check_run_config(const DemConfig& d);
+
+// Runs the DEM stage of a scene on backend b. Every rank of a collective backend calls it with
+// its own sink (rank 0's decides). started: when the caller began (DemRunResult::wall_s counts
+// from it, so it includes building the backend).
+DemRunResult run_dem(Backend& b, const Scene& scene, const DemRunIo& io, SnapshotSink* sink,
+                     std::chrono::steady_clock::time_point started);
+
+// Runs the DEM stage of a scene on the native engine. sink may be null (no observers; "auto"
+// spin-up then falls back to the fixed dem.t_spinup and says so in spinup_converged). Throws
+// InputError for a bad scene, RunError on a blow-up or an unusable checkpoint.
 DemRunResult run_dem(const Scene& scene, const DemRunIo& io, SnapshotSink* sink);
 
 }  // namespace bedwave::dem

@@ -6,16 +6,19 @@
 // through fix external (pf/callback; the callback runs dem/gas_coupling.* on each rank's atoms
 // with MPI_Allreduce between its passes, so U_s satisfies the discrete balance exactly), and
 // every dem.snapshot_interval reads positions, velocities, angular velocities and the pair forces
-// back for bedwave's own observers (dem/snapshot_sink.hpp), exactly as dem/run.cpp does.
+// back for bedwave's own observers (dem/snapshot_sink.hpp). It is a dem::Backend
+// (dem/backend.hpp): the run driver (dem/run.cpp: phases, samples, "auto" spin-up and averaging,
+// stop on SIGINT/SIGTERM, blow-up checks) is the native engine's.
 //
 // Under mpiexec every rank of MPI_COMM_WORLD shares the one LAMMPS instance. Every rank receives
 // the full snapshot and feeds its own sink (so every rank's observers hold identical data); the
-// decisions that steer the run ("auto" spin-up) are rank 0's, broadcast.
+// decisions that steer the run ("auto" spin-up and averaging, samples per snapshot) are rank 0's,
+// broadcast; a stop signal on any rank stops every rank at the next segment end.
 //
 // Not supported (refused by check_lammps_scene with an InputError naming the key): cohesion
 // (particles.bond_number > 0), Lees-Edwards shear (box.shear_rate != 0), checkpoints
-// (dem.checkpoint_interval > 0 with an output directory) and --resume. dem.threads is ignored
-// (one thread per MPI rank).
+// (dem.checkpoint_interval > 0 with an output directory) and --resume: a run stopped by a signal
+// ends without one. dem.threads is ignored (one thread per MPI rank).
 #pragma once
 
 #include "core/scene.hpp"

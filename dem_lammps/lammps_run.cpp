@@ -1,12 +1,15 @@
-// The run driver of the LAMMPS backend: dem/run.cpp's phases (spin-up, "auto" spin-up through
-// the sink, averaging window, a snapshot and a time-series record every dem.snapshot_interval),
-// with the stepping done by LAMMPS in segments of one snapshot interval.
+// The LAMMPS backend as a dem::Backend (dem/backend.hpp) for the one run driver of dem/run.cpp:
+// spin-up ("auto" through the sink), averaging window (dem.t_average, or "auto"), a snapshot and
+// a time-series record every dem.snapshot_interval, the samples between snapshots, and the stop
+// on SIGINT/SIGTERM (without a checkpoint), with the stepping done by LAMMPS in segments.
 //
-// Segments: the first is `run N post no` (full setup); the others `run N pre no post no`. Each
-// segment's setup re-evaluates the forces at the current state, with the full-step velocities
-// (the native engine carries the half-step-velocity forces over): the dashpot, drag and U_s of
-// that one step differ by O(dt) every snapshot interval, so the trajectories of the two backends
-// differ by more than round-off even with the same initial state. They agree statistically.
+// Segments: one per snapshot interval in the spin-up, coarse.samples_per_snapshot per interval
+// in the averaging phase; the first is `run N post no` (full setup), the others
+// `run N pre no post no`. Each segment's setup re-evaluates the forces at the current state,
+// with the full-step velocities (the native engine carries the half-step-velocity forces over):
+// the dashpot, drag and U_s of that one step differ by O(dt) every segment, so the trajectories
+// of the two backends differ by more than round-off even with the same initial state. They
+// agree statistically.
 #include "core/format.hpp"
 #include "dem_lammps/lammps_backend.hpp"
 
@@ -23,10 +26,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <memory>
 #include <random>
 #include <sstream>
 
-#include "core/progress.hpp"
+#include "dem/backend.hpp"
 #include "dem/contact_law.hpp"
 #include "dem/diagnostics.hpp"
 #include "dem/engine.hpp"
@@ -60,16 +65,18 @@ std::string write_data_file(const LammpsInstance& lmp, const ParticleState& s,
     long long tag = lmp.rank() == 0 ? static_cast<long long>(::getpid()) : 0;
     MPI_Bcast(&tag, 1, MPI_LONG_LONG, 0, lmp.comm());
     static int counter = 0;
-    const std::string path = (std::filesystem::temp_directory_path() /
-                              ("bedwave_lammps_" + std::to_string(tag) + "_" +
-                               std::to_string(counter++) + ".data"))
-                                 .string();
+    const std::string path =
+        (std::filesystem::temp_directory_path() /
+         ("bedwave_lammps_" + std::to_string(tag) + "_" + std::to_string(counter++) + ".data"))
+            .string();
     int ok = 1;
     if (lmp.rank() == 0) {
         std::ofstream d(path);
         d.precision(17);
-        d << "bedwave initial state (dem/initial_state.*)\n\n" << s.size() << " atoms\n1 atom types\n\n";
-        d << "0 " << box.lx << " xlo xhi\n0 " << box.ly << " ylo yhi\n0 " << box.lz << " zlo zhi\n\n";
+        d << "bedwave initial state (dem/initial_state.*)\n\n"
+          << s.size() << " atoms\n1 atom types\n\n";
+        d << "0 " << box.lx << " xlo xhi\n0 " << box.ly << " ylo yhi\n0 " << box.lz
+          << " zlo zhi\n\n";
         // Diameter 1 and density 1: mass pi/6, the bedwave units (rho_s = d_p = 1).
         d << "Atoms # sphere\n\n";
         for (std::size_t i = 0; i < s.size(); ++i)
@@ -112,166 +119,117 @@ std::string input_deck(const Scene& scene, const ContactParams& cp, double dt,
     return in.str();
 }
 
-}  // namespace
-
-DemRunResult run_dem_lammps(const Scene& scene, const DemRunIo& io, SnapshotSink* sink,
-                            LammpsRanks ranks) {
-    check_lammps_scene(scene, io);
-    const auto wall0 = std::chrono::steady_clock::now();
-    const auto& d = scene.dem;
-    if (!(d.snapshot_interval > 0.0))
-        throw InputError("dem.snapshot_interval", shortest(d.snapshot_interval), "> 0");
-    if (!(d.t_average >= 0.0)) throw InputError("dem.t_average", shortest(d.t_average), ">= 0");
-    if (!(d.t_spinup >= 0.0)) throw InputError("dem.t_spinup", shortest(d.t_spinup), ">= 0");
+// Refuses a box LAMMPS's minimum image cannot hold and what make_initial_state rejects, before
+// any LAMMPS work; returns the contact parameters.
+ContactParams checked_contact(const Scene& scene) {
     const ContactParams cp = ContactParams::derive(scene.particles);
-    const double dt = time_step(scene, cp);
     const auto& b = scene.box;
-    for (int k = 0; k < 3; ++k) {
-        if (!(b.size[static_cast<std::size_t>(k)] > 2.0 * cp.cutoff() + 0.02)) {
-            throw InputError("box.size", shortest(b.size[static_cast<std::size_t>(k)]),
+    for (std::size_t k = 0; k < 3; ++k) {
+        if (!(b.size[k] > 2.0 * cp.cutoff() + 0.02)) {
+            throw InputError("box.size", shortest(b.size[k]),
                              "every edge > 2.02 (twice the interaction range, minimum image)");
         }
     }
     if (!(b.gravity >= 0.0)) throw InputError("box.gravity", shortest(b.gravity), ">= 0");
-    if (!(d.initial_temperature >= 0.0))
-        throw InputError("dem.initial_temperature", shortest(d.initial_temperature), ">= 0");
-    const PeriodicBox box{b.size[0], b.size[1], b.size[2], 0.0, 0.0};
-    const std::size_t n = particle_count(scene);
+    if (!(scene.dem.initial_temperature >= 0.0))
+        throw InputError("dem.initial_temperature", shortest(scene.dem.initial_temperature),
+                         ">= 0");
+    return cp;
+}
 
+MPI_Comm open_comm(LammpsRanks ranks) {
     ensure_mpi_initialized();
-    LammpsInstance lmp(ranks == LammpsRanks::World ? MPI_COMM_WORLD : MPI_COMM_SELF);
-    const bool root = lmp.rank() == 0;
-    {
+    return ranks == LammpsRanks::World ? MPI_COMM_WORLD : MPI_COMM_SELF;
+}
+
+// LAMMPS as a DEM backend (dem/backend.hpp). Stepping: one `run` per advance, never split (each
+// `run` re-evaluates the forces at its start, so splitting would change the trajectory): the
+// driver's stops (snapshots, samples) are the segment ends, and a stop signal is seen at the
+// next one. The state is gathered to every rank at each stop (gather()), and the blow-up checks
+// scan it at the snapshots. No checkpoints (yet).
+class LammpsDem final : public Backend {
+  public:
+    LammpsDem(const Scene& scene, int realization, LammpsRanks ranks)
+        : cp_(checked_contact(scene)),
+          dt_(time_step(scene, cp_)),
+          box_{scene.box.size[0], scene.box.size[1], scene.box.size[2], 0.0, 0.0},
+          n_(particle_count(scene)),
+          lmp_(open_comm(ranks)) {
         // Every rank builds the same state (deterministic); rank 0 writes it.
-        const ParticleState init = initial_particles(scene, box, n, io.realization);
-        const std::string data = write_data_file(lmp, init, box);
+        state_ = initial_particles(scene, box_, n_, realization);
+        const std::string data = write_data_file(lmp_, state_, box_);
         try {
-            lmp.commands(input_deck(scene, cp, dt, data));
+            lmp_.commands(input_deck(scene, cp_, dt_, data));
         } catch (...) {
-            if (root) std::filesystem::remove(data);
+            if (root()) std::filesystem::remove(data);
             throw;
         }
-        if (root) std::filesystem::remove(data);
+        if (root()) std::filesystem::remove(data);
+        gas_ = std::make_unique<LammpsGasFix>(scene, box_, n_, lmp_.comm(), lmp_.handle());
+        lammps_set_fix_external_callback(lmp_.handle(), "bw_gas", &LammpsGasFix::callback,
+                                         gas_.get());
     }
-    LammpsGasFix gas(scene, box, n, lmp.comm(), lmp.handle());
-    lammps_set_fix_external_callback(lmp.handle(), "bw_gas", &LammpsGasFix::callback, &gas);
 
-    // The same step counts as the native driver (dem/run.hpp).
-    const RunSchedule sched = run_schedule(d, dt, sink != nullptr);
-    const long long n_snap = sched.snapshot_steps;
-    const bool auto_spinup = d.t_spinup_auto && sink != nullptr;
-    const long long spin_steps = sched.spinup_steps;
-    const long long avg_snaps = sched.average_snapshots;
+    double dt() const override { return dt_; }
+    double t_collision() const override { return cp_.t_collision; }
+    long long steps_done() const override { return steps_; }
+    void advance(long long n, bool /*collect*/, bool /*pairs*/) override {
+        // The first segment does the full setup; the others skip it (and all the post output).
+        lmp_.command("run " + std::to_string(n) + (steps_ == 0 ? " post no" : " pre no post no"));
+        steps_ += n;
+    }
+    long long max_advance() const override { return std::numeric_limits<long long>::max(); }
+    void gather() override {
+        state_ = gather_particles(lmp_, n_, box_);
+        pairs_ = gather_pair_forces(lmp_, state_, box_);
+    }
 
-    DemRunResult res;
-    res.particles = static_cast<long long>(n);
-    res.dt = dt;
-    res.t_collision = cp.t_collision;
-    res.box_average.phi = static_cast<double>(n) * kMass / box.volume();
-    res.spinup_converged = !d.t_spinup_auto || sink != nullptr;
+    const ParticleState& state() const override { return state_; }
+    const std::vector<PairForce>& pair_forces() const override { return pairs_; }
+    const PeriodicBox& box() const override { return box_; }
+    std::array<double, 9> virial() const override { return pair_virial(pairs_); }
+    double superficial_velocity() const override { return gas_->superficial_velocity(); }
+    double superficial_velocity_grid() const override { return gas_->superficial_velocity_grid(); }
+    std::optional<BlowUp> blow_up() const override {
+        auto b = find_blow_up(state_, pairs_, gas_->phi_reached_one(), steps_, time(), dt_);
+        if (b) b->source = "LAMMPS backend, checked at a snapshot";
+        return b;
+    }
 
-    int phase = 0;  // 0 spin-up, 1 averaging
-    long long steps = 0, average_snapshots = 0, average_start = -1;
-    double sum_t = 0, sum_p = 0, sum_u = 0, sum_ug = 0;
-    if (spin_steps == 0 && !auto_spinup) {
-        phase = 1;
-        average_start = 0;
+    bool checkpoints_supported() const override { return false; }
+
+    bool root() const override { return lmp_.rank() == 0; }
+    int from_root(int v) override {
+        MPI_Bcast(&v, 1, MPI_INT, 0, lmp_.comm());
+        return v;
     }
-    const double t_end_est = static_cast<double>(spin_steps) * dt + d.t_average;
-    Progress progress("dem", t_end_est, io.quiet || !root);
-    const bool want_pairs = sink && sink->wants_pair_forces();
-    double step_wall = 0.0;
-    double observer_wall = 0.0;  // in the sink's samples (gathers included) and snapshots
-    bool done = phase == 1 && average_snapshots >= avg_snaps;
-    // coarse.samples_per_snapshot: in the averaging phase each interval runs in m segments,
-    // with a sample (dem/snapshot_sink.hpp) at the end of each but the last.
-    int samples_int = sink ? std::max(1, sink->samples_per_snapshot()) : 1;
-    MPI_Bcast(&samples_int, 1, MPI_INT, 0, lmp.comm());  // every rank runs the same segments
-    long long samples = samples_int;
-    if (samples > n_snap && !scene.coarse.samples_per_snapshot_set) samples = n_snap;  // default
-    if (samples > n_snap)
-        throw InputError("coarse.samples_per_snapshot", std::to_string(samples),
-                         "[1, " + std::to_string(n_snap) + "] (the steps in one snapshot interval)");
-    while (!done) {
-        const long long base = steps;
-        const long long parts = phase == 1 ? samples : 1;
-        for (long long j = 1; j <= parts; ++j) {
-            const long long stop = base + j * n_snap / parts;
-            const auto t0 = std::chrono::steady_clock::now();
-            lmp.command("run " + std::to_string(stop - steps) +
-                        (steps == 0 ? " post no" : " pre no post no"));
-            step_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            steps = stop;
-            if (j < parts) {  // the gathers are collective: every rank takes part
-                const auto s0 = std::chrono::steady_clock::now();
-                const ParticleState s = gather_particles(lmp, n, box);
-                const std::vector<PairForce> pairs = gather_pair_forces(lmp, s, box);
-                if (sink)
-                    sink->on_sample(static_cast<double>(steps) * dt, s, box.geometry(),
-                                    want_pairs ? &pairs : nullptr);
-                observer_wall +=
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
-            }
-        }
-        const double t = static_cast<double>(steps) * dt;
-        const ParticleState s = gather_particles(lmp, n, box);
-        const std::vector<PairForce> pairs = gather_pair_forces(lmp, s, box);
-        // The native engine checks every step; LAMMPS is checked at the snapshots.
-        if (auto bu = find_blow_up(s, pairs, gas.phi_reached_one(), steps, t, dt)) {
-            bu->source = "LAMMPS backend, checked at a snapshot";
-            throw_blow_up(*bu);
-        }
-        const BoxStats bs = box_stats(s, box, pair_virial(pairs), 0.0);
-        auto& ts = res.timeseries;
-        ts.t.push_back(t);
-        ts.temperature.push_back(bs.temperature);
-        ts.kinetic_energy.push_back(bs.kinetic_energy);
-        ts.superficial_velocity.push_back(gas.superficial_velocity());
-        ts.superficial_velocity_grid.push_back(gas.superficial_velocity_grid());
-        ts.pressure.push_back(bs.pressure);
-        if (sink) {
-            const auto s0 = std::chrono::steady_clock::now();
-            sink->on_snapshot(phase == 0 ? Phase::Spinup : Phase::Average, t, s, box.geometry(),
-                              want_pairs ? &pairs : nullptr);
-            observer_wall +=
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
-        }
-        if (phase == 0) {
-            const bool reached = steps >= spin_steps;
-            // Rank 0's sink decides; every rank follows (the ranks must run the same commands).
-            int complete = auto_spinup && sink->spinup_complete(t) ? 1 : 0;
-            MPI_Bcast(&complete, 1, MPI_INT, 0, lmp.comm());
-            if (auto_spinup && reached && !complete) res.spinup_converged = false;
-            if (reached || complete) {
-                phase = 1;
-                average_start = steps;
-            }
-        } else {
-            sum_t += bs.temperature;
-            sum_p += bs.pressure;
-            sum_u += gas.superficial_velocity();
-            sum_ug += gas.superficial_velocity_grid();
-            ++average_snapshots;
-            done = average_snapshots >= avg_snaps;
-        }
-        progress.update(t, phase == 0 ? "spin-up (lammps)" : "averaging (lammps)");
+    int max_over_ranks(int v) override {
+        MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT, MPI_MAX, lmp_.comm());
+        return v;
     }
-    res.steps = steps;
-    res.t_spinup_used = static_cast<double>(average_start >= 0 ? average_start : steps) * dt;
-    if (average_snapshots > 0) {
-        const double inv = 1.0 / static_cast<double>(average_snapshots);
-        res.box_average.temperature = sum_t * inv;
-        res.box_average.pressure = sum_p * inv;
-        res.superficial_velocity = sum_u * inv;
-        res.superficial_velocity_grid = sum_ug * inv;
-    }
-    res.completed = true;
-    res.observer_wall_s = observer_wall;
-    progress.finish();
-    res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    res.particle_steps_per_s =
-        step_wall > 0.0 ? static_cast<double>(n) * static_cast<double>(steps) / step_wall : 0.0;
-    return res;
+    const char* label() const override { return " (lammps)"; }
+
+  private:
+    ContactParams cp_;
+    double dt_;
+    PeriodicBox box_;
+    std::size_t n_;
+    LammpsInstance lmp_;
+    std::unique_ptr<LammpsGasFix> gas_;  // after lmp_: its fix exists once the deck has run
+    ParticleState state_;                // the initial state until the first gather
+    std::vector<PairForce> pairs_;
+    long long steps_ = 0;
+};
+
+}  // namespace
+
+DemRunResult run_dem_lammps(const Scene& scene, const DemRunIo& io, SnapshotSink* sink,
+                            LammpsRanks ranks) {
+    const auto started = std::chrono::steady_clock::now();
+    check_lammps_scene(scene, io);
+    check_run_config(scene.dem);
+    LammpsDem b(scene, io.realization, ranks);
+    return run_dem(b, scene, io, sink, started);
 }
 
 }  // namespace bedwave::dem

@@ -37,11 +37,6 @@ void check_lammps_scene(const Scene& scene, const DemRunIo& io) {
                          "0 with dem.backend = \"lammps\" (Lees-Edwards shear is not implemented "
                          "in the LAMMPS backend; use dem.backend = \"native\")");
     }
-    if (scene.dem.t_average_auto) {
-        throw InputError("dem.t_average", "\"auto\"",
-                         "a number with dem.backend = \"lammps\" (averaging to a target error "
-                         "is implemented in the native driver only; use dem.backend = \"native\")");
-    }
     if (io.resume) {
         throw InputError("--resume", "set",
                          "not with dem.backend = \"lammps\" (the LAMMPS backend writes no "

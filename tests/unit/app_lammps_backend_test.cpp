@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 
 #include "app/dem_backend.hpp"
 #include "app_lammps_test_util.hpp"
@@ -28,6 +29,39 @@ void expect_refused(const Scene& s, const dem::DemRunIo& io, const std::string& 
         EXPECT_EQ(e.key(), key) << e.what();
         EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     }
+}
+
+// Says "target met" at its yes_at-th question; raises SIGTERM at its stop_at-th snapshot.
+class SteeringSink : public dem::SnapshotSink {
+  public:
+    SteeringSink(int yes_at, int stop_at) : yes_at_(yes_at), stop_at_(stop_at) {}
+    bool wants_pair_forces() const override { return false; }
+    void on_snapshot(dem::Phase, double, const dem::ParticleState&, const dem::BoxGeometry&,
+                     const std::vector<dem::PairForce>*) override {
+        if (++snapshots == stop_at_) std::raise(SIGTERM);
+    }
+    bool spinup_complete(double) override { return false; }
+    bool averaging_complete(double) override { return ++asked >= yes_at_; }
+    std::vector<std::uint8_t> save_state() const override { return {}; }
+    void restore_state(const std::vector<std::uint8_t>&) override {}
+    int snapshots = 0, asked = 0;
+
+  private:
+    int yes_at_, stop_at_;
+};
+
+Scene auto_average_scene(const std::string& backend) {
+    Scene s = parse_scene_string(
+        "[scene]\nname = \"lammps-auto\"\nstages = [\"dem\"]\n"
+        "[box]\nsize = [4.0, 4.0, 6.0]\nphi_avg = 0.44\n"
+        "[particles]\nstiffness = 2e4\n[gas]\nstokes = 55.0\n"
+        "[dem]\ndt_factor = 0.02\nsnapshot_interval = 0.5\ncheckpoint_interval = 0\n"
+        "initial_temperature = 0.1\nseed = 7\nthreads = 1\nt_spinup = 0.5\n"
+        "t_average = \"auto\"\nt_average_min = 1.0\nt_average_check = 0.5\n"
+        "t_average_max = 5.0\nbackend = \"" +
+            backend + "\"\n",
+        {}, "auto.toml");
+    return s;
 }
 
 }  // namespace
@@ -151,7 +185,8 @@ TEST(LammpsBackend, FeedsTheWaveObserversLikeTheNativeDriver) {
     const dem::WaveResult w = dem::combine_realizations({&obs});
     ASSERT_FALSE(w.profiles.phi.mean.empty());
     double mean = 0.0;
-    for (double v : w.profiles.phi.mean) mean += v / static_cast<double>(w.profiles.phi.mean.size());
+    for (double v : w.profiles.phi.mean)
+        mean += v / static_cast<double>(w.profiles.phi.mean.size());
     EXPECT_NEAR(mean, r.box_average.phi, 1e-9);
     EXPECT_EQ(w.profiles.snapshots, 8u);  // t_average / snapshot_interval
     for (double T : w.profiles.T.mean) EXPECT_GT(T, 0.0);
@@ -185,4 +220,44 @@ TEST(LammpsBackend, GaussianFilterAndClampedNormalForceFollowNative) {
                     1e-3 * native.timeseries.superficial_velocity[0])
             << extra;
     }
+}
+
+TEST(LammpsBackend, AverageAutoStopsWhereTheNativeDriverStops) {
+    // dem.t_average = "auto" is the one driver's (dem/run.cpp): the LAMMPS backend asks the
+    // sink at the same check points and stops at the same step as the native engine.
+    if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
+    dem::DemRunIo io;
+    io.quiet = true;
+    SteeringSink lsink(3, -1), nsink(3, -1);  // yes at the third check: 1.0, 1.5, 2.0
+    const auto l = app::run_dem_backend(auto_average_scene("lammps"), io, &lsink);
+    const auto n = app::run_dem_backend(auto_average_scene("native"), io, &nsink);
+    EXPECT_TRUE(l.target_reached);
+    EXPECT_TRUE(l.completed);
+    EXPECT_EQ(lsink.asked, 3);
+    // 4 averaging snapshots (the checks at 2, 3 and 4 of them), of a whole number of steps each.
+    const double t_snap =
+        static_cast<double>(
+            dem::run_schedule(auto_average_scene("lammps").dem, l.dt, true).snapshot_steps) *
+        l.dt;
+    EXPECT_EQ(l.t_average_used, 4.0 * t_snap);
+    EXPECT_EQ(l.steps, n.steps);
+    EXPECT_EQ(l.t_average_used, n.t_average_used);
+    EXPECT_EQ(l.timeseries.t.size(), 5u);  // 1 spin-up + 4 averaging snapshots
+    EXPECT_EQ(l.timeseries.t, n.timeseries.t);
+}
+
+TEST(LammpsBackend, StopsOnSigtermWithoutACheckpoint) {
+    // The driver's stop-on-signal path: after the snapshot the signal arrived in, the run ends
+    // with completed = false and says that no checkpoint was written.
+    if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
+    dem::DemRunIo io;
+    io.quiet = true;
+    SteeringSink sink(1000, 3);
+    const auto r = app::run_dem_backend(auto_average_scene("lammps"), io, &sink);
+    EXPECT_FALSE(r.completed);
+    EXPECT_NE(r.stop_reason.find("SIGTERM"), std::string::npos) << r.stop_reason;
+    EXPECT_NE(r.stop_reason.find("no checkpoints"), std::string::npos) << r.stop_reason;
+    EXPECT_EQ(r.timeseries.t.size(), 3u);
+    EXPECT_EQ(r.steps,
+              3 * dem::run_schedule(auto_average_scene("lammps").dem, r.dt, true).snapshot_steps);
 }
