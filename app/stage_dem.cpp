@@ -413,10 +413,14 @@ void stage_dem(StageContext& ctx) {
         if (!run.completed) {
             js["completed"] = false;
             js["stop_reason"] = run.stop_reason;
-            throw RunError("DEM realization " + std::to_string(r) + " stopped at t = " +
-                           std::to_string(run.timeseries.t.empty() ? 0.0 : run.timeseries.t.back()) +
-                           ": " + run.stop_reason + " (checkpoint kept in " +
-                           realization_dir(ctx.out, R, r).string() + "; continue with --resume)");
+            throw RunError(
+                "DEM realization " + std::to_string(r) + " stopped at t = " +
+                std::to_string(run.timeseries.t.empty() ? 0.0 : run.timeseries.t.back()) + ": " +
+                run.stop_reason +
+                (run.checkpoint_written
+                     ? " (checkpoint kept in " + realization_dir(ctx.out, R, r).string() +
+                           "; continue with --resume)"
+                     : ""));
         }
         obs.push_back(o.observer.get());
     }

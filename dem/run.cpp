@@ -260,6 +260,7 @@ DemRunResult run_dem(Backend& b, const Scene& scene, const DemRunIo& io, Snapsho
     if (stop_signal != 0 && !done) {
         save();
         res.completed = false;
+        res.checkpoint_written = checkpoints;
         res.stop_reason = std::string("stopped by ") +
                           (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") +
                           " at t = " + std::to_string(b.time()) +

@@ -53,7 +53,8 @@ struct DemRunResult {
     double t_spinup_used = 0.0;
     bool spinup_converged = true;  // false: "auto" hit dem.t_spinup_max (or had no sink)
     bool completed = false;
-    std::string stop_reason;  // why it stopped early ("" when completed)
+    std::string stop_reason;          // why it stopped early ("" when completed)
+    bool checkpoint_written = false;  // a stopped run left OUT/checkpoint.bin to resume from
     // dem.t_average = "auto": the averaging time used, and whether the target was reached
     // (false: stopped at dem.t_average_max, or no sink to judge it).
     double t_average_used = 0.0;

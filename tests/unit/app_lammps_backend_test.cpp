@@ -257,6 +257,7 @@ TEST(LammpsBackend, StopsOnSigtermWithoutACheckpoint) {
     EXPECT_FALSE(r.completed);
     EXPECT_NE(r.stop_reason.find("SIGTERM"), std::string::npos) << r.stop_reason;
     EXPECT_NE(r.stop_reason.find("no checkpoints"), std::string::npos) << r.stop_reason;
+    EXPECT_FALSE(r.checkpoint_written);
     EXPECT_EQ(r.timeseries.t.size(), 3u);
     EXPECT_EQ(r.steps,
               3 * dem::run_schedule(auto_average_scene("lammps").dem, r.dt, true).snapshot_steps);

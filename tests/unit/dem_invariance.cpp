@@ -147,6 +147,7 @@ TEST(DemInvariance, RunDemCheckpointOnSigintAndResumeIsBitExact) {
     EXPECT_NE(part.stop_reason.find("SIGINT"), std::string::npos) << part.stop_reason;
     EXPECT_EQ(part.timeseries.t.size(), 6u);
     ASSERT_TRUE(std::filesystem::exists(dir / "checkpoint.bin"));
+    EXPECT_TRUE(part.checkpoint_written);
 
     InterruptingSink rest(-1);
     const DemRunResult resumed = run_dem(scene, DemRunIo{dir.string(), true, 0, true}, &rest);
