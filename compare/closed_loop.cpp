@@ -1,4 +1,5 @@
 #include "compare/closed_loop.hpp"
+#include "core/periodic.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -30,22 +31,8 @@ double num_or_nan(const json::Value* o, std::string_view key) {
     return v && v->is_number() ? v->get<double>() : kNaN;
 }
 
-double mean(const std::vector<double>& x) {
-    return std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
-}
-
-// Periodic linear interpolation of f given at n uniformly spaced points starting at z0 with
-// spacing h (period n h), at z.
-double interp_uniform(const std::vector<double>& f, double z0, double h, double z) {
-    const auto n = static_cast<long>(f.size());
-    const double s = (z - z0) / h;
-    const double fl = std::floor(s);
-    const double w = s - fl;
-    long i0 = static_cast<long>(fl) % n;
-    if (i0 < 0) i0 += n;
-    const long i1 = (i0 + 1) % n;
-    return (1.0 - w) * f[static_cast<std::size_t>(i0)] + w * f[static_cast<std::size_t>(i1)];
-}
+using periodic::interp_uniform;
+using periodic::mean;
 
 // A profile field given on the DEM's z samples (one period), mapped onto `cells` cell centres
 // of [0, L): the DEM period is stretched onto L (they agree up to the coarse grid's rounding).

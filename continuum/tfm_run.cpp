@@ -1,4 +1,5 @@
 #include "continuum/tfm_run.hpp"
+#include "core/periodic.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -26,26 +27,7 @@ std::unique_ptr<TimeIntegrator> make_integrator(const std::string& name) {
 
 namespace {
 
-double mean(const std::vector<double>& x) {
-    return std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
-}
-
-// Periodic linear interpolation of a profile given at (sorted) zs with period `period`.
-double interp_periodic(const std::vector<double>& zs, const std::vector<double>& f, double period,
-                       double z) {
-    const std::size_t n = zs.size();
-    z = std::fmod(z - zs[0], period);
-    if (z < 0) z += period;
-    z += zs[0];
-    auto it = std::upper_bound(zs.begin(), zs.end(), z);
-    const std::size_t hi = static_cast<std::size_t>(it - zs.begin());
-    const std::size_t i1 = hi % n, i0 = (hi + n - 1) % n;
-    double z0 = zs[i0], z1 = zs[i1];
-    if (hi == n) z1 += period;  // wrap past the last sample
-    if (hi == 0) z0 -= period;
-    const double w = (z1 > z0) ? (z - z0) / (z1 - z0) : 0.0;
-    return (1.0 - w) * f[i0] + w * f[i1];
-}
+using periodic::mean;
 
 std::vector<double> profile_from_file(const Scene& s, const FiniteVolume1D& fv) {
     const std::string& path = s.tfm.initial_profile;
@@ -69,7 +51,7 @@ std::vector<double> profile_from_file(const Scene& s, const FiniteVolume1D& fv) 
     const double L = fv.params().length;
     for (int i = 0; i < fv.cells(); ++i) {
         const double zp = zs.front() - 0.5 * dzp + fv.z(i) / L * period;
-        phi[static_cast<std::size_t>(i)] = interp_periodic(zs, ph, period, zp);
+        phi[static_cast<std::size_t>(i)] = periodic::interp_sorted(zs, ph, period, zp);
     }
     const double scale = fv.params().phi_avg / mean(phi);
     for (double& x : phi) x *= scale;

@@ -229,8 +229,8 @@ TEST(LammpsBackend, AverageAutoStopsWhereTheNativeDriverStops) {
     dem::DemRunIo io;
     io.quiet = true;
     SteeringSink lsink(3, -1), nsink(3, -1);  // yes at the third check: 1.0, 1.5, 2.0
-    const auto l = app::run_dem_backend(auto_average_scene("lammps"), io, &lsink);
-    const auto n = app::run_dem_backend(auto_average_scene("native"), io, &nsink);
+    const auto l = pipeline::run_dem_backend(auto_average_scene("lammps"), io, &lsink);
+    const auto n = pipeline::run_dem_backend(auto_average_scene("native"), io, &nsink);
     EXPECT_TRUE(l.target_reached);
     EXPECT_TRUE(l.completed);
     EXPECT_EQ(lsink.asked, 3);
@@ -253,7 +253,7 @@ TEST(LammpsBackend, StopsOnSigtermWithoutACheckpoint) {
     dem::DemRunIo io;
     io.quiet = true;
     SteeringSink sink(1000, 3);
-    const auto r = app::run_dem_backend(auto_average_scene("lammps"), io, &sink);
+    const auto r = pipeline::run_dem_backend(auto_average_scene("lammps"), io, &sink);
     EXPECT_FALSE(r.completed);
     EXPECT_NE(r.stop_reason.find("SIGTERM"), std::string::npos) << r.stop_reason;
     EXPECT_NE(r.stop_reason.find("no checkpoints"), std::string::npos) << r.stop_reason;
