@@ -8,7 +8,7 @@
 // decision that steers the run through from_root / max_over_ranks so the ranks agree.
 //
 // How to add a backend: implement this class (a wrapper that builds it and calls run_dem, as
-// dem/run.cpp's run_dem(scene, io, sink) does), and add a branch to app/dem_backend.cpp.
+// dem/run.cpp's run_dem(scene, io, sink) does), and add a branch to pipeline/dem_backend.cpp.
 #pragma once
 
 #include <array>
