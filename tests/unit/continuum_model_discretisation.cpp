@@ -9,6 +9,7 @@
 #include <set>
 #include <vector>
 
+#include "tests/unit/continuum_test_util.hpp"
 #include "continuum/discretisation.hpp"
 #include "continuum/model.hpp"
 #include "core/errors.hpp"
@@ -20,14 +21,7 @@ using namespace bedwave::continuum;
 namespace {
 
 TfmParams isothermal_params() {
-    TfmParams p;
-    p.model = TfmModel::Isothermal;
-    p.T_iso = 1e-3;
-    p.ktgm.g0 = closures::G0Kind::LunSavage;
-    p.phi_avg = 0.44;
-    p.length = 5.0;
-    p.stokes = 55.0;
-    return p;
+    return test::isothermal(0.44, 1e-3, closures::G0Kind::LunSavage, 5.0);
 }
 
 TfmParams ktgm_params() {

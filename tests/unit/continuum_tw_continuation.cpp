@@ -5,22 +5,14 @@
 
 #include <cmath>
 
+#include "tests/unit/continuum_test_util.hpp"
 #include "continuum/continuation.hpp"
 
 using namespace bedwave;
 using namespace bedwave::continuum;
 
 namespace {
-TfmParams iso() {
-    TfmParams p;
-    p.model = TfmModel::Isothermal;
-    p.T_iso = 0.01;
-    p.phi_avg = 0.44;
-    p.stokes = 55.0;
-    p.ktgm.restitution = 0.9;
-    p.ktgm.g0 = closures::G0Kind::CarnahanStarling;
-    return p;
-}
+TfmParams iso() { return test::isothermal_hopf_044(); }
 
 Eigen::VectorXd as_vector(const TravellingWave& w) {
     const int n = static_cast<int>(w.u.size());

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "tests/unit/continuum_test_util.hpp"
 #include "continuum/convergence.hpp"
 #include "continuum/tfm_run.hpp"
 
@@ -16,14 +17,7 @@ namespace {
 // Isothermal phi 0.44, T 1e-2: linearly stable at every k (k_c^2 < 0), so a 5 % cosine
 // disturbance stays smooth while it decays and travels (a genuine nonlinear, smooth test).
 TfmParams smooth_case() {
-    TfmParams p;
-    p.model = TfmModel::Isothermal;
-    p.T_iso = 1e-2;
-    p.ktgm.g0 = closures::G0Kind::LunSavage;
-    p.phi_avg = 0.44;
-    p.length = 5.0;
-    p.stokes = 55.0;
-    return p;
+    return test::isothermal(0.44, 1e-2, closures::G0Kind::LunSavage, 5.0);
 }
 
 // Exact cell averages of phi_avg (1 + a cos(k z)), v = 0: the initial discretisation error

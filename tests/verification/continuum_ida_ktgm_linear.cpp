@@ -9,6 +9,7 @@
 #include <complex>
 #include <vector>
 
+#include "tests/unit/continuum_test_util.hpp"
 #include "continuum/ida_integrator.hpp"
 #include "continuum/stability.hpp"
 #include "continuum/tfm_run.hpp"
@@ -70,19 +71,7 @@ TEST(ContinuumIdaKtgm, SmallModeFollowsTheLinearisedEigenvalue) {
         lna.push_back(std::log(std::abs(c1)));
         th.push_back(prev);
     }
-    auto slope = [&](const std::vector<double>& y) {
-        double tm = 0, ym = 0;
-        for (std::size_t i = 0; i < t.size(); ++i) {
-            tm += t[i] / t.size();
-            ym += y[i] / t.size();
-        }
-        double nu = 0, de = 0;
-        for (std::size_t i = 0; i < t.size(); ++i) {
-            nu += (t[i] - tm) * (y[i] - ym);
-            de += (t[i] - tm) * (t[i] - tm);
-        }
-        return nu / de;
-    };
+    auto slope = [&](const std::vector<double>& y) { return test::ls_slope(t, y); };
     // 0.2 %, tighter than the 1 % of the isothermal test: both codes discretise the same PDE,
     // and a 1 % bound let through a missing factor 2/3 on the conductive flux of the
     // finite-volume energy equation (Re s off by 1.0 %), which this test found.

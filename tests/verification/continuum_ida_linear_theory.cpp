@@ -6,6 +6,7 @@
 #include <complex>
 #include <vector>
 
+#include "tests/unit/continuum_test_util.hpp"
 #include "continuum/ida_integrator.hpp"
 #include "continuum/tfm_run.hpp"
 
@@ -89,19 +90,7 @@ TEST(ContinuumIda, GrowthRateAndPhaseSpeedMatchLinearTheory) {
         lna.push_back(std::log(std::abs(c1)));
         th.push_back(prev);
     }
-    auto slope = [&](const std::vector<double>& y) {
-        double tm = 0, ym = 0;
-        for (std::size_t i = 0; i < t.size(); ++i) {
-            tm += t[i] / t.size();
-            ym += y[i] / t.size();
-        }
-        double nu = 0, de = 0;
-        for (std::size_t i = 0; i < t.size(); ++i) {
-            nu += (t[i] - tm) * (y[i] - ym);
-            de += (t[i] - tm) * (t[i] - tm);
-        }
-        return nu / de;
-    };
+    auto slope = [&](const std::vector<double>& y) { return test::ls_slope(t, y); };
     const double growth = slope(lna);
     const double speed = -slope(th) / k;  // mode exp(i k z + s t): speed -Im(s)/k
     // SPEC asks for 1 %; measured 0.05 % (growth) and 0.03 % (speed), so 0.3 % is asserted.

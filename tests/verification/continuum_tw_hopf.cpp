@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "tests/unit/continuum_test_util.hpp"
 #include "continuum/continuation.hpp"
 #include "continuum/stability.hpp"
 #include "continuum/travelling_wave.hpp"
@@ -16,16 +17,7 @@ namespace {
 
 // Isothermal, phi 0.44, T 0.01, Carnahan-Starling, St 55: Hopf point at k_c = 1.665
 // (lambda_c = 3.774), supercritical.
-TfmParams iso() {
-    TfmParams p;
-    p.model = TfmModel::Isothermal;
-    p.T_iso = 0.01;
-    p.phi_avg = 0.44;
-    p.stokes = 55.0;
-    p.ktgm.restitution = 0.9;
-    p.ktgm.g0 = closures::G0Kind::CarnahanStarling;
-    return p;
-}
+TfmParams iso() { return test::isothermal_hopf_044(); }
 
 // ktgm, phi 0.30, Lun-Savage: Hopf point at k_c = 0.658 (lambda_c = 9.54).
 TfmParams ktgm() {
