@@ -2,8 +2,8 @@
 // (discretisation.hpp): du/dt = R(u, j), 0 = g(u, j). Each backend lives in its own file
 // (ida_integrator.cpp, petsc_integrator.cpp); make_integrator() is the registry.
 //
-// How to add an integrator: derive from TimeIntegrator in a new file and add a row to the
-// table in make_integrator() (tfm_run.cpp).
+// How to add an integrator: derive from TimeIntegrator in a new file, add a row to
+// kIntegratorTable (tfm_run.cpp) and its name to kIntegrators (core/scene_schema.cpp).
 #pragma once
 
 #include <functional>
@@ -70,5 +70,7 @@ class TimeIntegrator {
 
 // Registry: "ida" | "petsc". Throws InputError (key tfm.integrator) for another name.
 std::unique_ptr<TimeIntegrator> make_integrator(const std::string& name);
+// The names make_integrator() builds, in table order.
+std::vector<std::string> integrator_names();
 
 }  // namespace bedwave::continuum

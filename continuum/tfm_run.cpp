@@ -17,12 +17,39 @@
 
 namespace bedwave::continuum {
 
-// The integrator registry. To add a backend: a class deriving from TimeIntegrator in its own
-// file and a row here.
+namespace {
+
+// The integrator registry: one row per tfm.integrator name. To add a backend: a class deriving
+// from TimeIntegrator in its own file, a row here, and its name (with its schemes, if any) in
+// kIntegrators of core/scene_schema.cpp, which the scene's allowed names come from
+// (test Registry.EveryIntegratorOfTheSceneIsBuilt checks that the two agree).
+struct IntegratorRow {
+    const char* name;
+    std::unique_ptr<TimeIntegrator> (*make)();
+};
+constexpr IntegratorRow kIntegratorTable[] = {
+    {"ida", []() -> std::unique_ptr<TimeIntegrator> { return std::make_unique<IdaIntegrator>(); }},
+    {"petsc",
+     []() -> std::unique_ptr<TimeIntegrator> {
+         return std::make_unique<PetscIntegrator>(PetscComm::World);
+     }},
+};
+
+}  // namespace
+
+std::vector<std::string> integrator_names() {
+    std::vector<std::string> v;
+    for (const auto& row : kIntegratorTable) v.emplace_back(row.name);
+    return v;
+}
+
 std::unique_ptr<TimeIntegrator> make_integrator(const std::string& name) {
-    if (name == "ida") return std::make_unique<IdaIntegrator>();
-    if (name == "petsc") return std::make_unique<PetscIntegrator>(PetscComm::World);
-    throw InputError("tfm.integrator", name, "\"ida\" | \"petsc\"");
+    for (const auto& row : kIntegratorTable)
+        if (name == row.name) return row.make();
+    std::string allowed;
+    for (const auto& row : kIntegratorTable)
+        allowed += (allowed.empty() ? "\"" : " | \"") + std::string(row.name) + "\"";
+    throw InputError("tfm.integrator", name, allowed);
 }
 
 namespace {
