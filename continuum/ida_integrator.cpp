@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include "continuum/fd_jacobian.hpp"
 #include "core/errors.hpp"
 
 namespace bedwave::continuum {
@@ -33,11 +35,10 @@ struct IdaData {
     double c = 0.0;   // frame speed
     double q0 = 1.0;  // constraint scale
     int n = 0;        // fv->size()
-    std::vector<double> R0, Rp, up, col, typ;
-    std::vector<int> colour;
-    int ncolours = 0;
-    std::vector<std::vector<int>> colour_cols;  // columns of each colour
-    std::vector<std::pair<int, int>> pattern;   // dR/du (row, col), column-major
+    std::vector<double> R0, col;
+    std::optional<ColouredJacobian> fd;  // dR/du on the ring
+    TypicalStep step;                    // the increments' rule and floor
+    std::vector<std::pair<int, int>> pattern;  // dR/du (row, col), column-major
     // CSC structure of the full J. SUNMatZero (called by IDA before every Jacobian) clears
     // the index arrays of a sparse matrix too, so the callback restores them each time.
     std::vector<sunindextype> colptr, rowval;
@@ -77,34 +78,24 @@ int jacobian(sunrealtype /*t*/, sunrealtype cj, N_Vector yy, N_Vector /*yp*/, N_
     sunrealtype* data = SM_DATA_S(J);
     std::copy(d->colptr.begin(), d->colptr.end(), SM_INDEXPTRS_S(J));
     std::copy(d->rowval.begin(), d->rowval.end(), SM_INDEXVALS_S(J));
-    const sunindextype* rowval = d->rowval.data();
     const sunindextype* colptr = d->colptr.data();
     try {
         fv.rhs(y, j, d->c, d->R0.data());
         ++d->rhs_evals;
-        // Coloured finite differences of R: one residual per colour.
-        const double sqrt_eps = std::sqrt(std::numeric_limits<double>::epsilon());
-        std::vector<double> h(static_cast<std::size_t>(n));
-        for (int colr = 0; colr < d->ncolours; ++colr) {
-            std::copy_n(y, n, d->up.data());
-            for (int col : d->colour_cols[static_cast<std::size_t>(colr)]) {
-                const auto k = static_cast<std::size_t>(col);
-                h[k] = sqrt_eps * std::max(std::abs(y[col]), d->typ[k]);
-                d->up[k] += h[k];
-                h[k] = d->up[k] - y[col];  // the step actually representable
-            }
-            fv.rhs(d->up.data(), j, d->c, d->Rp.data());
+        // Coloured finite differences of R; entry (row, col) of the pattern sits at CSC
+        // position colptr[col] + its rank in the column, the constraint row last.
+        const auto eval = [&](const double* u, double* r) {
+            fv.rhs(u, j, d->c, r);
             ++d->rhs_evals;
-            for (int col : d->colour_cols[static_cast<std::size_t>(colr)]) {
-                const auto k = static_cast<std::size_t>(col);
-                // Entries of this column except the last (the constraint row).
-                for (sunindextype p = colptr[col]; p < colptr[col + 1] - 1; ++p) {
-                    const auto row = static_cast<std::size_t>(rowval[p]);
-                    const double dRdu = (d->Rp[row] - d->R0[row]) / h[k];
-                    data[p] = (static_cast<std::size_t>(col) == row ? cj : 0.0) - dRdu;
-                }
-            }
-        }
+        };
+        sunindextype p = 0;
+        int last_col = -1;
+        d->fd->forward(y, d->R0.data(), eval, d->step,
+                                       [&](int row, int col, double dRdu) {
+                                           p = col == last_col ? p + 1 : colptr[col];
+                                           last_col = col;
+                                           data[p] = (col == row ? cj : 0.0) - dRdu;
+                                       });
     } catch (const closures::DomainError& e) {
         d->last_domain_error = e.what();
         return ++d->refusals > kMaxRefusalsPerOutput ? -1 : 1;
@@ -171,21 +162,10 @@ IntegrationResult IdaIntegrator::integrate(const FiniteVolume1D& fv, const std::
     d.c = opt.frame_speed;
     d.n = n;
     d.R0.resize(static_cast<std::size_t>(n));
-    d.Rp.resize(static_cast<std::size_t>(n));
-    d.up.resize(static_cast<std::size_t>(n));
     d.col.resize(static_cast<std::size_t>(n));
-    d.colour = fv.jacobian_colouring(&d.ncolours);
-    d.colour_cols.assign(static_cast<std::size_t>(d.ncolours), {});
-    for (int col = 0; col < n; ++col) {
-        d.colour_cols[static_cast<std::size_t>(d.colour[static_cast<std::size_t>(col)])].push_back(
-            col);
-    }
+    d.fd.emplace(ColouredJacobian::ring(fv));
     // Floor of the finite-difference increments (FiniteVolume1D::typical_magnitudes).
-    const int nv = fv.nvar();
-    const std::vector<double> typ = fv.typical_magnitudes(u0.data());
-    d.typ.resize(static_cast<std::size_t>(n));
-    for (int k = 0; k < n; ++k)
-        d.typ[static_cast<std::size_t>(k)] = typ[static_cast<std::size_t>(k % nv)];
+    d.step.typ = fv.typical_magnitudes(u0.data());
 
     IntegrationResult res;
     IdaHandles h;
@@ -263,35 +243,26 @@ IntegrationResult IdaIntegrator::integrate(const FiniteVolume1D& fv, const std::
         res.snapshots.push_back(std::move(s));
         return !on_snapshot || on_snapshot(res.snapshots.back());
     };
-    bool go_on = store(0.0);
-    double t = 0.0;
-    const long n_out = std::max(1L, std::lround(std::ceil(opt.t_end / opt.output_interval - 1e-9)));
-    for (long k = 1; k <= n_out && go_on; ++k) {
-        const double tout = std::min(opt.t_end, static_cast<double>(k) * opt.output_interval);
+    run_output_schedule(opt, res, store, [&](double tout) {
+        double t = 0.0;
         const int flag = IDASolve(h.mem, tout, &t, h.y, h.yp, IDA_NORMAL);
-        if (flag < 0) {
-            double tc = t;
-            IDAGetCurrentTime(h.mem, &tc);
-            res.t_reached = tc;
-            res.failure = std::string("IDA stopped at t = ") + std::to_string(tc) + ": " +
-                          IDAGetReturnFlagName(flag);
-            if (!d.last_ida_message.empty()) res.failure += " (" + d.last_ida_message + ")";
-            if (d.refusals > kMaxRefusalsPerOutput) {
-                res.failure += "; the solution runs into the edge of the model's domain (" +
-                               std::to_string(d.refusals) + " refused states since t = " +
-                               std::to_string(res.snapshots.back().t) + ")";
-            }
-            if (!d.last_domain_error.empty()) {
-                res.failure += "; last refused state: " + d.last_domain_error;
-            }
-            break;
+        if (flag >= 0) {
+            d.refusals = 0;
+            return Advance{t, ""};
         }
-        res.t_reached = t;
-        d.refusals = 0;
-        go_on = store(t);
-    }
-    res.completed = res.failure.empty() && res.t_reached >= opt.t_end * (1.0 - 1e-12);
-    if (res.failure.empty() && !res.completed) res.failure = "stopped by the snapshot callback";
+        double tc = t;
+        IDAGetCurrentTime(h.mem, &tc);
+        std::string why = std::string("IDA stopped at t = ") + std::to_string(tc) + ": " +
+                          IDAGetReturnFlagName(flag);
+        if (!d.last_ida_message.empty()) why += " (" + d.last_ida_message + ")";
+        if (d.refusals > kMaxRefusalsPerOutput) {
+            why += "; the solution runs into the edge of the model's domain (" +
+                   std::to_string(d.refusals) + " refused states since t = " +
+                   std::to_string(res.snapshots.back().t) + ")";
+        }
+        if (!d.last_domain_error.empty()) why += "; last refused state: " + d.last_domain_error;
+        return Advance{tc, why};
+    });
 
     long v = 0;
     IDAGetNumSteps(h.mem, &v);

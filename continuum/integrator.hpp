@@ -3,7 +3,10 @@
 // (ida_integrator.cpp, petsc_integrator.cpp); make_integrator() is the registry.
 //
 // How to add an integrator: derive from TimeIntegrator in a new file, add a row to
-// kIntegratorTable (tfm_run.cpp) and its name to kIntegrators (core/scene_schema.cpp).
+// kIntegratorTable (tfm_run.cpp) and its name to kIntegrators (core/scene_schema.cpp). The
+// kit it builds on: run_output_schedule() below (snapshots, stop, completion), the coloured
+// finite-difference dR/du of continuum/fd_jacobian.hpp, and continuum/newton.hpp for a
+// nonlinear solve of its own.
 #pragma once
 
 #include <functional>
@@ -55,6 +58,19 @@ struct IntegrationResult {
 
 // Called after each snapshot is stored (e.g. progress reporting). Return false to stop.
 using SnapshotCallback = std::function<bool(const Snapshot&)>;
+
+// The output schedule and its bookkeeping, written once for every backend: store(0), then for
+// k = 1 .. ceil(t_end / output_interval) advance to tout = min(t_end, k output_interval) and
+// store(t) there, until an advance fails (its failure text ends the run) or store returns
+// false. Sets res.t_reached, res.failure and res.completed (a run stopped by store is not
+// completed: "stopped by the snapshot callback").
+struct Advance {
+    double t = 0.0;       // time reached
+    std::string failure;  // "" when tout was reached
+};
+void run_output_schedule(const IntegratorOptions& opt, IntegrationResult& res,
+                         const std::function<bool(double t)>& store,
+                         const std::function<Advance(double tout)>& advance);
 
 class TimeIntegrator {
   public:

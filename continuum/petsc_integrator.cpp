@@ -1,17 +1,18 @@
 #include "continuum/petsc_integrator.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <petscdmda.h>
 #include <petscts.h>
 
+#include "continuum/fd_jacobian.hpp"
 #include "core/errors.hpp"
 
 namespace bedwave::continuum {
@@ -40,10 +41,9 @@ struct PetscData {
     MPI_Comm comm = MPI_COMM_NULL;
     double c = 0.0;
     int nvar = 0, ncells = 0;
-    std::vector<int> cell_colour;  // global colouring of the ring (FiniteVolume1D)
-    int ncell_colours = 0;
-    std::array<double, 3> typ{};  // FD step floor per variable
-    std::vector<double> scratch, r0, rp;
+    std::optional<ColouredJacobian> fd;  // dR/du on this rank's ghosted window
+    TypicalStep step;                    // the increments' rule and floor
+    std::vector<double> r0;
     long rhs_evals = 0, jac_evals = 0;
     std::string last_domain_error;
 };
@@ -123,7 +123,7 @@ PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec /*Udot*/, PetscR
     PetscFunctionBeginUser;
     auto& d = *static_cast<PetscData*>(ctx);
     const FiniteVolume1D& fv = *d.fv;
-    const int nv = d.nvar, N = d.ncells, sw = FiniteVolume1D::kGhost;
+    const int nv = d.nvar;
     Vec Ul;
     PetscCall(DMGetLocalVector(d.da, &Ul));
     PetscCall(DMGlobalToLocalBegin(d.da, U, INSERT_VALUES, Ul));
@@ -133,52 +133,26 @@ PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec /*Udot*/, PetscR
     PetscCall(DMDAGetCorners(d.da, &xs, nullptr, nullptr, &xm, nullptr, nullptr));
     const PetscScalar* ul;
     PetscCall(VecGetArrayRead(Ul, &ul));
-    const auto nloc = static_cast<std::size_t>(gxm * nv);
-    d.scratch.assign(ul, ul + nloc);
     d.r0.resize(static_cast<std::size_t>(xm * nv));
-    d.rp.resize(static_cast<std::size_t>(xm * nv));
     bool bad = false;
     const double j = flux_from_window(d, ul, static_cast<int>(gxs), static_cast<int>(xm), &bad);
     PetscCall(MatZeroEntries(B));
-    const auto gcell = [&](PetscInt k) { return static_cast<int>(((gxs + k) % N + N) % N); };
     if (!bad) {
         try {
             fv.rhs_window(ul, static_cast<int>(xm), j, d.c, d.r0.data(), static_cast<int>(xs));
             ++d.rhs_evals;
-            const double sqrt_eps = std::sqrt(std::numeric_limits<double>::epsilon());
-            std::vector<double> h(nloc, 0.0);
-            for (int cc = 0; cc < d.ncell_colours; ++cc) {
-                for (int a = 0; a < nv; ++a) {
-                    std::copy(ul, ul + nloc, d.scratch.begin());
-                    for (PetscInt k = 0; k < gxm; ++k) {
-                        if (d.cell_colour[static_cast<std::size_t>(gcell(k))] != cc) continue;
-                        const auto idx = static_cast<std::size_t>(k * nv + a);
-                        const double hk = sqrt_eps * std::max(std::abs(ul[idx]),
-                                                              d.typ[static_cast<std::size_t>(a)]);
-                        d.scratch[idx] += hk;
-                        h[idx] = d.scratch[idx] - ul[idx];
-                    }
-                    fv.rhs_window(d.scratch.data(), static_cast<int>(xm), j, d.c, d.rp.data(),
-                                  static_cast<int>(xs));
-                    ++d.rhs_evals;
-                    for (PetscInt i = 0; i < xm; ++i) {
-                        for (int off = -sw; off <= sw; ++off) {
-                            const PetscInt k =
-                                i + sw + off;  // local ghosted index of the column cell
-                            if (d.cell_colour[static_cast<std::size_t>(gcell(k))] != cc) continue;
-                            const PetscInt col = static_cast<PetscInt>(gcell(k)) * nv + a;
-                            const double hk = h[static_cast<std::size_t>(k * nv + a)];
-                            for (int b = 0; b < nv; ++b) {
-                                const auto ri = static_cast<std::size_t>(i * nv + b);
-                                const PetscInt row = (xs + i) * nv + b;
-                                PetscScalar val = -(d.rp[ri] - d.r0[ri]) / hk;
-                                if (row == col) val += shift;
-                                PetscCall(MatSetValues(B, 1, &row, 1, &col, &val, ADD_VALUES));
-                            }
-                        }
-                    }
-                }
-            }
+            const auto eval = [&](const double* u, double* r) {
+                fv.rhs_window(u, static_cast<int>(xm), j, d.c, r, static_cast<int>(xs));
+                ++d.rhs_evals;
+            };
+            PetscErrorCode ierr = 0;
+            d.fd->forward(ul, d.r0.data(), eval, d.step, [&](int row, int col, double dRdu) {
+                const PetscInt grow = xs * nv + row, gcol = col;
+                PetscScalar val = -dRdu;
+                if (grow == gcol) val += shift;
+                if (ierr == 0) ierr = MatSetValues(B, 1, &grow, 1, &gcol, &val, ADD_VALUES);
+            });
+            PetscCall(ierr);
         } catch (const closures::DomainError& e) {
             d.last_domain_error = e.what();
             bad = true;
@@ -276,18 +250,7 @@ IntegrationResult PetscIntegrator::integrate(const FiniteVolume1D& fv,
     d.c = opt.frame_speed;
     d.nvar = nv;
     d.ncells = N;
-    {
-        int nc = 0;
-        const std::vector<int> colour = fv.jacobian_colouring(&nc);
-        d.ncell_colours = nc / nv;
-        d.cell_colour.resize(static_cast<std::size_t>(N));
-        for (int i = 0; i < N; ++i) {
-            d.cell_colour[static_cast<std::size_t>(i)] =
-                colour[static_cast<std::size_t>(i * nv)] / nv;
-        }
-        const std::vector<double> typ = fv.typical_magnitudes(u0.data());
-        std::copy(typ.begin(), typ.end(), d.typ.begin());
-    }
+    d.step.typ = fv.typical_magnitudes(u0.data());
     int size = 1;
     MPI_Comm_size(d.comm, &size);
     if (N < size * FiniteVolume1D::kGhost) {
@@ -309,6 +272,12 @@ IntegrationResult PetscIntegrator::integrate(const FiniteVolume1D& fv,
         chk(VecGetArray(h.X, &x), "VecGetArray");
         std::copy(u0.begin() + xs * nv, u0.begin() + (xs + xm) * nv, x);
         chk(VecRestoreArray(h.X, &x), "VecRestoreArray");
+    }
+    {
+        PetscInt gxs, gxm;
+        chk(DMDAGetGhostCorners(h.da, &gxs, nullptr, nullptr, &gxm, nullptr, nullptr),
+            "DMDAGetGhostCorners");
+        d.fd.emplace(ColouredJacobian::window(fv, static_cast<int>(gxs), static_cast<int>(xm)));
     }
     chk(VecScatterCreateToAll(h.X, &h.scatter, &h.Xall), "VecScatterCreateToAll");
     chk(DMCreateMatrix(h.da, &h.B), "DMCreateMatrix");
@@ -365,10 +334,7 @@ IntegrationResult PetscIntegrator::integrate(const FiniteVolume1D& fv,
         res.snapshots.push_back(std::move(s));
         return !on_snapshot || on_snapshot(res.snapshots.back());
     };
-    bool go_on = store(0.0);
-    const long n_out = std::max(1L, std::lround(std::ceil(opt.t_end / opt.output_interval - 1e-9)));
-    for (long k = 1; k <= n_out && go_on; ++k) {
-        const double tout = std::min(opt.t_end, static_cast<double>(k) * opt.output_interval);
+    run_output_schedule(opt, res, store, [&](double tout) {
         chk(TSSetMaxTime(h.ts, tout), "TSSetMaxTime");
         // The TS counters run over the whole integration (TSSolve resets them only at step
         // 0), so the failure budget is renewed per output interval by raising the limit.
@@ -381,19 +347,12 @@ IntegrationResult PetscIntegrator::integrate(const FiniteVolume1D& fv,
         chk(TSGetConvergedReason(h.ts, &reason), "TSGetConvergedReason");
         PetscReal t;
         chk(TSGetTime(h.ts, &t), "TSGetTime");
-        res.t_reached = t;
-        if (reason < 0 || t < tout * (1.0 - 1e-12)) {
-            res.failure = std::string("PETSc TS stopped at t = ") + std::to_string(t) + ": " +
+        if (reason >= 0 && t >= tout * (1.0 - 1e-12)) return Advance{t, ""};
+        std::string why = std::string("PETSc TS stopped at t = ") + std::to_string(t) + ": " +
                           (reason < 0 ? TSConvergedReasons[reason] : "maximum steps reached");
-            if (!d.last_domain_error.empty()) {
-                res.failure += "; last refused state: " + d.last_domain_error;
-            }
-            break;
-        }
-        go_on = store(t);
-    }
-    res.completed = res.failure.empty() && res.t_reached >= opt.t_end * (1.0 - 1e-12);
-    if (res.failure.empty() && !res.completed) res.failure = "stopped by the snapshot callback";
+        if (!d.last_domain_error.empty()) why += "; last refused state: " + d.last_domain_error;
+        return Advance{t, why};
+    });
 
     // Cumulative over all TSSolve calls (see above).
     PetscInt v = 0;

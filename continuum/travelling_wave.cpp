@@ -75,13 +75,7 @@ void TravellingWave::update_diagnostics() {
 WaveSystem::WaveSystem(const TfmParams& params, int cells)
     : params_(params), cells_(cells), nvar_(params.nvar()) {
     const FiniteVolume1D& fv = grid(params.length);
-    pattern_ = fv.jacobian_pattern();
-    colour_ = fv.jacobian_colouring(&ncolours_);
-    by_colour_.resize(static_cast<size_t>(ncolours_));
-    for (size_t e = 0; e < pattern_.size(); ++e) {
-        by_colour_[static_cast<size_t>(colour_[static_cast<size_t>(pattern_[e].second)])].push_back(
-            e);
-    }
+    fd_.emplace(ColouredJacobian::ring(fv));
     phase_dir_.assign(static_cast<size_t>(cells), 0.0);
     phi_ref_.assign(static_cast<size_t>(cells), params.phi_avg);
 }
@@ -156,28 +150,15 @@ Eigen::SparseMatrix<double> WaveSystem::jacobian(const double* y, double L,
     fv.rhs(y, j, c, r0.data());
 
     std::vector<Eigen::Triplet<double>> t;
-    t.reserve(pattern_.size() + static_cast<size_t>(6 * n + 8));
+    t.reserve(fd_->nonzeros() + static_cast<size_t>(6 * n + 8));
 
-    // Coloured forward differences of rhs over u: one rhs call per colour.
-    std::vector<double> up(y, y + n), h(static_cast<size_t>(n));
-    for (int i = 0; i < n; ++i) {
-        h[static_cast<size_t>(i)] = fd_step * (std::abs(y[i]) + 1e-2);
-    }
-    for (int col = 0; col < ncolours_; ++col) {
-        std::copy(y, y + n, up.begin());
-        for (int i = 0; i < n; ++i) {
-            if (colour_[static_cast<size_t>(i)] == col)
-                up[static_cast<size_t>(i)] += h[static_cast<size_t>(i)];
-        }
-        fv.rhs(up.data(), j, c, rp.data());
-        for (size_t e : by_colour_[static_cast<size_t>(col)]) {
-            const int row = pattern_[e].first, cc = pattern_[e].second;
-            if (row < 2) continue;  // replaced rows
-            const double val = (rp[static_cast<size_t>(row)] - r0[static_cast<size_t>(row)]) /
-                               h[static_cast<size_t>(cc)];
-            t.emplace_back(row, cc, val);
-        }
-    }
+    // Coloured forward differences of rhs over u (the mass and momentum rows 0 and 1 are
+    // replaced below).
+    const auto eval = [&](const double* u, double* r) { fv.rhs(u, j, c, r); };
+    fd_->forward(y, r0.data(), eval, RelativeStep{fd_step, 1e-2},
+                 [&](int row, int col, double v) {
+                     if (row >= 2) t.emplace_back(row, col, v);
+                 });
     // j column (analytic, from the model) and the constraint row.
     std::vector<double> col(static_cast<size_t>(n));
     fv.rhs_dj(y, j, col.data());
@@ -215,7 +196,7 @@ Eigen::SparseMatrix<double> WaveSystem::jacobian(const double* y, double L,
     return J;
 }
 
-// ---- Newton -------------------------------------------------------------------------------------
+// ---- Newton (continuum/newton.cpp) on the wave system ------------------------------------------
 
 namespace {
 
@@ -273,83 +254,27 @@ Eigen::SparseMatrix<double> bordered_jacobian(const Eigen::SparseMatrix<double>&
 NewtonReport newton_solve(const WaveSystem& sys, Eigen::VectorXd& y, double L_fixed,
                           const ExtraRow* extra, const TravellingWaveOptions& opt) {
     const int n = sys.state_size();
-    NewtonReport rep;
-    Eigen::VectorXd F;
-    std::string why;
-    if (!evaluate(sys, y, L_fixed, extra, F, &why)) {
-        rep.message = "initial guess outside the closures' domain (" + why + ")";
-        return rep;
-    }
-    auto full = [&](const Eigen::VectorXd& yy) {
+    NewtonProblem pb;
+    pb.residual = [&](const Eigen::VectorXd& yy, Eigen::VectorXd& F, std::string* why) {
+        return evaluate(sys, yy, L_fixed, extra, F, why);
+    };
+    pb.jacobian = [&](const Eigen::VectorXd& yy, const Eigen::VectorXd& F) {
+        const double L = extra ? yy[n + 2] : L_fixed;
+        Eigen::VectorXd dFdL;
+        Eigen::SparseMatrix<double> J =
+            sys.jacobian(yy.data(), L, F.head(n + 2), extra ? &dFdL : nullptr, opt.fd_step);
+        // With a free L, border the matrix with the L column and the extra row.
+        if (extra) J = bordered_jacobian(J, dFdL, extra->a);
+        return J;
+    };
+    pb.convergence_norm = [&](const Eigen::VectorXd& yy) {
         const double L = extra ? yy[n + 2] : L_fixed;
         double r = sys.full_residual(yy.data(), L);
         if (extra) r = std::max(r, std::abs(extra->a.dot(yy - extra->y0)));
         return r;
     };
-    Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-    for (int it = 0; it <= opt.max_iterations; ++it) {
-        rep.iterations = it;
-        rep.residual = full(y);
-        if (rep.residual < opt.tolerance) {
-            rep.converged = true;
-            rep.message = "converged";
-            return rep;
-        }
-        if (it == opt.max_iterations) break;
-        const double L = extra ? y[n + 2] : L_fixed;
-        Eigen::VectorXd dFdL;
-        Eigen::SparseMatrix<double> J;
-        try {
-            J = sys.jacobian(y.data(), L, F.head(n + 2), extra ? &dFdL : nullptr, opt.fd_step);
-        } catch (const closures::DomainError& e) {
-            // A finite-difference probe left the domain (phi within ~1e-8 of phi_max).
-            rep.message = std::string("Jacobian probe outside the closures' domain: ") + e.what();
-            return rep;
-        }
-        if (extra) {
-            // Border the matrix with the L column and the extra row.
-            J = bordered_jacobian(J, dFdL, extra->a);
-        }
-        J.makeCompressed();
-        lu.compute(J);
-        if (lu.info() != Eigen::Success) {
-            rep.message = "singular Jacobian at Newton iteration " + std::to_string(it) +
-                          " (converging to the uniform state? wave speed undetermined)";
-            return rep;
-        }
-        const Eigen::VectorXd dy = lu.solve(-F);
-        if (!dy.allFinite()) {
-            rep.message = "linear solve failed at Newton iteration " + std::to_string(it);
-            return rep;
-        }
-        // Backtracking on |F|_2 (Armijo with a small slope factor).
-        const double f0 = F.norm();
-        double lam = 1.0;
-        bool accepted = false;
-        Eigen::VectorXd yt, Ft;
-        for (int b = 0; b <= opt.max_backtracks; ++b, lam *= 0.5) {
-            yt = y + lam * dy;
-            if (evaluate(sys, yt, L_fixed, extra, Ft) && Ft.norm() <= (1.0 - 1e-4 * lam) * f0) {
-                accepted = true;
-                break;
-            }
-        }
-        if (!accepted) {
-            // Close to convergence the FD Jacobian's error can stall the decrease at round-off;
-            // accept a full step that does not increase |F| much and let the test decide.
-            yt = y + dy;
-            if (!(evaluate(sys, yt, L_fixed, extra, Ft) && Ft.norm() <= 2.0 * f0)) {
-                rep.message = "line search failed at Newton iteration " + std::to_string(it) +
-                              " (|F| = " + std::to_string(f0) + ")";
-                return rep;
-            }
-        }
-        y = yt;
-        F = Ft;
-    }
-    rep.message = "no convergence in " + std::to_string(opt.max_iterations) +
-                  " Newton iterations (residual " + std::to_string(rep.residual) + ")";
-    return rep;
+    pb.singular_hint = "converging to the uniform state? wave speed undetermined";
+    return newton(pb, y, NewtonOptions{opt.max_iterations, opt.tolerance, opt.max_backtracks});
 }
 
 TravellingWave solve_travelling_wave(const TfmParams& params, int cells,
@@ -441,24 +366,13 @@ WaveSpectrum wave_spectrum(const TravellingWave& wave, bool remove_translation, 
     const FiniteVolume1D fv(wave.params, wave.cells);
     const int n = fv.size();
     const int nv = fv.nvar();
-    std::vector<double> up(wave.u), um(wave.u), rp(static_cast<size_t>(n)),
-        rm(static_cast<size_t>(n));
-    Eigen::MatrixXd A(n, n);
     // Central differences: truncation ~ h^2 R''' and round-off ~ eps |R| / h, both ~ 1e-10
-    // relative for h = 1e-6 (|u| + 0.01), so eigenvalues carry ~ 1e-10 |A| of error.
-    for (int col = 0; col < n; ++col) {
-        const size_t k = static_cast<size_t>(col);
-        const double h = 1e-6 * (std::abs(wave.u[k]) + 1e-2);
-        up[k] += h;
-        um[k] -= h;
-        fv.rhs(up.data(), wave.j, wave.c, rp.data());
-        fv.rhs(um.data(), wave.j, wave.c, rm.data());
-        for (int r = 0; r < n; ++r) {
-            A(r, col) = (rp[static_cast<size_t>(r)] - rm[static_cast<size_t>(r)]) / (2.0 * h);
-        }
-        up[k] = wave.u[k];
-        um[k] = wave.u[k];
-    }
+    // relative for h = 1e-6 (|u| + 0.01), so eigenvalues carry ~ 1e-10 |A| of error. Coloured:
+    // the entries outside the stencil pattern are exact zeros.
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+    ColouredJacobian::ring(fv).central(
+        wave.u.data(), [&](const double* u, double* r) { fv.rhs(u, wave.j, wave.c, r); },
+        RelativeStep{1e-6, 1e-2}, [&](int row, int col, double v) { A(row, col) = v; });
     // Eliminate dj with the constraint (analytic gradient and dR/dj from FiniteVolume1D).
     std::vector<double> dg(static_cast<size_t>(n)), drdj(static_cast<size_t>(n));
     fv.constraint_gradient(wave.u.data(), wave.j, dg.data());

@@ -19,11 +19,11 @@
 //    one-parameter family of discrete waves along which c and the cell-sampled amplitude vary
 //    at the level of the discretisation error (~1e-6 and ~1e-4 at N = 64): the phase condition
 //    picks one member.
-// Newton: Jacobian from coloured finite differences of rhs (FiniteVolume1D's pattern and
-// colouring), analytic j column and constraint row (FiniteVolume1D), finite-difference c (and,
-// for continuation, L) columns, analytic mass/momentum/phase rows; Eigen::SparseLU (COLAMD);
-// backtracking line search on |F|_2 that also backs off when a trial state leaves the
-// closures' domain (phi >= phi_max, T <= 0).
+// Newton (continuum/newton.cpp, Eigen::SparseLU with COLAMD and a backtracking line search
+// that also backs off when a trial state leaves the closures' domain, phi >= phi_max or
+// T <= 0): the Jacobian from coloured finite differences of rhs (continuum/fd_jacobian.hpp),
+// the analytic j column and constraint row (FiniteVolume1D), finite-difference c (and, for
+// continuation, L) columns, and analytic mass/momentum/phase rows.
 #pragma once
 
 #include <complex>
@@ -35,6 +35,8 @@
 #include <Eigen/Sparse>
 
 #include "continuum/discretisation.hpp"
+#include "continuum/fd_jacobian.hpp"
+#include "continuum/newton.hpp"
 #include "continuum/model.hpp"
 
 namespace bedwave::continuum {
@@ -105,10 +107,7 @@ class WaveSystem {
     int cells_, nvar_;
     std::vector<double> phase_dir_;  // phi_ref' / |phi_ref'|
     std::vector<double> phi_ref_;
-    std::vector<std::pair<int, int>> pattern_;
-    std::vector<int> colour_;
-    int ncolours_ = 0;
-    std::vector<std::vector<size_t>> by_colour_;  // pattern entries of each colour's columns
+    std::optional<ColouredJacobian> fd_;  // dR/du (pattern and colouring of the grid)
     mutable std::optional<FiniteVolume1D> grid_;
     mutable double grid_L_ = -1.0;
 };
@@ -122,12 +121,6 @@ struct ExtraRow {
 // Damped Newton on the wave system. With `extra` the unknowns are [u, j, c, L] (y has n+3
 // entries) and the extra row closes the system; without it L = params.length is fixed and y
 // has n+2 entries. On return y holds the last iterate.
-struct NewtonReport {
-    bool converged = false;
-    int iterations = 0;
-    double residual = 0.0;  // full_residual at the last iterate
-    std::string message;
-};
 NewtonReport newton_solve(const WaveSystem& sys, Eigen::VectorXd& y, double L_fixed,
                           const ExtraRow* extra, const TravellingWaveOptions& opt);
 
@@ -161,7 +154,7 @@ TravellingWave linear_wave_guess(const TfmParams& params, int cells,
 // ---- stability of a wave in its periodic box ----------------------------------------------------
 // Linearise the DAE du/dt = R(u, j, c), 0 = g(u, j) about the wave in its co-moving frame:
 // eliminating dj = -(dg/du du) / (dg/dj) gives A = dR/du - dR/dj (dg/du) / (dg/dj) (dense,
-// central differences of rhs column by column). Perturbations that change the total mass or
+// coloured central differences of rhs, continuum/fd_jacobian.hpp). Perturbations that change the total mass or
 // the total momentum are excluded: both are invariants of the box (mass exactly; momentum
 // because the constraint makes the total drag equal the weight), and the subspace
 // {sum dphi = 0, sum d(phi v) = 0} is invariant under A, so its spectrum is that of
