@@ -6,23 +6,11 @@
 #include <sstream>
 
 #include "continuum/tfm_run.hpp"
+#include "core/periodic.hpp"
 
 namespace bedwave::continuum {
 
 namespace {
-
-// Periodic linear interpolant of cell averages f (cell centres (i + 1/2) dz) at z.
-double interp(const std::vector<double>& f, double length, double z) {
-    const auto n = static_cast<long>(f.size());
-    const double dz = length / static_cast<double>(n);
-    double x = z / dz - 0.5;
-    const double fl = std::floor(x);
-    const double w = x - fl;
-    long i0 = static_cast<long>(fl) % n;
-    if (i0 < 0) i0 += n;
-    const long i1 = (i0 + 1) % n;
-    return (1.0 - w) * f[static_cast<std::size_t>(i0)] + w * f[static_cast<std::size_t>(i1)];
-}
 
 std::vector<double> phi_profile(const FiniteVolume1D& fv, const std::vector<double>& u) {
     std::vector<double> phi(static_cast<std::size_t>(fv.cells()));
@@ -62,13 +50,14 @@ double aligned_l1_error(const std::vector<double>& phi, const std::vector<double
     const double shift = -(th - th_ref) * length / (2.0 * closures::kPi * mode);
     const auto n = phi.size();
     const double dz = length / static_cast<double>(n);
+    const double dz_ref = length / static_cast<double>(phi_ref.size());
     constexpr int kSub = 8;
     double err = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
         double avg = 0.0;
         for (int q = 0; q < kSub; ++q) {
             const double z = (static_cast<double>(i) + (q + 0.5) / kSub) * dz;
-            avg += interp(phi_ref, length, z - shift) / kSub;
+            avg += periodic::interp_uniform(phi_ref, 0.5 * dz_ref, dz_ref, z - shift) / kSub;
         }
         err += std::abs(phi[i] - avg) * dz;
     }

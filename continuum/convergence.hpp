@@ -68,7 +68,12 @@ ConvergenceTable convergence_study(const TfmParams& params, const InitialState& 
                                    const ConvergenceOptions& opt);
 
 // Phase-aligned L1 difference of a coarse profile against a fine one (both cell averages on
-// uniform periodic grids of the same length); exposed for tests.
+// uniform periodic grids of the same length, the sizes may differ); exposed for tests. The
+// shift comes from the phase of the reference's dominant Fourier mode and the reference is
+// averaged over each coarse cell (8 sub-points): an error estimate for smooth, resolved
+// waves on different grids. compare::aligned_l1_distance (closed_loop.hpp) is the other one,
+// on purpose: same grid, shift searched in dz/8 steps, for DEM profiles whose dominant mode's
+// phase is noisy.
 double aligned_l1_error(const std::vector<double>& phi, const std::vector<double>& phi_ref,
                         double length);
 

@@ -276,6 +276,17 @@ void check_dem_fits_in_memory(const BoxConfig& b, long long particles) {
 
 }  // namespace
 
+int samples_per_snapshot(int requested, bool set, long long snapshot_steps) {
+    if (!set) return static_cast<int>(std::min<long long>(requested, snapshot_steps));
+    if (requested > snapshot_steps) {
+        std::string range = "[1, ";
+        range += std::to_string(snapshot_steps);
+        range += "] (the steps in one dem.snapshot_interval)";
+        throw InputError("coarse.samples_per_snapshot", std::to_string(requested), range);
+    }
+    return requested;
+}
+
 void derive(Scene& s) {
     auto& d = s.derived;
     const auto& p = s.particles;
@@ -290,14 +301,8 @@ void derive(Scene& s) {
     if (s.scene.has_stage("dem")) {
         // Every sample on its own step (the run counts snapshots in whole steps, dem/run.cpp).
         const long long snap_steps = std::max<long long>(1, std::llround(s.dem.snapshot_interval / d.dt));
-        if (!s.coarse.samples_per_snapshot_set)
-            s.coarse.samples_per_snapshot =
-                static_cast<int>(std::min<long long>(s.coarse.samples_per_snapshot, snap_steps));
-        if (s.coarse.samples_per_snapshot > snap_steps) {
-            throw InputError("coarse.samples_per_snapshot", std::to_string(s.coarse.samples_per_snapshot),
-                             "[1, " + std::to_string(snap_steps) +
-                                 "] (the steps in one dem.snapshot_interval)");
-        }
+        s.coarse.samples_per_snapshot = samples_per_snapshot(
+            s.coarse.samples_per_snapshot, s.coarse.samples_per_snapshot_set, snap_steps);
     }
     const double V = s.box.volume();
     d.particles = contact::particle_count(s.box.size, s.box.phi_avg);

@@ -230,6 +230,11 @@ std::vector<SweepPoint> expand_sweep_string(const std::string& toml,
 // Recompute Derived from the sections (and validate cross-section consistency).
 void derive(Scene& s);
 
+// coarse.samples_per_snapshot as a run uses it, with snapshot_steps steps in one snapshot
+// interval: the default (not set) is cut to snapshot_steps; a value set above it is bad input
+// (InputError naming the key and the range). The one rule, for derive() and dem::run_dem.
+int samples_per_snapshot(int requested, bool set, long long snapshot_steps);
+
 // The effective scene (all keys, defaults filled) as TOML, with a [derived] table and the
 // build's version in a comment and in scene.version.
 std::string write_scene_toml(const Scene& s);

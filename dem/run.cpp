@@ -152,12 +152,9 @@ DemRunResult run_dem(Backend& b, const Scene& scene, const DemRunIo& io, Snapsho
     bool done = st.phase == 1 && st.average_snapshots >= avg_snaps;
     bool target_reached = false;
     // coarse.samples_per_snapshot: samples at step offsets j n_snap/m of each averaging interval.
-    long long samples = b.from_root(sink ? std::max(1, sink->samples_per_snapshot()) : 1);
-    if (samples > n_snap && !scene.coarse.samples_per_snapshot_set) samples = n_snap;  // default
-    if (samples > n_snap)
-        throw InputError(
-            "coarse.samples_per_snapshot", std::to_string(samples),
-            "[1, " + std::to_string(n_snap) + "] (the steps in one snapshot interval)");
+    const long long samples = samples_per_snapshot(
+        static_cast<int>(b.from_root(sink ? std::max(1, sink->samples_per_snapshot()) : 1)),
+        scene.coarse.samples_per_snapshot_set, n_snap);
     const std::string label = b.label();
     while (!done) {
         const long long next = (b.steps_done() / n_snap + 1) * n_snap;

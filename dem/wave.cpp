@@ -95,9 +95,7 @@ CoarseProfile WaveAnalyzer::with_samples(double t, const CoarseProfile& p) {
         if (std::abs(c[static_cast<std::size_t>(n - 1)]) >
             std::abs(c[static_cast<std::size_t>(k - 1)]))
             k = n;
-    const auto s_phi = static_cast<std::size_t>(
-        std::find(slots_.begin(), slots_.end(), static_cast<int>(CoarseField::phi)) -
-        slots_.begin());
+    const auto s_phi = static_cast<std::size_t>(slot_in(slots_, CoarseField::phi));
     const bool have_ref = !last_phi_.empty();
     const double t_ref = have_ref ? last_t_ : pending_.front().t;
     const std::span<const double> ref_phi =

@@ -275,6 +275,10 @@ class WaveAnalyzer {
 // Periodic linear interpolation of a fine-grid field at any position x.
 double interp_periodic(const double* f, const CoarseGrid& g, double x);
 
+// The index of field f among an analyzer's slots (WaveAnalyzer::slots()), -1 if it was not
+// observed.
+int slot_in(const std::vector<int>& slots, CoarseField f);
+
 // The mode decision over records [first, last).
 ModeWindow decide_mode(const std::vector<WaveAnalyzer::Record>& r, std::size_t first,
                        std::size_t last);

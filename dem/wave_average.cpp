@@ -74,13 +74,12 @@ double box_mean(const WaveAnalyzer::Record& r, int sl, std::size_t M) {
     return cnt > 0 ? acc / static_cast<double>(cnt) : nan_value;
 }
 
-// The index of field f among the analyzer's slots, -1 if it was not observed.
-int slot_in(const std::vector<int>& slots, F f) {
+}  // namespace
+
+int slot_in(const std::vector<int>& slots, CoarseField f) {
     const auto it = std::find(slots.begin(), slots.end(), static_cast<int>(f));
     return it == slots.end() ? -1 : static_cast<int>(it - slots.begin());
 }
-
-}  // namespace
 
 double interp_periodic(const double* f, const CoarseGrid& g, double x) {
     double u = std::fmod(x, g.length);

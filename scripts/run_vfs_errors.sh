@@ -26,6 +26,9 @@ run() {  # name, then --set overrides
 }
 run vfs044 --set box.phi_avg=0.44
 run vfs044_dt002 --set box.phi_avg=0.44 --set dem.dt_factor=0.02
-run vfs036 --set box.phi_avg=0.36
-run vfs052 --set box.phi_avg=0.52
 run vfs044_dt004 --set box.phi_avg=0.44 --set dem.dt_factor=0.04
+# (the 0.36 and 0.52 points at 2 x 100 were run with snapshots only in session 4, runs/vfs0*_r2.)
+# The vfs target (compaction/dilation ratios to 10 %) needs 2 x 200 time units of averaging:
+run vfs036_t200 --set box.phi_avg=0.36 --set dem.t_average=200
+run vfs044_t200 --set box.phi_avg=0.44 --set dem.t_average=200
+run vfs052_t200 --set box.phi_avg=0.52 --set dem.t_average=200
