@@ -19,8 +19,10 @@ std::string rounded(double x, int sig);
 
 // A value with its standard error, the value rounded to the error's last digit: the error to
 // two significant digits when they start with 1 or 2, else one (0.40654 +- 0.00306 ->
-// "0.407 ± 0.003", 0.61056 +- 0.00146 -> "0.6106 ± 0.0015"). A missing error (NaN) prints the
-// value to 4 significant digits and "± n/a".
+// "0.407 ± 0.003", 0.61056 +- 0.00146 -> "0.6106 ± 0.0015"). An error of 10 or more rounds the
+// value to tens, hundreds, ... (12345 +- 340 -> "12300 ± 300"); an error that rounds up a
+// digit is judged after rounding (0.0996 -> "± 0.10"). A missing error (NaN, 0) prints the
+// value to 4 significant digits and "± n/a". The one helper for every "value ± error" text.
 std::string with_error(double value, double sem);
 
 }  // namespace bedwave

@@ -59,3 +59,20 @@ TEST(Format, ValueWithItsError) {
     EXPECT_EQ(bedwave::with_error(0.5, std::nan("")), "0.5 ± n/a");
     EXPECT_EQ(bedwave::with_error(std::nan(""), 0.1), "n/a");
 }
+
+// Rounded to the error in the cases a report meets (issue 14): errors of 10 and more round the
+// value to tens or hundreds, an error that rounds up gains its digit, negative values and
+// values smaller than their error keep the error's decimals, and no "-0".
+TEST(Format, ValueRoundedToItsError) {
+    EXPECT_EQ(bedwave::with_error(12345.0, 340.0), "12300 ± 300");
+    EXPECT_EQ(bedwave::with_error(18.43, 0.61), "18.4 ± 0.6");
+    EXPECT_EQ(bedwave::with_error(2.08, 0.0996), "2.08 ± 0.10");
+    EXPECT_EQ(bedwave::with_error(0.4464, 0.00138), "0.4464 ± 0.0014");
+    EXPECT_EQ(bedwave::with_error(-0.111, 0.009), "-0.111 ± 0.009");
+    EXPECT_EQ(bedwave::with_error(0.0004, 0.03), "0.00 ± 0.03");
+    EXPECT_EQ(bedwave::with_error(-0.0004, 0.03), "0.00 ± 0.03");
+    EXPECT_EQ(bedwave::with_error(-0.0004, 0.021), "0.000 ± 0.021");
+    EXPECT_EQ(bedwave::with_error(3.9, 0.3), "3.9 ± 0.3");
+    EXPECT_EQ(bedwave::with_error(17.0, 14.0), "17 ± 14");
+    EXPECT_EQ(bedwave::with_error(0.5, 0.0), "0.5 ± n/a");
+}
