@@ -33,6 +33,15 @@ ModelComparison compare_model(const BranchComparison& b, const std::string& name
     m.rel_mu_s = relative_errors(m.ktgm.shear_viscosity, b.shear.mu_s);
     m.pressure = error_stats(m.rel_pressure);
     m.mu_s = error_stats(m.rel_mu_s);
+    const auto& d = b.data;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+        m.T_eos.push_back(d.pressure[i] / (d.phi[i] * m.ktgm.eos_factor[i]));
+        m.mu_b_over_mu_s.push_back(m.ktgm.bulk_viscosity[i] / m.ktgm.shear_viscosity[i]);
+    }
+    m.rel_T = relative_errors(m.T_eos, d.T);
+    m.rel_g0 = relative_errors(m.ktgm.g0, d.g_contact);
+    m.T_relation = error_stats(m.rel_T);
+    m.g_contact = error_stats(m.rel_g0);
     if (b.bulk) {
         m.rel_mu_b = relative_errors(m.ktgm.bulk_viscosity, b.bulk->mu_b);
         m.rel_mu_b2 = relative_errors(m.ktgm.bulk_viscosity, b.bulk->mu_b2);
@@ -40,7 +49,6 @@ ModelComparison compare_model(const BranchComparison& b, const std::string& name
         m.mu_b2 = error_stats(m.rel_mu_b2);
     }
     if (o.fits) {
-        const auto& d = b.data;
         m.fit_pressure =
             fit_rate_correction(d.phi, d.rate, d.pressure, d.pressure_std, m.ktgm.pressure);
         m.fit_mu_s = fit_rate_correction(d.phi, d.rate, b.shear.mu_s, b.shear.mu_s_std,
@@ -51,6 +59,17 @@ ModelComparison compare_model(const BranchComparison& b, const std::string& name
         }
     }
     return m;
+}
+
+double ratio_of_medians(const std::vector<double>& a, const std::vector<double>& b,
+                        const std::vector<double>& sqrtT, const std::vector<bool>& use) {
+    std::vector<double> x, y;
+    for (std::size_t i = 0; i < use.size(); ++i) {
+        if (!use[i]) continue;
+        x.push_back(a[i] / sqrtT[i]);
+        y.push_back(b[i] / sqrtT[i]);
+    }
+    return finite_median(x) / finite_median(y);
 }
 
 void append(std::vector<double>& a, const std::vector<double>& b) {
@@ -72,7 +91,18 @@ CompareResult analyse(const DemProfiles& profiles, const CompareOptions& o) {
     }
     r.compaction.bulk =
         estimate_bulk_viscosity(r.compaction.data, r.dilation.data, o.interp, o.rate_threshold);
-    r.compaction.ratios = compaction_dilation_ratios(r.compaction.data, *r.compaction.bulk);
+    r.compaction.ratios =
+        compaction_dilation_ratios(r.compaction.data, *r.compaction.bulk, &r.dilation.data);
+    {
+        BranchComparison& c = r.compaction;
+        const auto ms = mask_ill_conditioned(c.shear.mu_s, c.data.rate);
+        const auto mb = mask_ill_conditioned(c.bulk->mu_b, c.data.rate);
+        const auto mb2 = mask_ill_conditioned(c.bulk->mu_b2, c.data.rate);
+        for (std::size_t i = 0; i < c.data.size(); ++i) {
+            c.mu_b_over_mu_s.push_back(mb[i] / ms[i]);
+            c.mu_b2_over_mu_s.push_back(mb2[i] / ms[i]);
+        }
+    }
     for (auto* b : {&r.compaction, &r.dilation}) {
         for (const auto& name : o.g0_models) b->models.push_back(compare_model(*b, name, o));
     }
@@ -95,6 +125,34 @@ CompareResult analyse(const DemProfiles& profiles, const CompareOptions& o) {
     return r;
 }
 
+ViscosityRatio viscosity_ratio(const BranchComparison& c) {
+    ViscosityRatio v;
+    const double nan = std::nan("");
+    v.dem = v.dem2 = nan;
+    if (!c.bulk) return v;
+    const std::size_t n = c.data.size();
+    const auto ms = mask_ill_conditioned(c.shear.mu_s, c.data.rate);
+    const auto mb = mask_ill_conditioned(c.bulk->mu_b, c.data.rate);
+    std::vector<double> sqrtT(n);
+    std::vector<bool> use(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        sqrtT[i] = std::sqrt(c.data.T[i]);
+        use[i] = std::isfinite(ms[i]) && std::isfinite(mb[i]) && std::isfinite(sqrtT[i]);
+        v.points += use[i] ? 1 : 0;
+    }
+    v.dem = ratio_of_medians(mb, ms, sqrtT, use);
+    v.dem2 = ratio_of_medians(mask_ill_conditioned(c.bulk->mu_b2, c.data.rate), ms, sqrtT, use);
+    for (const auto& m : c.models) {
+        std::vector<bool> ok = use;
+        for (std::size_t i = 0; i < n; ++i)
+            ok[i] = ok[i] && std::isfinite(m.ktgm.bulk_viscosity[i]) &&
+                    std::isfinite(m.ktgm.shear_viscosity[i]);
+        v.ktgm.push_back(
+            ratio_of_medians(m.ktgm.bulk_viscosity, m.ktgm.shear_viscosity, sqrtT, ok));
+    }
+    return v;
+}
+
 std::vector<BranchArray> branch_arrays(const BranchComparison& b) {
     const Branch& d = b.data;
     std::vector<BranchArray> a = {{"phi", &d.phi, &d.phi_std},
@@ -109,7 +167,9 @@ std::vector<BranchArray> branch_arrays(const BranchComparison& b) {
                                   {"dudz_over_sqrtT", &d.rate, &d.rate_std},
                                   {"mu_s", &b.shear.mu_s, &b.shear.mu_s_std},
                                   {"mu_s_over_sqrtT", &b.shear.mu_s_over_sqrtT,
-                                   &b.shear.mu_s_over_sqrtT_std}};
+                                   &b.shear.mu_s_over_sqrtT_std},
+                                  {"sigma_zz_over_xx", &d.sigma_zz_over_xx, nullptr},
+                                  {"sigma_yy_over_xx", &d.sigma_yy_over_xx, nullptr}};
     if (b.bulk) {
         const BulkEstimate& e = *b.bulk;
         a.push_back({"pressure_dil", &e.pressure_dil, nullptr});
@@ -122,6 +182,12 @@ std::vector<BranchArray> branch_arrays(const BranchComparison& b) {
     if (b.ratios) {
         a.push_back({"T_ratio", &b.ratios->T_ratio, nullptr});
         a.push_back({"pressure_ratio", &b.ratios->pressure_ratio, nullptr});
+        a.push_back({"reduced_pressure_ratio", &b.ratios->reduced_pressure_ratio, nullptr});
+        a.push_back({"g_contact_ratio", &b.ratios->g_contact_ratio, nullptr});
+    }
+    if (!b.mu_b_over_mu_s.empty()) {
+        a.push_back({"mu_b_over_mu_s", &b.mu_b_over_mu_s, nullptr});
+        a.push_back({"mu_b2_over_mu_s", &b.mu_b2_over_mu_s, nullptr});
     }
     for (const auto& m : b.models) {
         const std::string k = "ktgm/" + m.ktgm.g0_model + "/";
@@ -134,6 +200,10 @@ std::vector<BranchArray> branch_arrays(const BranchComparison& b) {
                      &m.ktgm.eos_factor_measured_std});
         a.push_back({k + "rel_error_pressure", &m.rel_pressure, nullptr});
         a.push_back({k + "rel_error_mu_s", &m.rel_mu_s, nullptr});
+        a.push_back({k + "T_eos", &m.T_eos, nullptr});
+        a.push_back({k + "rel_error_T", &m.rel_T, nullptr});
+        a.push_back({k + "rel_error_g0", &m.rel_g0, nullptr});
+        a.push_back({k + "mu_b_over_mu_s", &m.mu_b_over_mu_s, nullptr});
         if (b.bulk) {
             a.push_back({k + "rel_error_mu_b", &m.rel_mu_b, nullptr});
             a.push_back({k + "rel_error_mu_b2", &m.rel_mu_b2, nullptr});
@@ -262,10 +332,22 @@ json::Value branch_json(const BranchComparison& b) {
         r["T_mean"] = b.ratios->T_mean;
         r["pressure_median"] = b.ratios->pressure_median;
         r["pressure_mean"] = b.ratios->pressure_mean;
+        r["reduced_pressure_median"] = b.ratios->reduced_pressure_median;
+        r["g_contact_median"] = b.ratios->g_contact_median;
         v["compaction_over_dilation"] = std::move(r);
     }
+    v["median_sigma_zz_over_xx"] = finite_median(b.data.sigma_zz_over_xx);
+    v["median_sigma_yy_over_xx"] = finite_median(b.data.sigma_yy_over_xx);
+    ViscosityRatio vr;
+    if (b.bulk) {
+        vr = viscosity_ratio(b);
+        v["mu_b_over_mu_s"] = vr.dem;
+        v["mu_b2_over_mu_s"] = vr.dem2;
+        v["mu_b_over_mu_s_points"] = vr.points;
+    }
     json::Value models = json::Value::object();
-    for (const auto& m : b.models) {
+    for (std::size_t mi = 0; mi < b.models.size(); ++mi) {
+        const ModelComparison& m = b.models[mi];
         json::Value mv = json::Value::object();
         mv["phi_max"] = m.ktgm.phi_max;
         std::size_t masked = 0;
@@ -276,6 +358,13 @@ json::Value branch_json(const BranchComparison& b) {
         if (b.bulk) {
             mv["mu_b_compute"] = stats_json(m.mu_b);
             mv["mu_b_compute2"] = stats_json(m.mu_b2);
+        }
+        mv["T_relation"] = stats_json(m.T_relation);
+        mv["g_contact"] = stats_json(m.g_contact);
+        if (b.bulk && mi < vr.ktgm.size()) {
+            mv["mu_b_over_mu_s"] = vr.ktgm[mi];
+            mv["mu_b_over_mu_s_dem_factor"] = vr.dem / vr.ktgm[mi];
+            mv["mu_b2_over_mu_s_dem_factor"] = vr.dem2 / vr.ktgm[mi];
         }
         json::Value fits = json::Value::object();
         if (m.fit_pressure) fits["pressure"] = fit_json(*m.fit_pressure);

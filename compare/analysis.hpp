@@ -54,6 +54,13 @@ struct ModelComparison {
     KtgmPrediction ktgm;
     std::vector<double> rel_pressure, rel_mu_s, rel_mu_b, rel_mu_b2;  // per point
     ErrorStats pressure, mu_s, mu_b, mu_b2;  // mu_b*: compaction only (count 0 on dilation)
+    // The T relation: KTGM's EOS read for T, T_eos = Tr(sigma)/3 / (phi (1 + 2 (1+e) phi g0)),
+    // the temperature KTGM needs for the measured pressure, against the measured T; and g0 of
+    // the model against the measured g at contact.
+    std::vector<double> T_eos, rel_T, rel_g0;
+    ErrorStats T_relation, g_contact;
+    // KTGM's own mu_b/mu_s at the branch points (T cancels: a function of phi alone).
+    std::vector<double> mu_b_over_mu_s;
     // Model (a) fits Q_DEM = Q_KTGM (1 + a|r| + b r^2); mu_b on the compaction branch only.
     std::optional<FitResult> fit_pressure, fit_mu_s, fit_mu_b;
 };
@@ -65,7 +72,21 @@ struct BranchComparison {
     std::optional<RatioStats> ratios;     // compaction / dilation at equal phi (compaction)
     std::vector<ModelComparison> models;  // in CompareOptions::g0_models order
     double mean_rate = 0.0;               // mean (du_z/dz)/sqrt(T)
+    // Compaction: the measured mu_b/mu_s per point ([compute] and [compute2] over [mu_s]),
+    // NaN where either estimate is ill-conditioned (|rate| < kMinRateForViscosity).
+    std::vector<double> mu_b_over_mu_s, mu_b2_over_mu_s;
 };
+
+// The branch-level mu_b/mu_s of the summary (issue 14): the ratio of the medians of
+// mu_b/sqrt(T) and mu_s/sqrt(T) over the compaction points where both DEM estimates are
+// conditioned and finite (and, for KTGM, the model is valid), for the DEM and for each model;
+// the DEM's over KTGM's is the factor by which the measured ratio exceeds KTGM's own.
+struct ViscosityRatio {
+    double dem = 0.0, dem2 = 0.0;  // [compute], [compute2]; NaN without points
+    std::size_t points = 0;
+    std::vector<double> ktgm;  // per model, in CompareOptions::g0_models order
+};
+ViscosityRatio viscosity_ratio(const BranchComparison& compaction);
 
 struct CompareResult {
     CompareOptions options;

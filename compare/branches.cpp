@@ -26,6 +26,7 @@ Branch build_branch(const DemProfiles& p, const std::vector<int>& labels, Branch
     const bool has_g = p.g_contact.mean.size() == p.size();
     const bool has_sxx = p.sigma_xx.mean.size() == p.size();
     const bool has_szz = p.sigma_zz.mean.size() == p.size();
+    const bool has_syy = p.sigma_yy.mean.size() == p.size();
     for (std::size_t i : b.index) {
         const double phi = p.phi.mean[i], T = p.T.mean[i], pr = p.pressure.mean[i];
         const double sphi = p.phi.std_at(i), sT = p.T.std_at(i), spr = p.pressure.std_at(i);
@@ -47,6 +48,9 @@ Branch build_branch(const DemProfiles& p, const std::vector<int>& labels, Branch
         b.sigma_zz_minus_p_std.push_back(std::hypot(sszz, spr));
         b.normal_difference.push_back(szz - sxx);
         b.normal_difference_std.push_back(std::hypot(sszz, ssxx));
+        const double syy = has_syy ? p.sigma_yy.mean[i] : kNaN;
+        b.sigma_zz_over_xx.push_back(sxx != 0.0 ? szz / sxx : kNaN);
+        b.sigma_yy_over_xx.push_back(sxx != 0.0 ? syy / sxx : kNaN);
         b.g_contact.push_back(has_g ? p.g_contact.mean[i] : kNaN);
         b.g_contact_std.push_back(has_g ? p.g_contact.std_at(i) : 0.0);
         const double d = p.dudz.mean[i];

@@ -24,6 +24,9 @@ struct Branch {
     std::vector<double> reduced_pressure, reduced_pressure_std;    // Tr(sigma)/(3 phi T)
     std::vector<double> sigma_zz_minus_p, sigma_zz_minus_p_std;    // sigma_zz - Tr(sigma)/3
     std::vector<double> normal_difference, normal_difference_std;  // sigma_zz - sigma_xx
+    // sigma_zz / sigma_xx and sigma_yy / sigma_xx (paper: sigma_zz > sigma_xx = sigma_yy on the
+    // compaction branch); NaN where sigma_xx is 0 or a component was not observed.
+    std::vector<double> sigma_zz_over_xx, sigma_yy_over_xx;
     std::vector<double> g_contact, g_contact_std;                  // NaN when not observed
     std::vector<double> dudz, dudz_std;
     std::vector<double> rate, rate_std;  // (du_z/dz)/sqrt(T)

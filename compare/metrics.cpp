@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+
+#include "compare/interpolation.hpp"
 
 namespace bedwave::compare {
 
@@ -60,16 +63,26 @@ ErrorStats error_stats(const std::vector<double>& rel) {
     return s;
 }
 
-RatioStats compaction_dilation_ratios(const Branch& c, const BulkEstimate& bulk) {
+RatioStats compaction_dilation_ratios(const Branch& c, const BulkEstimate& bulk,
+                                      const Branch* dilation) {
     RatioStats r;
     r.T_ratio.assign(c.size(), kNaN);
     r.pressure_ratio.assign(c.size(), kNaN);
+    r.reduced_pressure_ratio.assign(c.size(), kNaN);
+    r.g_contact_ratio.assign(c.size(), kNaN);
+    std::optional<PhiInterpolator> g_dil;
+    if (dilation) g_dil.emplace(dilation->phi, dilation->g_contact);
     for (std::size_t i = 0; i < c.size(); ++i) {
         if (!bulk.in_range[i]) continue;
         r.T_ratio[i] = c.T[i] / bulk.T_dil[i];
         r.pressure_ratio[i] = c.pressure[i] / bulk.pressure_dil[i];
+        r.reduced_pressure_ratio[i] = r.pressure_ratio[i] / r.T_ratio[i];
+        if (g_dil && g_dil->usable() && g_dil->in_range(c.phi[i]))
+            r.g_contact_ratio[i] = c.g_contact[i] / (*g_dil)(c.phi[i]);
         if (std::isfinite(r.T_ratio[i]) && std::isfinite(r.pressure_ratio[i])) ++r.count;
     }
+    r.reduced_pressure_median = finite_median(r.reduced_pressure_ratio);
+    r.g_contact_median = finite_median(r.g_contact_ratio);
     r.T_median = finite_median(r.T_ratio);
     r.T_mean = finite_mean(r.T_ratio);
     r.pressure_median = finite_median(r.pressure_ratio);

@@ -29,8 +29,16 @@ struct RatioStats {
     std::vector<double> T_ratio, pressure_ratio;  // per compaction point, NaN outside range
     double T_median = 0.0, T_mean = 0.0, pressure_median = 0.0, pressure_mean = 0.0;
     std::size_t count = 0;
+    // Path dependence of the EOS and of the RDF (paper Figs. path_stressVFs (c), rdf): the
+    // reduced pressure Tr(sigma)/(3 phi T) (= pressure_ratio / T_ratio at equal phi) and g at
+    // contact, compaction over dilation at equal phi. 1 = no path dependence.
+    std::vector<double> reduced_pressure_ratio, g_contact_ratio;
+    double reduced_pressure_median = 0.0, g_contact_median = 0.0;  // NaN when none
 };
-RatioStats compaction_dilation_ratios(const Branch& compaction, const BulkEstimate& bulk);
+// dilation: the branch whose g_contact is interpolated at the compaction points' phi (null:
+// g_contact_ratio all NaN).
+RatioStats compaction_dilation_ratios(const Branch& compaction, const BulkEstimate& bulk,
+                                      const Branch* dilation = nullptr);
 
 // Median of the finite values (NaN when none).
 double finite_median(std::vector<double> v);

@@ -153,3 +153,64 @@ TEST(CompareAnalysis, NoWaveDegradesGracefully) {
     }
     std::filesystem::remove(path);
 }
+
+// Issue 14: the T relation and g at contact per model, the path-dependence ratios, and mu_b/mu_s
+// of the DEM against KTGM's own. On the KTGM wave (g_contact = g0 of Carnahan-Starling,
+// Tr(sigma)/3 = p_KTGM (1 + c)): Carnahan-Starling's g0 matches exactly, and the T its EOS needs
+// for the measured pressure is T (1 + c).
+TEST(CompareAnalysis, TRelationGContactAndKtgmViscosityRatio) {
+    CompareOptions o;
+    o.g0_models = {"carnahan-starling", "bagnold"};
+    const CompareResult r = analyse(ktgm_wave(), o);
+    closures::KtgmParams kp;
+    kp.restitution = 0.9;
+    for (const BranchComparison* b : {&r.compaction, &r.dilation}) {
+        const ModelComparison& cs = b->models[0];
+        ASSERT_EQ(cs.rel_T.size(), b->data.size());
+        for (std::size_t j = 0; j < b->data.size(); ++j) {
+            const double x = std::fabs(b->data.rate[j]);
+            EXPECT_NEAR(cs.rel_T[j], 0.3 * x - 0.1 * x * x, 1e-9);
+            EXPECT_NEAR(cs.rel_g0[j], 0.0, 1e-12);
+            const auto v = closures::evaluate_all(b->data.phi[j], b->data.T[j], kp);
+            EXPECT_NEAR(cs.mu_b_over_mu_s[j], v.bulk_viscosity / v.shear_viscosity, 1e-12);
+        }
+        EXPECT_NEAR(cs.g_contact.median_abs, 0.0, 1e-12);
+        // Bagnold's g0 is not the measured one.
+        EXPECT_GT(b->models[1].g_contact.median_abs, 0.01);
+    }
+    const json::Value s = compare_summary(r);
+    const auto& c = s.at("branches").at("compaction");
+    EXPECT_TRUE(c.at("g0_models").at("carnahan-starling").at("T_relation").is_object());
+    EXPECT_NEAR(c.at("compaction_over_dilation").at("g_contact_median").get<double>(), 1.0, 1e-3);
+    // KTGM's own ratio: the ratio of the medians of its mu/sqrt(T) over the conditioned points.
+    const ViscosityRatio vr = viscosity_ratio(r.compaction);
+    ASSERT_EQ(vr.ktgm.size(), 2u);
+    EXPECT_DOUBLE_EQ(c.at("g0_models").at("carnahan-starling").at("mu_b_over_mu_s").get<double>(),
+                     vr.ktgm[0]);
+    EXPECT_DOUBLE_EQ(
+        c.at("g0_models").at("carnahan-starling").at("mu_b_over_mu_s_dem_factor").get<double>(),
+        vr.dem / vr.ktgm[0]);
+}
+
+// The measured mu_b/mu_s on the synthetic wave with known viscosities (mu_b = 0.3 phi^2 sqrt(T),
+// mu_s = 0.5 phi sqrt(T), exact to round-off): 0.6 phi per point, and the summary's ratio is
+// the ratio of the medians over the points where both estimates are conditioned.
+TEST(CompareAnalysis, MeasuredViscosityRatio) {
+    compare::test::Synthetic syn;
+    CompareOptions o;
+    o.g0_models = {"carnahan-starling"};
+    const CompareResult r = analyse(syn.build(), o);
+    const BranchComparison& c = r.compaction;
+    ASSERT_EQ(c.mu_b_over_mu_s.size(), c.data.size());
+    std::vector<double> b, s;
+    for (std::size_t j = 0; j < c.data.size(); ++j) {
+        if (!std::isfinite(c.mu_b_over_mu_s[j])) continue;
+        EXPECT_NEAR(c.mu_b_over_mu_s[j], 0.6 * c.data.phi[j], 1e-6);
+        b.push_back(0.3 * c.data.phi[j] * c.data.phi[j]);
+        s.push_back(0.5 * c.data.phi[j]);
+    }
+    ASSERT_GT(b.size(), 20u);
+    const ViscosityRatio vr = viscosity_ratio(c);
+    EXPECT_EQ(vr.points, b.size());
+    EXPECT_NEAR(vr.dem, finite_median(b) / finite_median(s), 1e-6);
+}
