@@ -7,11 +7,13 @@
 #include <optional>
 
 #include "compare/analysis.hpp"
+#include "report/headline.hpp"
 #include "report/report_doc.hpp"
 #include "core/format.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
+#include "core/scene.hpp"
 
 namespace bedwave::report {
 
@@ -19,50 +21,8 @@ using namespace detail;
 
 namespace {
 
-// Splits a profile field into the compaction (branch -1) and dilation (+1) points.
-void by_branch(const std::vector<double>& x, const std::vector<double>& y,
-               const std::vector<double>& branch, Figure& f) {
-    if (x.size() != y.size() || x.size() != branch.size()) return;
-    Series c{"compaction", {}, {}, {}, false}, d{"dilation", {}, {}, {}, false};
-    for (std::size_t i = 0; i < x.size(); ++i) {
-        if (branch[i] < -0.5) {
-            c.x.push_back(x[i]);
-            c.y.push_back(y[i]);
-        } else if (branch[i] > 0.5) {
-            d.x.push_back(x[i]);
-            d.y.push_back(y[i]);
-        }
-    }
-    f.series.push_back(std::move(c));
-    f.series.push_back(std::move(d));
-}
-
-// Error bars of the DEM quantity stored at `path`: its standard error (<path>_sem, the block
-// jackknife of the dem and compare stages) where the file has one; in older files the
-// snapshot standard deviation (<path>_std), and the caption then says so.
-struct ErrorBars {
-    const H5Reader& h5;
-    bool used_sem = false, used_std = false;
-    std::vector<double> operator()(const std::string& path) {
-        if (h5.has(path + "_sem")) {
-            used_sem = true;
-            return h5.get(path + "_sem");
-        }
-        std::vector<double> sd = h5.get(path + "_std");
-        used_std = used_std || !sd.empty();
-        return sd;
-    }
-    std::string caption() const {
-        if (used_std)
-            return used_sem ? "error bars: standard errors (block bootstrap) where the file has "
-                              "them, else snapshot standard deviation (no standard error in "
-                              "this file)"
-                            : "error bars: snapshot standard deviation (no standard error in "
-                              "this file)";
-        return used_sem ? "error bars: standard errors (block bootstrap)" : "";
-    }
-};
-
+// The figures after the headline ones: each profile alone, the stress and temperature
+// tensors, the rate, and the EOS factor against every g0 model.
 std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary) {
     std::vector<Figure> figs;
     const std::string P = "/dem/profiles/";
@@ -71,7 +31,8 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
         Figure f{"profile_" + field, label + " vs z (co-travelling frame)", "z / d_p", label, {}};
         ErrorBars eb{h5};
         f.series.push_back({label, z, h5.get(P + field), eb(P + field), false});
-        f.caption = eb.caption();
+        f.caption = "The " + label + " profile of the wave alone (as in the stacked figure "
+                    "above, at a larger scale). " + eb.caption();
         figs.push_back(std::move(f));
     };
     profile("phi", "phi");
@@ -84,7 +45,9 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
         ErrorBars eb{h5};
         f.series.push_back({"sigma_zz", z, h5.get(P + "sigma_zz"), eb(P + "sigma_zz")});
         f.series.push_back({"sigma_xx", z, h5.get(P + "sigma_xx"), eb(P + "sigma_xx")});
-        f.caption = eb.caption();
+        f.caption = "sigma_zz above sigma_xx where the bed is compacted (paper: sigma_zz > "
+                    "sigma_xx = sigma_yy in compaction; the headline gives the medians). " +
+                    eb.caption();
         figs.push_back(std::move(f));
     }
     {
@@ -93,28 +56,8 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
         ErrorBars eb{h5};
         for (const char* c : {"T_xx", "T_yy", "T_zz"})
             f.series.push_back({c, z, h5.get(P + c), eb(P + c)});
-        f.caption = eb.caption();
-        figs.push_back(std::move(f));
-    }
-    const auto phi = h5.get(P + "phi"), T = h5.get(P + "T"), p = h5.get(P + "pressure");
-    const auto branch = h5.get(P + "branch");
-    {
-        Figure f{"T_vs_phi", "T vs phi by branch", "phi", "T", {}};
-        by_branch(phi, T, branch, f);
-        figs.push_back(std::move(f));
-    }
-    {
-        Figure f{"pressure_vs_phi", "Tr(sigma)/3 vs phi by branch", "phi", "Tr(sigma)/3", {}};
-        by_branch(phi, p, branch, f);
-        figs.push_back(std::move(f));
-    }
-    {
-        Figure f{"reduced_pressure_vs_phi", "Tr(sigma)/(3 phi T) vs phi by branch", "phi",
-                 "Tr(sigma)/(3 phi T)", {}};
-        std::vector<double> r;
-        if (phi.size() == T.size() && phi.size() == p.size())
-            for (std::size_t i = 0; i < phi.size(); ++i) r.push_back(p[i] / (phi[i] * T[i]));
-        by_branch(phi, r, branch, f);
+        f.caption = "The anisotropy of the velocity fluctuations: T_zz (along the flow) against "
+                    "the transverse T_xx and T_yy. " + eb.caption();
         figs.push_back(std::move(f));
     }
     {
@@ -122,18 +65,12 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
         ErrorBars eb{h5};
         f.series.push_back({"(du_z/dz)/sqrt(T)", z, h5.get(P + "dudz_over_sqrtT"),
                             eb(P + "dudz_over_sqrtT")});
-        f.caption = eb.caption();
+        f.caption = "The dimensionless rate of compaction (< 0) and dilation (> 0): KTGM assumes "
+                    "it small; here it reaches O(1) (paper Fig. dudz). " + eb.caption();
         figs.push_back(std::move(f));
     }
-    // From /compare: per branch, the measured values against each g0 model.
-    const json::Value* cmp = json::find(summary, "compare");
-    std::vector<std::string> models;
-    if (cmp && json::find(*cmp, "branches")) {
-        const auto& br = cmp->at("branches");
-        if (json::find(br, "compaction") && json::find(br.at("compaction"), "g0_models"))
-            for (const auto& [m, v] : br.at("compaction").at("g0_models").items())
-                models.push_back(m);
-    }
+    // From /compare: per branch, the measured EOS factor against each g0 model.
+    const std::vector<std::string> models = compared_g0_models(summary);
     {
         Figure f{"rdf_factor_vs_phi", "1 + 2(1+e) phi g_contact vs phi, DEM and g0 models",
                  "phi", "1 + 2(1+e) phi g0", {}};
@@ -142,63 +79,26 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
             const std::string g = std::string("/compare/") + b;
             const auto bphi = h5.get(g + "/phi");
             bool first = true;
-            for (const auto& m : models) {
-                const std::string k = g + "/ktgm/" + m;
+            for (std::size_t k = 0; k < models.size(); ++k) {
+                const std::string key = g + "/ktgm/" + models[k];
                 if (first) {
                     f.series.push_back({std::string("DEM ") + b, bphi,
-                                        h5.get(k + "/eos_factor_measured"),
-                                        eb(k + "/eos_factor_measured")});
+                                        h5.get(key + "/eos_factor_measured"),
+                                        eb(key + "/eos_factor_measured")});
+                    f.series.back().style = std::string(b) == "compaction" ? kDemCompactionStyle
+                                                                           : kDemDilationStyle;
                     first = false;
                 }
-                if (std::string(b) == "compaction")
-                    f.series.push_back({m, bphi, h5.get(k + "/eos_factor"), {}, true});
+                if (std::string(b) == "compaction") {
+                    f.series.push_back({models[k], bphi, h5.get(key + "/eos_factor"), {}, true});
+                    f.series.back().style = model_style(k);
+                }
             }
         }
-        f.caption = eb.caption();
-        figs.push_back(std::move(f));
-    }
-    {
-        Figure f{"mu_s_over_sqrtT", "mu_s/sqrt(T) vs phi: DEM estimate (|du_z/dz|/sqrt(T) >= 0.1) and KTGM (g0 models)",
-                 "phi", "mu_s/sqrt(T)", {}};
-        ErrorBars eb{h5};
-        for (const char* b : {"compaction", "dilation"}) {
-            const std::string g = std::string("/compare/") + b;
-            const auto rate = h5.get(g + "/dudz_over_sqrtT");
-            f.series.push_back({std::string("DEM ") + b, h5.get(g + "/phi"),
-                                compare::mask_ill_conditioned(h5.get(g + "/mu_s_over_sqrtT"), rate),
-                                eb(g + "/mu_s_over_sqrtT")});
-        }
-        // KTGM mu_s is proportional to sqrt(T) at fixed phi: divided by the DEM's sqrt(T) it is
-        // a function of phi alone, comparable across branches. Drawn from the dilation points.
-        const std::string g = "/compare/dilation";
-        const auto bphi = h5.get(g + "/phi"), bT = h5.get(g + "/T");
-        for (const auto& m : models) {
-            auto mu = h5.get(g + "/ktgm/" + m + "/mu_s");
-            if (mu.size() != bT.size()) continue;
-            for (std::size_t i = 0; i < mu.size(); ++i) mu[i] /= std::sqrt(bT[i]);
-            f.series.push_back({"KTGM " + m, bphi, mu, {}, true});
-        }
-        f.range_from_values = true;
-        f.caption = eb.caption();
-        figs.push_back(std::move(f));
-    }
-    {
-        Figure f{"mu_b_over_sqrtT", "mu_b/sqrt(T) vs phi, estimates [compute] and [compute2] of the paper (|du_z/dz|/sqrt(T) >= 0.1)", "phi",
-                 "mu_b/sqrt(T)", {}};
-        ErrorBars eb{h5};
-        for (const char* b : {"compaction", "dilation"}) {
-            const std::string g = std::string("/compare/") + b;
-            const auto bphi = h5.get(g + "/phi");
-            const auto rate = h5.get(g + "/dudz_over_sqrtT");
-            f.series.push_back({std::string("[compute] ") + b, bphi,
-                                compare::mask_ill_conditioned(h5.get(g + "/mu_b_over_sqrtT"), rate),
-                                eb(g + "/mu_b_over_sqrtT")});
-            f.series.push_back({std::string("[compute2] ") + b, bphi,
-                                compare::mask_ill_conditioned(h5.get(g + "/mu_b2_over_sqrtT"), rate),
-                                eb(g + "/mu_b2_over_sqrtT")});
-        }
-        f.range_from_values = true;
-        f.caption = eb.caption();
+        f.logscale_y = true;
+        f.caption = "The paper's Fig. rdf: the measured g at contact put into KTGM's EOS factor, "
+                    "against the factor of each g0 model; compare with the reduced pressure "
+                    "above. " + eb.caption();
         figs.push_back(std::move(f));
     }
     std::vector<Figure> kept;
@@ -364,10 +264,9 @@ void add_errors_section(const json::Value* dem, const json::Value* cmp, FigureSi
                "by more than 3 standard errors). Its means depend on the window, whatever "
                "their standard errors say.");
     Table t = headline_table(dem, cmp);
-    if (!t.rows.empty()) {
-        s.text("Headline numbers, each rounded to its standard error:");
-        s.add(std::move(t));
-    }
+    if (!t.rows.empty())
+        s.add(std::move(t), "standard_errors",
+              "Headline numbers, each rounded to its standard error");
     if (has_cmp)
         s.text("Every number of the comparison has its standard error in summary.json "
                "compare.sem (the same tree as compare) and results.h5 /compare/.../*_sem.");
@@ -438,54 +337,49 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
     std::vector<Section> secs;
     const std::string scene =
         json::find(summary, "scene") ? value_text(summary.at("scene")) : std::string("(unnamed)");
-    {
-        Section s{"Run", {}};
-        Table t{{"key", "value"}, {}};
-        t.rows.push_back({"scene", scene});
-        if (json::find(summary, "version")) t.rows.push_back({"version", value_text(summary.at("version"))});
-        if (json::find(summary, "stages")) t.rows.push_back({"stages", value_text(summary.at("stages"))});
-        if (json::find(summary, "failed_stage"))
-            t.rows.push_back({"failed_stage", value_text(summary.at("failed_stage"))});
-        s.add(std::move(t));
-        if (const json::Value* w = json::find(summary, "stage_wall_s"); w && w->is_object()) {
-            Table tw{{"stage", "wall time / s"}, {}};
-            for (const auto& [k, v] : w->items()) tw.rows.push_back({k, value_text(v)});
-            s.text("Stage wall times:");
-            s.add(std::move(tw));
+    // The effective scene of the run (KTGM's stability at this state), when results.h5 has it.
+    std::optional<Scene> run_scene;
+    if (in) {
+        try {
+            const std::string text = compare::read_scene_text((d / "results.h5").string());
+            if (!text.empty()) run_scene = parse_scene_string(text, {}, "results.h5:/scene");
+        } catch (const std::exception&) {
+            run_scene.reset();  // an older or foreign scene: no stability in the headline
         }
-        secs.push_back(std::move(s));
     }
-    const json::Value* dem = json::find(summary, "dem");
-    if (dem && json::find(*dem, "wave") && dem->at("wave").is_object()) {
-        Section s{"DEM wave", {}};
-        Table t{{"dem.wave key", "value"}, {}};
-        flatten(dem->at("wave"), "dem.wave", t);
-        s.add(std::move(t));
-        secs.push_back(std::move(s));
-    }
-    const json::Value* cmp = json::find(summary, "compare");
     FigureSink sink = make_sink(d, options.png, &res);
+    const json::Value* dem = json::find(summary, "dem");
+    const json::Value* cmp = json::find(summary, "compare");
+    // Headline first: the verdict, the wave, KTGM beside the DEM on the branches.
+    add_headline_section(summary, run_scene ? &*run_scene : nullptr, secs);
+    if (sink.gnuplot_found) {
+        add_wave_section(h5, summary, sink, secs);
+        add_branch_section(h5, summary, sink, secs);
+    }
     add_errors_section(dem, cmp && cmp->is_object() ? cmp : nullptr, sink, secs);
     if (cmp && cmp->is_object()) {
         Section s{"Comparison with KTGM", {}};
         if (json::find(*cmp, "restitution"))
             s.text("Restitution e = " + value_text(cmp->at("restitution")) +
-                   "; relative errors are (KTGM - DEM)/DEM at the DEM points of each branch.");
-        if (const json::Value* br = json::find(*cmp, "branches")) {
-            s.text("Discrepancy metrics per branch and g0 model:");
-            s.add(stats_table(*br, json::find_path(*cmp, "sem.branches")));
-        }
+                   "; relative errors are (KTGM - DEM)/DEM at the DEM points of each branch, "
+                   "KTGM evaluated at the measured (phi, T). The T relation compares the T that "
+                   "KTGM's EOS needs for the measured pressure with the measured T; g at contact "
+                   "compares g0 with the measured RDF at contact. mu_b by [compute] and "
+                   "[compute2] exists on the compaction branch only. The headline table above "
+                   "keeps the best and the worst g0 model of each row.");
+        if (const json::Value* br = json::find(*cmp, "branches"))
+            s.add(stats_table(*br, json::find_path(*cmp, "sem.branches")), "ktgm_relative_errors",
+                  "Relative errors of KTGM per branch, g0 model and quantity (± standard errors)");
         Table ft = fits_table(*cmp);
-        if (!ft.rows.empty()) {
-            s.text("Fits:");
-            s.add(std::move(ft));
-        }
+        if (!ft.rows.empty())
+            s.add(std::move(ft), "fits",
+                  "Fits: rate corrections Q_DEM = Q_KTGM (1 + a|r| + b r^2) and effective phi_max");
         secs.push_back(std::move(s));
     }
 
-    // Figures of the DEM profiles and the comparison.
+    // The other figures of the DEM profiles and the comparison.
     std::vector<Figure> figs = build_figures(h5, summary);
-    Section fsec{"Figures", {}};
+    Section fsec{"Profiles and more figures", {}};
     if (figs.empty()) {
         fsec.text("No DEM profile or comparison data in results.h5: no figures here.");
     } else if (!sink.gnuplot_found) {
@@ -519,7 +413,37 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
     // Two-fluid stages and the closed loop, each only when present.
     add_tfm_sections(h5, summary, sink, secs);
     add_closed_loop_section(h5, summary, sink, secs);
-    write_document(d, "bedwave report: " + scene, secs, sink, options, res);
+    if (dem && json::find(*dem, "wave") && dem->at("wave").is_object()) {
+        Section s{"DEM wave", {}};
+        s.text("Every number of summary.json dem.wave (the headline rounds them to their errors).");
+        Table t{{"dem.wave key", "value"}, {}};
+        flatten(dem->at("wave"), "dem.wave", t);
+        s.add(std::move(t), "dem_wave", "summary.json dem.wave");
+        secs.push_back(std::move(s));
+    }
+    {
+        Section s{"Run", {}};
+        std::string line = "Scene " + scene;
+        if (json::find(summary, "version")) line += ", bedwave " + value_text(summary.at("version"));
+        if (json::find(summary, "stages")) line += ", stages " + value_text(summary.at("stages"));
+        if (json::find(summary, "failed_stage"))
+            line += "; FAILED in stage " + value_text(summary.at("failed_stage"));
+        s.text(line + ".");
+        Table t{{"key", "value"}, {}};
+        t.rows.push_back({"scene", scene});
+        if (json::find(summary, "version")) t.rows.push_back({"version", value_text(summary.at("version"))});
+        if (json::find(summary, "stages")) t.rows.push_back({"stages", value_text(summary.at("stages"))});
+        if (json::find(summary, "failed_stage"))
+            t.rows.push_back({"failed_stage", value_text(summary.at("failed_stage"))});
+        s.add(std::move(t), "run", "Run: scene, version, stages");
+        if (const json::Value* w = json::find(summary, "stage_wall_s"); w && w->is_object()) {
+            Table tw{{"stage", "wall time / s"}, {}};
+            for (const auto& [k, v] : w->items()) tw.rows.push_back({k, value_text(v)});
+            s.add(std::move(tw), "stage_wall_times", "Stage wall times");
+        }
+        secs.push_back(std::move(s));
+    }
+    write_document(d, "bedwave report: " + scene, std::move(secs), sink, options, res);
     return res;
 }
 

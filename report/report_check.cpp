@@ -136,11 +136,15 @@ std::vector<std::string> check_report_references(const std::string& dir, bool pn
         return problems;
     }
     const std::string h = slurp(html_path);
-    // Ids of the page.
+    // Ids of the page: each once (HTML; a repeated id makes every reference to it ambiguous,
+    // and gnuplot writes the same ids into every SVG it makes).
     std::set<std::string> ids;
+    std::set<std::string> repeated;
     for (std::size_t at : attribute_quotes(h, " id")) {
         std::size_t e = 0;
-        ids.insert(unescape(attribute_value(h, at, &e)));
+        const std::string id = unescape(attribute_value(h, at, &e));
+        if (!ids.insert(id).second && repeated.insert(id).second)
+            problems.push_back("id \"" + id + "\" repeated in the page");
     }
     // Every href (also xlink:href).
     for (std::size_t at : attribute_quotes(h, "href")) {
@@ -198,6 +202,10 @@ std::vector<std::string> check_report_references(const std::string& dir, bool pn
             const std::size_t e = md.find(')', at);
             const std::string rel = md.substr(at + 2, e - at - 2);
             const fs::path svg = d / rel;
+            if (svg.extension() != ".svg") {  // a table's CSV beside the figures
+                if (!fs::exists(svg)) problems.push_back("file " + rel + " missing");
+                continue;
+            }
             if (!fs::exists(svg)) problems.push_back("figure " + rel + " missing");
             if (png_required) {
                 fs::path png = svg;

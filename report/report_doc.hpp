@@ -6,11 +6,16 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "report/report.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
+
+namespace bedwave {
+struct Scene;
+}
 
 namespace bedwave::report::detail {
 
@@ -19,13 +24,20 @@ namespace fs = std::filesystem;
 struct Table {
     std::vector<std::string> header;
     std::vector<std::vector<std::string>> rows;
+    // name: the file figures/<name>.csv and the anchor tab-<name> (write_document gives a
+    // table without one "table_<k>"); title: the line that opens its collapsed block.
+    std::string name = {}, title = {};
+    // A headline table stays where it is, open; every other table moves to the section
+    // "Tables" at the end, collapsed in a <details> block, and is written as its CSV.
+    bool headline = false;
 };
 
 struct Block {
     enum class Kind { text, table, figure, link } kind = Kind::text;
     std::string text;  // paragraph; figure name; link label
     Table table;
-    std::string target;  // link: relative path of an existing file (HTML href, Markdown link)
+    std::string target;  // link: relative path of an existing file or #anchor
+    std::string title = {}, caption = {};  // figure: "Figure N. title." and what to see
 };
 
 struct Section {
@@ -33,8 +45,16 @@ struct Section {
     std::vector<Block> blocks;
     void text(std::string t) { blocks.push_back({Block::Kind::text, std::move(t), {}, {}}); }
     void add(Table t) { blocks.push_back({Block::Kind::table, {}, std::move(t), {}}); }
-    void figure(std::string name) {
-        blocks.push_back({Block::Kind::figure, std::move(name), {}, {}});
+    // A table with its CSV name and its title (see Table).
+    void add(Table t, std::string name, std::string title, bool headline = false) {
+        t.name = std::move(name);
+        t.title = std::move(title);
+        t.headline = headline;
+        add(std::move(t));
+    }
+    void figure(std::string name, std::string title = {}, std::string caption = {}) {
+        blocks.push_back({Block::Kind::figure, std::move(name), {}, {}, std::move(title),
+                          std::move(caption)});
     }
     void link(std::string label, std::string target) {
         blocks.push_back({Block::Kind::link, std::move(label), {}, std::move(target)});
@@ -53,15 +73,32 @@ struct Series {
            std::vector<double> err_ = {}, bool lines_ = false)
         : label(std::move(label_)), x(std::move(x_)), y(std::move(y_)), err(std::move(err_)),
           lines(lines_) {}
-    std::string label;
+    std::string label;  // empty: no key entry (a curve the caption explains)
     std::vector<double> x, y, err;  // err empty: no error bars
     bool lines = false;
     std::string style = {};  // extra gnuplot plot options ("lc 2 dt 2"), appended as given
+    // With err: a shaded band y +- err under a line, instead of error bars (dense profiles).
+    bool band = false;
+    // A line without markers even when sparse (a model curve drawn at the DEM's points).
+    bool markers = true;
+};
+
+// One panel of a stacked figure: its own y axis, the x axis shared with the others.
+struct Panel {
+    std::string ylabel;
+    std::vector<Series> series;
 };
 
 struct Figure {
     std::string name, title, xlabel, ylabel;
     std::vector<Series> series;
+    // Not empty: panels stacked top to bottom on the shared x axis (gnuplot multiplot);
+    // `series` and `ylabel` are then unused.
+    std::vector<Panel> panels = {};
+    // Not empty: an arrow along +x in the top panel with this label (direction of travel).
+    std::string arrow_label = {};
+    // [x0, x1] intervals shaded in every panel (the compaction branch of the wave figure).
+    std::vector<std::pair<double, double>> shaded = {};
     // y range from the values alone (padded), not the error bars: the viscosity estimates
     // divide by du_z/dz, and their error bars blow up where it vanishes (the plateau).
     bool range_from_values = false;
@@ -70,10 +107,7 @@ struct Figure {
     std::string caption = {};  // printed under the figure when not empty (what the error bars are)
 };
 
-// "value ± sem" with the value rounded to the last digit of its error (the sem to one
-// significant digit, two when that digit is 1): 0.40912, 0.0023 -> "0.409 ± 0.002". Without a
-// finite positive sem: rounded(value, 4).
-std::string with_error(double value, double sem);
+// "value ± sem" rounded to the error: bedwave::with_error (core/format.hpp), the one helper.
 
 // Data read from results.h5, empty when the path does not exist.
 struct H5Reader {
@@ -85,6 +119,10 @@ struct H5Reader {
 };
 
 bool has_data(const Figure& f);
+
+// The CSV text of a table (RFC 4180: a cell with a comma, quote or line break is quoted, its
+// quotes doubled), header first.
+std::string csv_text(const Table& t);
 
 // Draws figures into DIR/figures and records them (ReportResult::figures).
 struct FigureSink {
@@ -104,12 +142,41 @@ std::string render_md(const std::string& title, const std::vector<Section>& secs
 std::string render_html(const std::string& title, const std::vector<Section>& secs,
                         const fs::path& figdir);
 void write_text(const fs::path& p, const std::string& s);
-// The tail of every report: the section headings into res, d/report.md and d/report.html as
-// the options ask, and the broken-reference check of the written page.
-void write_document(const fs::path& d, const std::string& title, const std::vector<Section>& secs,
+// The tables of a report to the end: every table that is not a headline table moves from its
+// section to a last section "Tables" (collapsed there), leaving a link to it in its place;
+// every table, headline ones too, gets a unique name and is written as figdir/<name>.csv.
+void collect_tables(std::vector<Section>& secs, const fs::path& figdir);
+// The tail of every report: collect_tables, the section headings into res, d/report.md and
+// d/report.html as the options ask, and the broken-reference check of the written page.
+void write_document(const fs::path& d, const std::string& title, std::vector<Section> secs,
                     const FigureSink& sink, const ReportOptions& options, ReportResult& res);
 
+// Error bars of the DEM quantity stored at `path`: its standard error (<path>_sem, the block
+// bootstrap of the dem and compare stages) where the file has one; in older files the
+// snapshot standard deviation (<path>_std), and the caption then says so.
+struct ErrorBars {
+    const H5Reader& h5;
+    bool used_sem = false, used_std = false;
+    std::vector<double> operator()(const std::string& path);
+    std::string caption() const;  // "" when no error bars were drawn
+};
+
 // ---- the sections of each part (report.cpp, report_tfm.cpp, report_sweep.cpp) -------------
+// The verdict (report_headline.cpp, report/headline.hpp): a paragraph and the headline tables.
+// scene: the effective scene of the run (for KTGM's linear stability), null when unknown.
+void add_headline_section(const json::Value& summary, const Scene* scene,
+                          std::vector<Section>& secs);
+// The multi-panel wave figure (phi, u_z, T, Tr(sigma)/3 on a shared z axis) and the branch
+// figures with KTGM beside the DEM (report_figures.cpp), in sections "The wave" and "KTGM on
+// the branches".
+void add_wave_section(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
+                      std::vector<Section>& secs);
+void add_branch_section(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
+                        std::vector<Section>& secs);
+// Colour and point style of g0 model k (0-based) and of the DEM branches, shared by the figures.
+std::string model_style(std::size_t k);
+extern const char* const kDemCompactionStyle;
+extern const char* const kDemDilationStyle;
 // Two-fluid stages (tfm, stability, continuation, work-precision), only what is present.
 void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
                       std::vector<Section>& secs);

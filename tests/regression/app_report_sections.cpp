@@ -289,6 +289,11 @@ TEST(AppReportRefs, CleanReportPassesAndPlantedBreaksAreCaught) {
     EXPECT_FALSE(problems_with("<svg><g><path d='M0 0'/></svg>").empty());  // <g> not closed
     EXPECT_FALSE(problems_with("<svg><g></g>").empty());                   // no </svg>
     EXPECT_TRUE(problems_with("<svg xmlns=\"http://www.w3.org/2000/svg\"><g/></svg>").empty());
+    // An id used twice in the page (as gnuplot's SVGs would without the per-figure prefix).
+    EXPECT_EQ(problems_with("<p id=\"twice\">a</p><p id='twice'>b</p>").size(), 1u);
+    EXPECT_EQ(problems_with("<p id=\"sec-1\">a</p>").size(), 1u);  // an id of the page
+    // A table's CSV link to a file that is not there.
+    EXPECT_EQ(problems_with("<a href=\"figures/no_such_table.csv\">x</a>").size(), 1u);
     if (gnuplot() && !r.figures.empty()) {
         // A figure listed in report.md without its PNG.
         const fs::path png = d / "figures" / (r.figures.front() + ".png");

@@ -13,15 +13,21 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "closures/g0.hpp"
+#include "closures/ktgm.hpp"
 #include "compare/analysis.hpp"
 #include "compare/profiles.hpp"
 #include "report/report.hpp"
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
 #include "tests/unit/compare_synthetic.hpp"
@@ -120,7 +126,9 @@ TEST(AppReport, SectionsTablesSelfContainedHtmlAndFigures) {
     const std::string html = slurp(d / "report.html");
     ASSERT_FALSE(md.empty());
     ASSERT_FALSE(html.empty());
-    for (const char* h : {"Run", "DEM wave", "Comparison with KTGM", "Figures"}) {
+    // Issue 14: the verdict first, the key/value tables of the run at the end.
+    for (const char* h : {"Verdict", "Run", "DEM wave", "Comparison with KTGM",
+                          "Profiles and more figures", "Tables"}) {
         EXPECT_NE(md.find(std::string("## ") + h + "\n"), std::string::npos) << h;
         // Headings carry the table-of-contents anchor: <h2 id="sec-N">.
         EXPECT_NE(html.find(std::string("\">") + h + "</h2>"), std::string::npos) << h;
@@ -135,18 +143,29 @@ TEST(AppReport, SectionsTablesSelfContainedHtmlAndFigures) {
     // Escaping: the scene name's <&>" appear only escaped.
     EXPECT_NE(html.find("synthetic &lt;&amp;&gt; &quot;wave&quot;"), std::string::npos);
     EXPECT_EQ(html.find("synthetic <&>"), std::string::npos);
-    // Self-contained: nothing loaded from elsewhere.
+    // Self-contained: nothing loaded from elsewhere; the only links out of the page are the
+    // tables' CSV files beside the figures (issue 14), and they exist.
     EXPECT_EQ(html.find("src="), std::string::npos);
     for (std::size_t at = html.find("href="); at != std::string::npos;
          at = html.find("href=", at + 1)) {
         ASSERT_LT(at + 6, html.size());
-        EXPECT_EQ(html[at + 6], '#') << html.substr(at, 40);
+        if (html[at + 6] == '#') continue;
+        const std::string target = html.substr(at + 6, html.find('"', at + 6) - at - 6);
+        EXPECT_EQ(target.rfind("figures/", 0), 0u) << target;
+        EXPECT_EQ(fs::path(target).extension(), ".csv") << target;
+        EXPECT_TRUE(fs::exists(d / target)) << target;
     }
-    EXPECT_EQ(r.sections.size(), 4u);
+    const std::vector<std::string> want =
+        r.gnuplot_found
+            ? std::vector<std::string>{"Verdict", "The wave", "KTGM on the branches",
+                                       "Comparison with KTGM", "Profiles and more figures",
+                                       "DEM wave", "Run", "Tables"}
+            : std::vector<std::string>{"Verdict", "Comparison with KTGM",
+                                       "Profiles and more figures", "DEM wave", "Run", "Tables"};
+    EXPECT_EQ(r.sections, want);
     // A file with snapshot spreads only (no *_sem, as written before the jackknife) says so.
     if (r.gnuplot_found) {
-        EXPECT_NE(md.find("error bars: snapshot standard deviation (no standard error in this "
-                          "file)"),
+        EXPECT_NE(md.find("snapshot standard deviation (no standard error in this file)"),
                   std::string::npos);
     }
 
@@ -217,5 +236,183 @@ TEST(AppReport, FormatsAndPngOptions) {
             EXPECT_FALSE(fs::exists(d / "figures" / (f + ".png"))) << f;
         }
     }
+    fs::remove_all(d);
+}
+
+namespace {
+
+// Cells of the <table> that follows `at` in html (entities undone), header row first.
+std::vector<std::vector<std::string>> html_table_at(const std::string& html, std::size_t at) {
+    std::vector<std::vector<std::string>> rows;
+    const std::size_t begin = html.find("<table>", at), end = html.find("</table>", begin);
+    if (begin == std::string::npos || end == std::string::npos) return rows;
+    auto unescape = [](std::string v) {
+        const std::pair<const char*, const char*> ents[] = {
+            {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&#39;", "'"}, {"&amp;", "&"}};
+        for (const auto& [e, c] : ents)
+            for (std::size_t p = v.find(e); p != std::string::npos; p = v.find(e, p + 1))
+                v.replace(p, std::string(e).size(), c);
+        return v;
+    };
+    for (std::size_t r = html.find("<tr>", begin); r != std::string::npos && r < end;
+         r = html.find("<tr>", r + 1)) {
+        const std::size_t re = html.find("</tr>", r);
+        std::vector<std::string> row;
+        for (std::size_t c = html.find("<t", r + 4); c != std::string::npos && c < re;
+             c = html.find("<t", c + 1)) {
+            const std::size_t open = html.find('>', c) + 1;
+            const std::size_t close = html.find("</t", open);
+            row.push_back(unescape(html.substr(open, close - open)));
+            c = close;
+        }
+        rows.push_back(std::move(row));
+    }
+    return rows;
+}
+
+// RFC 4180 rows of a CSV file.
+std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+    std::vector<std::vector<std::string>> rows(1);
+    std::string cell;
+    bool quoted = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (quoted) {
+            if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+                cell += '"';
+                ++i;
+            } else if (c == '"') {
+                quoted = false;
+            } else {
+                cell += c;
+            }
+        } else if (c == '"') {
+            quoted = true;
+        } else if (c == ',') {
+            rows.back().push_back(std::move(cell));
+            cell.clear();
+        } else if (c == '\n') {
+            rows.back().push_back(std::move(cell));
+            cell.clear();
+            rows.emplace_back();
+        } else {
+            cell += c;
+        }
+    }
+    if (rows.back().empty()) rows.pop_back();
+    return rows;
+}
+
+// Index blocks of a figure's .dat: label -> (x, y) pairs.
+std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> dat_blocks(
+    const std::string& text) {
+    std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> out;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.rfind("# ", 0) == 0) {
+            out.push_back({line.substr(2), {}});
+        } else if (!line.empty() && !out.empty()) {
+            std::istringstream l(line);
+            double x = 0, y = 0;
+            l >> x >> y;
+            out.back().second.push_back({x, y});
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+// Issue 14 on the synthetic run directory with standard errors: the verdict table holds the
+// numbers of summary.json rounded to their errors, every table's CSV has the cells of its
+// HTML table, the ids of the whole page are unique, and the KTGM curves of the branch figures
+// are the closures at their points.
+TEST(AppReport, HeadlineCsvTablesUniqueIdsAndKtgmCurves) {
+    const fs::path d = make_run_dir();
+    json::Value sum = json::parse_file((d / "summary.json").string());
+    const std::pair<const char*, std::pair<double, double>> est[] = {
+        {"speed", {0.40912, 0.0023}}, {"amplitude", {0.2034, 0.0011}},
+        {"phi_plateau", {0.61056, 0.00146}}};
+    for (const auto& [k, vs] : est) {
+        sum["dem"]["estimates"][k]["value"] = vs.first;
+        sum["dem"]["estimates"][k]["sem"] = vs.second;
+    }
+    json::write_file((d / "summary.json").string(), sum);
+    const report::ReportResult r = report::write_report(d.string());
+    EXPECT_TRUE(r.reference_problems.empty());
+    for (const auto& p : r.reference_problems) ADD_FAILURE() << p;
+    ASSERT_FALSE(r.sections.empty());
+    EXPECT_EQ(r.sections.front(), "Verdict");
+    EXPECT_EQ(r.sections.back(), "Tables");
+    const std::string html = slurp(d / "report.html");
+    // The headline numbers are summary.json's, rounded to their errors.
+    const auto verdict = html_table_at(html, html.find("id=\"tab-verdict\""));
+    ASSERT_GE(verdict.size(), 4u);
+    EXPECT_EQ(verdict[1][1], "0.4091 ± 0.0023");
+    EXPECT_EQ(verdict[2][1], "0.2034 ± 0.0011");
+    EXPECT_EQ(verdict[3][1], "0.6106 ± 0.0015");
+    for (std::size_t i = 0; i < 3; ++i) {
+        const auto& e = sum["dem"]["estimates"][est[i].first];
+        EXPECT_EQ(verdict[i + 1][1], with_error(e["value"].get<double>(), e["sem"].get<double>()));
+    }
+    // Every CSV equals its table, cell by cell; every table of the page has one.
+    std::size_t tables = 0;
+    for (const auto& entry : fs::directory_iterator(d / "figures")) {
+        if (entry.path().extension() != ".csv") continue;
+        const std::string name = entry.path().stem().string();
+        const std::size_t at = html.find("id=\"tab-" + name + "\"");
+        ASSERT_NE(at, std::string::npos) << name;
+        EXPECT_EQ(csv_rows(slurp(entry.path())), html_table_at(html, at)) << name;
+        ++tables;
+    }
+    std::size_t in_page = 0;
+    for (std::size_t at = html.find("<table>"); at != std::string::npos;
+         at = html.find("<table>", at + 1))
+        ++in_page;
+    EXPECT_EQ(tables, in_page);
+    EXPECT_GE(tables, 5u);
+    // Non-headline tables are collapsed at the end.
+    EXPECT_GT(html.find("<details id=\"tab-ktgm_relative_errors\">"), html.find(">Tables</h2>"));
+    // Unique ids across the whole page (gnuplot writes the same ids into every SVG).
+    std::set<std::string> ids;
+    for (const char* q : {"\"", "'"}) {
+        const std::string pat = std::string(" id=") + q;
+        for (std::size_t at = html.find(pat); at != std::string::npos; at = html.find(pat, at + 1)) {
+            const std::size_t b = at + pat.size(), e = html.find(q, b);
+            EXPECT_TRUE(ids.insert(html.substr(b, e - b)).second) << html.substr(b, e - b);
+        }
+    }
+    EXPECT_GT(ids.size(), 100u);
+    if (!r.gnuplot_found) GTEST_SKIP() << "gnuplot not on PATH: figure part skipped";
+    // The KTGM curves: p_s at the measured (phi, T) of each compaction point, and the EOS
+    // factor 1 + 2(1+e) phi g0(phi) on its grid, from the closures (e = 0.8 in make_run_dir).
+    const H5In in((d / "results.h5").string());
+    const auto cphi = in.read("/compare/compaction/phi"), cT = in.read("/compare/compaction/T");
+    closures::KtgmParams kp;
+    kp.restitution = 0.8;
+    kp.g0 = closures::G0Kind::CarnahanStarling;
+    bool seen_p = false, seen_eos = false;
+    for (const auto& [label, pts] : dat_blocks(slurp(d / "figures" / "pressure_vs_phi.dat"))) {
+        if (label != "KTGM carnahan-starling") continue;  // the compaction curve (keyed)
+        seen_p = true;
+        ASSERT_EQ(pts.size(), cphi.size());
+        for (const auto& [x, y] : pts) {
+            const auto j = static_cast<std::size_t>(
+                std::min_element(cphi.begin(), cphi.end(),
+                                 [&](double a, double b) { return std::fabs(a - x) < std::fabs(b - x); }) -
+                cphi.begin());
+            EXPECT_NEAR(y, closures::pressure(cphi[j], cT[j], kp), 1e-5 * std::fabs(y)) << x;
+        }
+    }
+    for (const auto& [label, pts] : dat_blocks(slurp(d / "figures" / "reduced_pressure_vs_phi.dat"))) {
+        if (label != "KTGM carnahan-starling") continue;
+        seen_eos = true;
+        ASSERT_GT(pts.size(), 50u);
+        for (const auto& [x, y] : pts)
+            EXPECT_NEAR(y, 1.0 + 2.0 * 1.8 * x * closures::g0(kp.g0, x, kp.phi_max), 1e-5 * y) << x;
+    }
+    EXPECT_TRUE(seen_p);
+    EXPECT_TRUE(seen_eos);
     fs::remove_all(d);
 }

@@ -1,0 +1,176 @@
+// The verdict of a run (report/headline.hpp) on constructed summaries: which claims a summary
+// touches, and the verdict of each for numbers resolved for, resolved against, and not
+// resolved; the best and worst g0 model per quantity; value and sem read from their two trees.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/json.hpp"
+#include "report/headline.hpp"
+
+using namespace bedwave;
+using report::Verdict;
+
+namespace {
+
+// compare.<path> = v and compare.sem.<path> = sem (two walks: an ordered object may move its
+// members when one is added).
+void put_at(json::Value& root, const std::string& path, double v) {
+    json::Value* at = &root;
+    std::size_t b = 0;
+    while (true) {
+        const std::size_t e = path.find('.', b);
+        at = &(*at)[path.substr(b, e == std::string::npos ? std::string::npos : e - b)];
+        if (e == std::string::npos) break;
+        b = e + 1;
+    }
+    *at = v;
+}
+void put(json::Value& s, const std::string& path, double v, double sem) {
+    put_at(s, "compare." + path, v);
+    put_at(s, "compare.sem." + path, sem);
+}
+
+const report::Claim* find(const std::vector<report::Claim>& cs, const std::string& prefix) {
+    for (const auto& c : cs)
+        if (c.claim.rfind(prefix, 0) == 0) return &c;
+    return nullptr;
+}
+
+json::Value summary_with(double T_ratio, double T_sem, double speed, double speed_sem) {
+    json::Value s = json::Value::object();
+    s["dem"]["wave"]["present"] = true;
+    s["dem"]["wave"]["speed"] = speed;
+    s["dem"]["estimates"]["speed"]["value"] = speed;
+    s["dem"]["estimates"]["speed"]["sem"] = speed_sem;
+    s["dem"]["estimates"]["phi_plateau"]["value"] = 0.63;
+    s["dem"]["estimates"]["phi_plateau"]["sem"] = 0.001;
+    const std::string C = "branches.compaction.";
+    put(s, C + "compaction_over_dilation.T_median", T_ratio, T_sem);
+    put(s, C + "compaction_over_dilation.pressure_median", 18.0, 0.6);
+    return s;
+}
+
+}  // namespace
+
+TEST(ReportHeadline, MeasuredReadsTheValueAndItsSem) {
+    json::Value s = summary_with(13.4, 0.11, 0.4454, 0.0009);
+    const report::Measured t =
+        report::measured(s, "compare.branches.compaction.compaction_over_dilation.T_median");
+    EXPECT_DOUBLE_EQ(t.value, 13.4);
+    EXPECT_DOUBLE_EQ(t.sem, 0.11);
+    const report::Measured c = report::measured(s, "dem.estimates.speed");
+    EXPECT_DOUBLE_EQ(c.value, 0.4454);
+    EXPECT_DOUBLE_EQ(c.sem, 0.0009);
+    EXPECT_FALSE(report::measured(s, "compare.branches.nothing").known());
+    EXPECT_TRUE(c.differs_from(0.44));    // 0.0054 > 2 x 0.0009
+    EXPECT_FALSE(c.differs_from(0.4445));  // 0.0009 < 2 x 0.0009
+}
+
+TEST(ReportHeadline, ClaimsHoldFailOrStayUnresolvedByTwoStandardErrors) {
+    // Resolved for: both ratios far above 1, the wave rises.
+    {
+        const auto cs = report::evaluate_claims(summary_with(13.4, 0.11, 0.4454, 0.0009));
+        const report::Claim* rise = find(cs, "Waves rise as plugs");
+        ASSERT_TRUE(rise);
+        EXPECT_EQ(rise->verdict, Verdict::holds);
+        EXPECT_NE(rise->number.find("0.4454 ± 0.0009"), std::string::npos) << rise->number;
+        const report::Claim* br = find(cs, "T and Tr(sigma)/3 lie on two branches");
+        ASSERT_TRUE(br);
+        EXPECT_EQ(br->verdict, Verdict::holds);
+        EXPECT_NE(br->number.find("T 13.40 ± 0.11"), std::string::npos) << br->number;
+        // Not touched: no reduced pressure, no viscosities, no rates in this summary.
+        EXPECT_FALSE(find(cs, "Tr(sigma)/(3 phi T)"));
+        EXPECT_FALSE(find(cs, "The bulk viscosity"));
+        EXPECT_FALSE(find(cs, "(du_z/dz)/sqrt(T)"));
+        EXPECT_EQ(cs.size(), 2u);
+    }
+    // Not resolved: T ratio 1.1 +- 0.2, speed 0.001 +- 0.002.
+    {
+        const auto cs = report::evaluate_claims(summary_with(1.1, 0.2, 0.001, 0.002));
+        EXPECT_EQ(find(cs, "Waves rise")->verdict, Verdict::undetermined);
+        // Within two standard errors of 1: neither shown nor ruled out.
+        EXPECT_EQ(find(cs, "T and Tr(sigma)/3")->verdict, Verdict::undetermined);
+    }
+    // Resolved against: the compaction branch colder (0.5 +- 0.1), the wave falling.
+    {
+        const auto cs = report::evaluate_claims(summary_with(0.5, 0.1, -0.2, 0.01));
+        EXPECT_EQ(find(cs, "Waves rise")->verdict, Verdict::fails);
+        EXPECT_EQ(find(cs, "T and Tr(sigma)/3")->verdict, Verdict::fails);
+    }
+    // No wave: the first claim fails, whatever the speed.
+    {
+        json::Value s = summary_with(13.4, 0.11, 0.4454, 0.0009);
+        s["dem"]["wave"]["present"] = false;
+        EXPECT_EQ(find(report::evaluate_claims(s), "Waves rise")->verdict, Verdict::fails);
+    }
+}
+
+TEST(ReportHeadline, ViscosityRatioClaimsAgainstKtgmsOwnRatio) {
+    json::Value s = summary_with(13.4, 0.11, 0.4454, 0.0009);
+    const std::string C = "branches.compaction.";
+    put(s, C + "mu_b_over_mu_s", 3.9, 0.3);
+    put(s, C + "mu_b2_over_mu_s", 0.93, 0.07);
+    // KTGM's own ratio above 1 (dense), and the DEM above it by 3.4 +- 0.3 / 1.2 +- 0.3.
+    s["compare"]["branches"]["compaction"]["g0_models"]["carnahan-starling"]["mu_b_over_mu_s"] = 1.14;
+    s["compare"]["branches"]["compaction"]["g0_models"]["bagnold"]["mu_b_over_mu_s"] = 1.23;
+    put(s, C + "g0_models.carnahan-starling.mu_b_over_mu_s_dem_factor", 3.4, 0.3);
+    put(s, C + "g0_models.bagnold.mu_b_over_mu_s_dem_factor", 1.2, 0.3);
+    auto cs = report::evaluate_claims(s);
+    const report::Claim* bulk = find(cs, "The bulk viscosity");
+    ASSERT_TRUE(bulk);
+    EXPECT_EQ(bulk->verdict, Verdict::holds);
+    // The second estimate below 1 is said, not judged.
+    EXPECT_NE(bulk->number.find("does not hold here"), std::string::npos) << bulk->number;
+    const report::Claim* own = find(cs, "KTGM has mu_b < mu_s");
+    ASSERT_TRUE(own);
+    EXPECT_EQ(own->verdict, Verdict::fails);  // KTGM's own ratio is above 1 for both
+    const report::Claim* factor = find(cs, "The measured mu_b/mu_s exceeds KTGM");
+    ASSERT_TRUE(factor);
+    // bagnold's 1.2 +- 0.3 is not resolved from 1: the claim is not resolved for every model.
+    EXPECT_EQ(factor->verdict, Verdict::undetermined);
+    put(s, C + "g0_models.bagnold.mu_b_over_mu_s_dem_factor", 3.0, 0.3);
+    cs = report::evaluate_claims(s);
+    EXPECT_EQ(find(cs, "The measured mu_b/mu_s exceeds KTGM")->verdict, Verdict::holds);
+    // Dilute: KTGM's own ratio below 1 for every model, the paper's contrast holds.
+    s["compare"]["branches"]["compaction"]["g0_models"]["carnahan-starling"]["mu_b_over_mu_s"] = 0.8;
+    s["compare"]["branches"]["compaction"]["g0_models"]["bagnold"]["mu_b_over_mu_s"] = 0.9;
+    EXPECT_EQ(find(report::evaluate_claims(s), "KTGM has mu_b < mu_s")->verdict, Verdict::holds);
+}
+
+TEST(ReportHeadline, NormalStressAndRateClaims) {
+    json::Value s = json::Value::object();
+    const std::string C = "branches.compaction.";
+    put(s, C + "median_sigma_zz_over_xx", 1.31, 0.04);
+    put(s, C + "median_sigma_yy_over_xx", 1.02, 0.03);
+    s["dem"]["wave"]["branches"]["max_abs_rate_compaction"] = 2.96;
+    s["dem"]["wave"]["branches"]["max_abs_rate_dilation"] = 0.3;
+    auto cs = report::evaluate_claims(s);
+    EXPECT_EQ(find(cs, "sigma_zz > sigma_xx")->verdict, Verdict::holds);
+    EXPECT_EQ(find(cs, "(du_z/dz)/sqrt(T)")->verdict, Verdict::undetermined);  // one branch 0.3
+    // sigma_yy as far from sigma_xx as sigma_zz: not "sigma_xx = sigma_yy".
+    put(s, C + "median_sigma_yy_over_xx", 1.25, 0.03);
+    EXPECT_EQ(find(report::evaluate_claims(s), "sigma_zz > sigma_xx")->verdict, Verdict::fails);
+}
+
+TEST(ReportHeadline, KtgmDistanceKeepsTheBestAndTheWorstModel) {
+    json::Value s = json::Value::object();
+    const std::string b = "branches.dilation.g0_models.";
+    put(s, b + "carnahan-starling.pressure.median_abs_rel_error", 1.10, 0.008);
+    put(s, b + "ma-ahmadi.pressure.median_abs_rel_error", 1.02, 0.007);
+    put(s, b + "lun-savage.pressure.median_abs_rel_error", 2.2, 0.1);
+    s["compare"]["branches"]["dilation"]["g0_models"]["lun-savage"]["pressure"]["mean_rel_error"] = 2.0;
+    const auto d = report::ktgm_distance(s);
+    ASSERT_EQ(d.size(), 1u);  // one branch, one quantity present
+    EXPECT_EQ(d[0].branch, "dilation");
+    EXPECT_EQ(d[0].key, "pressure");
+    EXPECT_EQ(d[0].best, "ma-ahmadi");
+    EXPECT_DOUBLE_EQ(d[0].best_error.value, 1.02);
+    EXPECT_DOUBLE_EQ(d[0].best_error.sem, 0.007);
+    EXPECT_EQ(d[0].worst, "lun-savage");
+    EXPECT_DOUBLE_EQ(d[0].worst_signed, 2.0);
+    EXPECT_EQ(report::compared_g0_models(s),
+              (std::vector<std::string>{"carnahan-starling", "ma-ahmadi", "lun-savage"}));
+}
