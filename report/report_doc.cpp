@@ -426,7 +426,8 @@ std::string render_md(const std::string& title, const std::vector<Section>& secs
             if (b.kind == Block::Kind::text) {
                 o << b.text << "\n\n";
             } else if (b.kind == Block::Kind::figure) {
-                o << "![" << (b.title.empty() ? b.text : b.title) << "](figures/" << b.text
+                // The alt text is the file name: a title may hold brackets ([compute]).
+                o << "![" << b.text << "](figures/" << b.text
                   << ".svg)\n\n*" << figure_label(++fig, b) << "*"
                   << (b.caption.empty() ? "" : " " + b.caption) << "\n\n";
             } else if (b.kind == Block::Kind::link) {
