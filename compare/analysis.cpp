@@ -334,6 +334,8 @@ json::Value branch_json(const BranchComparison& b) {
         r["pressure_mean"] = b.ratios->pressure_mean;
         r["reduced_pressure_median"] = b.ratios->reduced_pressure_median;
         r["g_contact_median"] = b.ratios->g_contact_median;
+        r["reduced_pressure_median_off_plateau"] = b.ratios->reduced_pressure_median_off_plateau;
+        r["g_contact_median_off_plateau"] = b.ratios->g_contact_median_off_plateau;
         v["compaction_over_dilation"] = std::move(r);
     }
     v["median_sigma_zz_over_xx"] = finite_median(b.data.sigma_zz_over_xx);

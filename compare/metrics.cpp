@@ -83,6 +83,17 @@ RatioStats compaction_dilation_ratios(const Branch& c, const BulkEstimate& bulk,
     }
     r.reduced_pressure_median = finite_median(r.reduced_pressure_ratio);
     r.g_contact_median = finite_median(r.g_contact_ratio);
+    double top = -INFINITY;
+    for (double p : c.phi)
+        if (std::isfinite(p)) top = std::max(top, p);
+    std::vector<double> red, g;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        if (!(c.phi[i] < top - kPlateauMargin)) continue;
+        red.push_back(r.reduced_pressure_ratio[i]);
+        g.push_back(r.g_contact_ratio[i]);
+    }
+    r.reduced_pressure_median_off_plateau = finite_median(red);
+    r.g_contact_median_off_plateau = finite_median(g);
     r.T_median = finite_median(r.T_ratio);
     r.T_mean = finite_mean(r.T_ratio);
     r.pressure_median = finite_median(r.pressure_ratio);

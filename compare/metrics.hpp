@@ -34,7 +34,13 @@ struct RatioStats {
     // contact, compaction over dilation at equal phi. 1 = no path dependence.
     std::vector<double> reduced_pressure_ratio, g_contact_ratio;
     double reduced_pressure_median = 0.0, g_contact_median = 0.0;  // NaN when none
+    // The same medians off the plateau, over the compaction points with phi below the
+    // largest compaction phi minus kPlateauMargin: most compaction points of a plug-like wave
+    // sit in the plug, where both branches meet at random close packing, and they would set
+    // the median however different the branches are below it.
+    double reduced_pressure_median_off_plateau = 0.0, g_contact_median_off_plateau = 0.0;
 };
+inline constexpr double kPlateauMargin = 0.05;
 // dilation: the branch whose g_contact is interpolated at the compaction points' phi (null:
 // g_contact_ratio all NaN).
 RatioStats compaction_dilation_ratios(const Branch& compaction, const BulkEstimate& bulk,

@@ -123,22 +123,28 @@ std::vector<Claim> evaluate_claims(const json::Value& summary) {
                        "both ratios above 1 beyond two standard errors",
                        both(above_one(T_ratio), above_one(p_ratio))});
     }
-    // 3. The reduced pressure stays path dependent.
-    const Measured red = measured(summary, C + "compaction_over_dilation.reduced_pressure_median");
-    if (red.known()) {
-        out.push_back({"Tr(sigma)/(3 phi T) stays path dependent",
-                       "compaction/dilation at equal phi (median): " + vs(red),
-                       "the ratio differs from 1 by more than two standard errors",
-                       differs_from_one(red)});
-    }
-    // 4. The RDF at contact is path dependent.
-    const Measured g = measured(summary, C + "compaction_over_dilation.g_contact_median");
-    if (g.known()) {
-        out.push_back({"The RDF at contact is path dependent",
-                       "g at contact, compaction/dilation at equal phi (median): " + vs(g),
-                       "the ratio differs from 1 by more than two standard errors",
-                       differs_from_one(g)});
-    }
+    // 3 and 4. Path dependence of the reduced pressure and of the RDF at contact: judged off
+    // the plateau (compare/metrics.hpp), where the branches can differ; the median over all
+    // points is shown beside it.
+    auto path_claim = [&](const std::string& claim, const std::string& what,
+                          const std::string& key) {
+        const Measured all = measured(summary, C + "compaction_over_dilation." + key);
+        const Measured off =
+            measured(summary, C + "compaction_over_dilation." + key + "_off_plateau");
+        if (!all.known() && !off.known()) return;
+        const Measured& judged = off.known() ? off : all;
+        std::string n = what + ", compaction/dilation at equal phi (median)";
+        n += off.known() ? ": " + vs(off) + " off the plateau (phi < the largest compaction phi "
+                               "- 0.05), " + vs(all) + " over all compaction points"
+                         : ": " + vs(all);
+        out.push_back({claim, n,
+                       std::string("the ratio differs from 1 by more than two standard errors") +
+                           (off.known() ? " off the plateau" : ""),
+                       differs_from_one(judged)});
+    };
+    path_claim("Tr(sigma)/(3 phi T) stays path dependent", "Tr(sigma)/(3 phi T)",
+               "reduced_pressure_median");
+    path_claim("The RDF at contact is path dependent", "g at contact", "g_contact_median");
     // 5. Normal stresses on the compaction branch.
     const Measured zz = measured(summary, C + "median_sigma_zz_over_xx");
     const Measured yy = measured(summary, C + "median_sigma_yy_over_xx");
