@@ -2,25 +2,30 @@
 // DIR/report.html (self-contained: every figure inlined as SVG text, a table of contents with
 // in-page anchors) and DIR/figures/*.svg, *.png drawn by gnuplot. Only sections for what ran.
 //
-// Sections: Run (scene, version, stages, stage wall times), DEM wave (summary dem.wave keys),
-// Comparison with KTGM (discrepancy metrics per branch and g0 model, fits with +- 1 sigma and
-// chi2/dof), Figures (DEM profiles and comparison: profile_{phi,u_z,T,pressure},
-// normal_stresses, temperature_tensor, T_vs_phi, pressure_vs_phi, reduced_pressure_vs_phi,
-// dudz_over_sqrtT, rdf_factor_vs_phi, mu_s_over_sqrtT, mu_b_over_sqrtT), then, when present
+// Sections (docs/report.md): Verdict (report/headline.hpp: the DEM wave ± standard errors,
+// KTGM's linear stability per g0 model, the best and worst g0 model per branch and quantity,
+// the claims of SPEC 8 with their verdicts), The wave (the stacked figure `wave`), KTGM on the
+// branches (T_vs_phi, pressure_vs_phi, reduced_pressure_vs_phi, g_contact_vs_phi,
+// mu_s_over_sqrtT, mu_b_over_sqrtT, mu_b_over_mu_s: DEM points with standard errors and the
+// KTGM curve of every g0 model; report_figures.cpp), Standard errors, Comparison with KTGM
+// (metrics and fits), Profiles and more figures (profile_{phi,u_z,T,pressure},
+// normal_stresses, temperature_tensor, dudz_over_sqrtT, rdf_factor_vs_phi), then, when present
 // (report_tfm.cpp): Two-fluid model (tfm stage: final phi profile tfm_phi_final, wave table),
 // Two-fluid stability (tfm_growth_rate, tfm_phase_speed: s(k)), Two-fluid continuation
 // (continuation_{amplitude,speed,plateau}_vs_lambda with the DEM point on the same axes),
 // Two-fluid work-precision (the tfm stage's grid study /tfm/work_precision/<integrator>/{wall_s,
 // l1_error}: tfm_work_precision; its tolerance study /tfm/work_precision_tolerance/<label>/*:
-// tfm_work_precision_tolerance, one curve per integrator, and a table of the runs), and Closed loop (closed_loop_phi_<set kind>: phi
-// profiles of each closure set vs the DEM profile, and the outcome table).
+// tfm_work_precision_tolerance, one curve per integrator, and a table of the runs), and Closed
+// loop (closed_loop_phi_<set kind>: phi profiles of each closure set vs the DEM profile, and
+// the outcome table); DEM wave and Run (key/value tables); Tables (every non-headline table,
+// collapsed, each also figures/<name>.csv).
 // Each figure: one gnuplot script figures/<name>.gp with its data in <name>.dat.
 // Every number shown comes from summary.json or results.h5, which hold both.
 //
 // A sweep directory (DIR/sweep.json, or DIR/<i>_<label>/ subdirectories with summary.json and
 // no DIR/summary.json) gets the sweep report (report_sweep.cpp): a table of the points with
 // their status, wave and comparison numbers and links to the points' own reports (when they
-// exist), and the cross-point figures of the paper across phi_avg.
+// exist), and the cross-point figures of the paper with every point on the same axes.
 #pragma once
 
 #include <string>

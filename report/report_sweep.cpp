@@ -5,7 +5,7 @@
 // prefix). Sections: Sweep (the runner's numbers), Points (one row per point: status, phi_avg,
 // DEM wave, branch means, tfm-stage wave, closed-loop outcome of plain KTGM; a link to the
 // point's report, or to
-// its summary.json when it has none), Figures across phi_avg (the paper's comparison figures
+// its summary.json when it has none), Figures across the points (the paper's comparison figures
 // with every point: T and Tr(sigma)/3 vs phi by branch, Tr(sigma)/(3 phi T), mu_s/sqrt(T),
 // mu_b/sqrt(T) (both estimates), DEM amplitude and plateau phi vs phi_avg with the two-fluid
 // and closed-loop values where present). Every number comes from a point's summary.json or
@@ -36,6 +36,7 @@ struct Point {
     json::Value summary;  // null when the point has no summary.json
     std::optional<H5In> h5;
     double phi_avg = std::nan("");
+    std::string legend;  // the point's name in the figures' keys
 };
 
 long numeric_prefix(const std::string& name) {
@@ -111,9 +112,7 @@ double path_number(const json::Value& s, const char* path) {
     return v && (v->is_number() || v->is_null()) ? json::number_or_nan(*v) : std::nan("");
 }
 
-std::string point_name(const Point& p) {
-    return "phi_avg = " + rounded(p.phi_avg, 4);
-}
+std::string point_name(const Point& p) { return p.legend; }
 
 // Per point: branch split of a /dem/profiles field against phi.
 void by_branch(const Point& p, const std::string& field, Figure& f, bool reduced = false) {
@@ -127,6 +126,9 @@ void by_branch(const Point& p, const std::string& field, Figure& f, bool reduced
         for (std::size_t i = 0; i < y.size(); ++i) y[i] /= phi[i] * T[i];
     }
     if (phi.size() != y.size() || br.size() != y.size()) return;
+    // The standard error of the field as its error bar (not for the derived reduced pressure).
+    const auto sem = reduced ? std::vector<double>{} : h.get("/dem/profiles/" + field + "_sem");
+    const bool bars = sem.size() == y.size();
     Series c{point_name(p) + " compaction", {}, {}, {}, false},
         dl{point_name(p) + " dilation", {}, {}, {}, false};
     for (std::size_t i = 0; i < y.size(); ++i) {
@@ -134,6 +136,7 @@ void by_branch(const Point& p, const std::string& field, Figure& f, bool reduced
         if (std::abs(br[i]) < 0.5) continue;
         s.x.push_back(phi[i]);
         s.y.push_back(y[i]);
+        if (bars) s.err.push_back(sem[i]);
     }
     f.series.push_back(std::move(c));
     f.series.push_back(std::move(dl));
@@ -180,6 +183,19 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
                          "sweep.json or <i>_<label>/summary.json points");
     }
     for (Point& p : pts) load(d, p);
+    {
+        double lo = INFINITY, hi = -INFINITY;
+        for (const Point& p : pts)
+            if (std::isfinite(p.phi_avg)) {
+                lo = std::min(lo, p.phi_avg);
+                hi = std::max(hi, p.phi_avg);
+            }
+        // The legend name of a point: its phi_avg, or its label when the sweep varies
+        // something else (four points at one phi_avg named "phi_avg = 0.44" name nothing).
+        const bool by_label = !(hi - lo > 1e-9);
+        for (Point& p : pts)
+            p.legend = by_label && !p.label.empty() ? p.label : "phi_avg = " + rounded(p.phi_avg, 4);
+    }
     ReportResult res;
     res.points = pts.size();
     std::vector<Section> secs;
@@ -199,7 +215,7 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         } else {
             t.rows.push_back({"sweep.json", "absent: points found by scanning subdirectories"});
         }
-        s.add(std::move(t));
+        s.add(std::move(t), "sweep", "Sweep", true);
         secs.push_back(std::move(s));
     }
     {
@@ -239,7 +255,7 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
                  path_text(sm, "tfm.wave.present"), rounded(path_number(sm, "tfm.wave.amplitude"), 4),
                  closed});
         }
-        s.add(std::move(t));
+        s.add(std::move(t), "sweep_points", "Points of the sweep", true);
         for (const Point& p : pts) {
             const fs::path pd = d / p.dir;
             const std::string label = "point " + (p.index >= 0 ? std::to_string(p.index) : p.dir) +
@@ -257,7 +273,7 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
     }
     FigureSink sink = make_sink(d, options.png, &res);
     {
-        Section s{"Figures across phi_avg", {}};
+        Section s{"Figures across the points", {}};
         if (!sink.gnuplot_found)
             s.text("gnuplot was not found on PATH: no figures (install gnuplot and run "
                    "`bedwave report DIR` again).");

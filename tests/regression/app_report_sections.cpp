@@ -224,7 +224,7 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
     auto check = [&](const report::ReportResult& r, bool with_json) {
         EXPECT_EQ(r.points, 2u);
         const std::string md = slurp(d / "report.md");
-        for (const char* h : {"Sweep", "Points", "Figures across phi_avg"})
+        for (const char* h : {"Sweep", "Points", "Figures across the points"})
             EXPECT_NE(md.find(std::string("## ") + h + "\n"), std::string::npos) << h;
         EXPECT_NE(md.find("](1_box.phi_avg=0.45/report.html)"), std::string::npos);
         EXPECT_NE(md.find("](0_box.phi_avg=0.40/summary.json)"), std::string::npos);
