@@ -131,12 +131,14 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
     std::ifstream md_in(out / "report.md");
     const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
     EXPECT_NE(md.find("## Standard errors"), std::string::npos);
+    EXPECT_EQ(md.find("## Verdict"), md.find("## "));  // the verdict first (issue 14)
     EXPECT_NE(md.find("dem.speed | "), std::string::npos);  // value ± sem table
     EXPECT_NE(md.find(" ± "), std::string::npos);
     if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
         EXPECT_TRUE(fs::exists(out / "figures" / "error_vs_wall_time.svg"));
         EXPECT_NE(md.find("figures/error_vs_wall_time.svg"), std::string::npos);
-        EXPECT_NE(md.find("error bars: standard errors (block bootstrap)"), std::string::npos);
+        // The captions say it as a sentence since issue 14 ("Error bars: ...").
+        EXPECT_NE(md.find("Error bars: standard errors (block bootstrap)"), std::string::npos);
         EXPECT_EQ(md.find("no standard error in this file"), std::string::npos);
         // The figure's data: the sem of each observable at the four window fractions.
         std::ifstream dat(out / "figures" / "error_vs_wall_time.dat");
