@@ -14,6 +14,7 @@
 
 #include "core/errors.hpp"
 #include "core/scene.hpp"
+#include "tests/unit/test_files.hpp"
 
 namespace {
 
@@ -26,12 +27,6 @@ bool has(const std::string& text, const std::string& what) {
     return text.find(what) != std::string::npos;
 }
 
-fs::path scratch(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("bedwave_cli_" + name);
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
 
 // A scene that stops at validation: the closures only (no stage does real work).
 const char* kTinyTfm = R"([scene]
@@ -47,7 +42,7 @@ points = 8
 }  // namespace
 
 TEST(CliConventions, QuietIsAcceptedAfterTheSubcommand) {
-    const fs::path d = scratch("quiet");
+    const fs::path d = test::fresh_dir("quiet");
     std::ofstream(d / "s.toml") << kTinyTfm;
     for (const char* form : {"-q run", "run -q", "run --quiet"}) {
         const std::string f = form;
@@ -62,7 +57,7 @@ TEST(CliConventions, QuietIsAcceptedAfterTheSubcommand) {
 }
 
 TEST(CliConventions, OutNamingAFileIsBadInput) {
-    const fs::path d = scratch("outfile");
+    const fs::path d = test::fresh_dir("outfile");
     std::ofstream(d / "s.toml") << kTinyTfm;
     std::ofstream(d / "afile") << "x";
     const Out o = run("run " + (d / "s.toml").string() + " --out " + (d / "afile").string());
@@ -89,7 +84,7 @@ phi_avg = 0.44
         EXPECT_TRUE(has(e.what(), "840")) << e.what();  // N = 840 336 ... particles
         EXPECT_TRUE(has(e.what(), "GiB")) << e.what();
     }
-    const fs::path d = scratch("huge");
+    const fs::path d = test::fresh_dir("huge");
     std::ofstream(d / "s.toml") << scene;
     const Out o = run("run " + (d / "s.toml").string() + " --out " + (d / "out").string());
     EXPECT_EQ(o.code, 2) << o.text;

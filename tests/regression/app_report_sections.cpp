@@ -28,32 +28,17 @@
 #include "core/h5.hpp"
 #include "core/json.hpp"
 #include "tests/unit/compare_synthetic.hpp"
+#include "tests/unit/test_files.hpp"
 
 using namespace bedwave;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
-void spit(const fs::path& p, const std::string& s) {
-    std::ofstream out(p);
-    out << s;
-}
 
 bool gnuplot() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
 
-fs::path fresh_dir(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
 
 // A run directory: synthetic DEM profiles (phase of phi shifted by `phase`, phi offset `dphi`)
 // compared; with_tfm adds tfm/stability/continuation/work-precision data; with_loop runs the
@@ -164,10 +149,10 @@ void make_run(const fs::path& d, double dphi, bool with_tfm, bool with_loop) {
 }  // namespace
 
 TEST(AppReportSections, TwoFluidAndClosedLoop) {
-    const fs::path d = fresh_dir("bedwave_report_tfm");
+    const fs::path d = test::fresh_dir("bedwave_report_tfm");
     make_run(d, 0.0, true, true);
     const report::ReportResult r = report::write_report(d.string());
-    const std::string md = slurp(d / "report.md");
+    const std::string md = test::read_text(d / "report.md");
     for (const char* h : {"Two-fluid model", "Two-fluid stability", "Two-fluid continuation",
                           "Two-fluid work-precision",
                           "Closed loop: two-fluid model with the measured closures"}) {
@@ -209,13 +194,13 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
         EXPECT_TRUE(fs::exists(d / "figures" / (std::string(f) + ".svg"))) << f;
     }
     // The DEM point is on the continuation axes (second data block of the figure).
-    EXPECT_NE(slurp(d / "figures" / "continuation_amplitude_vs_lambda.dat").find("# DEM\n10 0.2"),
+    EXPECT_NE(test::read_text(d / "figures" / "continuation_amplitude_vs_lambda.dat").find("# DEM\n10 0.2"),
               std::string::npos);
     fs::remove_all(d);
 }
 
 TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
-    const fs::path d = fresh_dir("bedwave_report_sweep");
+    const fs::path d = test::fresh_dir("bedwave_report_sweep");
     make_run(d / "0_box.phi_avg=0.40", -0.05, false, false);
     make_run(d / "1_box.phi_avg=0.45", 0.0, false, false);
     // Point 1 has its own report: the sweep links to it; point 0 links to its summary.json.
@@ -223,7 +208,7 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
     ASSERT_TRUE(report::is_sweep_dir(d.string()));
     auto check = [&](const report::ReportResult& r, bool with_json) {
         EXPECT_EQ(r.points, 2u);
-        const std::string md = slurp(d / "report.md");
+        const std::string md = test::read_text(d / "report.md");
         for (const char* h : {"Sweep", "Points", "Figures across the points"})
             EXPECT_NE(md.find(std::string("## ") + h + "\n"), std::string::npos) << h;
         EXPECT_NE(md.find("](1_box.phi_avg=0.45/report.html)"), std::string::npos);
@@ -241,7 +226,7 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
                               "sweep_phi_plateau_vs_phi_avg"})
             EXPECT_NE(std::find(r.figures.begin(), r.figures.end(), f), r.figures.end()) << f;
         // Both points are in the cross-point figure.
-        const std::string dat = slurp(d / "figures" / "sweep_T_vs_phi.dat");
+        const std::string dat = test::read_text(d / "figures" / "sweep_T_vs_phi.dat");
         EXPECT_NE(dat.find("# phi_avg = 0.4 compaction"), std::string::npos);
         EXPECT_NE(dat.find("# phi_avg = 0.45 dilation"), std::string::npos);
     };
@@ -269,17 +254,17 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
 }
 
 TEST(AppReportRefs, CleanReportPassesAndPlantedBreaksAreCaught) {
-    const fs::path d = fresh_dir("bedwave_report_refs");
+    const fs::path d = test::fresh_dir("bedwave_report_refs");
     make_run(d, 0.0, true, false);
     const report::ReportResult r = report::write_report(d.string());
     ASSERT_TRUE(report::check_report_references(d.string()).empty());
-    const std::string html = slurp(d / "report.html");
+    const std::string html = test::read_text(d / "report.html");
     auto problems_with = [&](const std::string& planted) {
         std::string h = html;
         h.insert(h.find("</body>"), planted);
-        spit(d / "report.html", h);
+        test::write_text(d / "report.html", h);
         const auto p = report::check_report_references(d.string());
-        spit(d / "report.html", html);
+        test::write_text(d / "report.html", html);
         return p;
     };
     EXPECT_EQ(problems_with("<a href=\"#no-such-anchor\">x</a>").size(), 1u);
@@ -312,11 +297,11 @@ TEST(AppReportRefs, CleanReportPassesAndPlantedBreaksAreCaught) {
 // summary.json and results.h5, the report has its section; with the key false (the default)
 // nothing of it is computed.
 TEST(AppClosedLoopStage, CompareStageRunsTheClosedLoopOnlyWhenAsked) {
-    const fs::path d = fresh_dir("bedwave_cl_stage");
+    const fs::path d = test::fresh_dir("bedwave_cl_stage");
     make_run(d / "dem", 0.0, false, false);
     auto scene = [&](bool closed_loop) {
         const fs::path p = d / (closed_loop ? "on.toml" : "off.toml");
-        spit(p, std::string("[scene]\nname = \"cl-stage\"\nstages = [\"compare\", \"report\"]\n"
+        test::write_text(p, std::string("[scene]\nname = \"cl-stage\"\nstages = [\"compare\", \"report\"]\n"
                             "[box]\nsize = [10.0, 10.0, 10.0]\nphi_avg = 0.45\n"
                             "[compare]\ng0_models = [\"carnahan-starling\"]\nclosed_loop = ") +
                  (closed_loop ? "true" : "false") + "\ninput = \"" +
@@ -330,7 +315,7 @@ TEST(AppClosedLoopStage, CompareStageRunsTheClosedLoopOnlyWhenAsked) {
         const int status = std::system(cmd.c_str());
         return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     };
-    ASSERT_EQ(run(scene(true), d / "on"), 0) << slurp(d / "on.log");
+    ASSERT_EQ(run(scene(true), d / "on"), 0) << test::read_text(d / "on.log");
     const json::Value sum = json::parse_file((d / "on" / "summary.json").string());
     const json::Value* sets = json::find(sum, "compare") ? json::find(sum.at("compare"), "closed_loop") : nullptr;
     ASSERT_NE(sets, nullptr);
@@ -346,8 +331,8 @@ TEST(AppClosedLoopStage, CompareStageRunsTheClosedLoopOnlyWhenAsked) {
     const double amp_h5 =
         in.read("/compare/closed_loop/sets/ktgm_carnahan-starling/dem_profile/amplitude").at(0);
     EXPECT_DOUBLE_EQ(run0.at("amplitude").get<double>(), amp_h5);
-    EXPECT_NE(slurp(d / "on" / "report.md").find("## Closed loop"), std::string::npos);
-    ASSERT_EQ(run(scene(false), d / "off"), 0) << slurp(d / "off.log");
+    EXPECT_NE(test::read_text(d / "on" / "report.md").find("## Closed loop"), std::string::npos);
+    ASSERT_EQ(run(scene(false), d / "off"), 0) << test::read_text(d / "off.log");
     const json::Value off = json::parse_file((d / "off" / "summary.json").string());
     EXPECT_EQ(json::find(off.at("compare"), "closed_loop"), nullptr);
     EXPECT_FALSE(H5In((d / "off" / "results.h5").string()).exists("/compare/closed_loop"));
@@ -358,33 +343,33 @@ TEST(AppClosedLoopStage, CompareStageRunsTheClosedLoopOnlyWhenAsked) {
 // summary and its stage wall times survive, its scene.toml is kept as scene_<stage>.toml, and
 // the DEM data in results.h5 are not truncated.
 TEST(AppReanalysis, CompareInPlaceKeepsTheDemSummaryAndScene) {
-    const fs::path d = fresh_dir("bedwave_reanalysis");
+    const fs::path d = test::fresh_dir("bedwave_reanalysis");
     make_run(d / "run", 0.0, false, false);
     {
         json::Value sum = json::parse_file((d / "run" / "summary.json").string());
         sum["stages"] = json::Value::array();
         sum["stages"].push_back("dem");
         sum["stage_wall_s"]["dem"] = 123.0;
-        spit(d / "run" / "summary.json", json::dump(sum));
-        spit(d / "run" / "scene.toml", "# the DEM scene\n");
+        test::write_text(d / "run" / "summary.json", json::dump(sum));
+        test::write_text(d / "run" / "scene.toml", "# the DEM scene\n");
     }
     const json::Value before = json::parse_file((d / "run" / "summary.json").string());
     ASSERT_NE(json::find(before, "dem"), nullptr);
     const fs::path toml = d / "again.toml";
-    spit(toml, std::string("[scene]\nname = \"again\"\nstages = [\"compare\"]\n"
+    test::write_text(toml, std::string("[scene]\nname = \"again\"\nstages = [\"compare\"]\n"
                            "[box]\nsize = [10.0, 10.0, 10.0]\nphi_avg = 0.45\n"
                            "[compare]\ng0_models = [\"carnahan-starling\"]\ninput = \"") +
                    (d / "run" / "results.h5").string() + "\"\n");
     const std::string cmd = std::string(BEDWAVE_BINARY) + " run '" + toml.string() + "' --out '" +
                             (d / "run").string() + "' > '" + (d / "log").string() + "' 2>&1";
     const int status = std::system(cmd.c_str());
-    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(d / "log");
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << test::read_text(d / "log");
     const json::Value after = json::parse_file((d / "run" / "summary.json").string());
     ASSERT_NE(json::find(after, "dem"), nullptr);
     EXPECT_EQ(json::dump(after.at("dem")), json::dump(before.at("dem")));
     EXPECT_DOUBLE_EQ(json::at_path(after, "stage_wall_s.dem").get<double>(), 123.0);
     EXPECT_NE(json::find(after, "compare"), nullptr);
-    EXPECT_EQ(slurp(d / "run" / "scene_dem.toml"), "# the DEM scene\n");
+    EXPECT_EQ(test::read_text(d / "run" / "scene_dem.toml"), "# the DEM scene\n");
     EXPECT_TRUE(H5In((d / "run" / "results.h5").string()).exists("/dem/profiles/phi"));
     fs::remove_all(d);
 }

@@ -31,18 +31,13 @@
 #include "core/h5.hpp"
 #include "core/json.hpp"
 #include "tests/unit/compare_synthetic.hpp"
+#include "tests/unit/test_files.hpp"
 
 using namespace bedwave;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 int run_cli(const std::string& args) {
     const std::string cmd = std::string(BEDWAVE_BINARY) + " " + args + " > /dev/null 2>&1";
@@ -122,8 +117,8 @@ fs::path make_run_dir() {
 TEST(AppReport, SectionsTablesSelfContainedHtmlAndFigures) {
     const fs::path d = make_run_dir();
     const report::ReportResult r = report::write_report(d.string());
-    const std::string md = slurp(d / "report.md");
-    const std::string html = slurp(d / "report.html");
+    const std::string md = test::read_text(d / "report.md");
+    const std::string html = test::read_text(d / "report.html");
     ASSERT_FALSE(md.empty());
     ASSERT_FALSE(html.empty());
     // Issue 14: the verdict first, the key/value tables of the run at the end.
@@ -212,7 +207,7 @@ TEST(AppReport, OnlySectionsForWhatRan) {
     sum["version"] = "test";
     json::write_file((d / "summary.json").string(), sum);
     const report::ReportResult r = report::write_report(d.string());
-    const std::string md = slurp(d / "report.md");
+    const std::string md = test::read_text(d / "report.md");
     EXPECT_EQ(md.find("## Comparison with KTGM"), std::string::npos);
     EXPECT_EQ(md.find("## DEM wave"), std::string::npos);
     EXPECT_NE(md.find("## Run"), std::string::npos);
@@ -345,7 +340,7 @@ TEST(AppReport, HeadlineCsvTablesUniqueIdsAndKtgmCurves) {
     ASSERT_FALSE(r.sections.empty());
     EXPECT_EQ(r.sections.front(), "Verdict");
     EXPECT_EQ(r.sections.back(), "Tables");
-    const std::string html = slurp(d / "report.html");
+    const std::string html = test::read_text(d / "report.html");
     // The headline numbers are summary.json's, rounded to their errors.
     const auto verdict = html_table_at(html, html.find("id=\"tab-verdict\""));
     ASSERT_GE(verdict.size(), 4u);
@@ -363,7 +358,7 @@ TEST(AppReport, HeadlineCsvTablesUniqueIdsAndKtgmCurves) {
         const std::string name = entry.path().stem().string();
         const std::size_t at = html.find("id=\"tab-" + name + "\"");
         ASSERT_NE(at, std::string::npos) << name;
-        EXPECT_EQ(csv_rows(slurp(entry.path())), html_table_at(html, at)) << name;
+        EXPECT_EQ(csv_rows(test::read_text(entry.path())), html_table_at(html, at)) << name;
         ++tables;
     }
     std::size_t in_page = 0;
@@ -393,7 +388,7 @@ TEST(AppReport, HeadlineCsvTablesUniqueIdsAndKtgmCurves) {
     kp.restitution = 0.8;
     kp.g0 = closures::G0Kind::CarnahanStarling;
     bool seen_p = false, seen_eos = false;
-    for (const auto& [label, pts] : dat_blocks(slurp(d / "figures" / "pressure_vs_phi.dat"))) {
+    for (const auto& [label, pts] : dat_blocks(test::read_text(d / "figures" / "pressure_vs_phi.dat"))) {
         if (label != "KTGM carnahan-starling") continue;  // the compaction curve (keyed)
         seen_p = true;
         ASSERT_EQ(pts.size(), cphi.size());
@@ -405,7 +400,7 @@ TEST(AppReport, HeadlineCsvTablesUniqueIdsAndKtgmCurves) {
             EXPECT_NEAR(y, closures::pressure(cphi[j], cT[j], kp), 1e-5 * std::fabs(y)) << x;
         }
     }
-    for (const auto& [label, pts] : dat_blocks(slurp(d / "figures" / "reduced_pressure_vs_phi.dat"))) {
+    for (const auto& [label, pts] : dat_blocks(test::read_text(d / "figures" / "reduced_pressure_vs_phi.dat"))) {
         if (label != "KTGM carnahan-starling") continue;
         seen_eos = true;
         ASSERT_GT(pts.size(), 50u);

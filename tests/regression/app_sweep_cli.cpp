@@ -23,6 +23,7 @@
 
 #include "core/h5.hpp"
 #include "core/json.hpp"
+#include "tests/unit/test_files.hpp"
 
 namespace fs = std::filesystem;
 using bedwave::json::Value;
@@ -31,14 +32,6 @@ namespace {
 
 const fs::path kData = fs::path(BEDWAVE_SOURCE_DIR) / "tests" / "data";
 
-fs::path fresh_dir(const std::string& name) {
-    // The pid keeps concurrent test runs (other build directories) apart.
-    const fs::path d = fs::path(::testing::TempDir()) /
-                       ("bedwave_sweep_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
 
 // Removes a test's directory at the end unless the test failed (then it is kept to look at).
 struct Cleanup {
@@ -70,12 +63,6 @@ std::string mpi_prefix() {
     return mpiexec() + " -n 2 --oversubscribe ";
 }
 
-std::string read_text(const fs::path& p) {
-    std::ifstream in(p);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 // The value without timing keys (they differ between any two runs).
 Value without_timings(const Value& v) {
@@ -125,13 +112,13 @@ void expect_same_points(const fs::path& a, const fs::path& b) {
 }  // namespace
 
 TEST(SweepCli, SerialJobsAndMpiGiveIdenticalPoints) {
-    const fs::path d = fresh_dir("identical");
+    const fs::path d = test::fresh_dir("identical");
     const Cleanup cleanup{d};
     const std::string scene = (kData / "sweep_tfm4.toml").string();
     ASSERT_EQ(run("run " + scene + " -o " + (d / "serial").string(), d / "e1"), 0)
-        << read_text(d / "e1");
+        << test::read_text(d / "e1");
     ASSERT_EQ(run("run " + scene + " -o " + (d / "jobs").string() + " --jobs 2", d / "e2"), 0)
-        << read_text(d / "e2");
+        << test::read_text(d / "e2");
     const auto st = statuses(d / "serial");
     ASSERT_EQ(st.size(), 4u);
     for (const auto& s : st) EXPECT_NE(s.find("|done"), std::string::npos) << s;
@@ -146,7 +133,7 @@ TEST(SweepCli, SerialJobsAndMpiGiveIdenticalPoints) {
 
     if (mpiexec().empty()) GTEST_SKIP() << "no mpiexec";
     ASSERT_EQ(run("run " + scene + " -o " + (d / "mpi").string(), d / "e3", mpi_prefix()), 0)
-        << read_text(d / "e3");
+        << test::read_text(d / "e3");
     expect_same_points(d / "serial", d / "mpi");
     const Value sm = bedwave::json::parse_file((d / "mpi" / "sweep.json").string());
     EXPECT_EQ(sm.at("runner").get<std::string>(), "mpi");
@@ -160,26 +147,26 @@ TEST(SweepCli, SerialJobsAndMpiGiveIdenticalPoints) {
 // the serial sweep, where PETSc has one rank anyway.
 TEST(SweepCli, PetscPointsUnderMpiRunOnOneRankEach) {
     if (mpiexec().empty()) GTEST_SKIP() << "no mpiexec";
-    const fs::path d = fresh_dir("petsc");
+    const fs::path d = test::fresh_dir("petsc");
     const Cleanup cleanup{d};
     const std::string args = "run " + (kData / "sweep_tfm4.toml").string() +
                              " --set tfm.integrator=petsc --set tfm.cells=64 -o ";
-    ASSERT_EQ(run(args + (d / "serial").string(), d / "e1"), 0) << read_text(d / "e1");
-    ASSERT_EQ(run(args + (d / "mpi").string(), d / "e2", mpi_prefix()), 0) << read_text(d / "e2");
+    ASSERT_EQ(run(args + (d / "serial").string(), d / "e1"), 0) << test::read_text(d / "e1");
+    ASSERT_EQ(run(args + (d / "mpi").string(), d / "e2", mpi_prefix()), 0) << test::read_text(d / "e2");
     expect_same_points(d / "serial", d / "mpi");
 }
 
 TEST(SweepCli, RestartSkipsFinishedPointsAndRerunsTheOthers) {
-    const fs::path d = fresh_dir("restart");
+    const fs::path d = test::fresh_dir("restart");
     const Cleanup cleanup{d};
     const fs::path out = d / "out";
     const std::string cmd = "run " + (kData / "sweep_tfm4.toml").string() + " -o " + out.string();
-    ASSERT_EQ(run(cmd, d / "e1"), 0) << read_text(d / "e1");
+    ASSERT_EQ(run(cmd, d / "e1"), 0) << test::read_text(d / "e1");
     const auto st = statuses(out);
     const auto dir_of = [&](std::size_t i) { return out / st[i].substr(0, st[i].find('|')); };
-    const std::string summary0 = read_text(dir_of(0) / "summary.json");
+    const std::string summary0 = test::read_text(dir_of(0) / "summary.json");
     const auto h5_time0 = fs::last_write_time(dir_of(0) / "results.h5");
-    const std::string summary3 = read_text(dir_of(3) / "summary.json");
+    const std::string summary3 = test::read_text(dir_of(3) / "summary.json");
     // Point 2 lost its summary (interrupted), point 3 says it failed.
     fs::remove(dir_of(2) / "summary.json");
     {
@@ -189,13 +176,13 @@ TEST(SweepCli, RestartSkipsFinishedPointsAndRerunsTheOthers) {
         s.replace(at, 10, "\"failed\"");
         std::ofstream(dir_of(3) / "summary.json") << s;
     }
-    ASSERT_EQ(run(cmd, d / "e2"), 0) << read_text(d / "e2");
+    ASSERT_EQ(run(cmd, d / "e2"), 0) << test::read_text(d / "e2");
     EXPECT_EQ(statuses(out),
               (std::vector<std::string>{st[0].substr(0, st[0].find('|')) + "|skipped-done",
                                         st[1].substr(0, st[1].find('|')) + "|skipped-done",
                                         st[2].substr(0, st[2].find('|')) + "|done",
                                         st[3].substr(0, st[3].find('|')) + "|done"}));
-    EXPECT_EQ(read_text(dir_of(0) / "summary.json"), summary0);  // untouched
+    EXPECT_EQ(test::read_text(dir_of(0) / "summary.json"), summary0);  // untouched
     EXPECT_EQ(fs::last_write_time(dir_of(0) / "results.h5"), h5_time0);
     const Value s2 = bedwave::json::parse_file((dir_of(2) / "summary.json").string());
     EXPECT_EQ(s2.at("status").get<std::string>(), "complete");
@@ -204,20 +191,20 @@ TEST(SweepCli, RestartSkipsFinishedPointsAndRerunsTheOthers) {
                 without_timings(bedwave::json::parse(summary3)));
 
     // Everything finished: a third run with --jobs 2 --resume starts no worker at all.
-    ASSERT_EQ(run(cmd + " --jobs 2 --resume", d / "e3"), 0) << read_text(d / "e3");
+    ASSERT_EQ(run(cmd + " --jobs 2 --resume", d / "e3"), 0) << test::read_text(d / "e3");
     const Value s3 = bedwave::json::parse_file((out / "sweep.json").string());
     EXPECT_EQ(s3.at("counts").at("skipped-done").get<std::int64_t>(), 4);
     for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(s3.at("points").at(i).at("worker").get<std::int64_t>(), -1);
 
     // A changed scene is not "finished": the same directory with another disturbance reruns.
-    ASSERT_EQ(run(cmd + " --set tfm.perturbation=0.02", d / "e4"), 0) << read_text(d / "e4");
+    ASSERT_EQ(run(cmd + " --set tfm.perturbation=0.02", d / "e4"), 0) << test::read_text(d / "e4");
     EXPECT_EQ(
         bedwave::json::parse_file((out / "sweep.json").string()).at("counts").at("done").get<std::int64_t>(),
         4);
 }
 
 TEST(SweepCli, FailingPointIsReportedAndTheOthersFinish) {
-    const fs::path d = fresh_dir("fail");
+    const fs::path d = test::fresh_dir("fail");
     const Cleanup cleanup{d};
     const std::string scene = (kData / "sweep_fail.toml").string();
     std::vector<std::pair<std::string, std::string>> modes = {{"serial", ""},
@@ -226,7 +213,7 @@ TEST(SweepCli, FailingPointIsReportedAndTheOthersFinish) {
         const fs::path out = d / name;
         EXPECT_EQ(run("run " + scene + " -o " + out.string() + extra, d / ("e_" + name)), 1)
             << name;
-        const std::string err = read_text(d / ("e_" + name));
+        const std::string err = test::read_text(d / ("e_" + name));
         EXPECT_NE(err.find("phi_max"), std::string::npos) << err;
         EXPECT_NE(err.find("1 failed"), std::string::npos) << err;
         const Value s = bedwave::json::parse_file((out / "sweep.json").string());
@@ -258,17 +245,17 @@ TEST(SweepCli, FailingPointIsReportedAndTheOthersFinish) {
 // The pooled ensemble statistics of 2 realizations: serial == --jobs 2 == mpiexec -n 2, bit for
 // bit (the observers travel as their checkpoint bytes and are restored exactly).
 TEST(SweepCli, DistributedRealizationsEqualTheSerialEnsemble) {
-    const fs::path d = fresh_dir("ensemble");
+    const fs::path d = test::fresh_dir("ensemble");
     const Cleanup cleanup{d};
     const std::string scene = (kData / "sweep_ensemble.toml").string();
     ASSERT_EQ(run("run " + scene + " -o " + (d / "serial").string(), d / "e1"), 0)
-        << read_text(d / "e1");
+        << test::read_text(d / "e1");
     std::vector<std::string> others = {"jobs"};
     ASSERT_EQ(run("run " + scene + " -o " + (d / "jobs").string() + " --jobs 2", d / "e2"), 0)
-        << read_text(d / "e2");
+        << test::read_text(d / "e2");
     if (!mpiexec().empty()) {
         ASSERT_EQ(run("run " + scene + " -o " + (d / "mpi").string(), d / "e3", mpi_prefix()), 0)
-            << read_text(d / "e3");
+            << test::read_text(d / "e3");
         others.push_back("mpi");
     }
     const Value ref =
@@ -307,11 +294,11 @@ TEST(SweepCli, DistributedRealizationsEqualTheSerialEnsemble) {
 // dies and its point reruns from t = 0) or after the end, the resumed sweep must equal the
 // reference.
 TEST(SweepCli, InterruptedSweepResumesToTheUninterruptedResult) {
-    const fs::path d = fresh_dir("interrupt");
+    const fs::path d = test::fresh_dir("interrupt");
     const Cleanup cleanup{d};
     const std::string scene = (kData / "sweep_dem4.toml").string();
     ASSERT_EQ(run("run " + scene + " -o " + (d / "ref").string(), d / "e1"), 0)
-        << read_text(d / "e1");
+        << test::read_text(d / "e1");
     const fs::path out = d / "cut";
     const std::string cmd =
         std::string(BEDWAVE_BINARY) + " -q run " + scene + " -o " + out.string() + " --jobs 2";
@@ -321,10 +308,10 @@ TEST(SweepCli, InterruptedSweepResumesToTheUninterruptedResult) {
     const int rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
     if (rc != 0) {
         const Value s = bedwave::json::parse_file((out / "sweep.json").string());
-        EXPECT_LT(s.at("counts").at("done").get<std::int64_t>(), 4) << read_text(d / "e2");
+        EXPECT_LT(s.at("counts").at("done").get<std::int64_t>(), 4) << test::read_text(d / "e2");
     }
     ASSERT_EQ(run("run " + scene + " -o " + out.string() + " --jobs 2 --resume", d / "e3"), 0)
-        << read_text(d / "e3");
+        << test::read_text(d / "e3");
     for (const auto& s : statuses(out)) {
         EXPECT_TRUE(s.find("|done") != std::string::npos ||
                     s.find("|skipped-done") != std::string::npos)
@@ -350,12 +337,12 @@ TEST(SweepCli, InterruptedSweepResumesToTheUninterruptedResult) {
 // rank 0 runs it alone and writes what the serial run writes; the other rank only waits.
 TEST(SweepCli, SingleSceneUnderMpiIsTheSerialRun) {
     if (mpiexec().empty()) GTEST_SKIP() << "no mpiexec";
-    const fs::path d = fresh_dir("single");
+    const fs::path d = test::fresh_dir("single");
     const Cleanup cleanup{d};
     const std::string args =
         "run " + (kData / "sweep_ensemble.toml").string() + " --set dem.realizations=1 -o ";
-    ASSERT_EQ(run(args + (d / "serial").string(), d / "e1"), 0) << read_text(d / "e1");
-    ASSERT_EQ(run(args + (d / "mpi").string(), d / "e2", mpi_prefix()), 0) << read_text(d / "e2");
+    ASSERT_EQ(run(args + (d / "serial").string(), d / "e1"), 0) << test::read_text(d / "e1");
+    ASSERT_EQ(run(args + (d / "mpi").string(), d / "e2", mpi_prefix()), 0) << test::read_text(d / "e2");
     const Value a =
         without_timings(bedwave::json::parse_file((d / "serial" / "summary.json").string()));
     const Value b =

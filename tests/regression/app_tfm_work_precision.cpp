@@ -21,18 +21,13 @@
 
 #include "core/h5.hpp"
 #include "core/json.hpp"
+#include "tests/unit/test_files.hpp"
 
 namespace fs = std::filesystem;
 namespace json = bedwave::json;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-    const fs::path dir = fs::path(::testing::TempDir()) / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
 
 // The tolerance study of one integrator: every array has one entry per tolerance (the scene's
 // rtol and atol x 10, 1, 1/10), and no point is the reference itself (error zero by
@@ -64,7 +59,7 @@ std::vector<double> check_tolerance_curve(const json::Value& tol, const std::str
 }  // namespace
 
 TEST(TfmWorkPrecision, StageWritesErrorAgainstRunTimeAndTheReportDrawsIt) {
-    const fs::path dir = fresh_dir("bedwave_tfm_wp");
+    const fs::path dir = test::fresh_dir("bedwave_tfm_wp");
     std::ofstream(dir / "s.toml") << R"([scene]
 name = "tfm-wp"
 stages = ["tfm", "report"]
@@ -148,7 +143,7 @@ perturbation = 1e-3
 // falls as the tolerance tightens; asserted: monotone, and the tightest at least 4x below the
 // loosest. (The amplitude error of petsc-bdf is not monotone: 2.9e-5, 3.9e-4, 6.3e-5.)
 TEST(TfmWorkPrecision, ToleranceStudyOverEveryIntegrator) {
-    const fs::path dir = fresh_dir("bedwave_tfm_wp_tol");
+    const fs::path dir = test::fresh_dir("bedwave_tfm_wp_tol");
     std::ofstream(dir / "s.toml") << R"([scene]
 name = "tfm-wp-tol"
 stages = ["tfm"]
@@ -184,7 +179,7 @@ work_precision_integrators = ["ida", "petsc-bdf", "petsc-arkimex"]
 
 // A label that is no integrator is bad input: exit 2, naming the key and the allowed labels.
 TEST(TfmWorkPrecision, UnknownIntegratorIsBadInput) {
-    const fs::path dir = fresh_dir("bedwave_tfm_wp_bad");
+    const fs::path dir = test::fresh_dir("bedwave_tfm_wp_bad");
     std::ofstream(dir / "s.toml") << "[scene]\nname = \"bad\"\nstages = [\"tfm\"]\n";
     const auto r = test::run_bedwave("-q run " + (dir / "s.toml").string() + " --out " +
                                      (dir / "out").string() +

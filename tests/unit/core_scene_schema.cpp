@@ -12,17 +12,12 @@
 #include "closures/g0.hpp"
 #include "core/scene.hpp"
 #include "core/scene_schema.hpp"
+#include "tests/unit/test_files.hpp"
 
 using namespace bedwave;
 
 namespace {
 
-std::string file_text(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream o;
-    o << in.rdbuf();
-    return o.str();
-}
 
 const schema::Key& key(const std::string& section, const std::string& name) {
     for (const auto& s : schema::scene_schema())
@@ -37,7 +32,7 @@ const schema::Key& key(const std::string& section, const std::string& name) {
 // CI check: the checked-in docs/scenes.md is what the schema generates.
 TEST(Scene, DocsAreGeneratedFromTheSchema) {
     const std::string path = std::string(BEDWAVE_SOURCE_DIR) + "/docs/scenes.md";
-    EXPECT_EQ(file_text(path), schema::scene_docs_markdown())
+    EXPECT_EQ(test::read_text(path), schema::scene_docs_markdown())
         << "docs/scenes.md is not what the scene schema generates: after editing "
            "core/scene_schema.cpp run `build/bedwave scene-docs > docs/scenes.md`";
 }

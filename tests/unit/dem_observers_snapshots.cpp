@@ -10,16 +10,11 @@
 #include "core/h5.hpp"
 #include "dem/snapshots.hpp"
 #include "dem_observers_synthetic.hpp"
+#include "tests/unit/test_files.hpp"
 
 using namespace bedwave::dem;
 
 namespace {
-std::string read_text(const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 std::size_t occurrences(const std::string& s, const std::string& what) {
     std::size_t n = 0;
     for (auto p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
@@ -69,11 +64,11 @@ TEST(ParticleSnapshots, FramesRoundTripWithContactsAndXdmfIndex) {
     EXPECT_EQ(in.read_ints("/frames/000000/contacts"), (std::vector<std::int64_t>{1, 2, 1}));
     EXPECT_EQ(in.read_ints("/frames/000001/contacts"), (std::vector<std::int64_t>{1, 1, 0}));
     EXPECT_DOUBLE_EQ(in.read_attribute_double("/frames/000001", "time"), 1.0);
-    const auto x = read_text(stem + ".xdmf");
+    const auto x = test::read_text(stem + ".xdmf");
     EXPECT_EQ(occurrences(x, "<Time Value="), 2u);
     EXPECT_NE(x.find("particles.h5:/frames/000001/position"), std::string::npos);
     EXPECT_NE(x.find("TopologyType=\"Polyvertex\" NumberOfElements=\"3\""), std::string::npos);
-    const auto xc = read_text(stem + "_copy.xdmf");
+    const auto xc = test::read_text(stem + "_copy.xdmf");
     EXPECT_EQ(occurrences(xc, "<Time Value="), 2u);
     EXPECT_NE(xc.find("<Time Value=\"2\"/>"), std::string::npos);
     bedwave::H5In inc(stem + "_copy.h5");
