@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <utility>
 
 #include "core/errors.hpp"
 #include "core/format.hpp"
+#include "dem/contact/models.hpp"
 #include "dem/initial_state.hpp"
 
 namespace bedwave::dem {
@@ -21,14 +21,26 @@ namespace {
 constexpr std::size_t kChunkParticles = 64;
 constexpr std::size_t kMaxChunks = 128;
 
-// The compile-time physics of a scene (HOOMD-style: the pair loop is instantiated for it).
-template <bool F, bool C, bool G, bool S>
+// The compile-time physics of a scene (HOOMD-style: the pair loop is instantiated for it): the
+// contact evaluator of its slot models and the two flags of the step itself.
+template <class Eval, bool G, bool S>
 struct Physics {
-    static constexpr bool friction = F;  // tangential spring with history, torques
-    static constexpr bool cohesion = C;  // van der Waals attraction to s_cut
-    static constexpr bool gas = G;       // 1D gas coupling
-    static constexpr bool shear = S;     // Lees-Edwards
+    using Evaluator = Eval;
+    static constexpr bool history = Eval::kHistory;  // per-pair tangential history
+    static constexpr bool torque = Eval::kTorque;    // torques, rotation integrated
+    static constexpr bool gas = G;                   // 1D gas coupling
+    static constexpr bool shear = S;                 // Lees-Edwards
 };
+
+// Calls f.template operator()<B>() with B = b.
+template <class F>
+void with_flag(bool b, F&& f) {
+    if (b) {
+        f.template operator()<true>();
+    } else {
+        f.template operator()<false>();
+    }
+}
 
 // Runs body(tid) on nt threads. One thread runs it directly: an OpenMP region, even of one
 // thread, costs microseconds per step in libgomp (futex wake-ups), which dominates small
@@ -45,21 +57,17 @@ void run_parallel(int nt, Body& body) {
 
 }  // namespace
 
-// How to add a physics flag: add a bool to Physics, a bit to the index below and branch on
-// it with `if constexpr` in step_impl/forces_impl; the table covers every combination.
+// Every combination of the slot lists (dem/contact/models.hpp) and the gas and shear flags is
+// instantiated; a new contact sub-model is one more entry in its list there. How to add a
+// physics flag of the step: a bool in Physics, one more with_flag below, and `if constexpr` on
+// it in one_step/compute_forces.
 struct StepTable {
-    template <int Index>
-    static void bind_index(Engine& e) {
-        Engine::bind<
-            Physics<(Index & 8) != 0, (Index & 4) != 0, (Index & 2) != 0, (Index & 1) != 0>>(e);
-    }
-    template <int... I>
-    static void bind(Engine& e, int index, std::integer_sequence<int, I...>) {
-        ((index == I ? bind_index<I>(e) : void()), ...);
-    }
-    static void select(Engine& e, bool friction, bool cohesion, bool gas, bool shear) {
-        const int index = (friction ? 8 : 0) | (cohesion ? 4 : 0) | (gas ? 2 : 0) | (shear ? 1 : 0);
-        bind(e, index, std::make_integer_sequence<int, 16>{});
+    static void select(Engine& e, const ContactModels& models, bool gas, bool shear) {
+        with_evaluator(models, [&]<class Eval>() {
+            with_flag(gas, [&]<bool G>() {
+                with_flag(shear, [&]<bool S>() { Engine::bind<Physics<Eval, G, S>>(e); });
+            });
+        });
     }
 };
 
@@ -67,6 +75,8 @@ template <class P>
 void Engine::bind(Engine& e) {
     e.run_ = &Engine::run_steps<P>;
     e.init_forces_ = &Engine::initial_forces_impl<P>;
+    e.models_ = P::Evaluator::models();
+    e.history_ = P::history;
 }
 
 std::size_t particle_count(const Scene& scene) {
@@ -137,7 +147,7 @@ void Engine::setup(const Scene& scene, std::size_t n) {
     }
     // One particle may move 0.1 d_p per step at most: beyond that contacts are missed.
     v_bound2_ = (0.1 / dt_) * (0.1 / dt_);
-    StepTable::select(*this, cp_.friction(), cp_.cohesion(), gas_on_, st_.box.shear_rate != 0.0);
+    StepTable::select(*this, choose_contact_models(cp_), gas_on_, st_.box.shear_rate != 0.0);
     // Chunks: a function of N only (the partial sums then do not depend on the thread count);
     // thread blocks are whole chunks.
     const std::size_t nchunk =
@@ -188,7 +198,7 @@ void Engine::initial_forces() {
     nl_.configure(st_.box, cp_.cutoff(), skin_, true);
     // The contact list's skin must leave the outer list a margin (small boxes shrink it).
     skin_in_ = std::min(skin_in_, 0.5 * nl_.skin());
-    cl_.configure(block_, cp_.friction());
+    cl_.configure(block_, history_);
     sort_particles(0);
     rebuild_list();
     (this->*init_forces_)();
@@ -368,7 +378,7 @@ bool Engine::one_step(int tid, Local& L, bool pairs) {
             for (std::size_t p = b; p < e; ++p) {
                 const double ux = vx[p] + fx[p] * hdm, uy = vy[p] + fy[p] * hdm,
                              uz = vz[p] + fz[p] * hdm;
-                if constexpr (P::friction) {
+                if constexpr (P::torque) {
                     wx[p] += tx[p] * hdi;
                     wy[p] += ty[p] * hdi;
                     wz[p] += tz[p] * hdi;
@@ -397,7 +407,7 @@ bool Engine::one_step(int tid, Local& L, bool pairs) {
         for (std::size_t p = b; p < e && (P::shear || packed); ++p) {
             double ux = vx[p] + fx[p] * hdm, uy = vy[p] + fy[p] * hdm, uz = vz[p] + fz[p] * hdm;
             double ox = wx[p], oy = wy[p], oz = wz[p];
-            if constexpr (P::friction) {
+            if constexpr (P::torque) {
                 ox += tx[p] * hdi;
                 oy += ty[p] * hdi;
                 oz += tz[p] * hdi;
@@ -525,12 +535,12 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
         }
         col = &collect_[chunk];
     }
-    const ContactEvaluator<P::friction, P::cohesion> eval{cp_, dt_};
+    const typename P::Evaluator eval{cp_, dt_};
     const double cut = cp_.cutoff(), cut2 = cut * cut;
     double worst_overlap = 0.0;
     std::uint32_t worst_i = 0, worst_j = 0;
     const std::uint32_t* partner = cl_.partner(tid);
-    double* hist = P::friction ? cl_.xi(tid) : nullptr;
+    double* hist = P::history ? cl_.xi(tid) : nullptr;
     // Positions and half-step velocities: the packed parity copies (threads), or the particle
     // arrays themselves (one thread: nothing else writes them during the loop).
     const ContactList::Positions X = positions(parity);
@@ -565,7 +575,7 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
         const double jump = box.minimum_image<P::shear>(dx, dy, dz);
         const double r2 = dx * dx + dy * dy + dz * dz;
         if (r2 >= cut2) {
-            if constexpr (P::friction) {
+            if constexpr (P::history) {
                 // Out of range: a contact that opened this step loses its history.
                 double* h = hist + 3 * k;
                 if (h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0) h[0] = h[1] = h[2] = 0.0;
@@ -573,19 +583,19 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
             continue;
         }
         const std::size_t vi = i * vs, vj = j * vs;
-        double wsx = 0, wsy = 0, wsz = 0;
-        if constexpr (P::friction) {
+        double wsx = 0, wsy = 0, wsz = 0;  // w stays as it started without torques
+        if constexpr (P::torque) {
             wsx = wxp[vi] + wxp[vj];
             wsy = wyp[vi] + wyp[vj];
             wsz = wzp[vi] + wzp[vj];
         }
         const PairResult r =
             eval(dx, dy, dz, r2, vxp[vi] - vxp[vj] + jump, vyp[vi] - vyp[vj], vzp[vi] - vzp[vj],
-                 wsx, wsy, wsz, P::friction ? hist + 3 * k : nullptr);
+                 wsx, wsy, wsz, P::history ? hist + 3 * k : nullptr);
         fxa[i] += r.fx;
         fya[i] += r.fy;
         fza[i] += r.fz;
-        if constexpr (P::friction) {
+        if constexpr (P::torque) {
             txa[i] += r.tx;
             tya[i] += r.ty;
             tza[i] += r.tz;
@@ -603,10 +613,9 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
                 for (int a = 0; a < 3; ++a)
                     for (int c = 0; c < 3; ++c) col->virial[3 * a + c] += l[a] * f[c];
                 if (r.overlap > 0.0) {
-                    col->potential += 0.5 * cp_.k_n * r.overlap * r.overlap;
-                    if constexpr (P::friction) {
-                        const double* h = hist + 3 * k;
-                        col->potential += 0.5 * cp_.k_t * (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+                    col->potential += eval.normal.energy(r.overlap);
+                    if constexpr (P::history) {
+                        col->potential += eval.tangential.energy(hist + 3 * k);
                     }
                 }
                 if (pairs) {
@@ -633,7 +642,7 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
             s.vx[p] += fxa[p] * hdm;
             s.vy[p] += fya[p] * hdm;
             s.vz[p] += fza[p] * hdm;
-            if constexpr (P::friction) {
+            if constexpr (P::torque) {
                 s.wx[p] += txa[p] * hdi;
                 s.wy[p] += tya[p] * hdi;
                 s.wz[p] += tza[p] * hdi;

@@ -9,12 +9,14 @@
 // exactly the half-step velocities v_h, w_h (the LAMMPS convention), so the scheme is
 // explicit; it is second order for conservative forces and first order in the dashpot term.
 //
-// Speed: the physics a scene enables (friction, cohesion, gas, shear) is a set of compile-time
-// flags; the matching specialisation of the step loop (pair loop over ContactEvaluator<...>)
-// is picked once from a table when the engine is built (HOOMD-blue's PotentialPair<Evaluator>
-// idea). Pairs: a full outer Verlet list (cutoff + skin, rebuilt rarely, with a spatial
-// renumbering of the particles) is filtered every few steps into the contact list
-// (cutoff + inner skin, dem/contact_list.hpp) that the per-step loop runs over.
+// Speed: the physics a scene enables is compile-time: the contact evaluator composed of the
+// scene's slot models (dem/contact/models.hpp: normal, damping, tangential, cohesion) and the
+// gas and shear flags; the matching specialisation of the step loop (pair loop over
+// ContactEvaluator<...>) is picked once from a table generated from the slot lists when the
+// engine is built (HOOMD-blue's PotentialPair<Evaluator> idea). Pairs: a full outer Verlet list
+// (cutoff + skin, rebuilt rarely, with a spatial renumbering of the particles) is filtered every
+// few steps into the contact list (cutoff + inner skin, dem/contact_list.hpp) that the per-step
+// loop runs over.
 //
 // Threads: one OpenMP region for all n steps of step(n) (not one per step), a static partition
 // of the particles into contiguous blocks. Each thread owns its rows of the contact list (each
@@ -36,6 +38,7 @@
 #include <vector>
 
 #include "core/scene.hpp"
+#include "dem/contact/evaluator.hpp"
 #include "dem/contact_law.hpp"
 #include "dem/contact_list.hpp"
 #include "dem/diagnostics.hpp"
@@ -61,6 +64,8 @@ class Engine {
     BoxGeometry geometry() const { return st_.box.geometry(); }
     const PeriodicBox& box() const { return st_.box; }
     const ContactParams& contact() const { return cp_; }
+    // The contact sub-models the step loop was instantiated with (one per slot).
+    const ContactModels& contact_models() const { return models_; }
     double dt() const { return dt_; }
     double time() const { return static_cast<double>(st_.step) * dt_; }
     long long steps_done() const { return st_.step; }
@@ -140,6 +145,8 @@ class Engine {
     friend struct StepTable;
 
     ContactParams cp_;
+    ContactModels models_;  // of the bound evaluator
+    bool history_ = false;  // its tangential model keeps per-pair history
     Local st_;  // box (with the Lees-Edwards offset), step counter, list bookkeeping
     ParticleState s_;
     ParticleArray fx_, fy_, fz_, tx_, ty_, tz_;

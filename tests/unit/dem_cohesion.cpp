@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "dem/contact_law.hpp"
+#include "dem/contact/models.hpp"
 #include "dem_test_util.hpp"
 
 namespace bedwave::dem {
@@ -19,7 +19,7 @@ ParticlesConfig cohesive(double bo) {
 
 // Normal force on i (positive = repulsive) at centre distance r along x, at rest.
 double normal_force(const ContactParams& cp, double r) {
-    const ContactEvaluator<false, true> ev{cp, 1e-6};
+    const ContactEvaluator<HookeNormal, LinearDamping, NoTangential, HamakerCohesion> ev{cp, 1e-6};
     return ev(r, 0, 0, r * r, 0, 0, 0, 0, 0, 0, nullptr).fx;
 }
 
