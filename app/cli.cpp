@@ -6,7 +6,6 @@
 #include <iostream>
 
 #include "app/report_cmd.hpp"
-#include "pipeline/stages.hpp"
 #include "closures/registry.hpp"
 #include "core/errors.hpp"
 #include "core/format.hpp"
@@ -15,13 +14,14 @@
 #include "core/scene_schema.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
+#include "pipeline/stages.hpp"
 
 namespace bedwave::app {
 
 namespace {
 
-int closures_command(double phi, double T, double e, const std::string& g0_name,
-                     double phi_max, double stokes, bool as_json) {
+int closures_command(double phi, double T, double e, const std::string& g0_name, double phi_max,
+                     double stokes, bool as_json) {
     closures::KtgmParams p;
     p.restitution = e;
     const closures::G0Model* model = nullptr;
@@ -81,8 +81,7 @@ int closures_command(double phi, double T, double e, const std::string& g0_name,
 }
 
 // Dimensional inputs -> the scene's dimensionless groups (or back with --to-dimensional).
-int units_command(const units::Dimensional& d, const units::Dimensionless& q, bool back,
-                  double e) {
+int units_command(const units::Dimensional& d, const units::Dimensionless& q, bool back, double e) {
     json::Value out = json::Value::object();
     if (!back) {
         const auto r = units::to_dimensionless(d);

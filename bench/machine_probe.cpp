@@ -82,8 +82,9 @@ int main(int argc, char** argv) {
     std::printf("core-to-core cache-line latency (one way): %.0f ns\n", pingpong_ns());
     const int sweeps = 20000;
     const double one = sweep_us(n, 1, sweeps), two = sweep_us(n, 2, sweeps);
-    std::printf("streaming sweep over %zu elements: 1 thread %.2f us, 2 threads %.2f us "
-                "(each n/2): speed-up %.2f\n",
-                n, one, two, one / two);
+    std::printf(
+        "streaming sweep over %zu elements: 1 thread %.2f us, 2 threads %.2f us "
+        "(each n/2): speed-up %.2f\n",
+        n, one, two, one / two);
     return 0;
 }

@@ -99,7 +99,8 @@ TravellingWave reference_wave(int cells, double* branch_wall) {
     w = solve_travelling_wave(p18, w.cells, w.u, w.j, w.c);
     for (int n = 2 * w.cells; n <= cells; n *= 2) {
         w = solve_travelling_wave(p18, n, resample(w.u, p18.nvar(), n), w.j, w.c);
-        if (!w.converged) throw RunError("reference wave at N = " + std::to_string(n) + ": " + w.message);
+        if (!w.converged)
+            throw RunError("reference wave at N = " + std::to_string(n) + ": " + w.message);
     }
     return w;
 }
@@ -116,8 +117,8 @@ int work_precision(bool quick) {
     // ---- BVP rows ----
     std::printf("\n## BVP (solve_travelling_wave, guess = reference averaged onto N)\n");
     std::printf("   N    newton  wall_s     L1(phi)     order   |c - c_ref|  order\n");
-    const std::vector<int> bvp_cells = quick ? std::vector<int>{32, 64, 128}
-                                             : std::vector<int>{32, 64, 128, 256, 512};
+    const std::vector<int> bvp_cells =
+        quick ? std::vector<int>{32, 64, 128} : std::vector<int>{32, 64, 128, 256, 512};
     double pe = 0.0, pc = 0.0;
     const int nv = ref.params.nvar();
     for (int n : bvp_cells) {
@@ -156,9 +157,10 @@ int work_precision(bool quick) {
         const TravellingWave w =
             solve_travelling_wave(p18, 128, resample(best->u, nv, 128), best->j, best->c, to);
         const double wall = seconds_since(t0);
-        std::printf("\ntime to the L = 18 travelling wave (Hopf -> branch N=64 -> Newton N=128, tol 1e-6): "
-                    "%.3f s (converged %d, residual %.1e, c = %.6f)\n",
-                    wall, w.converged ? 1 : 0, w.residual, w.c);
+        std::printf(
+            "\ntime to the L = 18 travelling wave (Hopf -> branch N=64 -> Newton N=128, tol 1e-6): "
+            "%.3f s (converged %d, residual %.1e, c = %.6f)\n",
+            wall, w.converged ? 1 : 0, w.residual, w.c);
     }
 
     // ---- 30-point branch ----
@@ -170,16 +172,18 @@ int work_precision(bool quick) {
         opt.compute_stability = stab;
         const auto t0 = std::chrono::steady_clock::now();
         const Branch b = continue_from_hopf(test_params(), 64, opt);
-        std::printf("30-point branch (N = 64, stability %s): %zu points, lambda %.2f..%.2f, "
-                    "%.3f s (%s)\n",
-                    stab ? "on" : "off", b.points.size(),
-                    b.points.empty() ? 0.0 : b.points.front().lambda,
-                    b.points.empty() ? 0.0 : b.points.back().lambda, seconds_since(t0),
-                    b.stop_reason.c_str());
+        std::printf(
+            "30-point branch (N = 64, stability %s): %zu points, lambda %.2f..%.2f, "
+            "%.3f s (%s)\n",
+            stab ? "on" : "off", b.points.size(), b.points.empty() ? 0.0 : b.points.front().lambda,
+            b.points.empty() ? 0.0 : b.points.back().lambda, seconds_since(t0),
+            b.stop_reason.c_str());
     }
 
     // ---- time integrators ----
-    const InitialState init = [&](const FiniteVolume1D& fv) { return resample(ref.u, nv, fv.cells()); };
+    const InitialState init = [&](const FiniteVolume1D& fv) {
+        return resample(ref.u, nv, fv.cells());
+    };
     for (const std::string scheme : {"bdf", "arkimex"}) {
         ConvergenceOptions co;
         co.cells = quick ? std::vector<int>{32, 64} : std::vector<int>{32, 64, 128};
@@ -195,14 +199,17 @@ int work_precision(bool quick) {
         const auto t0 = std::chrono::steady_clock::now();
         try {
             const ConvergenceTable t = convergence_study(ref.params, init, co);
-            std::printf("\n## time integration (petsc scheme %s), t_end %.1f, co-moving frame c = %.6f\n%s",
-                        scheme.c_str(), co.t_end, ref.c, t.format().c_str());
+            std::printf(
+                "\n## time integration (petsc scheme %s), t_end %.1f, co-moving frame c = %.6f\n%s",
+                scheme.c_str(), co.t_end, ref.c, t.format().c_str());
         } catch (const std::exception& e) {
-            std::printf("\n## time integration (petsc scheme %s): FAILED: %s\n", scheme.c_str(), e.what());
+            std::printf("\n## time integration (petsc scheme %s): FAILED: %s\n", scheme.c_str(),
+                        e.what());
         }
         std::printf("(study wall %.2f s)\n", seconds_since(t0));
     }
-    std::printf("\nbenchmark wall %.2f s (reference branch %.2f s)\n", seconds_since(t_all), branch_wall);
+    std::printf("\nbenchmark wall %.2f s (reference branch %.2f s)\n", seconds_since(t_all),
+                branch_wall);
     return 0;
 }
 
@@ -236,7 +243,8 @@ int hopf_maps() {
             q.ktgm.phi_max = 0.63;
             q.fric.phi_max = 0.63;
             q.phi_avg = phi;
-            std::printf("\n## isothermal, g0 %s, phi_max 0.63, phi_avg %.2f; k in [0.01, 6]\n", g0.c_str(), phi);
+            std::printf("\n## isothermal, g0 %s, phi_max 0.63, phi_avg %.2f; k in [0.01, 6]\n",
+                        g0.c_str(), phi);
             print_map(hopf_map_temperature(q, Ts, 0.01, 6.0, 300), "T");
         }
     }
@@ -249,15 +257,16 @@ int scene_point(const std::string& label, const Scene& s) {
     o.quiet = true;
     o.throw_on_failure = false;
     const auto r = run_tfm(s, o);
-    std::printf("%s: integrator %s, cells %d, completed %d, t_reached %.3f, wall %.2f s, steps %ld, "
-                "rejected %ld%s%s\n",
-                label.c_str(), r.integrator.c_str(), r.cells, r.completed ? 1 : 0, r.t_reached,
-                r.wall_s, r.stats.steps, r.stats.rejected_steps, r.completed ? "" : ", failure: ",
-                r.failure.c_str());
-    std::printf("  uniform j0 %.6g T0 %.6g; wave present %d speed %.5f amplitude %.5f plateau %.5f "
-                "phi_min %.5f wavelength %.3f (threshold %.4f)\n",
-                r.j0, r.T0, r.wave.present ? 1 : 0, r.wave.speed, r.wave.amplitude,
-                r.wave.phi_plateau, r.wave.phi_min, r.wave.wavelength, r.wave.threshold);
+    std::printf(
+        "%s: integrator %s, cells %d, completed %d, t_reached %.3f, wall %.2f s, steps %ld, "
+        "rejected %ld%s%s\n",
+        label.c_str(), r.integrator.c_str(), r.cells, r.completed ? 1 : 0, r.t_reached, r.wall_s,
+        r.stats.steps, r.stats.rejected_steps, r.completed ? "" : ", failure: ", r.failure.c_str());
+    std::printf(
+        "  uniform j0 %.6g T0 %.6g; wave present %d speed %.5f amplitude %.5f plateau %.5f "
+        "phi_min %.5f wavelength %.3f (threshold %.4f)\n",
+        r.j0, r.T0, r.wave.present ? 1 : 0, r.wave.speed, r.wave.amplitude, r.wave.phi_plateau,
+        r.wave.phi_min, r.wave.wavelength, r.wave.threshold);
     std::fflush(stdout);
     return r.completed ? 0 : 1;
 }
@@ -287,8 +296,7 @@ int branch_run(const std::string& path) {
     std::printf("  lambda     amplitude  speed      plateau    phi_min    stable\n");
     for (const auto& pt : b.points)
         std::printf("  %8.3f %10.5f %10.5f %10.5f %10.5f %6s\n", pt.lambda, pt.amplitude, pt.speed,
-                    pt.phi_plateau, pt.phi_min,
-                    pt.stable ? (*pt.stable ? "yes" : "no") : "?");
+                    pt.phi_plateau, pt.phi_min, pt.stable ? (*pt.stable ? "yes" : "no") : "?");
     return 0;
 }
 

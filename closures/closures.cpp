@@ -18,7 +18,9 @@ static const std::vector<G0Model> kG0Table = {
     {"torquato", G0Kind::Torquato, 0.63, true, "Torquato (1995)"},
 };
 
-const std::vector<G0Model>& g0_models() { return kG0Table; }
+const std::vector<G0Model>& g0_models() {
+    return kG0Table;
+}
 
 std::string g0_names() {
     std::string s;
@@ -33,8 +35,7 @@ const G0Model& g0_model(std::string_view name) {
     for (const auto& m : kG0Table) {
         if (m.name == name) return m;
     }
-    throw DomainError("unknown g0 model '" + std::string(name) + "' (allowed: " + g0_names() +
-                      ")");
+    throw DomainError("unknown g0 model '" + std::string(name) + "' (allowed: " + g0_names() + ")");
 }
 
 // The drag registry. To add a law: a row here, an enumerator in DragKind, a case at the caller.
@@ -99,7 +100,8 @@ MaskedValues evaluate_all_masked(double phi, double T, const KtgmParams& p,
         const double nan = std::numeric_limits<double>::quiet_NaN();
         MaskedValues m;
         m.valid = false;
-        m.values = {nan, nan, nan, nan, nan, nan, stokes ? std::optional<double>(nan) : std::nullopt};
+        m.values = {
+            nan, nan, nan, nan, nan, nan, stokes ? std::optional<double>(nan) : std::nullopt};
         return m;
     }
 }

@@ -22,7 +22,7 @@ double value_of(const S& x) {
 // Thrown when a closure is evaluated outside its domain (e.g. phi >= phi_max for a diverging
 // g0). closures/ depends on nothing else in bedwave, so it has its own error type.
 class DomainError : public std::domain_error {
-public:
+  public:
     using std::domain_error::domain_error;
 };
 

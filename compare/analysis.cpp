@@ -155,21 +155,20 @@ ViscosityRatio viscosity_ratio(const BranchComparison& c) {
 
 std::vector<BranchArray> branch_arrays(const BranchComparison& b) {
     const Branch& d = b.data;
-    std::vector<BranchArray> a = {{"phi", &d.phi, &d.phi_std},
-                                  {"T", &d.T, &d.T_std},
-                                  {"pressure", &d.pressure, &d.pressure_std},
-                                  {"reduced_pressure", &d.reduced_pressure, &d.reduced_pressure_std},
-                                  {"sigma_zz_minus_p", &d.sigma_zz_minus_p, &d.sigma_zz_minus_p_std},
-                                  {"normal_difference", &d.normal_difference,
-                                   &d.normal_difference_std},
-                                  {"g_contact", &d.g_contact, &d.g_contact_std},
-                                  {"dudz", &d.dudz, &d.dudz_std},
-                                  {"dudz_over_sqrtT", &d.rate, &d.rate_std},
-                                  {"mu_s", &b.shear.mu_s, &b.shear.mu_s_std},
-                                  {"mu_s_over_sqrtT", &b.shear.mu_s_over_sqrtT,
-                                   &b.shear.mu_s_over_sqrtT_std},
-                                  {"sigma_zz_over_xx", &d.sigma_zz_over_xx, nullptr},
-                                  {"sigma_yy_over_xx", &d.sigma_yy_over_xx, nullptr}};
+    std::vector<BranchArray> a = {
+        {"phi", &d.phi, &d.phi_std},
+        {"T", &d.T, &d.T_std},
+        {"pressure", &d.pressure, &d.pressure_std},
+        {"reduced_pressure", &d.reduced_pressure, &d.reduced_pressure_std},
+        {"sigma_zz_minus_p", &d.sigma_zz_minus_p, &d.sigma_zz_minus_p_std},
+        {"normal_difference", &d.normal_difference, &d.normal_difference_std},
+        {"g_contact", &d.g_contact, &d.g_contact_std},
+        {"dudz", &d.dudz, &d.dudz_std},
+        {"dudz_over_sqrtT", &d.rate, &d.rate_std},
+        {"mu_s", &b.shear.mu_s, &b.shear.mu_s_std},
+        {"mu_s_over_sqrtT", &b.shear.mu_s_over_sqrtT, &b.shear.mu_s_over_sqrtT_std},
+        {"sigma_zz_over_xx", &d.sigma_zz_over_xx, nullptr},
+        {"sigma_yy_over_xx", &d.sigma_yy_over_xx, nullptr}};
     if (b.bulk) {
         const BulkEstimate& e = *b.bulk;
         a.push_back({"pressure_dil", &e.pressure_dil, nullptr});

@@ -27,7 +27,7 @@ struct Branch {
     // sigma_zz / sigma_xx and sigma_yy / sigma_xx (paper: sigma_zz > sigma_xx = sigma_yy on the
     // compaction branch); NaN where sigma_xx is 0 or a component was not observed.
     std::vector<double> sigma_zz_over_xx, sigma_yy_over_xx;
-    std::vector<double> g_contact, g_contact_std;                  // NaN when not observed
+    std::vector<double> g_contact, g_contact_std;  // NaN when not observed
     std::vector<double> dudz, dudz_std;
     std::vector<double> rate, rate_std;  // (du_z/dz)/sqrt(T)
     std::size_t size() const { return index.size(); }

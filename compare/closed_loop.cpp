@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 
@@ -272,10 +272,10 @@ ClosedLoopRun integrate(const std::string& name, const continuum::FiniteVolume1D
     if (!run.phi_final.empty() && !dem_phi.empty())
         run.l1 = aligned_l1_distance(run.phi_final, dem_phi, fv.params().length, &run.shift);
     if (opt.verbose)
-        std::fprintf(stderr, "  %-24s %-12s %s, wave %s, amplitude %.3g, L1 %.3g (%ld steps, %.1f s)\n",
-                     name.c_str(), start.c_str(), run.completed ? "completed" : "stopped",
-                     run.wave.present ? "yes" : "no", run.wave.amplitude, run.l1, run.steps,
-                     run.wall_s);
+        std::fprintf(
+            stderr, "  %-24s %-12s %s, wave %s, amplitude %.3g, L1 %.3g (%ld steps, %.1f s)\n",
+            name.c_str(), start.c_str(), run.completed ? "completed" : "stopped",
+            run.wave.present ? "yes" : "no", run.wave.amplitude, run.l1, run.steps, run.wall_s);
     return run;
 }
 
@@ -310,8 +310,8 @@ ClosedLoopResult run_closed_loop(const continuum::TfmParams& base_in, const DemW
         for (double& x : res.dem_phi) x *= scale;
         res.dem_v = dem.u_z.size() == dem.z.size() ? onto_grid(dem.z, dem.u_z, N)
                                                    : std::vector<double>(N, 0.0);
-        res.dem_T = dem.T.size() == dem.z.size() ? onto_grid(dem.z, dem.T, N)
-                                                 : std::vector<double>(N, 0.0);
+        res.dem_T =
+            dem.T.size() == dem.z.size() ? onto_grid(dem.z, dem.T, N) : std::vector<double>(N, 0.0);
         for (double& x : res.dem_T) x = std::max(x, 1e-6);
         double flux = 0.0;
         for (int i = 0; i < N; ++i) flux += res.dem_phi[i] * res.dem_v[i] / N;
@@ -337,7 +337,8 @@ ClosedLoopResult run_closed_loop(const continuum::TfmParams& base_in, const DemW
             throw InputError("compare.g0_models", set.g0, closures::g0_names());
         }
         if (!std::isfinite(set.phi_max) || !(set.phi_max > p.phi_avg)) {
-            sr.stability_message = set.note.empty() ? "phi_max not above phi_avg: not run" : set.note;
+            sr.stability_message =
+                set.note.empty() ? "phi_max not above phi_avg: not run" : set.note;
             sr.growth_at_lambda = kNaN;
             res.sets.push_back(std::move(sr));
             continue;
@@ -368,9 +369,10 @@ ClosedLoopResult run_closed_loop(const continuum::TfmParams& base_in, const DemW
         if (opt.run_disturbance) {
             std::vector<double> phi(N), v(N, 0.0), T(N, sr.T0);
             for (int i = 0; i < N; ++i)
-                phi[i] = p.phi_avg * (1.0 + opt.perturbation *
-                                                std::cos(2.0 * closures::kPi * res.z[i] / L));
-            sr.runs.push_back(integrate(set.name, fv, fv.pack(phi, v, T), "disturbance", res.dem_phi, opt));
+                phi[i] = p.phi_avg *
+                         (1.0 + opt.perturbation * std::cos(2.0 * closures::kPi * res.z[i] / L));
+            sr.runs.push_back(
+                integrate(set.name, fv, fv.pack(phi, v, T), "disturbance", res.dem_phi, opt));
         }
         if (opt.run_dem_profile && have_profile) {
             const auto [mn, mx] = std::minmax_element(res.dem_phi.begin(), res.dem_phi.end());
@@ -382,7 +384,8 @@ ClosedLoopResult run_closed_loop(const continuum::TfmParams& base_in, const DemW
                               " of this closure set (max phi " + std::to_string(*mx) + ")";
                 sr.runs.push_back(run);
             } else {
-                sr.runs.push_back(integrate(set.name, fv, fv.pack(res.dem_phi, res.dem_v, res.dem_T),
+                sr.runs.push_back(integrate(set.name, fv,
+                                            fv.pack(res.dem_phi, res.dem_v, res.dem_T),
                                             "dem_profile", res.dem_phi, opt));
             }
         }
@@ -398,8 +401,7 @@ ClosedLoopResult run_closed_loop(const continuum::TfmParams& base_in, const DemW
             fc.relative_difference =
                 (fc.j_constraint - dem.superficial_velocity) / dem.superficial_velocity;
     }
-    res.wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return res;
 }
 
@@ -411,9 +413,13 @@ std::vector<double> correction_vector(const continuum::RateCorrection& q) {
     return {q.scale, q.compaction.a, q.compaction.b, q.dilation.a, q.dilation.b};
 }
 
-double or_nan(const std::optional<double>& x) { return x ? *x : kNaN; }
+double or_nan(const std::optional<double>& x) {
+    return x ? *x : kNaN;
+}
 
-json::Value number(double x) { return std::isfinite(x) ? json::Value(x) : json::Value(); }
+json::Value number(double x) {
+    return std::isfinite(x) ? json::Value(x) : json::Value();
+}
 
 }  // namespace
 

@@ -66,8 +66,8 @@ struct DemWave {
     std::vector<double> z, phi, u_z, T;  // one wavelength, co-travelling coordinate
     bool present = false;
     double speed = 0.0, amplitude = 0.0, phi_plateau = 0.0, phi_min = 0.0;
-    double wavelength = 0.0;                // lambda
-    double superficial_velocity = 0.0;      // DEM U_s (NaN when unknown)
+    double wavelength = 0.0;            // lambda
+    double superficial_velocity = 0.0;  // DEM U_s (NaN when unknown)
 };
 
 // From the profiles and summary.json's "dem" object (wave keys, superficial_velocity);
@@ -149,20 +149,20 @@ struct ClosureSetResult {
 };
 
 struct FluxCheck {
-    std::string dem_velocity_frame;   // "lab" | "wave (c added)"
+    std::string dem_velocity_frame;     // "lab" | "wave (c added)"
     double dem_mean_solids_flux = 0.0;  // mean(phi u_z) as given
     double velocity_shift = 0.0;        // subtracted to make mean(phi v) = 0
     double j_constraint = 0.0;          // from the constraint for the DEM state
     double j_uniform = 0.0;             // (St/18)(1 - phi_avg)^4.65
     double dem_superficial_velocity = 0.0;
-    double relative_difference = 0.0;   // (j_constraint - U_s)/U_s (NaN when U_s unknown)
+    double relative_difference = 0.0;  // (j_constraint - U_s)/U_s (NaN when U_s unknown)
 };
 
 struct ClosedLoopResult {
     DemWave dem;
     ClosedLoopOptions options;
-    continuum::TfmParams base;  // phi_avg, St, e, lambda (length) of every set
-    std::vector<double> z;      // cell centres
+    continuum::TfmParams base;                  // phi_avg, St, e, lambda (length) of every set
+    std::vector<double> z;                      // cell centres
     std::vector<double> dem_phi, dem_v, dem_T;  // the DEM start on the grid (lab frame)
     bool dem_profile_usable = false;
     FluxCheck flux;
@@ -173,8 +173,7 @@ struct ClosedLoopResult {
 // base: phi_avg, stokes, restitution, gravity, gas_production, frictional of the DEM scene
 // (its length is replaced by dem.wavelength, model forced to ktgm).
 ClosedLoopResult run_closed_loop(const continuum::TfmParams& base, const DemWave& dem,
-                                 const std::vector<ClosureSet>& sets,
-                                 const ClosedLoopOptions& opt);
+                                 const std::vector<ClosureSet>& sets, const ClosedLoopOptions& opt);
 
 // Phase-aligned L1 distance (1/L) Sum |phi_i - ref(z_i - s)| dz minimised over s (step dz/8),
 // ref the periodic linear interpolant of `ref` given on the same cell centres. Returns the

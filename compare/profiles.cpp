@@ -210,8 +210,7 @@ std::vector<DemProfiles> read_dem_replicas(const std::string& results_h5) {
 
 double read_replica_variance_correction(const std::string& results_h5) {
     const H5In in(results_h5);
-    if (in.is_group("/dem/bootstrap") &&
-        in.has_attribute("/dem/bootstrap", "variance_correction"))
+    if (in.is_group("/dem/bootstrap") && in.has_attribute("/dem/bootstrap", "variance_correction"))
         return in.read_attribute_double("/dem/bootstrap", "variance_correction");
     return std::nan("");
 }

@@ -19,11 +19,13 @@ bool failed_fit(const json::Value& v) {
     return c && c->is_boolean() && !c->get<bool>();
 }
 
-json::Value sem_or_null(double s) { return std::isfinite(s) ? json::Value(s) : json::Value(); }
+json::Value sem_or_null(double s) {
+    return std::isfinite(s) ? json::Value(s) : json::Value();
+}
 
 // The sem tree of `full` (nullopt: nothing numeric below); reps[j] nullptr = missing there.
-std::optional<json::Value> walk(const json::Value& full, const std::vector<const json::Value*>& reps,
-                                double scale) {
+std::optional<json::Value> walk(const json::Value& full,
+                                const std::vector<const json::Value*>& reps, double scale) {
     if (full.is_number()) {
         const double f = full.get<double>();
         std::vector<double> v;
@@ -68,7 +70,9 @@ std::optional<json::Value> walk(const json::Value& full, const std::vector<const
 }
 
 // A sem value as an HDF5 number (null -> NaN).
-double number(const json::Value* v) { return v && v->is_number() ? v->get<double>() : std::nan(""); }
+double number(const json::Value* v) {
+    return v && v->is_number() ? v->get<double>() : std::nan("");
+}
 
 // params_sem of one fit, in the order of its parameter names, from its node in the sem tree.
 std::vector<double> params_sem(const FitResult& f, const json::Value* node) {
@@ -81,7 +85,7 @@ std::vector<double> params_sem(const FitResult& f, const json::Value* node) {
 }  // namespace
 
 json::Value replica_sem_tree(const json::Value& full, const std::vector<json::Value>& replicas,
-                               double scale) {
+                             double scale) {
     std::vector<const json::Value*> reps;
     for (const auto& r : replicas) reps.push_back(&r);
     auto s = walk(full, reps, scale);
@@ -89,9 +93,9 @@ json::Value replica_sem_tree(const json::Value& full, const std::vector<json::Va
 }
 
 std::vector<double> replica_sem_points(const std::vector<std::size_t>& index,
-                                         const std::vector<std::vector<std::size_t>>& rep_index,
-                                         const std::vector<const std::vector<double>*>& rep_value,
-                                         double scale) {
+                                       const std::vector<std::vector<std::size_t>>& rep_index,
+                                       const std::vector<const std::vector<double>*>& rep_value,
+                                       double scale) {
     const std::size_t B = rep_value.size();
     // Position of each profile point in each replica's branch (-1: not on it there).
     std::size_t top = 0;
@@ -122,9 +126,9 @@ CompareErrors compare_errors(const json::Value& full_summary,
     const auto t0 = std::chrono::steady_clock::now();
     CompareErrors e;
     e.blocks = replicas.size();
-    e.variance_correction =
-        std::isfinite(variance_correction) && variance_correction >= 1.0 ? variance_correction
-                                                                         : 1.0;
+    e.variance_correction = std::isfinite(variance_correction) && variance_correction >= 1.0
+                                ? variance_correction
+                                : 1.0;
     std::vector<json::Value> sums;
     for (const auto& rp : replicas) {
         // A replica the analysis refuses (too few points on a branch without that block) has
@@ -148,9 +152,8 @@ CompareErrors compare_errors(const json::Value& full_summary,
 void write_compare_sem(H5Out& out, const CompareResult& full, const CompareErrors& e) {
     if (e.blocks == 0) return;
     const double scale = std::sqrt(e.variance_correction);
-    for (const auto& [name, pick] :
-         {std::pair{"compaction", &CompareResult::compaction},
-          std::pair{"dilation", &CompareResult::dilation}}) {
+    for (const auto& [name, pick] : {std::pair{"compaction", &CompareResult::compaction},
+                                     std::pair{"dilation", &CompareResult::dilation}}) {
         const std::string g = std::string("/compare/") + name;
         const BranchComparison& fb = full.*pick;
         std::vector<std::vector<BranchArray>> rep_arrays;
@@ -170,12 +173,12 @@ void write_compare_sem(H5Out& out, const CompareResult& full, const CompareError
         }
         for (const auto& m : fb.models) {
             const std::string k = g + "/ktgm/" + m.ktgm.g0_model;
-            const json::Value* fits = json::find_path(
-                e.sem, std::string("branches.") + name + ".g0_models." + m.ktgm.g0_model +
-                           ".rate_correction_fits");
-            for (const auto& [q, fit] : {std::pair{"pressure", &m.fit_pressure},
-                                         std::pair{"mu_s", &m.fit_mu_s},
-                                         std::pair{"mu_b", &m.fit_mu_b}}) {
+            const json::Value* fits =
+                json::find_path(e.sem, std::string("branches.") + name + ".g0_models." +
+                                           m.ktgm.g0_model + ".rate_correction_fits");
+            for (const auto& [q, fit] :
+                 {std::pair{"pressure", &m.fit_pressure}, std::pair{"mu_s", &m.fit_mu_s},
+                  std::pair{"mu_b", &m.fit_mu_b}}) {
                 if (!*fit) continue;
                 out.write(k + "/fits/" + q + "/params_sem",
                           params_sem(**fit, fits ? json::find(*fits, q) : nullptr));
@@ -189,7 +192,8 @@ void write_compare_sem(H5Out& out, const CompareResult& full, const CompareError
             const json::Value* node =
                 json::find_path(e.sem, std::string("phi_max_fits.") + scope + "." + f.g0_model);
             out.write(p + "/params_sem", params_sem(f.fit, node));
-            out.write_scalar(p + "/phi_max_sem", number(node ? json::find(*node, "phi_max") : nullptr));
+            out.write_scalar(p + "/phi_max_sem",
+                             number(node ? json::find(*node, "phi_max") : nullptr));
         }
     }
     out.set_attribute("/compare", "bootstrap_blocks", static_cast<long long>(e.blocks));
@@ -198,8 +202,9 @@ void write_compare_sem(H5Out& out, const CompareResult& full, const CompareError
 
 json::Value compare_errors_json(const CompareErrors& e) {
     json::Value v = json::Value::object();
-    v["method"] = "block bootstrap: analyse() on each resample of the DEM profiles "
-                  "(/dem/bootstrap), sem = sqrt(c) sd over the resamples";
+    v["method"] =
+        "block bootstrap: analyse() on each resample of the DEM profiles "
+        "(/dem/bootstrap), sem = sqrt(c) sd over the resamples";
     v["resamples"] = e.blocks;
     v["variance_correction"] = e.variance_correction;
     v["failed_replicas"] = e.failed_replicas;

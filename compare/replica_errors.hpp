@@ -29,22 +29,22 @@ namespace bedwave::compare {
 // `full` or in any replica (a failed fit). Strings and booleans are left out, and so are
 // objects left with nothing. Fewer than 2 replicas: every sem is null.
 json::Value replica_sem_tree(const json::Value& full, const std::vector<json::Value>& replicas,
-                               double scale = 1.0);
+                             double scale = 1.0);
 
 // Per point of a full-analysis array (profile points `index`), the bootstrap sem over the
 // replicas' arrays matched by profile index; NaN where any replica lacks the point.
 std::vector<double> replica_sem_points(const std::vector<std::size_t>& index,
-                                         const std::vector<std::vector<std::size_t>>& rep_index,
-                                         const std::vector<const std::vector<double>*>& rep_value,
-                                         double scale);
+                                       const std::vector<std::vector<std::size_t>>& rep_index,
+                                       const std::vector<const std::vector<double>*>& rep_value,
+                                       double scale);
 
 struct CompareErrors {
-    std::size_t blocks = 0;          // B (0: no replicas, no errors)
+    std::size_t blocks = 0;  // B (0: no replicas, no errors)
     double variance_correction = 1.0;
-    std::size_t failed_replicas = 0;  // analyse() threw: every sem is then null
+    std::size_t failed_replicas = 0;      // analyse() threw: every sem is then null
     std::vector<CompareResult> replicas;  // analyse() of each replica (failed ones default)
     std::vector<bool> replica_ok;
-    json::Value sem;   // replica_sem_tree of compare_summary()
+    json::Value sem;  // replica_sem_tree of compare_summary()
     double wall_s = 0.0;
 };
 

@@ -126,10 +126,10 @@ void FiniteVolume1D::rhs_window(const double* ug, int n_local, double j, double 
         const double mL = phL * vL, mR = phR * vR;
         F0[f] = 0.5 * (phL * wL + phR * wR) - 0.5 * a * (phR - phL);
         F1[f] = 0.5 * (mL * wL + pL + mR * wR + pR) - 0.5 * a * (mR - mL);
-        const double lam_f =
-            p_.correction ? 0.5 * (longitudinal_viscosity(p_, phi[f], T[f], dv) +
-                                   longitudinal_viscosity(p_, phi[f + 1], T[f + 1], dv))
-                          : 0.5 * (lam[f] + lam[f + 1]);
+        const double lam_f = p_.correction
+                                 ? 0.5 * (longitudinal_viscosity(p_, phi[f], T[f], dv) +
+                                          longitudinal_viscosity(p_, phi[f + 1], T[f + 1], dv))
+                                 : 0.5 * (lam[f] + lam[f + 1]);
         F1[f] -= lam_f * dv;
         tau_g[f] = lam_f * dv * dv;
         if (ktgm) {

@@ -36,8 +36,8 @@ struct IdaData {
     double q0 = 1.0;  // constraint scale
     int n = 0;        // fv->size()
     std::vector<double> R0, col;
-    std::optional<ColouredJacobian> fd;  // dR/du on the ring
-    TypicalStep step;                    // the increments' rule and floor
+    std::optional<ColouredJacobian> fd;        // dR/du on the ring
+    TypicalStep step;                          // the increments' rule and floor
     std::vector<std::pair<int, int>> pattern;  // dR/du (row, col), column-major
     // CSC structure of the full J. SUNMatZero (called by IDA before every Jacobian) clears
     // the index arrays of a sparse matrix too, so the callback restores them each time.
@@ -90,12 +90,11 @@ int jacobian(sunrealtype /*t*/, sunrealtype cj, N_Vector yy, N_Vector /*yp*/, N_
         };
         sunindextype p = 0;
         int last_col = -1;
-        d->fd->forward(y, d->R0.data(), eval, d->step,
-                                       [&](int row, int col, double dRdu) {
-                                           p = col == last_col ? p + 1 : colptr[col];
-                                           last_col = col;
-                                           data[p] = (col == row ? cj : 0.0) - dRdu;
-                                       });
+        d->fd->forward(y, d->R0.data(), eval, d->step, [&](int row, int col, double dRdu) {
+            p = col == last_col ? p + 1 : colptr[col];
+            last_col = col;
+            data[p] = (col == row ? cj : 0.0) - dRdu;
+        });
     } catch (const closures::DomainError& e) {
         d->last_domain_error = e.what();
         return ++d->refusals > kMaxRefusalsPerOutput ? -1 : 1;
@@ -257,8 +256,8 @@ IntegrationResult IdaIntegrator::integrate(const FiniteVolume1D& fv, const std::
         if (!d.last_ida_message.empty()) why += " (" + d.last_ida_message + ")";
         if (d.refusals > kMaxRefusalsPerOutput) {
             why += "; the solution runs into the edge of the model's domain (" +
-                   std::to_string(d.refusals) + " refused states since t = " +
-                   std::to_string(res.snapshots.back().t) + ")";
+                   std::to_string(d.refusals) +
+                   " refused states since t = " + std::to_string(res.snapshots.back().t) + ")";
         }
         if (!d.last_domain_error.empty()) why += "; last refused state: " + d.last_domain_error;
         return Advance{tc, why};

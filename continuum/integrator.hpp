@@ -44,7 +44,7 @@ struct SolverStats {
 struct Snapshot {
     double t = 0.0;
     double j = 0.0;
-    long steps = 0;  // integrator steps taken up to this snapshot (for step budgets)
+    long steps = 0;         // integrator steps taken up to this snapshot (for step budgets)
     std::vector<double> u;  // FiniteVolume1D layout, full grid (gathered under MPI)
 };
 

@@ -105,11 +105,13 @@ double uniform_flux(const TfmParams& p, double phi) {
 
 void check_state(const TfmParams& p, double phi, double T, int cell) {
     if (!(phi > 0.0) || !std::isfinite(phi)) {
-        throw closures::DomainError("phi = " + shortest(phi) + " <= 0 in cell " + std::to_string(cell));
+        throw closures::DomainError("phi = " + shortest(phi) + " <= 0 in cell " +
+                                    std::to_string(cell));
     }
     if (phi >= p.ktgm.phi_max) {
-        throw closures::DomainError("phi reached phi_max: phi = " + shortest(phi) + " >= phi_max = " +
-                                    shortest(p.ktgm.phi_max) + " in cell " + std::to_string(cell));
+        throw closures::DomainError("phi reached phi_max: phi = " + shortest(phi) +
+                                    " >= phi_max = " + shortest(p.ktgm.phi_max) + " in cell " +
+                                    std::to_string(cell));
     }
     if (!p.isothermal() && (!(T > 0.0) || !std::isfinite(T))) {
         throw closures::DomainError("granular temperature T = " + shortest(T) + " <= 0 in cell " +

@@ -35,10 +35,10 @@ enum class TfmModel { Ktgm, Isothermal };
 // A rate-dependent correction of the KTGM closures fitted to the DEM (compare/fits.hpp, the
 // paper's Sec. IV: the stresses depend on the compaction / dilation rate):
 //
-//   Q = Q_KTGM(phi, T) F_Q(r),   r = (d_z v)/sqrt(T),   Q in {p_s (kinetic-collisional), mu_s, mu_b}
-//   F_Q(r) = s_Q floor(1 + a_c A(r_c) + b_c r_c^2 + a_d A(r_d) + b_d r_d^2),
-//   r_c = min(r, 0) (compaction, d_z v < 0), r_d = max(r, 0) (dilation),
-//   A(x) = sqrt(x^2 + eps^2) - eps   (smooth |x|).
+//   Q = Q_KTGM(phi, T) F_Q(r),   r = (d_z v)/sqrt(T),   Q in {p_s (kinetic-collisional), mu_s,
+//   mu_b} F_Q(r) = s_Q floor(1 + a_c A(r_c) + b_c r_c^2 + a_d A(r_d) + b_d r_d^2), r_c = min(r, 0)
+//   (compaction, d_z v < 0), r_d = max(r, 0) (dilation), A(x) = sqrt(x^2 + eps^2) - eps   (smooth
+//   |x|).
 // The fitted form is 1 + a|r| + b r^2 with (a_c, b_c) on the compaction branch and (a_d, b_d)
 // on the dilation branch: a kink at r = 0. A(x) rounds it over |r| ~ eps, and since
 // A(0) = A'(0) = 0 the branch split by min/max is C^1 (F and dF/dr continuous, d2F/dr2 jumps
@@ -63,8 +63,7 @@ struct RateCorrection {
     double scale = 1.0;  // s
     RateCoefficients compaction, dilation;
     bool rate_dependent() const {
-        return compaction.a != 0.0 || compaction.b != 0.0 || dilation.a != 0.0 ||
-               dilation.b != 0.0;
+        return compaction.a != 0.0 || compaction.b != 0.0 || dilation.a != 0.0 || dilation.b != 0.0;
     }
 };
 struct ClosureCorrection {

@@ -340,8 +340,7 @@ IntegrationResult PetscIntegrator::integrate(const FiniteVolume1D& fv,
         // 0), so the failure budget is renewed per output interval by raising the limit.
         PetscInt nfail = 0;
         chk(TSGetSNESFailures(h.ts, &nfail), "TSGetSNESFailures");
-        chk(TSSetMaxSNESFailures(h.ts, nfail + kMaxSnesFailuresPerOutput),
-            "TSSetMaxSNESFailures");
+        chk(TSSetMaxSNESFailures(h.ts, nfail + kMaxSnesFailuresPerOutput), "TSSetMaxSNESFailures");
         chk(TSSolve(h.ts, h.X), "TSSolve");
         TSConvergedReason reason;
         chk(TSGetConvergedReason(h.ts, &reason), "TSGetConvergedReason");

@@ -54,10 +54,10 @@ struct WaveSummary {
     double amplitude = 0.0;  // max phi - min phi
     double phi_plateau = 0.0;
     double phi_min = 0.0;
-    double wavelength = 0.0;  // L / n*
-    int mode = 0;             // n*
-    double threshold = 0.0;   // amplitude that counts as grown ("present")
-    bool persisting = false;  // amplitude >= 0.01 and not decaying over the last 20 %
+    double wavelength = 0.0;     // L / n*
+    int mode = 0;                // n*
+    double threshold = 0.0;      // amplitude that counts as grown ("present")
+    bool persisting = false;     // amplitude >= 0.01 and not decaying over the last 20 %
     bool speed_resolved = true;  // false: phase moved > 0.8 pi per output interval (aliasing:
                                  // the speed is unreliable; lower tfm.output_interval)
 };

@@ -155,10 +155,9 @@ Eigen::SparseMatrix<double> WaveSystem::jacobian(const double* y, double L,
     // Coloured forward differences of rhs over u (the mass and momentum rows 0 and 1 are
     // replaced below).
     const auto eval = [&](const double* u, double* r) { fv.rhs(u, j, c, r); };
-    fd_->forward(y, r0.data(), eval, RelativeStep{fd_step, 1e-2},
-                 [&](int row, int col, double v) {
-                     if (row >= 2) t.emplace_back(row, col, v);
-                 });
+    fd_->forward(y, r0.data(), eval, RelativeStep{fd_step, 1e-2}, [&](int row, int col, double v) {
+        if (row >= 2) t.emplace_back(row, col, v);
+    });
     // j column (analytic, from the model) and the constraint row.
     std::vector<double> col(static_cast<size_t>(n));
     fv.rhs_dj(y, j, col.data());

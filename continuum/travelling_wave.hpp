@@ -36,8 +36,8 @@
 
 #include "continuum/discretisation.hpp"
 #include "continuum/fd_jacobian.hpp"
-#include "continuum/newton.hpp"
 #include "continuum/model.hpp"
+#include "continuum/newton.hpp"
 
 namespace bedwave::continuum {
 
@@ -154,20 +154,19 @@ TravellingWave linear_wave_guess(const TfmParams& params, int cells,
 // ---- stability of a wave in its periodic box ----------------------------------------------------
 // Linearise the DAE du/dt = R(u, j, c), 0 = g(u, j) about the wave in its co-moving frame:
 // eliminating dj = -(dg/du du) / (dg/dj) gives A = dR/du - dR/dj (dg/du) / (dg/dj) (dense,
-// coloured central differences of rhs, continuum/fd_jacobian.hpp). Perturbations that change the total mass or
-// the total momentum are excluded: both are invariants of the box (mass exactly; momentum
-// because the constraint makes the total drag equal the weight), and the subspace
-// {sum dphi = 0, sum d(phi v) = 0} is invariant under A, so its spectrum is that of
-// Q^T A Q with Q an orthonormal basis of the subspace. What remains near zero is the
-// translation mode (approximately neutral: the co-moving discretisation is invariant under
-// whole-cell shifts only); it is removed as the eigenvalue of smallest modulus when
-// remove_translation is set. Only perturbations that fit the box (wavenumbers 2 pi m / L) are
-// covered: this is the stability the DEM's periodic box sees, not the full Floquet-Bloch one.
-// CAVEAT: the limited (van Albada) fluxes are not differentiable where a slope changes sign
-// (at the wave's extrema, and everywhere at the uniform state, where a one-cell perturbation
-// sees the first-order scheme), so the linearisation is only approximate there. The size of
-// the translation eigenvalue (exactly 0 for a smooth scheme) measures that error; `stable` is
-// left undecided (empty) when |max_growth| is below it.
+// coloured central differences of rhs, continuum/fd_jacobian.hpp). Perturbations that change the
+// total mass or the total momentum are excluded: both are invariants of the box (mass exactly;
+// momentum because the constraint makes the total drag equal the weight), and the subspace {sum
+// dphi = 0, sum d(phi v) = 0} is invariant under A, so its spectrum is that of Q^T A Q with Q an
+// orthonormal basis of the subspace. What remains near zero is the translation mode (approximately
+// neutral: the co-moving discretisation is invariant under whole-cell shifts only); it is removed
+// as the eigenvalue of smallest modulus when remove_translation is set. Only perturbations that fit
+// the box (wavenumbers 2 pi m / L) are covered: this is the stability the DEM's periodic box sees,
+// not the full Floquet-Bloch one. CAVEAT: the limited (van Albada) fluxes are not differentiable
+// where a slope changes sign (at the wave's extrema, and everywhere at the uniform state, where a
+// one-cell perturbation sees the first-order scheme), so the linearisation is only approximate
+// there. The size of the translation eigenvalue (exactly 0 for a smooth scheme) measures that
+// error; `stable` is left undecided (empty) when |max_growth| is below it.
 struct WaveSpectrum {
     std::vector<std::complex<double>> eigenvalues;  // decreasing real part, translation removed
     std::complex<double> translation_eigenvalue{0.0, 0.0};

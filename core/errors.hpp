@@ -9,7 +9,7 @@ namespace bedwave {
 
 // Bad input: names the key, the value and what is allowed, so one line tells the user the fix.
 class InputError : public std::runtime_error {
-public:
+  public:
     InputError(std::string key, std::string value, std::string allowed)
         : std::runtime_error(format(key, value, allowed)),
           key_(std::move(key)),
@@ -22,7 +22,7 @@ public:
     const std::string& value() const { return value_; }
     const std::string& allowed() const { return allowed_; }
 
-private:
+  private:
     static std::string format(const std::string& k, const std::string& v, const std::string& a) {
         return "invalid value for '" + k + "': " + v + " (allowed: " + a + ")";
     }
@@ -31,7 +31,7 @@ private:
 
 // A run that failed (blow-up, solver failure, interrupted): the message says where and why.
 class RunError : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 

@@ -126,9 +126,9 @@ const Value& at_path(const Value& v, std::string_view dotted) {
         const std::string_view key =
             dotted.substr(start, dot == dotted.npos ? dotted.npos : dot - start);
         if (!cur->is_object()) {
-            throw std::out_of_range("json: '" + std::string(dotted.substr(0, start ? start - 1 : 0)) +
-                                    "' is " + cur->type_name() + ", not an object (looking up '" +
-                                    std::string(dotted) + "')");
+            throw std::out_of_range(
+                "json: '" + std::string(dotted.substr(0, start ? start - 1 : 0)) + "' is " +
+                cur->type_name() + ", not an object (looking up '" + std::string(dotted) + "')");
         }
         cur = find(*cur, key);
         if (!cur) {

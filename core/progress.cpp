@@ -11,7 +11,9 @@ namespace {
 bool g_quiet = false;
 }
 
-void Progress::set_global_quiet(bool q) { g_quiet = q; }
+void Progress::set_global_quiet(bool q) {
+    g_quiet = q;
+}
 
 Progress::Progress(std::string label, double t_end, bool quiet, double min_interval_s)
     : label_(std::move(label)), t_end_(t_end), min_interval_s_(min_interval_s) {

@@ -12,7 +12,7 @@
 namespace bedwave {
 
 class Progress {
-public:
+  public:
     // label: e.g. "dem"; t_end: simulated time at which the stage ends.
     Progress(std::string label, double t_end, bool quiet = false, double min_interval_s = 2.0);
     void update(double t_sim, const std::string& extra = "");
@@ -21,7 +21,7 @@ public:
     // Global switch set by the command line (--quiet).
     static void set_global_quiet(bool q);
 
-private:
+  private:
     std::string label_;
     double t_end_;
     bool enabled_;

@@ -3,14 +3,13 @@
 // core/scene_schema.cpp, read and written in core/scene_toml.cpp.
 #include "core/scene.hpp"
 
+#include <unistd.h>
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <unistd.h>
-
 
 #include "closures/drag.hpp"
 #include "closures/g0.hpp"
@@ -69,8 +68,8 @@ void apply_override(toml::table& root, const std::string& key, const toml::node&
     const std::string name = key.substr(dot + 1);
     const std::vector<std::string> settable(section_names().begin(), section_names().end() - 2);
     if (std::find(settable.begin(), settable.end(), sec) == settable.end()) {
-        throw InputError("--set " + key, "", "a key section.key with section one of [" +
-                                                  join(settable, "], [") + "]");
+        throw InputError("--set " + key, "",
+                         "a key section.key with section one of [" + join(settable, "], [") + "]");
     }
     toml::node* n = root.get(sec);
     if (!n) {
@@ -123,7 +122,8 @@ Scene scene_from_table(const toml::table& root, const std::string& source_name) 
 void flatten_sweep(const toml::table& t, const std::string& prefix,
                    std::vector<std::pair<std::string, const toml::array*>>& out) {
     for (auto&& [k, v] : t) {
-        const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+        const std::string key =
+            prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
         if (prefix.empty() && key == "mode") continue;  // read by expand()
         if (v.is_table()) {
             flatten_sweep(*v.as_table(), key, out);
@@ -250,7 +250,9 @@ double physical_memory_bytes() {
     return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : kInf;
 }
 
-std::string gib(double bytes) { return rounded(bytes / (1024.0 * 1024.0 * 1024.0), 3) + " GiB"; }
+std::string gib(double bytes) {
+    return rounded(bytes / (1024.0 * 1024.0 * 1024.0), 3) + " GiB";
+}
 
 void check_dem_fits_in_memory(const BoxConfig& b, long long particles) {
     std::string size = "[";  // (built by appends: GCC 12 warns falsely on "[" + std::string)
@@ -263,14 +265,14 @@ void check_dem_fits_in_memory(const BoxConfig& b, long long particles) {
     const double need = kDemBytesPerParticle * static_cast<double>(particles);
     const double have = physical_memory_bytes();
     if (particles > kDemMaxParticles || need > have) {
-        throw InputError("box.size", size,
-                         "a box whose N = " + std::to_string(particles) +
-                             " particles fit this machine: they need about " + gib(need) +
-                             " (" + shortest(kDemBytesPerParticle) + " bytes each), the machine has " +
-                             gib(have) + ", and N may be at most " +
-                             std::to_string(std::min<long long>(
-                                 kDemMaxParticles,
-                                 static_cast<long long>(have / kDemBytesPerParticle))));
+        throw InputError(
+            "box.size", size,
+            "a box whose N = " + std::to_string(particles) +
+                " particles fit this machine: they need about " + gib(need) + " (" +
+                shortest(kDemBytesPerParticle) + " bytes each), the machine has " + gib(have) +
+                ", and N may be at most " +
+                std::to_string(std::min<long long>(
+                    kDemMaxParticles, static_cast<long long>(have / kDemBytesPerParticle))));
     }
 }
 
@@ -300,7 +302,8 @@ void derive(Scene& s) {
     d.dt = contact::time_step(s.dem.dt_factor, d.t_collision);
     if (s.scene.has_stage("dem")) {
         // Every sample on its own step (the run counts snapshots in whole steps, dem/run.cpp).
-        const long long snap_steps = std::max<long long>(1, std::llround(s.dem.snapshot_interval / d.dt));
+        const long long snap_steps =
+            std::max<long long>(1, std::llround(s.dem.snapshot_interval / d.dt));
         s.coarse.samples_per_snapshot = samples_per_snapshot(
             s.coarse.samples_per_snapshot, s.coarse.samples_per_snapshot_set, snap_steps);
     }
@@ -313,8 +316,8 @@ void derive(Scene& s) {
     }
     if (s.scene.has_stage("dem")) check_dem_fits_in_memory(s.box, d.particles);
     d.phi_actual = static_cast<double>(d.particles) * d.mass / V;
-    const double t_run = (s.dem.t_spinup_auto ? s.dem.t_spinup_max : s.dem.t_spinup) +
-                         s.dem.t_average;
+    const double t_run =
+        (s.dem.t_spinup_auto ? s.dem.t_spinup_max : s.dem.t_spinup) + s.dem.t_average;
     d.steps = static_cast<long long>(std::ceil(t_run / d.dt - 1e-9));
     d.superficial_velocity_uniform =
         closures::uniform_superficial_velocity(d.phi_actual, s.gas.stokes);
@@ -350,9 +353,7 @@ std::vector<SweepPoint> expand_sweep_file(const std::string& path,
     return expand(read_file(path), overrides, path);
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 std::string write_scene_toml(const Scene& s) {
     // The schema's sections, then [derived] on its own after its comment; keys sorted within

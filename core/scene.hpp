@@ -23,36 +23,36 @@ struct SceneSection {
 };
 
 struct ParticlesConfig {
-    double restitution = 0.9;       // e, (0, 1]
-    double friction = 0.1;          // mu >= 0; 0 switches the tangential law off
-    double poisson = 0.3;           // nu_P in [0, 0.5)
-    double stiffness = 2e5;         // k_n / (rho_s g d_p^2) > 0
-    double bond_number = 0.0;       // Bo >= 0; 0 switches cohesion off
-    double min_separation = 8e-6;   // delta = delta*/d_p > 0
-    bool clamp_normal = false;      // clamp F_n at 0 (e no longer exact)
+    double restitution = 0.9;      // e, (0, 1]
+    double friction = 0.1;         // mu >= 0; 0 switches the tangential law off
+    double poisson = 0.3;          // nu_P in [0, 0.5)
+    double stiffness = 2e5;        // k_n / (rho_s g d_p^2) > 0
+    double bond_number = 0.0;      // Bo >= 0; 0 switches cohesion off
+    double min_separation = 8e-6;  // delta = delta*/d_p > 0
+    bool clamp_normal = false;     // clamp F_n at 0 (e no longer exact)
 };
 
 struct GasConfig {
     bool enabled = true;
-    double stokes = 55.0;           // St > 0
-    double density_ratio = 1.4e-3;  // rho_g / rho_s, only for drag = "wen-yu"
+    double stokes = 55.0;                // St > 0
+    double density_ratio = 1.4e-3;       // rho_g / rho_s, only for drag = "wen-yu"
     std::string drag = "wen-yu-stokes";  // "wen-yu-stokes" | "wen-yu"
 };
 
 struct BoxConfig {
     std::array<double, 3> size = {10.0, 10.0, 18.0};  // Lx, Ly, Lz
-    double phi_avg = 0.44;                              // nominal; N is rounded from it
-    double gravity = 1.0;                               // |g| >= 0, points to -z
-    double shear_rate = 0.0;                            // Lees-Edwards du_x/dy
+    double phi_avg = 0.44;                            // nominal; N is rounded from it
+    double gravity = 1.0;                             // |g| >= 0, points to -z
+    double shear_rate = 0.0;                          // Lees-Edwards du_x/dy
     double volume() const { return size[0] * size[1] * size[2]; }
 };
 
 struct DemConfig {
-    double dt_factor = 0.02;        // dt = dt_factor * t_c, (0, 0.2]
-    bool t_spinup_auto = false;     // t_spinup = "auto"
-    double t_spinup = 100.0;        // fixed spin-up, or the upper bound when auto
-    double t_spinup_max = 2000.0;   // auto spin-up gives up (and says so) after this time
-    double t_average = 200.0;       // averaging window after the spin-up
+    double dt_factor = 0.02;       // dt = dt_factor * t_c, (0, 0.2]
+    bool t_spinup_auto = false;    // t_spinup = "auto"
+    double t_spinup = 100.0;       // fixed spin-up, or the upper bound when auto
+    double t_spinup_max = 2000.0;  // auto spin-up gives up (and says so) after this time
+    double t_average = 200.0;      // averaging window after the spin-up
     // t_average = "auto": average until the relative standard error of every headline wave
     // number (speed, amplitude, plateau) is at most target_error, checked every
     // t_average_check time units, from t_average_min up to t_average_max (a run that stops at
@@ -61,21 +61,21 @@ struct DemConfig {
     double t_average_min = 50.0;
     double t_average_max = 2000.0;
     double t_average_check = 25.0;
-    double snapshot_interval = 0.5; // observers and time series every this many time units
+    double snapshot_interval = 0.5;  // observers and time series every this many time units
     unsigned long long seed = 1;
     double initial_temperature = 0.1;
-    double coupling_dz = 1.5;       // coupling grid spacing (rounded to fit Lz)
-    std::string coupling_filter = "hat";  // "hat" | "gaussian"
-    double coupling_width = 0.75;   // Gaussian standard deviation (grid spacing width/4)
-    int threads = 0;                // 0 = auto (all cores, at least 1000 particles each)
+    double coupling_dz = 1.5;              // coupling grid spacing (rounded to fit Lz)
+    std::string coupling_filter = "hat";   // "hat" | "gaussian"
+    double coupling_width = 0.75;          // Gaussian standard deviation (grid spacing width/4)
+    int threads = 0;                       // 0 = auto (all cores, at least 1000 particles each)
     std::string initial_state = "random";  // "random" | "plug" | "wave"
-    int realizations = 1;           // independent seeds averaged together
+    int realizations = 1;                  // independent seeds averaged together
     // "auto": as many realizations side by side as the machine has cores, where threads do
     // not pay (pipeline/realizations_auto.cpp decides, logs and records the choice).
     bool realizations_auto = false;
-    std::string backend = "native"; // "native" | "lammps"
-    double checkpoint_interval = 100.0;  // time units between checkpoints (0 = only at exit);
-                                         // default 0 with backend = "lammps" (no checkpoints)
+    std::string backend = "native";           // "native" | "lammps"
+    double checkpoint_interval = 100.0;       // time units between checkpoints (0 = only at exit);
+                                              // default 0 with backend = "lammps" (no checkpoints)
     double particle_snapshot_interval = 0.0;  // particle dumps (HDF5 + XDMF); 0 = none
     // Relative standard error wanted on the headline wave numbers (speed, amplitude, plateau):
     // sets the projected run time in summary.json dem.convergence.
@@ -104,10 +104,10 @@ struct TfmConfig {
     double temperature = 1e-2;      // isothermal T
     std::string g0 = "lun-savage";  // registry name (closures/g0.hpp)
     double phi_max = 0.63;
-    bool frictional = false;        // Johnson-Jackson frictional pressure
+    bool frictional = false;          // Johnson-Jackson frictional pressure
     double frictional_phi_min = 0.5;  // its onset: Fr (phi - phi_min)^2 / (phi_max - phi)^5
     double frictional_fr = 0.05;      // its prefactor Fr
-    bool gas_production = true;     // J_prod source in the energy equation
+    bool gas_production = true;       // J_prod source in the energy equation
     int cells = 256;
     // After a run that ends in a wave, the same scene on cells/2 and cells/4: error against
     // run time per grid and a Richardson estimate of the reported wave's discretisation error
@@ -122,14 +122,14 @@ struct TfmConfig {
     // (the reference dominates the cost: about 10x the run with it, each PETSc scheme 16-23x
     // the run more: docs/numerics.md); [] skips it.
     std::vector<std::string> work_precision_integrators = {"ida"};
-    std::string integrator = "ida"; // "ida" | "petsc"
+    std::string integrator = "ida";    // "ida" | "petsc"
     std::string petsc_scheme = "bdf";  // "bdf" | "arkimex" (integrator = "petsc")
     double rtol = 1e-6;
     double atol = 1e-9;
     double t_end = 500.0;
     double output_interval = 5.0;
-    std::string initial_profile;    // results.h5 whose DEM phi profile starts the run
-    double perturbation = 1e-3;     // relative amplitude of the initial disturbance
+    std::string initial_profile;  // results.h5 whose DEM phi profile starts the run
+    double perturbation = 1e-3;   // relative amplitude of the initial disturbance
     unsigned long long seed = 1;
 };
 
@@ -156,8 +156,8 @@ struct ContinuationConfig {
 };
 
 struct CompareConfig {
-    std::vector<std::string> g0_models = {"carnahan-starling", "bagnold", "lun-savage",
-                                          "ma-ahmadi", "torquato"};
+    std::vector<std::string> g0_models = {"carnahan-starling", "bagnold", "lun-savage", "ma-ahmadi",
+                                          "torquato"};
     bool fits = true;
     bool closed_loop = false;
     std::string input;  // results.h5 to compare when the scene has no "dem" stage
@@ -170,18 +170,18 @@ struct ReportConfig {
 
 // Values computed from the sections above, once, in parse_scene(). Written to OUT/scene.toml.
 struct Derived {
-    double mass = 0.0;              // pi/6
-    double m_eff = 0.0;             // reduced mass m/2
-    double inertia = 0.0;           // m/10
-    double gamma_n = 0.0;           // normal damping
-    double k_t = 0.0;               // tangential stiffness
-    double t_collision = 0.0;       // true contact duration pi/omega_d
+    double mass = 0.0;         // pi/6
+    double m_eff = 0.0;        // reduced mass m/2
+    double inertia = 0.0;      // m/10
+    double gamma_n = 0.0;      // normal damping
+    double k_t = 0.0;          // tangential stiffness
+    double t_collision = 0.0;  // true contact duration pi/omega_d
     double dt = 0.0;
-    long long particles = 0;        // N = round(phi_avg V / (pi/6))
-    double phi_actual = 0.0;        // N (pi/6) / V
-    long long steps = 0;            // (t_spinup + t_average)/dt (t_spinup_max when auto)
+    long long particles = 0;  // N = round(phi_avg V / (pi/6))
+    double phi_actual = 0.0;  // N (pi/6) / V
+    long long steps = 0;      // (t_spinup + t_average)/dt (t_spinup_max when auto)
     double superficial_velocity_uniform = 0.0;  // (St/18)(1-phi)^4.65
-    double cohesion_cutoff = 0.0;   // s_cut = 100 delta (0 without cohesion)
+    double cohesion_cutoff = 0.0;               // s_cut = 100 delta (0 without cohesion)
 };
 
 struct Scene {
@@ -197,7 +197,7 @@ struct Scene {
     CompareConfig compare;
     ReportConfig report;
     Derived derived;
-    std::string source_path;        // where it was read from ("" for a string)
+    std::string source_path;  // where it was read from ("" for a string)
 };
 
 // One "section.key=value" override from --set; value is parsed as TOML (so 0.5, true,
@@ -214,10 +214,11 @@ Scene parse_scene_string(const std::string& toml, const std::vector<Override>& o
                          const std::string& source_name = "<string>");
 
 // A [sweep] section maps keys to lists of values; the points are the Cartesian product, in
-// table order (last key fastest), or with mode = "zip" the i-th values of all lists together. Each point becomes a full Scene with a name suffix and the
-// overrides it applied. Without [sweep], one point with no overrides.
+// table order (last key fastest), or with mode = "zip" the i-th values of all lists together. Each
+// point becomes a full Scene with a name suffix and the overrides it applied. Without [sweep], one
+// point with no overrides.
 struct SweepPoint {
-    std::string label;               // e.g. "box.phi_avg=0.36,gas.stokes=28"
+    std::string label;  // e.g. "box.phi_avg=0.36,gas.stokes=28"
     std::vector<Override> overrides;
     Scene scene;
 };

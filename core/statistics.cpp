@@ -156,8 +156,7 @@ double sem_independent(std::span<const double> v) {
     return std::sqrt(s / static_cast<double>(R - 1) / static_cast<double>(R));
 }
 
-std::size_t block_length(double tau, std::size_t n, std::size_t min_blocks,
-                                   bool& short_blocks) {
+std::size_t block_length(double tau, std::size_t n, std::size_t min_blocks, bool& short_blocks) {
     const auto want = static_cast<std::size_t>(std::ceil(kBlockTaus * std::max(tau, 0.5)));
     const std::size_t cap = std::max<std::size_t>(1, n / std::max<std::size_t>(1, min_blocks));
     short_blocks = want > cap;

@@ -46,14 +46,14 @@ inline constexpr double kSokalWindow = 6.0;
 inline constexpr double kBlockTaus = 12.0;
 
 struct SeriesError {
-    std::size_t n = 0;          // finite samples used
+    std::size_t n = 0;  // finite samples used
     double mean = 0.0;
-    double sem = 0.0;           // sqrt(2 tau_int s^2/n) (NaN for n < 2)
-    double sem_error = 0.0;     // its own standard error, sem * (tau_error/tau_int)/2
-    double naive_sem = 0.0;     // s/sqrt(n), as if uncorrelated
-    double tau_int = 0.5;       // integrated autocorrelation time, in samples (1/2: none)
+    double sem = 0.0;        // sqrt(2 tau_int s^2/n) (NaN for n < 2)
+    double sem_error = 0.0;  // its own standard error, sem * (tau_error/tau_int)/2
+    double naive_sem = 0.0;  // s/sqrt(n), as if uncorrelated
+    double tau_int = 0.5;    // integrated autocorrelation time, in samples (1/2: none)
     double tau_error = 0.0;
-    std::size_t window = 0;     // Sokal's M
+    std::size_t window = 0;  // Sokal's M
     // The sem has a relative error <= 25 % (about 100 tau_int of data) and the window closed
     // before n/4. When false the series is too short for its correlation time: the sem is
     // then likely too small, and is flagged as a lower bound wherever it is printed.
@@ -96,7 +96,6 @@ double block_variance_correction(const SeriesError& e, std::size_t L);
 // tau_int = tau (samples): kBlockTaus tau, but at most n/min_blocks so that at least
 // min_blocks blocks remain. `short_blocks` is set when that cap cut the length (the errors are
 // then lower bounds, and are flagged).
-std::size_t block_length(double tau, std::size_t n, std::size_t min_blocks,
-                                   bool& short_blocks);
+std::size_t block_length(double tau, std::size_t n, std::size_t min_blocks, bool& short_blocks);
 
 }  // namespace bedwave::stats

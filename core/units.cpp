@@ -61,9 +61,8 @@ Dimensionless to_dimensionless(const Dimensional& d) {
     q.stokes = s.viscosity / d.mu_g;
     q.min_separation = d.delta_star > 0.0 ? d.delta_star / d.d_p : std::nan("");
     // Bo = A / (4 pi rho_s g d_p^2 delta*^2): van der Waals force at contact over the weight.
-    q.bond_number = d.hamaker > 0.0
-                        ? d.hamaker / (4.0 * kPi * s.stiffness * d.delta_star * d.delta_star)
-                        : 0.0;
+    q.bond_number =
+        d.hamaker > 0.0 ? d.hamaker / (4.0 * kPi * s.stiffness * d.delta_star * d.delta_star) : 0.0;
     return q;
 }
 

@@ -5,5 +5,7 @@
 #endif
 
 namespace bedwave {
-const char* version() { return BEDWAVE_VERSION; }
+const char* version() {
+    return BEDWAVE_VERSION;
+}
 }  // namespace bedwave

@@ -52,8 +52,8 @@ class ContactList {
                      double range, bool carry);
     // The same for every block (outside threads).
     template <bool Shear>
-    void build_all(const NeighborList& outer, Positions pos, const PeriodicBox& box,
-                   double range, bool carry) {
+    void build_all(const NeighborList& outer, Positions pos, const PeriodicBox& box, double range,
+                   bool carry) {
         for (int t = 0; t < blocks(); ++t) build_block<Shear>(t, outer, pos, box, range, carry);
     }
 
@@ -62,13 +62,17 @@ class ContactList {
     std::size_t row_end(int t) const { return bounds_[static_cast<std::size_t>(t) + 1]; }
     // Block t: row i (global index, in [row_begin, row_end)) has entries
     // [start(t)[i - row_begin], start(t)[i - row_begin + 1]) of partner(t) and 3 xi each.
-    const std::uint32_t* start(int t) const { return blocks_[static_cast<std::size_t>(t)].start.data(); }
+    const std::uint32_t* start(int t) const {
+        return blocks_[static_cast<std::size_t>(t)].start.data();
+    }
     const std::uint32_t* partner(int t) const {
         return blocks_[static_cast<std::size_t>(t)].partner.data();
     }
     // The row (particle) of each entry of block t, and the number of entries: the force loop
     // runs over entries, not rows (rows hold ~1 entry: a loop per row mispredicts its exit).
-    const std::uint32_t* row(int t) const { return blocks_[static_cast<std::size_t>(t)].row.data(); }
+    const std::uint32_t* row(int t) const {
+        return blocks_[static_cast<std::size_t>(t)].row.data();
+    }
     std::size_t entries(int t) const { return blocks_[static_cast<std::size_t>(t)].partner.size(); }
     double* xi(int t) { return blocks_[static_cast<std::size_t>(t)].xi.data(); }
     std::size_t entries() const;

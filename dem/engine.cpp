@@ -121,9 +121,8 @@ void Engine::setup(const Scene& scene, std::size_t n) {
         const double bound = 2.0 * cp_.cutoff() + 0.02;
         if (!(b.size[d] > bound)) {
             throw InputError("box.size", shortest(b.size[d]),
-                             "every edge > " + shortest(bound) +
-                                 " (twice the interaction range " + shortest(cp_.cutoff()) +
-                                 " plus 0.02, for the minimum image)");
+                             "every edge > " + shortest(bound) + " (twice the interaction range " +
+                                 shortest(cp_.cutoff()) + " plus 0.02, for the minimum image)");
         }
     }
     if (!(b.gravity >= 0.0)) throw InputError("box.gravity", shortest(b.gravity), ">= 0");
@@ -131,7 +130,8 @@ void Engine::setup(const Scene& scene, std::size_t n) {
         throw InputError("box.shear_rate", shortest(b.shear_rate), "finite");
     if (scene.dem.threads < 0) throw InputError("dem.threads", shortest(scene.dem.threads), ">= 0");
     if (!(scene.dem.initial_temperature >= 0.0))
-        throw InputError("dem.initial_temperature", shortest(scene.dem.initial_temperature), ">= 0");
+        throw InputError("dem.initial_temperature", shortest(scene.dem.initial_temperature),
+                         ">= 0");
     st_.box = PeriodicBox{b.size[0], b.size[1], b.size[2], b.shear_rate, 0.0};
     gravity_ = b.gravity;
     gas_on_ = scene.gas.enabled;
@@ -164,15 +164,17 @@ void Engine::setup(const Scene& scene, std::size_t n) {
     packed_ = threads_ > 1 && !gas_on_;
     block_chunk_.resize(static_cast<std::size_t>(threads_) + 1);
     for (int t = 0; t <= threads_; ++t)
-        block_chunk_[static_cast<std::size_t>(t)] = static_cast<int>(nchunk * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads_));
+        block_chunk_[static_cast<std::size_t>(t)] = static_cast<int>(
+            nchunk * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads_));
     block_.resize(static_cast<std::size_t>(threads_) + 1);
     for (int t = 0; t <= threads_; ++t)
         block_[static_cast<std::size_t>(t)] = chunk_[static_cast<std::size_t>(first_chunk(t))];
     if (gas_on_) gas_.configure(scene, st_.box, n, threads_, static_cast<int>(nchunk));
 }
 
-int Engine::first_chunk(int tid) const { return block_chunk_[static_cast<std::size_t>(tid)]; }
-
+int Engine::first_chunk(int tid) const {
+    return block_chunk_[static_cast<std::size_t>(tid)];
+}
 
 void Engine::pack(int parity, std::size_t p) {
     if (!packed_) return;

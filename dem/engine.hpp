@@ -114,13 +114,13 @@ class Engine {
     struct Local {
         PeriodicBox box;
         long long step = 0;
-        double moved = 0.0;            // bound on any particle's displacement since the list build
-        double offset_moved = 0.0;     // Lees-Edwards offset change since then
+        double moved = 0.0;         // bound on any particle's displacement since the list build
+        double offset_moved = 0.0;  // Lees-Edwards offset change since then
         double moved_in = 0.0, offset_moved_in = 0.0;  // the same for the contact list
     };
     void setup(const Scene& scene, std::size_t n);
     void initial_forces();
-    void rebuild_list();  // outer and contact lists, serially
+    void rebuild_list();              // outer and contact lists, serially
     void sort_particles(int parity);  // spatial renumbering (cell order), keeps the history
     void pack(int parity, std::size_t p);
     [[noreturn]] void report_blow_up(long long step) const;
@@ -147,7 +147,7 @@ class Engine {
     ContactParams cp_;
     ContactModels models_;  // of the bound evaluator
     bool history_ = false;  // its tangential model keeps per-pair history
-    Local st_;  // box (with the Lees-Edwards offset), step counter, list bookkeeping
+    Local st_;              // box (with the Lees-Edwards offset), step counter, list bookkeeping
     ParticleState s_;
     ParticleArray fx_, fy_, fz_, tx_, ty_, tz_;
     NeighborList nl_;

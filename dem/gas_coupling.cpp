@@ -104,8 +104,8 @@ double GasCoupling::beta_over_phi(double phi, double slip) const {
     return closures::beta_wen_yu(phi, slip, stokes_, density_ratio_) / phi;
 }
 
-void GasCoupling::deposit(std::size_t b, std::size_t e, int slot, const double* z,
-                          const double* vx, const double* vy, const double* vz) {
+void GasCoupling::deposit(std::size_t b, std::size_t e, int slot, const double* z, const double* vx,
+                          const double* vy, const double* vz) {
     double* buf = buf_.data() + static_cast<std::size_t>(slot) * stride_;
     std::fill(buf, buf + 4 * k_, 0.0);
     if (filter_ == Filter::Hat) {
@@ -241,8 +241,8 @@ void GasCoupling::finish_grid(int slots, int tid) {
     u_grid_ = den_sum > 0.0 ? (gravity_ * phi_avg_ * lz_ + h_ * num_sum) / (h_ * den_sum) : 0.0;
 }
 
-bool GasCoupling::particle_pass(std::size_t b, std::size_t e, int slot, int tid,
-                                const double* vx, const double* vy, const double* vz) {
+bool GasCoupling::particle_pass(std::size_t b, std::size_t e, int slot, int tid, const double* vx,
+                                const double* vy, const double* vz) {
     const bool hat = filter_ == Filter::Hat, finite = drag_ == closures::DragKind::WenYu;
     if (hat && !finite) return particle_pass_impl<true, false>(b, e, slot, tid, vx, vy, vz);
     if (hat) return particle_pass_impl<true, true>(b, e, slot, tid, vx, vy, vz);

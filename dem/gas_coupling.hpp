@@ -108,15 +108,15 @@ class GasCoupling {
     closures::DragKind drag_ = closures::DragKind::WenYuStokes;
     double stokes_ = 55.0, density_ratio_ = 1.4e-3, gravity_ = 1.0;
     double lz_ = 18.0, area_ = 100.0, sigma_ = 0.75, phi_avg_ = 0.0;
-    int k_ = 12;                 // nodes
-    double h_ = 1.5;             // node spacing
-    int nw_ = 2;                 // filter nodes per particle
+    int k_ = 12;      // nodes
+    double h_ = 1.5;  // node spacing
+    int nw_ = 2;      // filter nodes per particle
     // Cache-line aligned: threads write disjoint particle ranges that start on a line.
     std::vector<int, CacheAligned<int>> k0_;  // first node of each particle's stencil
     ParticleArray w_;                         // nw_ weights per particle (they sum to 1)
     std::size_t stride_ = 48;                 // 4 K rounded up to whole cache lines
-    ParticleArray buf_;    // per slot: 4 K (weight, weight * v)
-    ParticleArray nodes_;  // per thread: phi_k, u_x,k, u_y,k, u_z,k (K each)
+    ParticleArray buf_;                       // per slot: 4 K (weight, weight * v)
+    ParticleArray nodes_;                     // per thread: phi_k, u_x,k, u_y,k, u_z,k (K each)
     struct alignas(64) U {
         std::array<double, 3> u{};
     };

@@ -15,7 +15,7 @@ namespace bedwave::dem {
 enum class Phase { Spinup, Average };
 
 class SnapshotSink {
-public:
+  public:
     virtual ~SnapshotSink() = default;
     // True when the sink needs the pair forces (stress, RDF-free contact counts): the engine
     // only collects them then (a scene computes only what it needs).

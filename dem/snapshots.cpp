@@ -59,8 +59,7 @@ void ParticleSnapshotWriter::write(double t, const ParticleState& s, const BoxGe
                                    const std::vector<PairForce>* pairs) {
     const std::size_t n = s.size();
     const std::string g = frame_group(times_.size());
-    auto xyz = [&](const ParticleArray& a, const ParticleArray& b,
-                   const ParticleArray& c) {
+    auto xyz = [&](const ParticleArray& a, const ParticleArray& b, const ParticleArray& c) {
         std::vector<double> out(3 * n);
         for (std::size_t i = 0; i < n; ++i) {
             out[3 * i] = a[i];

@@ -22,9 +22,9 @@ struct CacheAligned {
     template <class U>
     constexpr CacheAligned(const CacheAligned<U>&) noexcept {}
     T* allocate(std::size_t n) {
-        return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{kAlign}));
+        return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{kAlign}));
     }
-    void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, std::align_val_t{kAlign}); }
+    void deallocate(T* p, std::size_t) noexcept { ::operator delete (p, std::align_val_t{kAlign}); }
     template <class U>
     bool operator==(const CacheAligned<U>&) const noexcept {
         return true;
@@ -53,8 +53,8 @@ struct ParticleState {
 // Geometry the observers need: box edges and Lees-Edwards state.
 struct BoxGeometry {
     std::array<double, 3> L = {10, 10, 18};
-    double shear_rate = 0.0;     // du_x/dy (Lees-Edwards), 0 = plain periodic
-    double shear_offset = 0.0;   // current x offset of the image above y = L_y, in [0, L_x)
+    double shear_rate = 0.0;    // du_x/dy (Lees-Edwards), 0 = plain periodic
+    double shear_offset = 0.0;  // current x offset of the image above y = L_y, in [0, L_x)
     double volume() const { return L[0] * L[1] * L[2]; }
     double area() const { return L[0] * L[1]; }
 };

@@ -158,19 +158,19 @@ inline constexpr HeadlineNumber kWaveNumbers[] = {
 // headline series of any realization (|c_k*|, the phase increment, the box T and Tr(sigma)/3),
 // cut to leave at least kMinResampleBlocks blocks.
 struct WaveErrorInfo {
-    WaveErrors sem;                // block bootstrap over the blocks of all used realizations
-    WaveErrors between;            // sd/sqrt(R) of the per-realization values (R >= 2)
-    int blocks = 0;                // B (0: too few snapshots, no errors)
+    WaveErrors sem;      // block bootstrap over the blocks of all used realizations
+    WaveErrors between;  // sd/sqrt(R) of the per-realization values (R >= 2)
+    int blocks = 0;      // B (0: too few snapshots, no errors)
     std::size_t block_snapshots = 0;
-    double block_time = 0.0;       // block_snapshots * snapshot interval
-    double tau_int = 0.0;          // the largest tau_int, in snapshots
-    std::string tau_series;        // which series it came from
-    bool short_blocks = false;     // blocks shorter than kBlockTaus tau
-    bool converged = true;         // every headline series had enough data for its tau_int
+    double block_time = 0.0;    // block_snapshots * snapshot interval
+    double tau_int = 0.0;       // the largest tau_int, in snapshots
+    std::string tau_series;     // which series it came from
+    bool short_blocks = false;  // blocks shorter than kBlockTaus tau
+    bool converged = true;      // every headline series had enough data for its tau_int
     // Blocks see only part of the correlation; every bootstrap variance is multiplied by
     // tau_int/tau_L of the slowest series (stats::block_variance_correction), >= 1.
     double variance_correction = 1.0;
-    std::vector<double> rho;       // that series' autocorrelation, lag 0..window (snapshots)
+    std::vector<double> rho;  // that series' autocorrelation, lag 0..window (snapshots)
 };
 inline constexpr int kMinResampleBlocks = 10;
 inline constexpr int kBootstrapResamples = 200;  // sd estimate to 1/sqrt(2*199) = 5 %

@@ -530,7 +530,8 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
     std::size_t n_total = 0;
     for (std::size_t i = 0; i < used.size(); ++i) {
         const Segment& seg = segs[used[i]];
-        if (!reference) headline_tau(*realizations[used[i]], seg, out.phases[i], fold.k, s_T, s_p, h);
+        if (!reference)
+            headline_tau(*realizations[used[i]], seg, out.phases[i], fold.k, s_T, s_p, h);
         n_total += seg.last - seg.first;
     }
     if (reference) {
@@ -604,9 +605,9 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
     // series gives its error directly (core/statistics.hpp). The block resampling of the
     // regression slope is not used for it: leaving a block out of a wandering phase leaves a
     // jump that the per-realization intercept cannot absorb, and over 8 independent runs that
-    // (jackknife) error was 1.6x too small (tests/verification/dem_error_honesty.cpp). The value stays the
-    // least-squares slope; for a phase that drifts like a random walk both estimate the same
-    // mean velocity.
+    // (jackknife) error was 1.6x too small (tests/verification/dem_error_honesty.cpp). The value
+    // stays the least-squares slope; for a phase that drifts like a random walk both estimate the
+    // same mean velocity.
     {
         double var = 0.0, n_all = 0.0;
         std::vector<std::pair<double, double>> per;  // (increments, sem of mean increment / dt)
@@ -632,8 +633,8 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
             for (std::size_t b = 0; b < B; ++b) only[b] = phase_blocks[b].realization == i;
             WaveProfiles prof;
             WaveSummary sum;
-            summarize(pooled(ref, fold, blocks, phase_blocks, only, used.size()),
-                      ref.options().rdf, prof, sum);
+            summarize(pooled(ref, fold, blocks, phase_blocks, only, used.size()), ref.options().rdf,
+                      prof, sum);
             per.push_back(std::move(sum));
         }
         info.between = summary_errors(per, stats::sem_independent);
@@ -659,7 +660,8 @@ WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizat
     if (options.fraction < 1.0 || options.begin_fraction > 0.0) {  // a part of each segment
         for (auto& seg : segs) {
             const auto len = static_cast<double>(seg.last - seg.first);
-            const auto b = static_cast<std::size_t>(std::floor(options.begin_fraction * len + 1e-9));
+            const auto b =
+                static_cast<std::size_t>(std::floor(options.begin_fraction * len + 1e-9));
             const auto e = static_cast<std::size_t>(
                 std::max(static_cast<double>(b) + 1.0, std::ceil(options.fraction * len - 1e-9)));
             seg.last = seg.first + std::min(e, seg.last - seg.first);

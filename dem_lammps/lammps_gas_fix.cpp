@@ -22,8 +22,8 @@ LammpsGasFix::LammpsGasFix(const Scene& scene, const PeriodicBox& box, std::size
     if (gas_on_) gas_.configure(scene, box, n_total, 1);
 }
 
-void LammpsGasFix::callback(void* self, std::int64_t /*step*/, int nlocal, int* /*ids*/,
-                            double** x, double** f_ext) {
+void LammpsGasFix::callback(void* self, std::int64_t /*step*/, int nlocal, int* /*ids*/, double** x,
+                            double** f_ext) {
     static_cast<LammpsGasFix*>(self)->apply(nlocal, x, f_ext);
 }
 

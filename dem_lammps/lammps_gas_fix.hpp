@@ -6,9 +6,9 @@
 //   -> particle_pass (local) -> Allreduce of the 7 balance sums -> solve_superficial_velocity
 //   -> add_forces (local),
 // so U_s is the discrete balance over all N particles and the total vertical gas force is N m g
-// exactly (the horizontal one zero), on any number of ranks: two reductions per step. The callback runs in LAMMPS's
-// post_force, after the first half-kick and drift: velocities are the half-step ones, as in the
-// native engine (dem/engine.hpp).
+// exactly (the horizontal one zero), on any number of ranks: two reductions per step. The callback
+// runs in LAMMPS's post_force, after the first half-kick and drift: velocities are the half-step
+// ones, as in the native engine (dem/engine.hpp).
 #pragma once
 
 #if defined(BEDWAVE_HAVE_LAMMPS)
@@ -34,7 +34,8 @@ class LammpsGasFix {
     static void callback(void* self, std::int64_t step, int nlocal, int* ids, double** x,
                          double** f_ext);
 
-    // U_s at the last force evaluation (discrete and grid forms, z components): equal on every rank.
+    // U_s at the last force evaluation (discrete and grid forms, z components): equal on every
+    // rank.
     double superficial_velocity() const { return gas_on_ ? gas_.superficial_velocity()[2] : 0.0; }
     double superficial_velocity_grid() const {
         return gas_on_ ? gas_.superficial_velocity_grid() : 0.0;

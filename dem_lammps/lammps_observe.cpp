@@ -57,10 +57,10 @@ std::vector<PairForce> gather_pair_forces(LammpsInstance& lmp, const ParticleSta
                                           const PeriodicBox& box) {
     void* h = lmp.handle();
     char pair_id[] = "bw_pair", prop_id[] = "bw_prop";
-    auto** pf = static_cast<double**>(
-        lammps_extract_compute(h, pair_id, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY));
-    auto** pp = static_cast<double**>(
-        lammps_extract_compute(h, prop_id, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY));
+    auto** pf =
+        static_cast<double**>(lammps_extract_compute(h, pair_id, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY));
+    auto** pp =
+        static_cast<double**>(lammps_extract_compute(h, prop_id, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY));
     const int* rows_f =
         static_cast<int*>(lammps_extract_compute(h, pair_id, LMP_STYLE_LOCAL, LMP_SIZE_ROWS));
     const int* rows_p =
@@ -81,8 +81,9 @@ std::vector<PairForce> gather_pair_forces(LammpsInstance& lmp, const ParticleSta
     }
     MPI_Allreduce(MPI_IN_PLACE, &mismatch, 1, MPI_INT, MPI_MAX, lmp.comm());
     if (mismatch) {
-        throw RunError("LAMMPS backend: compute pair/local and property/local returned different "
-                       "pair counts; the pair forces cannot be matched to atom IDs");
+        throw RunError(
+            "LAMMPS backend: compute pair/local and property/local returned different "
+            "pair counts; the pair forces cannot be matched to atom IDs");
     }
     const int count = static_cast<int>(mine.size());
     std::vector<int> counts(static_cast<std::size_t>(lmp.size())), displs(counts.size(), 0);

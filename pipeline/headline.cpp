@@ -34,8 +34,8 @@ std::string headline(const std::filesystem::path& out) {
             h += "  wave present   " + std::string(yes ? "yes" : "no");
             const double k = number_at(*wave, "waves_in_box");
             if (std::isfinite(k)) {
-                h += " (" + shortest(k) + (k == 1 ? " wave" : " waves") + " in the box, wavelength " +
-                     rounded(number_at(*wave, "wavelength"), 4) + ")";
+                h += " (" + shortest(k) + (k == 1 ? " wave" : " waves") +
+                     " in the box, wavelength " + rounded(number_at(*wave, "wavelength"), 4) + ")";
             }
             h += "\n";
             h += "  speed          " + estimate(*dem, "speed") + "\n";
@@ -53,7 +53,8 @@ std::string headline(const std::filesystem::path& out) {
             const json::Value* lb = json::find(*e, "lower_bound");
             if (lb && lb->is_boolean() && lb->get<bool>()) {
                 h += "  WARNING: the averaging window is short for its correlation time "
-                     "(tau_int = " + rounded(number_at(*e, "tau_int_time"), 3) +
+                     "(tau_int = " +
+                     rounded(number_at(*e, "tau_int_time"), 3) +
                      " time units): the errors are lower bounds\n";
             }
         }

@@ -19,7 +19,7 @@ inline constexpr int kMaxAutoRealizations = 8;
 
 struct RealizationsChoice {
     int realizations = 1;
-    int jobs = 1;          // worker processes side by side
+    int jobs = 1;             // worker processes side by side
     bool one_thread = false;  // each realization on one thread (dem.threads = 1)
     std::string reason;
 };

@@ -8,13 +8,13 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "pipeline/stage_impl.hpp"
 #include "closures/scalar.hpp"
 #include "compare/analysis.hpp"
 #include "compare/closed_loop.hpp"
 #include "compare/replica_errors.hpp"
 #include "continuum/model.hpp"
 #include "core/errors.hpp"
+#include "pipeline/stage_impl.hpp"
 
 namespace bedwave::pipeline {
 

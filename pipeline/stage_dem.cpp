@@ -7,15 +7,15 @@
 #include <filesystem>
 #include <memory>
 
-#include "pipeline/dem_backend.hpp"
-#include "pipeline/stage_impl.hpp"
-#include "pipeline/sweep_realizations.hpp"
 #include "core/errors.hpp"
 #include "core/format.hpp"
 #include "core/statistics.hpp"
 #include "dem/observers.hpp"
 #include "dem/run.hpp"
 #include "dem/snapshots.hpp"
+#include "pipeline/dem_backend.hpp"
+#include "pipeline/stage_impl.hpp"
+#include "pipeline/sweep_realizations.hpp"
 
 namespace bedwave::pipeline {
 
@@ -46,8 +46,7 @@ void write_wave(H5Out& h5, const dem::WaveResult& w) {
     for (const auto& [name, f] : p.fields()) {
         h5.write("/dem/profiles/" + name, f->mean, units_of(name));
         h5.write("/dem/profiles/" + name + "_std", f->std, units_of(name));
-        if (!f->sem.empty())
-            h5.write("/dem/profiles/" + name + "_sem", f->sem, units_of(name));
+        if (!f->sem.empty()) h5.write("/dem/profiles/" + name + "_sem", f->sem, units_of(name));
     }
     // The block-bootstrap resamples' profiles (R x points per field), from which compare/
     // derives the standard errors of its own numbers (sem = sd over the rows, times
@@ -182,8 +181,9 @@ json::Value wave_estimates(const dem::WaveResult& w) {
 
 json::Value errors_json(const dem::WaveErrorInfo& e, double snapshot_interval) {
     json::Value o = json::Value::object();
-    o["method"] = "block bootstrap over the snapshot series; speed from the phase increments' "
-                  "tau_int (core/statistics.hpp)";
+    o["method"] =
+        "block bootstrap over the snapshot series; speed from the phase increments' "
+        "tau_int (core/statistics.hpp)";
     o["resamples"] = dem::kBootstrapResamples;
     o["blocks"] = e.blocks;
     o["block_snapshots"] = static_cast<long long>(e.block_snapshots);
@@ -266,8 +266,10 @@ void write_convergence(StageContext& ctx, json::Value& js,
             worst_wall = std::max(worst_wall, w_need);
             worst_t = std::max(worst_t, t_need);
         }
-        ctx.results.write(std::string("/dem/convergence/") + ob.name + "/sem", sem, "as the observable");
-        ctx.results.write(std::string("/dem/convergence/") + ob.name + "/value", val, "as the observable");
+        ctx.results.write(std::string("/dem/convergence/") + ob.name + "/sem", sem,
+                          "as the observable");
+        ctx.results.write(std::string("/dem/convergence/") + ob.name + "/value", val,
+                          "as the observable");
     }
     c["projected_t_average"] = worst_t;
     c["projected_wall_s"] = worst_wall;
@@ -294,7 +296,8 @@ void write_convergence(StageContext& ctx, json::Value& js,
     }
     st["stationary"] = stationary;
     js["stationarity"] = st;
-    ctx.results.write("/dem/convergence/t_average", t_avg, "sqrt(d_p/g) (summed over realizations)");
+    ctx.results.write("/dem/convergence/t_average", t_avg,
+                      "sqrt(d_p/g) (summed over realizations)");
     ctx.results.write("/dem/convergence/wall_s", wall, "s (pro rata of the averaging steps)");
     js["convergence"] = c;
 }
@@ -302,14 +305,15 @@ void write_convergence(StageContext& ctx, json::Value& js,
 // The sink the driver sees: the wave observers, plus particle dumps (HDF5 + XDMF) every
 // dem.particle_snapshot_interval when asked for. Checkpoints carry both states.
 class RunSink : public dem::SnapshotSink {
-public:
+  public:
     RunSink(dem::WaveObserver& obs, const Scene& s, const std::string& stem, bool resume)
         : obs_(obs), interval_(s.dem.particle_snapshot_interval) {
         if (interval_ > 0) writer_ = std::make_unique<dem::ParticleSnapshotWriter>(stem, resume);
     }
     bool wants_pair_forces() const override { return obs_.wants_pair_forces() || writer_; }
     void on_snapshot(dem::Phase phase, double t, const dem::ParticleState& state,
-                     const dem::BoxGeometry& box, const std::vector<dem::PairForce>* pairs) override {
+                     const dem::BoxGeometry& box,
+                     const std::vector<dem::PairForce>* pairs) override {
         obs_.on_snapshot(phase, t, state, box, pairs);
         if (writer_ && t + 1e-9 >= next_dump_) {
             writer_->write(t, state, box, pairs);
@@ -337,7 +341,8 @@ public:
     }
     void restore_state(const std::vector<std::uint8_t>& bytes) override {
         std::uint64_t na = 0;
-        if (bytes.size() < sizeof na + sizeof next_dump_) throw RunError("checkpoint: sink state truncated");
+        if (bytes.size() < sizeof na + sizeof next_dump_)
+            throw RunError("checkpoint: sink state truncated");
         std::memcpy(&na, bytes.data(), sizeof na);
         std::memcpy(&next_dump_, bytes.data() + sizeof na, sizeof next_dump_);
         const std::size_t off = sizeof na + sizeof next_dump_;
@@ -345,11 +350,12 @@ public:
         obs_.restore_state({bytes.begin() + static_cast<std::ptrdiff_t>(off),
                             bytes.begin() + static_cast<std::ptrdiff_t>(off + na)});
         if (writer_) {
-            writer_->restore_state({bytes.begin() + static_cast<std::ptrdiff_t>(off + na), bytes.end()});
+            writer_->restore_state(
+                {bytes.begin() + static_cast<std::ptrdiff_t>(off + na), bytes.end()});
         }
     }
 
-private:
+  private:
     dem::WaveObserver& obs_;
     double interval_;
     double next_dump_ = 0.0;
@@ -405,8 +411,8 @@ void stage_dem(StageContext& ctx) {
         }
         runs.push_back(std::move(o.run));
         const auto& run = runs.back();
-        const std::string g = R == 1 ? "/dem/timeseries"
-                                     : "/dem/realizations/" + std::to_string(r) + "/timeseries";
+        const std::string g =
+            R == 1 ? "/dem/timeseries" : "/dem/realizations/" + std::to_string(r) + "/timeseries";
         write_timeseries(ctx.results, g, run.timeseries);
         if (R > 1 && r == 0) write_timeseries(ctx.results, "/dem/timeseries", run.timeseries);
         ctx.results.flush();
@@ -495,8 +501,9 @@ void stage_dem(StageContext& ctx) {
         a["target_reached"] = all;
         a["stopped_at_max"] = !all;
         if (!all && !ctx.opt.quiet)
-            std::fprintf(stderr, "bedwave: dem.t_average = auto stopped at dem.t_average_max = %s "
-                                 "before every realization reached dem.target_error = %s\n",
+            std::fprintf(stderr,
+                         "bedwave: dem.t_average = auto stopped at dem.t_average_max = %s "
+                         "before every realization reached dem.target_error = %s\n",
                          shortest(scene.dem.t_average_max).c_str(),
                          shortest(scene.dem.target_error).c_str());
     }

@@ -3,13 +3,13 @@
 
 #include <filesystem>
 #include <optional>
-#include <vector>
 #include <string>
+#include <vector>
 
-#include "pipeline/stages.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
 #include "core/scene.hpp"
+#include "pipeline/stages.hpp"
 
 namespace bedwave::pipeline {
 

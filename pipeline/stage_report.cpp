@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "pipeline/stage_impl.hpp"
-#include "report/report.hpp"
 #include "core/errors.hpp"
 #include "core/json.hpp"
+#include "pipeline/stage_impl.hpp"
+#include "report/report.hpp"
 
 namespace bedwave::pipeline {
 

@@ -1,8 +1,8 @@
 #include <string_view>
 
-#include "pipeline/stage_impl.hpp"
 #include "core/errors.hpp"
 #include "core/version.hpp"
+#include "pipeline/stage_impl.hpp"
 
 namespace bedwave::pipeline {
 
@@ -13,8 +13,12 @@ struct StageRow {
 };
 // The stage registry (names as in core/scene.cpp kStages).
 constexpr StageRow kStageTable[] = {
-    {"dem", stage_dem},           {"tfm", stage_tfm},         {"stability", stage_stability},
-    {"continuation", stage_continuation}, {"compare", stage_compare}, {"report", stage_report},
+    {"dem", stage_dem},
+    {"tfm", stage_tfm},
+    {"stability", stage_stability},
+    {"continuation", stage_continuation},
+    {"compare", stage_compare},
+    {"report", stage_report},
 };
 }  // namespace
 
@@ -31,10 +35,10 @@ void run_stage(const std::string& name, StageContext& ctx) {
 void StageContext::open_results() {
     const auto path = (out / "results.h5").string();
     // Never truncate the file a compare stage is about to read (compare.input in the same dir).
-    const bool keep = opt.resume || (!scene.compare.input.empty() &&
-                                     std::filesystem::exists(scene.compare.input) &&
-                                     std::filesystem::exists(path) &&
-                                     std::filesystem::equivalent(scene.compare.input, path));
+    const bool keep =
+        opt.resume ||
+        (!scene.compare.input.empty() && std::filesystem::exists(scene.compare.input) &&
+         std::filesystem::exists(path) && std::filesystem::equivalent(scene.compare.input, path));
     results.open(path, keep ? H5Mode::ReadWrite : H5Mode::Truncate);
     results.set_attribute("/", "scene", write_scene_toml(scene));
     results.set_attribute("/", "version", version());

@@ -4,15 +4,15 @@
 #include <chrono>
 #include <cmath>
 
-#include "pipeline/stage_impl.hpp"
-#include "pipeline/tfm_work_precision.hpp"
 #include "closures/scalar.hpp"
 #include "continuum/continuation.hpp"
 #include "continuum/stability.hpp"
 #include "continuum/tfm_run.hpp"
 #include "continuum/uniform.hpp"
-#include "core/format.hpp"
 #include "core/errors.hpp"
+#include "core/format.hpp"
+#include "pipeline/stage_impl.hpp"
+#include "pipeline/tfm_work_precision.hpp"
 
 namespace bedwave::pipeline {
 
@@ -22,7 +22,8 @@ continuum::TfmParams params_of(const Scene& s) {
     try {
         return continuum::TfmParams::from_scene(s);
     } catch (const closures::DomainError& e) {
-        throw InputError("tfm", "", std::string("a state where the closures are defined: ") + e.what());
+        throw InputError("tfm", "",
+                         std::string("a state where the closures are defined: ") + e.what());
     }
 }
 
@@ -125,8 +126,8 @@ void stage_continuation(StageContext& ctx) {
         continuum::Branch merged = up;
         merged.points.assign(down.points.rbegin(), down.points.rend());
         merged.points.insert(merged.points.end(), up.points.begin(), up.points.end());
-        merged.stop_reason = "from the tfm stage's wave: down: " + down.stop_reason +
-                             "; up: " + up.stop_reason;
+        merged.stop_reason =
+            "from the tfm stage's wave: down: " + down.stop_reason + "; up: " + up.stop_reason;
         merged.wall_s = down.wall_s + up.wall_s;
         merged.stability_message = b.stability_message;
         b = std::move(merged);

@@ -9,6 +9,9 @@
 #include <filesystem>
 #include <thread>
 
+#include "continuum/petsc_integrator.hpp"
+#include "core/errors.hpp"
+#include "core/version.hpp"
 #include "pipeline/headline.hpp"
 #include "pipeline/mpi_env.hpp"
 #include "pipeline/realizations_auto.hpp"
@@ -16,9 +19,6 @@
 #include "pipeline/sweep_realizations.hpp"
 #include "pipeline/sweep_runner.hpp"
 #include "pipeline/tfm_work_precision.hpp"
-#include "continuum/petsc_integrator.hpp"
-#include "core/errors.hpp"
-#include "core/version.hpp"
 
 namespace bedwave::pipeline {
 
@@ -47,7 +47,9 @@ int run_reporting(const Scene& scene, const RunOptions& o) {
         run_scene(scene, o);
         if (!o.quiet) {
             const std::string h = headline(o.out_dir);
-            if (!h.empty()) std::printf("bedwave: %s -> %s\n%s", scene.scene.name.c_str(), o.out_dir.c_str(), h.c_str());
+            if (!h.empty())
+                std::printf("bedwave: %s -> %s\n%s", scene.scene.name.c_str(), o.out_dir.c_str(),
+                            h.c_str());
         }
         return 0;
     } catch (const RunError& e) {
@@ -156,10 +158,9 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
         kept = earlier_summary_to_keep(scene, out);
         if (fs::exists(out / "scene.toml") && json::find(kept, "earlier_stages")) {
             const auto& es = kept.at("earlier_stages");
-            const std::string first =
-                es.is_array() && !es.empty() && es.front().is_string()
-                    ? es.front().get<std::string>()
-                    : std::string("earlier");
+            const std::string first = es.is_array() && !es.empty() && es.front().is_string()
+                                          ? es.front().get<std::string>()
+                                          : std::string("earlier");
             const fs::path keep_as = out / ("scene_" + first + ".toml");
             if (!fs::exists(keep_as)) fs::copy_file(out / "scene.toml", keep_as);
         }
@@ -264,7 +265,8 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
         if (!w.active) opt.jobs = std::max(opt.jobs, c.jobs);
         opt.realizations_choice = c.reason;
         opt.realizations_cores = static_cast<int>(cores);
-        if (!opt.quiet) std::fprintf(stderr, "bedwave: dem.realizations = auto: %s\n", c.reason.c_str());
+        if (!opt.quiet)
+            std::fprintf(stderr, "bedwave: dem.realizations = auto: %s\n", c.reason.c_str());
         points = expand_sweep_file(path, ov);
     }
     const Scene& scene = points.front().scene;

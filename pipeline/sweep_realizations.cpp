@@ -4,11 +4,11 @@
 #include <fstream>
 #include <iterator>
 
+#include "core/errors.hpp"
+#include "dem/observers_bytes.hpp"
 #include "pipeline/mpi_env.hpp"
 #include "pipeline/sweep_runner.hpp"
 #include "pipeline/sweep_workers.hpp"
-#include "core/errors.hpp"
-#include "dem/observers_bytes.hpp"
 
 namespace bedwave::pipeline {
 

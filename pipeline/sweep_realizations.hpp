@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/stages.hpp"
 #include "core/scene.hpp"
 #include "dem/observers.hpp"
 #include "dem/run.hpp"
+#include "pipeline/stages.hpp"
 
 namespace bedwave::pipeline {
 

@@ -6,9 +6,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/errors.hpp"
 #include "pipeline/mpi_env.hpp"
 #include "pipeline/sweep_workers.hpp"
-#include "core/errors.hpp"
 
 namespace bedwave::pipeline {
 

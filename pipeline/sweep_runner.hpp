@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/stages.hpp"
 #include "core/json.hpp"
 #include "core/scene.hpp"
+#include "pipeline/stages.hpp"
 
 namespace bedwave::pipeline {
 

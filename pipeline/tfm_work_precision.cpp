@@ -12,10 +12,10 @@
 #include <string_view>
 #include <vector>
 
-#include "pipeline/mpi_env.hpp"
 #include "compare/closed_loop.hpp"
 #include "continuum/petsc_integrator.hpp"
 #include "core/format.hpp"
+#include "pipeline/mpi_env.hpp"
 
 namespace bedwave::pipeline {
 

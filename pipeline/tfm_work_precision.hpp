@@ -10,8 +10,8 @@
 // A re-run that fails is recorded with its reason, never thrown.
 #pragma once
 
-#include "pipeline/stage_impl.hpp"
 #include "continuum/tfm_run.hpp"
+#include "pipeline/stage_impl.hpp"
 
 namespace bedwave::pipeline {
 

@@ -7,7 +7,9 @@
 
 namespace bedwave::report {
 
-inline bool gnuplot_on_path() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
+inline bool gnuplot_on_path() {
+    return std::system("command -v gnuplot > /dev/null 2>&1") == 0;
+}
 
 inline std::string gnuplot_png_terminal() {
     return std::system("gnuplot -e 'set terminal' 2>&1 | grep -q pngcairo") == 0 ? "pngcairo"

@@ -7,13 +7,13 @@
 #include <optional>
 
 #include "compare/analysis.hpp"
-#include "report/headline.hpp"
-#include "report/report_doc.hpp"
-#include "core/format.hpp"
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
 #include "core/scene.hpp"
+#include "report/headline.hpp"
+#include "report/report_doc.hpp"
 
 namespace bedwave::report {
 
@@ -31,8 +31,10 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
         Figure f{"profile_" + field, label + " vs z (co-travelling frame)", "z / d_p", label, {}};
         ErrorBars eb{h5};
         f.series.push_back({label, z, h5.get(P + field), eb(P + field), false});
-        f.caption = "The " + label + " profile of the wave alone (as in the stacked figure "
-                    "above, at a larger scale). " + eb.caption();
+        f.caption = "The " + label +
+                    " profile of the wave alone (as in the stacked figure "
+                    "above, at a larger scale). " +
+                    eb.caption();
         figs.push_back(std::move(f));
     };
     profile("phi", "phi");
@@ -40,40 +42,54 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
     profile("T", "T");
     profile("pressure", "Tr(sigma)/3");
     {
-        Figure f{"normal_stresses", "normal stresses sigma_zz and sigma_xx vs z", "z / d_p",
-                 "stress", {}};
+        Figure f{"normal_stresses",
+                 "normal stresses sigma_zz and sigma_xx vs z",
+                 "z / d_p",
+                 "stress",
+                 {}};
         ErrorBars eb{h5};
         f.series.push_back({"sigma_zz", z, h5.get(P + "sigma_zz"), eb(P + "sigma_zz")});
         f.series.push_back({"sigma_xx", z, h5.get(P + "sigma_xx"), eb(P + "sigma_xx")});
-        f.caption = "sigma_zz above sigma_xx where the bed is compacted (paper: sigma_zz > "
-                    "sigma_xx = sigma_yy in compaction; the headline gives the medians). " +
-                    eb.caption();
+        f.caption =
+            "sigma_zz above sigma_xx where the bed is compacted (paper: sigma_zz > "
+            "sigma_xx = sigma_yy in compaction; the headline gives the medians). " +
+            eb.caption();
         figs.push_back(std::move(f));
     }
     {
-        Figure f{"temperature_tensor", "granular temperature tensor components vs z", "z / d_p",
-                 "T_ii", {}};
+        Figure f{"temperature_tensor",
+                 "granular temperature tensor components vs z",
+                 "z / d_p",
+                 "T_ii",
+                 {}};
         ErrorBars eb{h5};
         for (const char* c : {"T_xx", "T_yy", "T_zz"})
             f.series.push_back({c, z, h5.get(P + c), eb(P + c)});
-        f.caption = "The anisotropy of the velocity fluctuations: T_zz (along the flow) against "
-                    "the transverse T_xx and T_yy. " + eb.caption();
+        f.caption =
+            "The anisotropy of the velocity fluctuations: T_zz (along the flow) against "
+            "the transverse T_xx and T_yy. " +
+            eb.caption();
         figs.push_back(std::move(f));
     }
     {
         Figure f{"dudz_over_sqrtT", "(du_z/dz)/sqrt(T) vs z", "z / d_p", "(du_z/dz)/sqrt(T)", {}};
         ErrorBars eb{h5};
-        f.series.push_back({"(du_z/dz)/sqrt(T)", z, h5.get(P + "dudz_over_sqrtT"),
-                            eb(P + "dudz_over_sqrtT")});
-        f.caption = "The dimensionless rate of compaction (< 0) and dilation (> 0): KTGM assumes "
-                    "it small; here it reaches O(1) (paper Fig. dudz). " + eb.caption();
+        f.series.push_back(
+            {"(du_z/dz)/sqrt(T)", z, h5.get(P + "dudz_over_sqrtT"), eb(P + "dudz_over_sqrtT")});
+        f.caption =
+            "The dimensionless rate of compaction (< 0) and dilation (> 0): KTGM assumes "
+            "it small; here it reaches O(1) (paper Fig. dudz). " +
+            eb.caption();
         figs.push_back(std::move(f));
     }
     // From /compare: per branch, the measured EOS factor against each g0 model.
     const std::vector<std::string> models = compared_g0_models(summary);
     {
-        Figure f{"rdf_factor_vs_phi", "1 + 2(1+e) phi g_contact vs phi, DEM and g0 models",
-                 "phi", "1 + 2(1+e) phi g0", {}};
+        Figure f{"rdf_factor_vs_phi",
+                 "1 + 2(1+e) phi g_contact vs phi, DEM and g0 models",
+                 "phi",
+                 "1 + 2(1+e) phi g0",
+                 {}};
         ErrorBars eb{h5};
         for (const char* b : {"compaction", "dilation"}) {
             const std::string g = std::string("/compare/") + b;
@@ -85,8 +101,8 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
                     f.series.push_back({std::string("DEM ") + b, bphi,
                                         h5.get(key + "/eos_factor_measured"),
                                         eb(key + "/eos_factor_measured")});
-                    f.series.back().style = std::string(b) == "compaction" ? kDemCompactionStyle
-                                                                           : kDemDilationStyle;
+                    f.series.back().style =
+                        std::string(b) == "compaction" ? kDemCompactionStyle : kDemDilationStyle;
                     first = false;
                 }
                 if (std::string(b) == "compaction") {
@@ -96,9 +112,11 @@ std::vector<Figure> build_figures(const H5Reader& h5, const json::Value& summary
             }
         }
         f.logscale_y = true;
-        f.caption = "The paper's Fig. rdf: the measured g at contact put into KTGM's EOS factor, "
-                    "against the factor of each g0 model; compare with the reduced pressure "
-                    "above. " + eb.caption();
+        f.caption =
+            "The paper's Fig. rdf: the measured g at contact put into KTGM's EOS factor, "
+            "against the factor of each g0 model; compare with the reduced pressure "
+            "above. " +
+            eb.caption();
         figs.push_back(std::move(f));
     }
     std::vector<Figure> kept;
@@ -117,8 +135,8 @@ std::string cell(const json::Value& v, const json::Value* sem, const char* key) 
 
 // Discrepancy metrics; with `sem` (compare.sem.branches) each number ± its standard error.
 Table stats_table(const json::Value& branches, const json::Value* sem) {
-    Table t{{"branch", "g0 model", "quantity", "median |rel err|", "mean |rel err|",
-             "mean rel err", "count"},
+    Table t{{"branch", "g0 model", "quantity", "median |rel err|", "mean |rel err|", "mean rel err",
+             "count"},
             {}};
     for (const auto& [b, bv] : branches.items()) {
         const json::Value* models = json::find(bv, "g0_models");
@@ -130,8 +148,8 @@ Table stats_table(const json::Value& branches, const json::Value* sem) {
                 const json::Value* e =
                     sem ? json::find_path(*sem, b + ".g0_models." + m + "." + q) : nullptr;
                 t.rows.push_back({b, m, q, cell(*s, e, "median_abs_rel_error"),
-                                  cell(*s, e, "mean_abs_rel_error"),
-                                  cell(*s, e, "mean_rel_error"), value_text(s->at("count"))});
+                                  cell(*s, e, "mean_abs_rel_error"), cell(*s, e, "mean_rel_error"),
+                                  value_text(s->at("count"))});
             }
         }
     }
@@ -141,13 +159,12 @@ Table stats_table(const json::Value& branches, const json::Value* sem) {
 // Headline numbers with their standard errors: dem.estimates and the per-branch numbers of
 // the comparison (compare.sem).
 Table headline_table(const json::Value* dem, const json::Value* cmp) {
-    Table t{{"number", "value ± standard error", "relative error",
-             "± between realizations"},
-            {}};
+    Table t{{"number", "value ± standard error", "relative error", "± between realizations"}, {}};
     if (const json::Value* est = dem ? json::find(*dem, "estimates") : nullptr) {
         for (const auto& [k, e] : est->items()) {
             const double v = number_at(e, "value"), se = number_at(e, "sem");
-            t.rows.push_back({"dem." + k, with_error(v, se), rounded(number_at(e, "relative_sem"), 2),
+            t.rows.push_back({"dem." + k, with_error(v, se),
+                              rounded(number_at(e, "relative_sem"), 2),
                               rounded(number_at(e, "sem_between_realizations"), 2)});
         }
     }
@@ -157,7 +174,8 @@ Table headline_table(const json::Value* dem, const json::Value* cmp) {
             const json::Value* bs = json::find_path(*sem, "branches." + b);
             for (const std::string key :
                  {"median_mu_s_over_sqrtT", "median_mu_b_over_sqrtT", "median_mu_b2_over_sqrtT",
-                  "compaction_over_dilation.T_median", "compaction_over_dilation.pressure_median"}) {
+                  "compaction_over_dilation.T_median",
+                  "compaction_over_dilation.pressure_median"}) {
                 const json::Value* v = json::find_path(bv, key);
                 if (!v) continue;
                 const json::Value* e = bs ? json::find_path(*bs, key) : nullptr;
@@ -174,7 +192,8 @@ Table headline_table(const json::Value* dem, const json::Value* cmp) {
 std::vector<double> numbers(const json::Value* a) {
     std::vector<double> v;
     if (a && a->is_array())
-        for (const auto& x : *a) v.push_back(x.is_number() || x.is_null() ? json::number_or_nan(x) : std::nan(""));
+        for (const auto& x : *a)
+            v.push_back(x.is_number() || x.is_null() ? json::number_or_nan(x) : std::nan(""));
     return v;
 }
 
@@ -183,8 +202,11 @@ std::vector<double> numbers(const json::Value* a) {
 // 1/sqrt(t) line through the last point and the target sem, extended to the projected wall
 // time (at most 1000 times the run's) so that the line is seen to meet its target there.
 Figure convergence_figure(const json::Value& conv) {
-    Figure f{"error_vs_wall_time", "standard error vs wall time (log-log)", "wall time / s",
-             "standard error (block bootstrap)", {}};
+    Figure f{"error_vs_wall_time",
+             "standard error vs wall time (log-log)",
+             "wall time / s",
+             "standard error (block bootstrap)",
+             {}};
     f.logscale_x = f.logscale_y = true;
     const std::vector<double> wall = numbers(json::find(conv, "wall_s"));
     const json::Value* obs = json::find(conv, "observables");
@@ -203,14 +225,13 @@ Figure convergence_figure(const json::Value& conv) {
                 last = i;
                 break;
             }
-        slopes += (slopes.empty() ? "" : ", ") + name + " " +
-                  rounded(number_at(o, "loglog_slope"), 2);
+        slopes +=
+            (slopes.empty() ? "" : ", ") + name + " " + rounded(number_at(o, "loglog_slope"), 2);
         const double pw = number_at(o, "projected_wall_s");
         const json::Value* met = json::find(o, "target_met");
         projected += (projected.empty() ? "" : ", ") + name + " " +
-                     (met && met->is_boolean() && met->get<bool>()
-                          ? std::string("met already")
-                          : rounded(pw, 2) + " s");
+                     (met && met->is_boolean() && met->get<bool>() ? std::string("met already")
+                                                                   : rounded(pw, 2) + " s");
         if (last == sem.size()) continue;
         const double w0 = wall.front(), wl = wall[last], sl = sem[last];
         double w1 = wl;
@@ -224,14 +245,17 @@ Figure convergence_figure(const json::Value& conv) {
             f.series.back().style = lc + " dt 3 ps 0";
         }
     }
-    f.caption = "The standard error of each headline observable from the first 1/8, 1/4, 1/2 "
-                "and all of the averaging window, against the wall time it took (log-log). "
-                "With enough data per correlation time the points follow their 1/sqrt(t) line "
-                "(slope -1/2; measured: " + slopes + "). The horizontal lines are the target "
-                "standard errors (dem.target_error = " +
-                rounded(number_at(conv, "target_error"), 3) +
-                " of |value|); a 1/sqrt(t) line meets its target at the projected wall time (" +
-                projected + ").";
+    f.caption =
+        "The standard error of each headline observable from the first 1/8, 1/4, 1/2 "
+        "and all of the averaging window, against the wall time it took (log-log). "
+        "With enough data per correlation time the points follow their 1/sqrt(t) line "
+        "(slope -1/2; measured: " +
+        slopes +
+        "). The horizontal lines are the target "
+        "standard errors (dem.target_error = " +
+        rounded(number_at(conv, "target_error"), 3) +
+        " of |value|); a 1/sqrt(t) line meets its target at the projected wall time (" + projected +
+        ").";
     return f;
 }
 
@@ -246,30 +270,32 @@ void add_errors_section(const json::Value* dem, const json::Value* cmp, FigureSi
     Section s{"Standard errors", {}};
     if (const json::Value* e = dem ? json::find(*dem, "errors") : nullptr) {
         s.text("Standard errors by the block bootstrap over the snapshot series: " +
-               value_text(e->contains("blocks") ? e->at("blocks") : json::Value()) +
-               " blocks of " + rounded(number_at(*e, "block_time"), 3) +
-               " time units, tau_int = " + rounded(number_at(*e, "tau_int_time"), 3) +
-               " time units, variance correction " +
+               value_text(e->contains("blocks") ? e->at("blocks") : json::Value()) + " blocks of " +
+               rounded(number_at(*e, "block_time"), 3) + " time units, tau_int = " +
+               rounded(number_at(*e, "tau_int_time"), 3) + " time units, variance correction " +
                rounded(number_at(*e, "variance_correction"), 3) + ".");
         const json::Value* lb = json::find(*e, "lower_bound");
         if (lb && lb->is_boolean() && lb->get<bool>())
-            s.text("WARNING: these standard errors are LOWER BOUNDS (dem.errors.lower_bound): the "
-                   "averaging window is too short for the correlation time of the snapshot "
-                   "series. Average longer (dem.t_average) before trusting them.");
+            s.text(
+                "WARNING: these standard errors are LOWER BOUNDS (dem.errors.lower_bound): the "
+                "averaging window is too short for the correlation time of the snapshot "
+                "series. Average longer (dem.t_average) before trusting them.");
     }
     if (const json::Value* st = dem ? json::find_path(*dem, "stationarity.stationary") : nullptr;
         st && st->is_boolean() && !st->get<bool>())
-        s.text("WARNING: the wave is NOT STATIONARY over the averaging window "
-               "(dem.stationarity.stationary = false: the second half differs from the first "
-               "by more than 3 standard errors). Its means depend on the window, whatever "
-               "their standard errors say.");
+        s.text(
+            "WARNING: the wave is NOT STATIONARY over the averaging window "
+            "(dem.stationarity.stationary = false: the second half differs from the first "
+            "by more than 3 standard errors). Its means depend on the window, whatever "
+            "their standard errors say.");
     Table t = headline_table(dem, cmp);
     if (!t.rows.empty())
         s.add(std::move(t), "standard_errors",
               "Headline numbers, each rounded to its standard error");
     if (has_cmp)
-        s.text("Every number of the comparison has its standard error in summary.json "
-               "compare.sem (the same tree as compare) and results.h5 /compare/.../*_sem.");
+        s.text(
+            "Every number of the comparison has its standard error in summary.json "
+            "compare.sem (the same tree as compare) and results.h5 /compare/.../*_sem.");
     if (const json::Value* conv = dem ? json::find(*dem, "convergence") : nullptr) {
         const Figure f = convergence_figure(*conv);
         if (!sink.add(s, f) && !has_data(f))
@@ -323,7 +349,8 @@ Table fits_table(const json::Value& cmp) {
 
 ReportResult write_report(const std::string& dir, const ReportOptions& options) {
     const fs::path d(dir);
-    if (!fs::exists(d / "summary.json") && is_sweep_dir(dir)) return write_sweep_report(dir, options);
+    if (!fs::exists(d / "summary.json") && is_sweep_dir(dir))
+        return write_sweep_report(dir, options);
     if (!fs::exists(d / "summary.json")) {
         throw InputError("report dir", '"' + dir + '"',
                          "a finished run directory containing summary.json");
@@ -383,8 +410,9 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
     if (figs.empty()) {
         fsec.text("No DEM profile or comparison data in results.h5: no figures here.");
     } else if (!sink.gnuplot_found) {
-        fsec.text("gnuplot was not found on PATH: this report has no figures (install gnuplot "
-                  "and run `bedwave report DIR` again).");
+        fsec.text(
+            "gnuplot was not found on PATH: this report has no figures (install gnuplot "
+            "and run `bedwave report DIR` again).");
     } else {
         for (const auto& f : figs) sink.add(fsec, f);
     }
@@ -398,7 +426,8 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
         const SnapshotPictureResult pr = draw_snapshot_picture(dir, sink.figdir.string(), po);
         if (pr.drawn) {
             ps.text("The last particle snapshot (t = " + rounded(pr.time, 4) + ", " +
-                    std::to_string(pr.particles) + " particles) seen from the side, spheres "
+                    std::to_string(pr.particles) +
+                    " particles) seen from the side, spheres "
                     "shaded and coloured by u_z (blue falling, red rising, scale +-" +
                     rounded(pr.umax, 4) + ")" +
                     (pr.shift != 0.0 ? ", shifted into the wave frame" : ", lab frame") +
@@ -424,15 +453,18 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
     {
         Section s{"Run", {}};
         std::string line = "Scene " + scene;
-        if (json::find(summary, "version")) line += ", bedwave " + value_text(summary.at("version"));
+        if (json::find(summary, "version"))
+            line += ", bedwave " + value_text(summary.at("version"));
         if (json::find(summary, "stages")) line += ", stages " + value_text(summary.at("stages"));
         if (json::find(summary, "failed_stage"))
             line += "; FAILED in stage " + value_text(summary.at("failed_stage"));
         s.text(line + ".");
         Table t{{"key", "value"}, {}};
         t.rows.push_back({"scene", scene});
-        if (json::find(summary, "version")) t.rows.push_back({"version", value_text(summary.at("version"))});
-        if (json::find(summary, "stages")) t.rows.push_back({"stages", value_text(summary.at("stages"))});
+        if (json::find(summary, "version"))
+            t.rows.push_back({"version", value_text(summary.at("version"))});
+        if (json::find(summary, "stages"))
+            t.rows.push_back({"stages", value_text(summary.at("stages"))});
         if (json::find(summary, "failed_stage"))
             t.rows.push_back({"failed_stage", value_text(summary.at("failed_stage"))});
         s.add(std::move(t), "run", "Run: scene, version, stages");

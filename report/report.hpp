@@ -35,8 +35,8 @@ namespace bedwave::report {
 
 struct ReportResult {
     bool gnuplot_found = false;
-    std::vector<std::string> figures;  // names (without extension) written to DIR/figures
-    std::vector<std::string> sections; // headings, in document order
+    std::vector<std::string> figures;   // names (without extension) written to DIR/figures
+    std::vector<std::string> sections;  // headings, in document order
     // check_report_references() of the written HTML (empty: every reference resolves).
     std::vector<std::string> reference_problems;
     std::size_t points = 0;  // sweep report: points found
@@ -64,8 +64,7 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
 // elements opened and closed: XML-ish), and every figure report.md lists exists as
 // dir/figures/<name>.svg and .png. Returns one message per problem (empty: clean).
 // png_required = false skips the PNG part (report.png = false).
-std::vector<std::string> check_report_references(const std::string& dir,
-                                                 bool png_required = true);
+std::vector<std::string> check_report_references(const std::string& dir, bool png_required = true);
 
 // HTML text escaping (& < > " ').
 std::string html_escape(const std::string& s);

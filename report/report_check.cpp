@@ -32,8 +32,7 @@ std::string attribute_value(const std::string& s, std::size_t quote_at, std::siz
     const char q = s[quote_at];
     const std::size_t close = s.find(q, quote_at + 1);
     *end = close == std::string::npos ? s.size() : close + 1;
-    return s.substr(quote_at + 1,
-                    (close == std::string::npos ? s.size() : close) - quote_at - 1);
+    return s.substr(quote_at + 1, (close == std::string::npos ? s.size() : close) - quote_at - 1);
 }
 
 // Positions of the opening quotes of every `name=` attribute value (either quote style).
@@ -51,7 +50,7 @@ std::vector<std::size_t> attribute_quotes(const std::string& s, const std::strin
 // `="` and it), or "" when `at` is not inside an attribute value.
 std::string attribute_name_at(const std::string& s, std::size_t at) {
     const std::size_t q1 = s.rfind("=\"", at), q2 = s.rfind("='", at);
-    const std::size_t q = q1 == std::string::npos ? q2
+    const std::size_t q = q1 == std::string::npos   ? q2
                           : q2 == std::string::npos ? q1
                                                     : std::max(q1, q2);
     const std::size_t tag = s.rfind('<', at);
@@ -59,8 +58,7 @@ std::string attribute_name_at(const std::string& s, std::size_t at) {
     // The value must still be open at `at` (no closing quote in between).
     if (s.find(s[q + 1], q + 2) < at) return {};
     std::size_t b = q;
-    while (b > 0 && s[b - 1] != ' ' && s[b - 1] != '\t' && s[b - 1] != '\n' && s[b - 1] != '<')
-        --b;
+    while (b > 0 && s[b - 1] != ' ' && s[b - 1] != '\t' && s[b - 1] != '\n' && s[b - 1] != '<') --b;
     return s.substr(b, q - b);
 }
 
@@ -167,7 +165,8 @@ std::vector<std::string> check_report_references(const std::string& dir, bool pn
     if (h.find("src=") != std::string::npos) problems.push_back("src= attribute (external load)");
     // URLs anywhere except the SVG namespace declarations (xmlns="http://www.w3.org/...").
     for (const char* scheme : {"http://", "https://", "file:", "ftp://"}) {
-        for (std::size_t at = h.find(scheme); at != std::string::npos; at = h.find(scheme, at + 1)) {
+        for (std::size_t at = h.find(scheme); at != std::string::npos;
+             at = h.find(scheme, at + 1)) {
             // A scheme starts a word ("profile: ..." is text, not a file: URL).
             if (at > 0 && std::isalnum(static_cast<unsigned char>(h[at - 1]))) continue;
             const std::string attr = attribute_name_at(h, at);

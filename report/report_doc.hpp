@@ -9,9 +9,9 @@
 #include <utility>
 #include <vector>
 
-#include "report/report.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
+#include "report/report.hpp"
 
 namespace bedwave {
 struct Scene;
@@ -36,7 +36,7 @@ struct Block {
     enum class Kind { text, table, figure, link } kind = Kind::text;
     std::string text;  // paragraph; figure name; link label
     Table table;
-    std::string target;  // link: relative path of an existing file or #anchor
+    std::string target;                    // link: relative path of an existing file or #anchor
     std::string title = {}, caption = {};  // figure: "Figure N. title." and what to see
 };
 
@@ -53,8 +53,8 @@ struct Section {
         add(std::move(t));
     }
     void figure(std::string name, std::string title = {}, std::string caption = {}) {
-        blocks.push_back({Block::Kind::figure, std::move(name), {}, {}, std::move(title),
-                          std::move(caption)});
+        blocks.push_back(
+            {Block::Kind::figure, std::move(name), {}, {}, std::move(title), std::move(caption)});
     }
     void link(std::string label, std::string target) {
         blocks.push_back({Block::Kind::link, std::move(label), {}, std::move(target)});
@@ -71,9 +71,12 @@ using json::number_at;
 struct Series {
     Series(std::string label_, std::vector<double> x_, std::vector<double> y_,
            std::vector<double> err_ = {}, bool lines_ = false)
-        : label(std::move(label_)), x(std::move(x_)), y(std::move(y_)), err(std::move(err_)),
+        : label(std::move(label_)),
+          x(std::move(x_)),
+          y(std::move(y_)),
+          err(std::move(err_)),
           lines(lines_) {}
-    std::string label;  // empty: no key entry (a curve the caption explains)
+    std::string label;              // empty: no key entry (a curve the caption explains)
     std::vector<double> x, y, err;  // err empty: no error bars
     bool lines = false;
     std::string style = {};  // extra gnuplot plot options ("lc 2 dt 2"), appended as given
@@ -113,7 +116,7 @@ struct Figure {
 struct H5Reader {
     const H5In* in = nullptr;
     std::vector<double> get(const std::string& p) const;  // rank 2: row-major, flat
-    double scalar(const std::string& p) const;  // NaN when absent
+    double scalar(const std::string& p) const;            // NaN when absent
     bool has(const std::string& p) const { return in && in->exists(p); }
     std::vector<std::string> list(const std::string& group) const;
 };

@@ -27,8 +27,8 @@ const char* const kDemCompactionStyle = "lc rgb '#000000' pt 7 ps 0.55";
 const char* const kDemDilationStyle = "lc rgb '#8a8a8a' pt 6 ps 0.6";
 
 std::string model_style(std::size_t k) {
-    static const char* const colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
-                                          "#8c564b", "#17becf"};
+    static const char* const colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                          "#9467bd", "#8c564b", "#17becf"};
     std::string s = "lc rgb '";
     s += colours[k % (sizeof colours / sizeof colours[0])];
     s += "'";
@@ -200,11 +200,12 @@ void add_wave_section(const H5Reader& h5, const json::Value& summary, FigureSink
     // What to see, from the data: where T and the stress peak, and on which branch.
     const auto T = h5.get(P + "T"), pr = h5.get(P + "pressure"), phi = h5.get(P + "phi");
     const auto br = h5.get(P + "branch");
-    std::string what = "The four fields of the averaged wave on one z axis, one wavelength; the "
-                       "wave travels to the right (+z), gravity points left. The tinted "
-                       "background marks the compaction branch (du_z/dz < 0: particles raining "
-                       "through the void land on the plug below it), the rest is dilation or "
-                       "neither; the bands around the lines are ± one standard error. ";
+    std::string what =
+        "The four fields of the averaged wave on one z axis, one wavelength; the "
+        "wave travels to the right (+z), gravity points left. The tinted "
+        "background marks the compaction branch (du_z/dz < 0: particles raining "
+        "through the void land on the plug below it), the rest is dilation or "
+        "neither; the bands around the lines are ± one standard error. ";
     const std::size_t iT = argmax(T), ip = argmax(pr), iphi = argmax(phi);
     if (iT < z.size() && ip < z.size() && iphi < z.size()) {
         what += "Here T peaks at z = " + rounded(z[iT], 3) + " (" + branch_at(br, iT) +
@@ -225,19 +226,26 @@ void add_branch_section(const H5Reader& h5, const json::Value& summary, FigureSi
     if (const json::Value* r = json::find_path(summary, "compare.restitution"); r && r->is_number())
         e = r->get<double>();
     const auto [lo, hi] = branch_phi_range(h5);
-    s.text("Each figure sets the DEM's compaction points (filled) and dilation points (open), "
-           "with their standard errors, beside the KTGM curve of every g0 model (one colour per "
-           "model, e = " + rounded(e, 3) + "). Where KTGM depends on T it is evaluated at the "
-           "measured T of each branch point: solid on compaction, dashed on dilation.");
+    s.text(
+        "Each figure sets the DEM's compaction points (filled) and dilation points (open), "
+        "with their standard errors, beside the KTGM curve of every g0 model (one colour per "
+        "model, e = " +
+        rounded(e, 3) +
+        "). Where KTGM depends on T it is evaluated at the "
+        "measured T of each branch point: solid on compaction, dashed on dilation.");
     const char* branches[] = {"compaction", "dilation"};
     auto add_dem = [&](Figure& f, ErrorBars& eb, const std::string& field, bool mask,
                        const std::string& prefix = "DEM ") {
-        for (const char* b : branches) f.series.push_back(dem_points(h5, eb, b, field, prefix + b, mask));
+        for (const char* b : branches)
+            f.series.push_back(dem_points(h5, eb, b, field, prefix + b, mask));
     };
     // T: the DEM's T against KTGM's EOS read for T at the measured pressure.
     {
-        Figure f{"T_vs_phi", "granular temperature T vs phi: DEM and KTGM's EOS at the measured pressure",
-                 "phi", "T", {}};
+        Figure f{"T_vs_phi",
+                 "granular temperature T vs phi: DEM and KTGM's EOS at the measured pressure",
+                 "phi",
+                 "T",
+                 {}};
         ErrorBars eb{h5};
         add_dem(f, eb, "T", false);
         for (std::size_t k = 0; k < models.size(); ++k)
@@ -251,17 +259,22 @@ void add_branch_section(const H5Reader& h5, const json::Value& summary, FigureSi
                 f.series.push_back(branch_curve(b, models[k], k, phi, T));
             }
         f.logscale_y = true;
-        f.caption = "The DEM's T (points) against the T that KTGM's equation of state p_s = phi "
-                    "T (1 + 2(1+e) phi g0) needs to give the measured Tr(sigma)/3 (curves). The "
-                    "compaction branch is hotter than the dilation branch at equal phi; where a "
-                    "curve lies below the points KTGM's EOS overpredicts the pressure at the "
-                    "measured T. " + eb.caption();
+        f.caption =
+            "The DEM's T (points) against the T that KTGM's equation of state p_s = phi "
+            "T (1 + 2(1+e) phi g0) needs to give the measured Tr(sigma)/3 (curves). The "
+            "compaction branch is hotter than the dilation branch at equal phi; where a "
+            "curve lies below the points KTGM's EOS overpredicts the pressure at the "
+            "measured T. " +
+            eb.caption();
         sink.add(s, f);
     }
     // Tr(sigma)/3 against p_s at the measured (phi, T).
     {
-        Figure f{"pressure_vs_phi", "Tr(sigma)/3 vs phi: DEM and KTGM p_s at the measured (phi, T)",
-                 "phi", "Tr(sigma)/3", {}};
+        Figure f{"pressure_vs_phi",
+                 "Tr(sigma)/3 vs phi: DEM and KTGM p_s at the measured (phi, T)",
+                 "phi",
+                 "Tr(sigma)/3",
+                 {}};
         ErrorBars eb{h5};
         add_dem(f, eb, "pressure", false);
         for (std::size_t k = 0; k < models.size(); ++k)
@@ -271,64 +284,81 @@ void add_branch_section(const H5Reader& h5, const json::Value& summary, FigureSi
                                                 h5.get(g + "/ktgm/" + models[k] + "/p_s")));
             }
         f.logscale_y = true;
-        f.caption = "The measured mean normal stress (points) and KTGM's p_s evaluated at each "
-                    "point's measured phi and T (curves). Compaction and dilation differ at equal "
-                    "phi by the factor of the headline; KTGM follows the branches only through T. "
-                    + eb.caption();
+        f.caption =
+            "The measured mean normal stress (points) and KTGM's p_s evaluated at each "
+            "point's measured phi and T (curves). Compaction and dilation differ at equal "
+            "phi by the factor of the headline; KTGM follows the branches only through T. " +
+            eb.caption();
         sink.add(s, f);
     }
     // The reduced pressure against the EOS factor.
     {
         Figure f{"reduced_pressure_vs_phi",
-                 "Tr(sigma)/(3 phi T) vs phi: DEM and KTGM 1 + 2(1+e) phi g0", "phi",
-                 "Tr(sigma)/(3 phi T)", {}};
+                 "Tr(sigma)/(3 phi T) vs phi: DEM and KTGM 1 + 2(1+e) phi g0",
+                 "phi",
+                 "Tr(sigma)/(3 phi T)",
+                 {}};
         ErrorBars eb{h5};
         add_dem(f, eb, "reduced_pressure", false);
         for (std::size_t k = 0; k < models.size(); ++k)
             f.series.push_back(phi_curve(models[k], e, lo, hi, eos_factor, k));
         f.logscale_y = true;
-        f.caption = "Pressure scaled by phi T: KTGM's EOS makes it a function of phi alone "
-                    "(curves). If the EOS held, both branches would lie on one curve; the gap "
-                    "between compaction and dilation points at equal phi is the path dependence "
-                    "that p_s(phi, T) cannot describe. " + eb.caption();
+        f.caption =
+            "Pressure scaled by phi T: KTGM's EOS makes it a function of phi alone "
+            "(curves). If the EOS held, both branches would lie on one curve; the gap "
+            "between compaction and dilation points at equal phi is the path dependence "
+            "that p_s(phi, T) cannot describe. " +
+            eb.caption();
         sink.add(s, f);
     }
     // g at contact.
     {
-        Figure f{"g_contact_vs_phi", "radial distribution at contact vs phi: DEM and g0 models",
-                 "phi", "g at contact", {}};
+        Figure f{"g_contact_vs_phi",
+                 "radial distribution at contact vs phi: DEM and g0 models",
+                 "phi",
+                 "g at contact",
+                 {}};
         ErrorBars eb{h5};
         add_dem(f, eb, "g_contact", false);
         for (std::size_t k = 0; k < models.size(); ++k)
             f.series.push_back(phi_curve(models[k], e, lo, hi, g0_of, k));
         f.logscale_y = true;
-        f.caption = "The DEM's g at contact (extrapolated from five shells) against the "
-                    "equilibrium g0 of each model. A gap between the branches at equal phi is the "
-                    "path dependence of the structure that every g0(phi) misses. " + eb.caption();
+        f.caption =
+            "The DEM's g at contact (extrapolated from five shells) against the "
+            "equilibrium g0 of each model. A gap between the branches at equal phi is the "
+            "path dependence of the structure that every g0(phi) misses. " +
+            eb.caption();
         sink.add(s, f);
     }
     // mu_s / sqrt(T).
     {
         Figure f{"mu_s_over_sqrtT",
                  "mu_s/sqrt(T) vs phi: DEM estimate [mu_s] and KTGM (|du_z/dz|/sqrt(T) >= 0.1)",
-                 "phi", "mu_s/sqrt(T)", {}};
+                 "phi",
+                 "mu_s/sqrt(T)",
+                 {}};
         ErrorBars eb{h5};
         add_dem(f, eb, "mu_s_over_sqrtT", true);
         for (std::size_t k = 0; k < models.size(); ++k)
             f.series.push_back(phi_curve(models[k], e, lo, hi, mu_s_reduced, k));
         f.range_from_values = true;
-        f.caption = "The effective shear viscosity from sigma_zz - Tr(sigma)/3 = -(4/3) mu_s "
-                    "du_z/dz, scaled by sqrt(T), against KTGM's (a function of phi alone). A "
-                    "Newtonian KTGM would put both branches on its curve; on the dilation branch "
-                    "the estimate is near zero or negative. Points with |du_z/dz|/sqrt(T) < 0.1 "
-                    "are left out (the estimate divides by the rate). " + eb.caption();
+        f.caption =
+            "The effective shear viscosity from sigma_zz - Tr(sigma)/3 = -(4/3) mu_s "
+            "du_z/dz, scaled by sqrt(T), against KTGM's (a function of phi alone). A "
+            "Newtonian KTGM would put both branches on its curve; on the dilation branch "
+            "the estimate is near zero or negative. Points with |du_z/dz|/sqrt(T) < 0.1 "
+            "are left out (the estimate divides by the rate). " +
+            eb.caption();
         sink.add(s, f);
     }
     // mu_b / sqrt(T).
     {
         Figure f{"mu_b_over_sqrtT",
                  "mu_b/sqrt(T) vs phi on the compaction branch: estimates [compute], [compute2] "
-                 "and KTGM", "phi", "mu_b/sqrt(T)", {}};
+                 "and KTGM",
+                 "phi",
+                 "mu_b/sqrt(T)",
+                 {}};
         ErrorBars eb{h5};
         Series a = dem_points(h5, eb, "compaction", "mu_b_over_sqrtT", "DEM [compute]", true);
         Series b = dem_points(h5, eb, "compaction", "mu_b2_over_sqrtT", "DEM [compute2]", true);
@@ -338,15 +368,20 @@ void add_branch_section(const H5Reader& h5, const json::Value& summary, FigureSi
         for (std::size_t k = 0; k < models.size(); ++k)
             f.series.push_back(phi_curve(models[k], e, lo, hi, mu_b_reduced, k));
         f.range_from_values = true;
-        f.caption = "The bulk viscosity on the compaction branch by the paper's two estimates "
-                    "(the dilation branch at equal phi standing in for p_s), scaled by sqrt(T), "
-                    "against KTGM's mu_b = (4/3) phi^2 g0 (1+e) sqrt(T/pi). " + eb.caption();
+        f.caption =
+            "The bulk viscosity on the compaction branch by the paper's two estimates "
+            "(the dilation branch at equal phi standing in for p_s), scaled by sqrt(T), "
+            "against KTGM's mu_b = (4/3) phi^2 g0 (1+e) sqrt(T/pi). " +
+            eb.caption();
         sink.add(s, f);
     }
     // mu_b / mu_s: the measured ratio against KTGM's own.
     {
-        Figure f{"mu_b_over_mu_s", "mu_b/mu_s vs phi on the compaction branch: the DEM and KTGM (its own ratio)",
-                 "phi", "mu_b/mu_s", {}};
+        Figure f{"mu_b_over_mu_s",
+                 "mu_b/mu_s vs phi on the compaction branch: the DEM and KTGM (its own ratio)",
+                 "phi",
+                 "mu_b/mu_s",
+                 {}};
         ErrorBars eb{h5};
         const std::string g = "/compare/compaction";
         std::vector<double> y = h5.get(g + "/mu_b_over_mu_s");
@@ -373,13 +408,16 @@ void add_branch_section(const H5Reader& h5, const json::Value& summary, FigureSi
         f.range_from_values = true;
         std::string factor;
         const Measured r = measured(summary, "compare.branches.compaction.mu_b_over_mu_s");
-        if (r.known()) factor = " Over the branch, the medians give mu_b/mu_s = " +
-                                with_error(r.value, r.sem) + " (headline).";
-        f.caption = "KTGM's own mu_b/mu_s (curves, independent of T) exceeds 1 above phi ~ 0.36 "
-                    "with Gidaspow's mu_s, so the paper's 'KTGM has mu_b < mu_s' holds only for "
-                    "dilute states; what sets the DEM apart is how far its ratio (points, per "
-                    "branch point) lies above KTGM's at the same phi." + factor + " " +
-                    eb.caption();
+        if (r.known())
+            factor =
+                " Over the branch, the medians give mu_b/mu_s = " + with_error(r.value, r.sem) +
+                " (headline).";
+        f.caption =
+            "KTGM's own mu_b/mu_s (curves, independent of T) exceeds 1 above phi ~ 0.36 "
+            "with Gidaspow's mu_s, so the paper's 'KTGM has mu_b < mu_s' holds only for "
+            "dilute states; what sets the DEM apart is how far its ratio (points, per "
+            "branch point) lies above KTGM's at the same phi." +
+            factor + " " + eb.caption();
         sink.add(s, f);
     }
     if (!s.blocks.empty()) secs.push_back(std::move(s));

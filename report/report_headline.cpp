@@ -23,7 +23,9 @@ double number_path(const json::Value& v, const std::string& path) {
     return x && (x->is_number() || x->is_null()) ? json::number_or_nan(*x) : kNaN;
 }
 
-std::string vs(const Measured& m) { return with_error(m.value, m.sem); }
+std::string vs(const Measured& m) {
+    return with_error(m.value, m.sem);
+}
 
 // A ratio with 1 = "no effect" (compaction over dilation, DEM over KTGM): holds when it is
 // resolved above 1, fails when resolved below 1, and is not resolved otherwise (a ratio within
@@ -72,9 +74,12 @@ Measured measured(const json::Value& summary, const std::string& path) {
 
 std::string verdict_text(Verdict v) {
     switch (v) {
-        case Verdict::holds: return "holds";
-        case Verdict::fails: return "does not hold";
-        default: return "not resolved";
+        case Verdict::holds:
+            return "holds";
+        case Verdict::fails:
+            return "does not hold";
+        default:
+            return "not resolved";
     }
 }
 
@@ -101,8 +106,10 @@ std::vector<Claim> evaluate_claims(const json::Value& summary) {
         if (!c.known()) c.value = number_path(summary, "dem.wave.speed");
         Measured plateau = measured(summary, "dem.estimates.phi_plateau");
         if (!plateau.known()) plateau.value = number_path(summary, "dem.wave.phi_plateau");
-        Claim k{"Waves rise as plugs", "", "a wave is present and its speed is positive "
-                "(rising) beyond two standard errors", Verdict::undetermined};
+        Claim k{"Waves rise as plugs", "",
+                "a wave is present and its speed is positive "
+                "(rising) beyond two standard errors",
+                Verdict::undetermined};
         if (!present->get<bool>()) {
             k.number = "no wave (amplitude below three times the snapshot spread)";
             k.verdict = Verdict::fails;
@@ -116,12 +123,13 @@ std::vector<Claim> evaluate_claims(const json::Value& summary) {
     const Measured T_ratio = measured(summary, C + "compaction_over_dilation.T_median");
     const Measured p_ratio = measured(summary, C + "compaction_over_dilation.pressure_median");
     if (T_ratio.known() && p_ratio.known()) {
-        out.push_back({"T and Tr(sigma)/3 lie on two branches; the compaction values are much "
-                       "larger",
-                       "compaction/dilation at equal phi (median): T " + vs(T_ratio) +
-                           ", Tr(sigma)/3 " + vs(p_ratio),
-                       "both ratios above 1 beyond two standard errors",
-                       both(above_one(T_ratio), above_one(p_ratio))});
+        out.push_back(
+            {"T and Tr(sigma)/3 lie on two branches; the compaction values are much "
+             "larger",
+             "compaction/dilation at equal phi (median): T " + vs(T_ratio) + ", Tr(sigma)/3 " +
+                 vs(p_ratio),
+             "both ratios above 1 beyond two standard errors",
+             both(above_one(T_ratio), above_one(p_ratio))});
     }
     // 3 and 4. Path dependence of the reduced pressure and of the RDF at contact: judged off
     // the plateau (compare/metrics.hpp), where the branches can differ; the median over all
@@ -134,8 +142,10 @@ std::vector<Claim> evaluate_claims(const json::Value& summary) {
         if (!all.known() && !off.known()) return;
         const Measured& judged = off.known() ? off : all;
         std::string n = what + ", compaction/dilation at equal phi (median)";
-        n += off.known() ? ": " + vs(off) + " off the plateau (phi < the largest compaction phi "
-                               "- 0.05), " + vs(all) + " over all compaction points"
+        n += off.known() ? ": " + vs(off) +
+                               " off the plateau (phi < the largest compaction phi "
+                               "- 0.05), " +
+                               vs(all) + " over all compaction points"
                          : ": " + vs(all);
         out.push_back({claim, n,
                        std::string("the ratio differs from 1 by more than two standard errors") +
@@ -171,8 +181,8 @@ std::vector<Claim> evaluate_claims(const json::Value& summary) {
         if (rc >= 0.5 && rd >= 0.5) v = Verdict::holds;
         if (rc < 0.1 && rd < 0.1) v = Verdict::fails;
         out.push_back({"(du_z/dz)/sqrt(T) is O(1), not small",
-                       "largest |du_z/dz|/sqrt(T): compaction " + rounded(rc, 3) +
-                           ", dilation " + rounded(rd, 3),
+                       "largest |du_z/dz|/sqrt(T): compaction " + rounded(rc, 3) + ", dilation " +
+                           rounded(rd, 3),
                        "at least 0.5 on both branches (below 0.1 on both: does not hold)", v});
     }
     // 7. The measured bulk viscosity exceeds the shear viscosity.
@@ -184,8 +194,7 @@ std::vector<Claim> evaluate_claims(const json::Value& summary) {
         if (ratio2.known() && above_one(ratio2) != Verdict::holds)
             n += " (the second estimate does not exceed 1: the paper's 'irrespective of the "
                  "estimate' does not hold here)";
-        out.push_back({"The bulk viscosity on the compaction branch exceeds the shear viscosity",
-                       n,
+        out.push_back({"The bulk viscosity on the compaction branch exceeds the shear viscosity", n,
                        "mu_b/mu_s by [compute] (the paper's first, more robust estimate) above 1 "
                        "beyond two standard errors; [compute2] is shown, not judged",
                        above_one(ratio)});
@@ -208,8 +217,10 @@ std::vector<Claim> evaluate_claims(const json::Value& summary) {
         any_factor = true;
         factors += (factors.empty() ? "" : ", ") + m + " " + vs(f);
         const Verdict v = above_one(f);
-        if (v == Verdict::fails) exceeds = Verdict::fails;
-        else if (v == Verdict::undetermined && exceeds == Verdict::holds) exceeds = v;
+        if (v == Verdict::fails)
+            exceeds = Verdict::fails;
+        else if (v == Verdict::undetermined && exceeds == Verdict::holds)
+            exceeds = v;
     }
     if (counted > 0) {
         out.push_back({"KTGM has mu_b < mu_s (the paper's contrast)",
@@ -220,11 +231,11 @@ std::vector<Claim> evaluate_claims(const json::Value& summary) {
                        below == counted ? Verdict::holds : Verdict::fails});
     }
     if (any_factor) {
-        out.push_back({"The measured mu_b/mu_s exceeds KTGM's own mu_b/mu_s at the same "
-                       "(phi, T)",
-                       "DEM/KTGM factor: " + factors,
-                       "the factor above 1 beyond two standard errors for every g0 model",
-                       exceeds});
+        out.push_back(
+            {"The measured mu_b/mu_s exceeds KTGM's own mu_b/mu_s at the same "
+             "(phi, T)",
+             "DEM/KTGM factor: " + factors,
+             "the factor above 1 beyond two standard errors for every g0 model", exceeds});
     }
     return out;
 }
@@ -254,8 +265,7 @@ StabilityVerdict ktgm_stability(const Scene& scene, const std::vector<std::strin
             row.stable_all_k = st.stable_all_k;
             row.lambda_critical = st.lambda_critical;
             row.message = st.message;
-            row.growth_at_L =
-                continuum::LinearStability(p).growth_rate(2.0 * closures::kPi / v.L);
+            row.growth_at_L = continuum::LinearStability(p).growth_rate(2.0 * closures::kPi / v.L);
             row.computed = true;
         } catch (const std::exception& e) {
             row.message = std::string("uniform state outside the closures: ") + e.what();
@@ -357,16 +367,19 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
             para += ")";
         }
         const json::Value* r = dem ? json::find(*dem, "realizations") : nullptr;
-        if (r && r->is_number_integer()) para += ", " + std::to_string(r->get<int>()) +
-                                                 (r->get<int>() == 1 ? " realization" : " realizations");
+        if (r && r->is_number_integer())
+            para += ", " + std::to_string(r->get<int>()) +
+                    (r->get<int>() == 1 ? " realization" : " realizations");
         para += ". ";
         t.rows.push_back({"DEM wave speed (positive = rising)", vs(c), "dem.estimates.speed"});
-        t.rows.push_back({"DEM wave amplitude max phi - min phi", vs(a), "dem.estimates.amplitude"});
+        t.rows.push_back(
+            {"DEM wave amplitude max phi - min phi", vs(a), "dem.estimates.amplitude"});
         t.rows.push_back({"DEM plateau phi", vs(pl), "dem.estimates.phi_plateau"});
         if (const json::Value* lb = json::find_path(summary, "dem.errors.lower_bound");
             lb && lb->is_boolean() && lb->get<bool>())
-            para += "The standard errors are lower bounds (the averaging window is short for its "
-                    "correlation time: dem.errors.lower_bound). ";
+            para +=
+                "The standard errors are lower bounds (the averaging window is short for its "
+                "correlation time: dem.errors.lower_bound). ";
     }
     // KTGM's linear stability.
     const std::vector<std::string> models = compared_g0_models(summary);
@@ -410,8 +423,8 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
             ktgm += "predicts the uniform state linearly stable at L = " + rounded(stab->L, 4) +
                     " for every g0 model";
         } else if (!unstable.empty()) {
-            ktgm += "predicts the uniform state unstable at L = " + rounded(stab->L, 4) +
-                    " with " + names(unstable) + ", stable with " + names(stable);
+            ktgm += "predicts the uniform state unstable at L = " + rounded(stab->L, 4) + " with " +
+                    names(unstable) + ", stable with " + names(stable);
         } else {
             ktgm += "could not be evaluated at this state";
         }
@@ -421,8 +434,9 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
         if (dem_wave && unstable.empty() && !stable.empty())
             ktgm += ": it misses the instability the DEM shows";
         else if (dem_wave && !unstable.empty())
-            ktgm += unstable.size() == stab->rows.size() ? ": it agrees with the DEM that the bed is unstable"
-                                                       : ": only some g0 models agree with the DEM";
+            ktgm += unstable.size() == stab->rows.size()
+                        ? ": it agrees with the DEM that the bed is unstable"
+                        : ": only some g0 models agree with the DEM";
         para += ktgm + ". ";
         std::string lc, none;
         for (const auto& r : stab->rows) {
@@ -434,8 +448,9 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
         if (!none.empty()) lc += (lc.empty() ? "none for " : "; none for ") + none;
         t.rows.push_back({"KTGM uniform state at L = " + rounded(stab->L, 4),
                           unstable.empty() ? "stable (every g0 model)"
-                          : stable.empty() ? "unstable (every g0 model)"
-                                           : "unstable: " + names(unstable) + "; stable: " + names(stable),
+                          : stable.empty()
+                              ? "unstable (every g0 model)"
+                              : "unstable: " + names(unstable) + "; stable: " + names(stable),
                           "continuum::analyse_stability, computed here"});
         t.rows.push_back({"KTGM lambda_c (Hopf point; unstable for lambda > lambda_c)",
                           lc.empty() ? "none in the k range" : lc, "per g0 model (table below)"});
@@ -444,7 +459,8 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
     }
     // How far KTGM is from the DEM.
     const std::vector<KtgmDistance> dist = ktgm_distance(summary);
-    Table dt{{"branch", "quantity", "best g0: median |rel err| ± sem", "worst g0: median |rel err| ± sem"},
+    Table dt{{"branch", "quantity", "best g0: median |rel err| ± sem",
+              "worst g0: median |rel err| ± sem"},
              {}};
     for (const auto& d : dist) {
         dt.rows.push_back({d.branch, d.quantity,
@@ -452,16 +468,17 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
                            d.worst + " " + vs(d.worst_error) + side(d.worst_signed)});
     }
     if (!dist.empty()) {
-        const auto best = std::min_element(dist.begin(), dist.end(), [](const auto& a, const auto& b) {
-            return a.best_error.value < b.best_error.value;
-        });
-        const auto worst = std::max_element(dist.begin(), dist.end(), [](const auto& a, const auto& b) {
-            return a.worst_error.value < b.worst_error.value;
-        });
+        const auto best = std::min_element(
+            dist.begin(), dist.end(),
+            [](const auto& a, const auto& b) { return a.best_error.value < b.best_error.value; });
+        const auto worst = std::max_element(
+            dist.begin(), dist.end(),
+            [](const auto& a, const auto& b) { return a.worst_error.value < b.worst_error.value; });
         para += "At the DEM's own (phi, T), KTGM comes closest for the " + best->quantity +
-                " on the " + best->branch + " branch (" + best->best + ", median |relative error| " +
-                vs(best->best_error) + ") and is farthest for the " + worst->quantity + " on the " +
-                worst->branch + " branch (" + worst->worst + ", " + vs(worst->worst_error) + "). ";
+                " on the " + best->branch + " branch (" + best->best +
+                ", median |relative error| " + vs(best->best_error) + ") and is farthest for the " +
+                worst->quantity + " on the " + worst->branch + " branch (" + worst->worst + ", " +
+                vs(worst->worst_error) + "). ";
     }
     // Claims.
     const std::vector<Claim> claims = evaluate_claims(summary);
@@ -472,31 +489,35 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
         holds += c.verdict == Verdict::holds ? 1 : 0;
     }
     if (!claims.empty()) {
-        para += "Of the " + std::to_string(claims.size()) + " claims of the paper this run touches, " +
-                std::to_string(holds) + " hold";
+        para += "Of the " + std::to_string(claims.size()) +
+                " claims of the paper this run touches, " + std::to_string(holds) + " hold";
         std::string not_held;
         for (const auto& c : claims)
             if (c.verdict != Verdict::holds)
-                not_held += (not_held.empty() ? "" : "; ") + c.claim + " (" + verdict_text(c.verdict) + ")";
+                not_held +=
+                    (not_held.empty() ? "" : "; ") + c.claim + " (" + verdict_text(c.verdict) + ")";
         if (!not_held.empty()) para += "; not: " + not_held;
         para += ".";
     }
     if (para.empty()) return;
     s.text(para);
-    s.text("Numbers are rounded to their standard error (block bootstrap over the snapshot "
-           "series, docs/numerics.md); a claim holds when its number is resolved beyond two "
-           "standard errors.");
+    s.text(
+        "Numbers are rounded to their standard error (block bootstrap over the snapshot "
+        "series, docs/numerics.md); a claim holds when its number is resolved beyond two "
+        "standard errors.");
     if (!t.rows.empty()) s.add(std::move(t), "verdict", "Verdict", true);
     if (!dt.rows.empty()) {
-        s.text("How far KTGM is from the DEM, per branch and quantity: the median over the branch "
-               "points of |KTGM - DEM|/DEM, KTGM evaluated at the measured (phi, T), for the best "
-               "and the worst g0 model (high/low: the sign of the mean error).");
+        s.text(
+            "How far KTGM is from the DEM, per branch and quantity: the median over the branch "
+            "points of |KTGM - DEM|/DEM, KTGM evaluated at the measured (phi, T), for the best "
+            "and the worst g0 model (high/low: the sign of the mean error).");
         s.add(std::move(dt), "ktgm_distance", "How far KTGM is from the DEM", true);
     }
     if (!st.rows.empty()) {
-        s.text("KTGM's linear stability of the uniform state at this phi_avg, St and e, for each g0 "
-               "model at its phi_max (continuum::analyse_stability on the scene's [stability] k "
-               "range; the box admits k = 2 pi n / L):");
+        s.text(
+            "KTGM's linear stability of the uniform state at this phi_avg, St and e, for each g0 "
+            "model at its phi_max (continuum::analyse_stability on the scene's [stability] k "
+            "range; the box admits k = 2 pi n / L):");
         s.add(std::move(st), "ktgm_stability", "KTGM linear stability", true);
     }
     if (!ct.rows.empty()) {

@@ -17,12 +17,12 @@
 #include <string>
 #include <vector>
 
-#include "compare/profiles.hpp"
 #include "compare/analysis.hpp"
-#include "report/report_doc.hpp"
-#include "core/format.hpp"
+#include "compare/profiles.hpp"
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "core/scene.hpp"
+#include "report/report_doc.hpp"
 
 namespace bedwave::report {
 
@@ -54,10 +54,14 @@ std::vector<Point> find_points(const fs::path& d, json::Value* sweep) {
                 Point q;
                 if (const json::Value* v = json::find(p, "index"); v && v->is_number())
                     q.index = static_cast<long>(v->get<double>());
-                if (const json::Value* v = json::find(p, "label"); v && v->is_string()) q.label = v->get<std::string>();
-                if (const json::Value* v = json::find(p, "dir"); v && v->is_string()) q.dir = v->get<std::string>();
-                if (const json::Value* v = json::find(p, "status"); v && v->is_string()) q.status = v->get<std::string>();
-                if (const json::Value* v = json::find(p, "failure"); v && v->is_string()) q.failure = v->get<std::string>();
+                if (const json::Value* v = json::find(p, "label"); v && v->is_string())
+                    q.label = v->get<std::string>();
+                if (const json::Value* v = json::find(p, "dir"); v && v->is_string())
+                    q.dir = v->get<std::string>();
+                if (const json::Value* v = json::find(p, "status"); v && v->is_string())
+                    q.status = v->get<std::string>();
+                if (const json::Value* v = json::find(p, "failure"); v && v->is_string())
+                    q.failure = v->get<std::string>();
                 if (!q.dir.empty()) pts.push_back(std::move(q));
             }
         }
@@ -82,7 +86,8 @@ std::vector<Point> find_points(const fs::path& d, json::Value* sweep) {
 
 void load(const fs::path& d, Point& p) {
     const fs::path pd = d / p.dir;
-    if (fs::exists(pd / "summary.json")) p.summary = json::parse_file((pd / "summary.json").string());
+    if (fs::exists(pd / "summary.json"))
+        p.summary = json::parse_file((pd / "summary.json").string());
     if (fs::exists(pd / "results.h5")) {
         try {
             p.h5.emplace((pd / "results.h5").string());
@@ -99,7 +104,8 @@ void load(const fs::path& d, Point& p) {
         }
     }
     if (!std::isfinite(p.phi_avg) && p.summary.is_object())
-        if (const json::Value* v = json::find_path(p.summary, "dem.box_average.phi")) p.phi_avg = json::number_or_nan(*v);
+        if (const json::Value* v = json::find_path(p.summary, "dem.box_average.phi"))
+            p.phi_avg = json::number_or_nan(*v);
 }
 
 std::string path_text(const json::Value& s, const char* path) {
@@ -112,7 +118,9 @@ double path_number(const json::Value& s, const char* path) {
     return v && (v->is_number() || v->is_null()) ? json::number_or_nan(*v) : std::nan("");
 }
 
-std::string point_name(const Point& p) { return p.legend; }
+std::string point_name(const Point& p) {
+    return p.legend;
+}
 
 // Per point: branch split of a /dem/profiles field against phi.
 void by_branch(const Point& p, const std::string& field, Figure& f, bool reduced = false) {
@@ -194,13 +202,15 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         // something else (four points at one phi_avg named "phi_avg = 0.44" name nothing).
         const bool by_label = !(hi - lo > 1e-9);
         for (Point& p : pts)
-            p.legend = by_label && !p.label.empty() ? p.label : "phi_avg = " + rounded(p.phi_avg, 4);
+            p.legend =
+                by_label && !p.label.empty() ? p.label : "phi_avg = " + rounded(p.phi_avg, 4);
     }
     ReportResult res;
     res.points = pts.size();
     std::vector<Section> secs;
     std::string scene = "(sweep)";
-    if (const json::Value* s = json::find(sweep, "scene")) scene = value_text(*s);
+    if (const json::Value* s = json::find(sweep, "scene"))
+        scene = value_text(*s);
     else if (pts.front().summary.is_object() && json::find(pts.front().summary, "scene"))
         scene = value_text(pts.front().summary.at("scene"));
     {
@@ -220,18 +230,20 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
     }
     {
         Section s{"Points", {}};
-        s.text("One row per point (values from the point's summary.json; compaction/dilation "
-               "ratios at equal phi; closed loop: the first plain-KTGM set ktgm_<g0> started from "
-               "the DEM profile).");
-        Table t{{"index", "label", "status", "phi_avg", "DEM wave", "amplitude", "plateau phi",
-                 "speed", "waves in box", "T comp/dil", "Tr(sigma)/3 comp/dil",
-                 "median mu_b/sqrt(T) compaction", "median mu_s/sqrt(T) dilation", "TFM wave",
-                 "TFM amplitude", "closed loop"},
-                {}};
+        s.text(
+            "One row per point (values from the point's summary.json; compaction/dilation "
+            "ratios at equal phi; closed loop: the first plain-KTGM set ktgm_<g0> started from "
+            "the DEM profile).");
+        Table t{
+            {"index", "label", "status", "phi_avg", "DEM wave", "amplitude", "plateau phi", "speed",
+             "waves in box", "T comp/dil", "Tr(sigma)/3 comp/dil", "median mu_b/sqrt(T) compaction",
+             "median mu_s/sqrt(T) dilation", "TFM wave", "TFM amplitude", "closed loop"},
+            {}};
         for (const Point& p : pts) {
             const json::Value& sm = p.summary;
             std::string closed;
-            if (const json::Value* sets = sm.is_object() ? json::find_path(sm, "compare.closed_loop.sets") : nullptr) {
+            if (const json::Value* sets =
+                    sm.is_object() ? json::find_path(sm, "compare.closed_loop.sets") : nullptr) {
                 for (const auto& [name, sv] : sets->items()) {
                     if (name.rfind("ktgm_", 0) != 0) continue;
                     const json::Value* r = json::find_path(sv, "runs.dem_profile");
@@ -244,22 +256,30 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
             std::string status = p.status;
             if (!p.failure.empty()) status += ": " + p.failure;
             t.rows.push_back(
-                {p.index >= 0 ? std::to_string(p.index) : "", p.label, status, rounded(p.phi_avg, 4),
-                 path_text(sm, "dem.wave.present"), rounded(path_number(sm, "dem.wave.amplitude"), 4),
+                {p.index >= 0 ? std::to_string(p.index) : "", p.label, status,
+                 rounded(p.phi_avg, 4), path_text(sm, "dem.wave.present"),
+                 rounded(path_number(sm, "dem.wave.amplitude"), 4),
                  rounded(path_number(sm, "dem.wave.phi_plateau"), 4),
-                 rounded(path_number(sm, "dem.wave.speed"), 4), path_text(sm, "dem.wave.waves_in_box"),
-                 rounded(path_number(sm, "compare.branches.compaction.compaction_over_dilation.T_median"), 4),
-                 rounded(path_number(sm, "compare.branches.compaction.compaction_over_dilation.pressure_median"), 4),
+                 rounded(path_number(sm, "dem.wave.speed"), 4),
+                 path_text(sm, "dem.wave.waves_in_box"),
+                 rounded(path_number(
+                             sm, "compare.branches.compaction.compaction_over_dilation.T_median"),
+                         4),
+                 rounded(
+                     path_number(
+                         sm,
+                         "compare.branches.compaction.compaction_over_dilation.pressure_median"),
+                     4),
                  rounded(path_number(sm, "compare.branches.compaction.median_mu_b_over_sqrtT"), 4),
                  rounded(path_number(sm, "compare.branches.dilation.median_mu_s_over_sqrtT"), 4),
-                 path_text(sm, "tfm.wave.present"), rounded(path_number(sm, "tfm.wave.amplitude"), 4),
-                 closed});
+                 path_text(sm, "tfm.wave.present"),
+                 rounded(path_number(sm, "tfm.wave.amplitude"), 4), closed});
         }
         s.add(std::move(t), "sweep_points", "Points of the sweep", true);
         for (const Point& p : pts) {
             const fs::path pd = d / p.dir;
-            const std::string label = "point " + (p.index >= 0 ? std::to_string(p.index) : p.dir) +
-                                      " (" + p.label + ")";
+            const std::string label =
+                "point " + (p.index >= 0 ? std::to_string(p.index) : p.dir) + " (" + p.label + ")";
             if (fs::exists(pd / "report.html")) {
                 s.link(label + ": report", p.dir + "/report.html");
             } else if (fs::exists(pd / "summary.json")) {
@@ -275,18 +295,32 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
     {
         Section s{"Figures across the points", {}};
         if (!sink.gnuplot_found)
-            s.text("gnuplot was not found on PATH: no figures (install gnuplot and run "
-                   "`bedwave report DIR` again).");
+            s.text(
+                "gnuplot was not found on PATH: no figures (install gnuplot and run "
+                "`bedwave report DIR` again).");
         Figure T{"sweep_T_vs_phi", "T vs phi by branch, every point", "phi", "T", {}};
-        Figure P{"sweep_pressure_vs_phi", "Tr(sigma)/3 vs phi by branch, every point", "phi",
-                 "Tr(sigma)/3", {}};
-        Figure R{"sweep_reduced_pressure_vs_phi", "Tr(sigma)/(3 phi T) vs phi by branch, every point",
-                 "phi", "Tr(sigma)/(3 phi T)", {}};
-        Figure MS{"sweep_mu_s_over_sqrtT", "mu_s/sqrt(T) vs phi by branch, every point (phi <= 0.6, |du_z/dz|/sqrt(T) >= 0.1)", "phi",
-                  "mu_s/sqrt(T)", {}};
+        Figure P{"sweep_pressure_vs_phi",
+                 "Tr(sigma)/3 vs phi by branch, every point",
+                 "phi",
+                 "Tr(sigma)/3",
+                 {}};
+        Figure R{"sweep_reduced_pressure_vs_phi",
+                 "Tr(sigma)/(3 phi T) vs phi by branch, every point",
+                 "phi",
+                 "Tr(sigma)/(3 phi T)",
+                 {}};
+        Figure MS{
+            "sweep_mu_s_over_sqrtT",
+            "mu_s/sqrt(T) vs phi by branch, every point (phi <= 0.6, |du_z/dz|/sqrt(T) >= 0.1)",
+            "phi",
+            "mu_s/sqrt(T)",
+            {}};
         Figure MB{"sweep_mu_b_over_sqrtT",
-                  "mu_b/sqrt(T) vs phi, compaction ([compute], [compute2]), every point (phi <= 0.6, |rate| >= 0.1)",
-                  "phi", "mu_b/sqrt(T)", {}};
+                  "mu_b/sqrt(T) vs phi, compaction ([compute], [compute2]), every point (phi <= "
+                  "0.6, |rate| >= 0.1)",
+                  "phi",
+                  "mu_b/sqrt(T)",
+                  {}};
         MS.range_from_values = MB.range_from_values = true;
         // The reduced pressure spans 1 (dilute dilation) to 1e4 (the plateau): log axis.
         R.logscale_y = true;
@@ -301,10 +335,13 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         }
         for (const Figure* f : {&T, &P, &R, &MS, &MB}) sink.add(s, *f);
         // Wave numbers against phi_avg: DEM, the tfm stage, and the closed loop's plain sets.
-        for (const auto& [key, label] : {std::pair{"amplitude", "amplitude"},
-                                         std::pair{"phi_plateau", "plateau phi"}}) {
+        for (const auto& [key, label] :
+             {std::pair{"amplitude", "amplitude"}, std::pair{"phi_plateau", "plateau phi"}}) {
             Figure f{std::string("sweep_") + key + "_vs_phi_avg",
-                     std::string("wave ") + label + " vs phi_avg", "phi_avg", label, {}};
+                     std::string("wave ") + label + " vs phi_avg",
+                     "phi_avg",
+                     label,
+                     {}};
             Series dem{"DEM", {}, {}, {}, true}, tfm{"two-fluid (tfm stage)", {}, {}, {}, true};
             std::vector<Series> closed;
             for (const Point& p : pts) {

@@ -66,8 +66,8 @@ SphereImage render_spheres(const std::vector<double>& pos, const std::vector<dou
                 const double lambert = std::max(0.0, dx * lx - h * ly + dz * lz);
                 const double spec = std::pow(std::max(0.0, dx * hx - h * hy + dz * hz), 40.0);
                 for (int c = 0; c < 3; ++c) {
-                    const double v = base[static_cast<std::size_t>(c)] * (0.3 + 0.7 * lambert) +
-                                     0.35 * spec;
+                    const double v =
+                        base[static_cast<std::size_t>(c)] * (0.3 + 0.7 * lambert) + 0.35 * spec;
                     img.rgb[3 * k + static_cast<std::size_t>(c)] =
                         static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(v, 0.0, 1.0)));
                 }
@@ -159,7 +159,8 @@ SnapshotPictureResult draw_snapshot_picture(const std::string& run_dir, const st
             if (r.exists("/dem/profiles/u_z")) uzp = r.read("/dem/profiles/u_z");
             if (zp.size() > 1) lambda = zp.back() + (zp[1] - zp[0]) - zp.front();
         }
-        if (!zp.empty() && r.exists("/dem/timeseries/phase_t") && r.exists("/dem/timeseries/phase")) {
+        if (!zp.empty() && r.exists("/dem/timeseries/phase_t") &&
+            r.exists("/dem/timeseries/phase")) {
             const auto t = r.read("/dem/timeseries/phase_t");
             const auto th = r.read("/dem/timeseries/phase");
             std::size_t best = t.size();
@@ -169,7 +170,8 @@ SnapshotPictureResult draw_snapshot_picture(const std::string& run_dir, const st
                 }
             }
             // Only when the frame was taken during the averaging window (the phase is known).
-            if (best < t.size() && std::abs(t[best] - res.time) < 0.51 * (t.size() > 1 ? t[1] - t[0] : 1.0)) {
+            if (best < t.size() &&
+                std::abs(t[best] - res.time) < 0.51 * (t.size() > 1 ? t[1] - t[0] : 1.0)) {
                 res.shift = th[best] * lambda / (2.0 * std::numbers::pi);
             }
         }
@@ -182,9 +184,8 @@ SnapshotPictureResult draw_snapshot_picture(const std::string& run_dir, const st
     res.umax = std::max(1e-12, quantile_abs(uz, 0.98));
     // Resolution: the requested pixels per diameter, raised for short boxes so the picture
     // is about 700 pixels high (no visible pixels when gnuplot scales it), capped at 64.
-    const int ppd = std::clamp(std::max(o.pixels_per_diameter,
-                                        static_cast<int>(std::lround(700.0 / box[2]))),
-                               8, 64);
+    const int ppd = std::clamp(
+        std::max(o.pixels_per_diameter, static_cast<int>(std::lround(700.0 / box[2]))), 8, 64);
     const SphereImage img = render_spheres(pos, uz, res.umax, box, ppd);
 
     fs::create_directories(figdir);
@@ -222,14 +223,15 @@ SnapshotPictureResult draw_snapshot_picture(const std::string& run_dir, const st
           << "unset key\nset xrange [0:" << box[0] << "]\nset yrange [0:" << box[2] << "]\n"
           << "set size ratio -1\nset xlabel 'x'\nset ylabel 'z'\n"
           << "plot '" << o.name << ".rgb' binary array=(" << img.width << "," << img.height
-          << ") format='%uchar%uchar%uchar' dx=" << 1.0 / ppd
-          << " dy=" << 1.0 / ppd << " origin=(0,0) with rgbimage\n";
+          << ") format='%uchar%uchar%uchar' dx=" << 1.0 / ppd << " dy=" << 1.0 / ppd
+          << " origin=(0,0) with rgbimage\n";
         if (profiles) {
             const double fw = 320.0 / w;
             s << "set size noratio\nset size " << fw << ",0.9\nset origin "
               << static_cast<double>(wimg) / w << ",0.05\nset xlabel 'phi'\nset ylabel 'z'\n"
               << "set xtics 0.2\nset format x '%.1f'\n"
-              << "set autoscale x\nplot '" << o.name << ".dat' using 2:1 with lines lw 2 lc rgb '#333333'\n"
+              << "set autoscale x\nplot '" << o.name
+              << ".dat' using 2:1 with lines lw 2 lc rgb '#333333'\n"
               << "set origin " << static_cast<double>(wimg) / w + fw << ",0.05\nset xlabel 'u_z'\n"
               << "unset ylabel\nset xtics autofreq\nset format x '%.2g'\nset xtics rotate by -45\n"
               << "plot '" << o.name << ".dat' using 3:1 with lines lw 2 lc rgb '#b2182b'\n";
@@ -244,8 +246,8 @@ SnapshotPictureResult draw_snapshot_picture(const std::string& run_dir, const st
             f << script(gnuplot_png_terminal(), o.name + ".png");
         }
     }
-    const std::string cmd = "cd '" + fs::path(figdir).string() + "' && gnuplot '" + o.name +
-                            ".gp' > /dev/null 2>&1";
+    const std::string cmd =
+        "cd '" + fs::path(figdir).string() + "' && gnuplot '" + o.name + ".gp' > /dev/null 2>&1";
     if (std::system(cmd.c_str()) != 0 || !fs::exists(base.string() + ".svg")) {
         res.note = "gnuplot failed on " + base.string() + ".gp";
         return res;

@@ -44,7 +44,7 @@ SphereImage render_spheres(const std::vector<double>& pos, const std::vector<dou
                            double cmax, const std::array<double, 3>& box, int pixels_per_diameter);
 
 struct SnapshotPictureOptions {
-    int frame = -1;                // index into /frames (-1: the last frame)
+    int frame = -1;  // index into /frames (-1: the last frame)
     int pixels_per_diameter = 24;
     std::string name = "snapshot";  // figure files figdir/<name>.{rgb,gp,svg,png}
     bool png = true;

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages bedwave needs, only those missing (run as root).
+# Installs the Debian 12 packages bedwave needs, only those missing (run as root); extra
+# package names given as arguments are installed too.
 # Everything comes from Debian's archive: nothing is downloaded or vendored at build time.
 set -euo pipefail
 PKGS=(build-essential cmake pkg-config git
@@ -7,6 +8,7 @@ PKGS=(build-essential cmake pkg-config git
       libgtest-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
       gnuplot-nox openmpi-bin
       liblammps-dev lammps)
+PKGS+=("$@")  # extra packages a caller needs (scripts/test.sh: clang-format for the format check)
 # liblammps-dev + lammps: the optional DEM backend (dem.backend = "lammps"). Both are needed:
 # Debian's liblammps-dev ships a CMake package whose LAMMPS::lmp target points at /usr/bin/lmp,
 # which only the lammps package installs (without it, bedwave builds with the backend off).

@@ -21,12 +21,13 @@ namespace {
 namespace fs = std::filesystem;
 
 using Out = test::CliOut;
-inline Out run(const std::string& args) { return test::run_bedwave(args); }
+inline Out run(const std::string& args) {
+    return test::run_bedwave(args);
+}
 
 bool has(const std::string& text, const std::string& what) {
     return text.find(what) != std::string::npos;
 }
-
 
 // A scene that stops at validation: the closures only (no stage does real work).
 const char* kTinyTfm = R"([scene]
@@ -46,9 +47,8 @@ TEST(CliConventions, QuietIsAcceptedAfterTheSubcommand) {
     std::ofstream(d / "s.toml") << kTinyTfm;
     for (const char* form : {"-q run", "run -q", "run --quiet"}) {
         const std::string f = form;
-        const std::string args = f.substr(0, 2) == "-q"
-                                     ? "-q run " + (d / "s.toml").string()
-                                     : f + " " + (d / "s.toml").string();
+        const std::string args = f.substr(0, 2) == "-q" ? "-q run " + (d / "s.toml").string()
+                                                        : f + " " + (d / "s.toml").string();
         const Out o = run(args + " --out " + (d / "out").string());
         EXPECT_EQ(o.code, 0) << form << ": " << o.text;
         EXPECT_FALSE(has(o.text, "was not expected")) << form << ": " << o.text;
@@ -136,11 +136,11 @@ backend = "lammps"
 )";
     const bedwave::Scene s = bedwave::parse_scene_string(scene, {}, "lmp.toml");
     EXPECT_EQ(s.dem.checkpoint_interval, 0.0);
-    const bedwave::Scene n = bedwave::parse_scene_string(scene, {{"dem.backend", "\"native\""}},
-                                                         "lmp.toml");
+    const bedwave::Scene n =
+        bedwave::parse_scene_string(scene, {{"dem.backend", "\"native\""}}, "lmp.toml");
     EXPECT_EQ(n.dem.checkpoint_interval, 100.0);
-    const bedwave::Scene set = bedwave::parse_scene_string(
-        scene, {{"dem.checkpoint_interval", "50.0"}}, "lmp.toml");
+    const bedwave::Scene set =
+        bedwave::parse_scene_string(scene, {{"dem.checkpoint_interval", "50.0"}}, "lmp.toml");
     EXPECT_EQ(set.dem.checkpoint_interval, 50.0);  // an explicit value is kept (and refused
                                                    // later by the LAMMPS backend, by name)
 }

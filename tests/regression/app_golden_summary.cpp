@@ -21,9 +21,8 @@ namespace json = bedwave::json;
 
 namespace {
 
-const std::set<std::string> kVarying = {"wall_s", "particle_steps_per_s", "version",
-                                        "stage_wall_s", "observer_wall_s",
-                                        "projected_wall_s"};
+const std::set<std::string> kVarying = {"wall_s",       "particle_steps_per_s", "version",
+                                        "stage_wall_s", "observer_wall_s",      "projected_wall_s"};
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
     for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
@@ -48,7 +47,8 @@ void diff(const json::Value& got, const json::Value& want, const std::string& pa
           const std::string& out_dir, std::vector<std::string>& d) {
     if (want.is_number() && got.is_number()) {
         if (want.is_number_integer() && got.is_number_integer()) {
-            if (want.get<std::int64_t>() != got.get<std::int64_t>()) d.push_back(path + ": integer differs");
+            if (want.get<std::int64_t>() != got.get<std::int64_t>())
+                d.push_back(path + ": integer differs");
             return;
         }
         const double a = got.get<double>(), b = want.get<double>();
@@ -64,7 +64,8 @@ void diff(const json::Value& got, const json::Value& want, const std::string& pa
     }
     if (want.is_string()) {
         if (replace_all(got.get<std::string>(), out_dir, "@OUT@") != want.get<std::string>())
-            d.push_back(path + ": \"" + got.get<std::string>() + "\" != golden \"" + want.get<std::string>() + "\"");
+            d.push_back(path + ": \"" + got.get<std::string>() + "\" != golden \"" +
+                        want.get<std::string>() + "\"");
     } else if (want.is_boolean()) {
         if (got.get<bool>() != want.get<bool>()) d.push_back(path + ": bool differs");
     } else if (want.is_array()) {
@@ -95,9 +96,10 @@ void diff(const json::Value& got, const json::Value& want, const std::string& pa
 json::Value run(const std::string& name) {
     const fs::path dir = fs::path(::testing::TempDir()) / ("bedwave_golden_" + name);
     fs::remove_all(dir);
-    const std::string scene = std::string(BEDWAVE_SOURCE_DIR) + "/tests/data/golden/" + name + ".toml";
-    const std::string cmd = std::string(BEDWAVE_BINARY) + " --quiet run " + scene + " --out " +
-                            dir.string() + " 2>&1";
+    const std::string scene =
+        std::string(BEDWAVE_SOURCE_DIR) + "/tests/data/golden/" + name + ".toml";
+    const std::string cmd =
+        std::string(BEDWAVE_BINARY) + " --quiet run " + scene + " --out " + dir.string() + " 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
     return json::parse_file((dir / "summary.json").string());
 }
@@ -120,7 +122,7 @@ void check(const std::string& name, const std::vector<std::string>& integer_path
 
 TEST(GoldenSummary, ShortDemAndCompareRun) {
     check("dem_short", {"dem.particles", "dem.steps", "dem.wave.waves_in_box",
-                       "dem.wave.branches.compaction_points"});
+                        "dem.wave.branches.compaction_points"});
 }
 
 TEST(GoldenSummary, ShortDemRunWithSamplesBetweenSnapshots) {

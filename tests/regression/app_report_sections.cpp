@@ -24,9 +24,9 @@
 #include "compare/analysis.hpp"
 #include "compare/closed_loop.hpp"
 #include "compare/profiles.hpp"
-#include "report/report.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
+#include "report/report.hpp"
 #include "tests/unit/compare_synthetic.hpp"
 #include "tests/unit/test_files.hpp"
 
@@ -35,10 +35,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
-
-bool gnuplot() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
-
+bool gnuplot() {
+    return std::system("command -v gnuplot > /dev/null 2>&1") == 0;
+}
 
 // A run directory: synthetic DEM profiles (phase of phi shifted by `phase`, phi offset `dphi`)
 // compared; with_tfm adds tfm/stability/continuation/work-precision data; with_loop runs the
@@ -59,9 +58,15 @@ void make_run(const fs::path& d, double dphi, bool with_tfm, bool with_loop) {
         const std::string b = "/dem/profiles/";
         out.write(b + "z", s.z);
         const std::pair<const char*, const compare::ProfileField*> f[] = {
-            {"phi", &s.phi},           {"u_z", &s.u_z},           {"T", &s.T},
-            {"sigma_xx", &s.sigma_xx}, {"sigma_yy", &s.sigma_yy}, {"sigma_zz", &s.sigma_zz},
-            {"pressure", &s.pressure}, {"g_contact", &s.g_contact}, {"dudz", &s.dudz},
+            {"phi", &s.phi},
+            {"u_z", &s.u_z},
+            {"T", &s.T},
+            {"sigma_xx", &s.sigma_xx},
+            {"sigma_yy", &s.sigma_yy},
+            {"sigma_zz", &s.sigma_zz},
+            {"pressure", &s.pressure},
+            {"g_contact", &s.g_contact},
+            {"dudz", &s.dudz},
             {"dudz_over_sqrtT", &s.dudz_over_sqrtT}};
         for (const auto& [name, fld] : f) out.write(b + name, fld->mean);
         std::vector<int> br;
@@ -153,9 +158,9 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
     make_run(d, 0.0, true, true);
     const report::ReportResult r = report::write_report(d.string());
     const std::string md = test::read_text(d / "report.md");
-    for (const char* h : {"Two-fluid model", "Two-fluid stability", "Two-fluid continuation",
-                          "Two-fluid work-precision",
-                          "Closed loop: two-fluid model with the measured closures"}) {
+    for (const char* h :
+         {"Two-fluid model", "Two-fluid stability", "Two-fluid continuation",
+          "Two-fluid work-precision", "Closed loop: two-fluid model with the measured closures"}) {
         EXPECT_NE(md.find(std::string("## ") + h + "\n"), std::string::npos) << h;
         EXPECT_NE(std::find(r.sections.begin(), r.sections.end(), h), r.sections.end()) << h;
     }
@@ -170,7 +175,8 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
     EXPECT_EQ(md.find("tfm.work_precision.tolerance."), std::string::npos);
     // Every closed-loop number shown is the one in summary.json and in results.h5.
     const json::Value sum = json::parse_file((d / "summary.json").string());
-    const json::Value& run = json::at_path(sum, "compare.closed_loop.sets.ktgm_bagnold.runs.dem_profile");
+    const json::Value& run =
+        json::at_path(sum, "compare.closed_loop.sets.ktgm_bagnold.runs.dem_profile");
     H5In in((d / "results.h5").string());
     const double l1_h5 = in.read("/compare/closed_loop/sets/ktgm_bagnold/dem_profile/l1").at(0);
     if (run.at("l1").is_number()) {
@@ -184,17 +190,17 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
     EXPECT_TRUE(r.reference_problems.empty())
         << (r.reference_problems.empty() ? "" : r.reference_problems.front());
     if (!gnuplot()) GTEST_SKIP() << "gnuplot not on PATH: figure part skipped";
-    for (const char* f : {"tfm_phi_final", "tfm_amplitude_vs_t", "tfm_growth_rate",
-                          "tfm_phase_speed", "continuation_amplitude_vs_lambda",
-                          "continuation_speed_vs_lambda", "continuation_plateau_vs_lambda",
-                          "tfm_work_precision", "tfm_work_precision_tolerance",
-                          "closed_loop_phi_ktgm_dem_profile",
-                          "closed_loop_phi_rate_disturbance"}) {
+    for (const char* f :
+         {"tfm_phi_final", "tfm_amplitude_vs_t", "tfm_growth_rate", "tfm_phase_speed",
+          "continuation_amplitude_vs_lambda", "continuation_speed_vs_lambda",
+          "continuation_plateau_vs_lambda", "tfm_work_precision", "tfm_work_precision_tolerance",
+          "closed_loop_phi_ktgm_dem_profile", "closed_loop_phi_rate_disturbance"}) {
         EXPECT_NE(std::find(r.figures.begin(), r.figures.end(), f), r.figures.end()) << f;
         EXPECT_TRUE(fs::exists(d / "figures" / (std::string(f) + ".svg"))) << f;
     }
     // The DEM point is on the continuation axes (second data block of the figure).
-    EXPECT_NE(test::read_text(d / "figures" / "continuation_amplitude_vs_lambda.dat").find("# DEM\n10 0.2"),
+    EXPECT_NE(test::read_text(d / "figures" / "continuation_amplitude_vs_lambda.dat")
+                  .find("# DEM\n10 0.2"),
               std::string::npos);
     fs::remove_all(d);
 }
@@ -220,10 +226,10 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
         EXPECT_TRUE(r.reference_problems.empty())
             << (r.reference_problems.empty() ? "" : r.reference_problems.front());
         if (!gnuplot()) return;
-        for (const char* f : {"sweep_T_vs_phi", "sweep_pressure_vs_phi",
-                              "sweep_reduced_pressure_vs_phi", "sweep_mu_s_over_sqrtT",
-                              "sweep_mu_b_over_sqrtT", "sweep_amplitude_vs_phi_avg",
-                              "sweep_phi_plateau_vs_phi_avg"})
+        for (const char* f :
+             {"sweep_T_vs_phi", "sweep_pressure_vs_phi", "sweep_reduced_pressure_vs_phi",
+              "sweep_mu_s_over_sqrtT", "sweep_mu_b_over_sqrtT", "sweep_amplitude_vs_phi_avg",
+              "sweep_phi_plateau_vs_phi_avg"})
             EXPECT_NE(std::find(r.figures.begin(), r.figures.end(), f), r.figures.end()) << f;
         // Both points are in the cross-point figure.
         const std::string dat = test::read_text(d / "figures" / "sweep_T_vs_phi.dat");
@@ -247,7 +253,8 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
     json::write_file((d / "sweep.json").string(), sw);
     check(report::write_report(d.string()), true);
     // Through the command line too.
-    const std::string cmd = std::string(BEDWAVE_BINARY) + " report '" + d.string() + "' > /dev/null 2>&1";
+    const std::string cmd =
+        std::string(BEDWAVE_BINARY) + " report '" + d.string() + "' > /dev/null 2>&1";
     const int status = std::system(cmd.c_str());
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
     fs::remove_all(d);
@@ -272,7 +279,7 @@ TEST(AppReportRefs, CleanReportPassesAndPlantedBreaksAreCaught) {
     EXPECT_FALSE(problems_with("<a href=\"https://example.org/x\">x</a>").empty());
     EXPECT_FALSE(problems_with("<img src=\"figures/x.png\">").empty());
     EXPECT_FALSE(problems_with("<svg><g><path d='M0 0'/></svg>").empty());  // <g> not closed
-    EXPECT_FALSE(problems_with("<svg><g></g>").empty());                   // no </svg>
+    EXPECT_FALSE(problems_with("<svg><g></g>").empty());                    // no </svg>
     EXPECT_TRUE(problems_with("<svg xmlns=\"http://www.w3.org/2000/svg\"><g/></svg>").empty());
     // An id used twice in the page (as gnuplot's SVGs would without the per-figure prefix).
     EXPECT_EQ(problems_with("<p id=\"twice\">a</p><p id='twice'>b</p>").size(), 1u);
@@ -301,23 +308,24 @@ TEST(AppClosedLoopStage, CompareStageRunsTheClosedLoopOnlyWhenAsked) {
     make_run(d / "dem", 0.0, false, false);
     auto scene = [&](bool closed_loop) {
         const fs::path p = d / (closed_loop ? "on.toml" : "off.toml");
-        test::write_text(p, std::string("[scene]\nname = \"cl-stage\"\nstages = [\"compare\", \"report\"]\n"
-                            "[box]\nsize = [10.0, 10.0, 10.0]\nphi_avg = 0.45\n"
-                            "[compare]\ng0_models = [\"carnahan-starling\"]\nclosed_loop = ") +
-                 (closed_loop ? "true" : "false") + "\ninput = \"" +
-                 (d / "dem" / "results.h5").string() + "\"\n");
+        test::write_text(
+            p, std::string("[scene]\nname = \"cl-stage\"\nstages = [\"compare\", \"report\"]\n"
+                           "[box]\nsize = [10.0, 10.0, 10.0]\nphi_avg = 0.45\n"
+                           "[compare]\ng0_models = [\"carnahan-starling\"]\nclosed_loop = ") +
+                   (closed_loop ? "true" : "false") + "\ninput = \"" +
+                   (d / "dem" / "results.h5").string() + "\"\n");
         return p;
     };
     auto run = [&](const fs::path& toml, const fs::path& out) {
         const std::string cmd = std::string(BEDWAVE_BINARY) + " run '" + toml.string() +
-                                "' --out '" + out.string() + "' > '" + out.string() +
-                                ".log' 2>&1";
+                                "' --out '" + out.string() + "' > '" + out.string() + ".log' 2>&1";
         const int status = std::system(cmd.c_str());
         return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     };
     ASSERT_EQ(run(scene(true), d / "on"), 0) << test::read_text(d / "on.log");
     const json::Value sum = json::parse_file((d / "on" / "summary.json").string());
-    const json::Value* sets = json::find(sum, "compare") ? json::find(sum.at("compare"), "closed_loop") : nullptr;
+    const json::Value* sets =
+        json::find(sum, "compare") ? json::find(sum.at("compare"), "closed_loop") : nullptr;
     ASSERT_NE(sets, nullptr);
     const json::Value& s = sets->at("sets");
     ASSERT_NE(json::find(s, "ktgm_carnahan-starling"), nullptr);
@@ -356,10 +364,11 @@ TEST(AppReanalysis, CompareInPlaceKeepsTheDemSummaryAndScene) {
     const json::Value before = json::parse_file((d / "run" / "summary.json").string());
     ASSERT_NE(json::find(before, "dem"), nullptr);
     const fs::path toml = d / "again.toml";
-    test::write_text(toml, std::string("[scene]\nname = \"again\"\nstages = [\"compare\"]\n"
-                           "[box]\nsize = [10.0, 10.0, 10.0]\nphi_avg = 0.45\n"
-                           "[compare]\ng0_models = [\"carnahan-starling\"]\ninput = \"") +
-                   (d / "run" / "results.h5").string() + "\"\n");
+    test::write_text(toml,
+                     std::string("[scene]\nname = \"again\"\nstages = [\"compare\"]\n"
+                                 "[box]\nsize = [10.0, 10.0, 10.0]\nphi_avg = 0.45\n"
+                                 "[compare]\ng0_models = [\"carnahan-starling\"]\ninput = \"") +
+                         (d / "run" / "results.h5").string() + "\"\n");
     const std::string cmd = std::string(BEDWAVE_BINARY) + " run '" + toml.string() + "' --out '" +
                             (d / "run").string() + "' > '" + (d / "log").string() + "' 2>&1";
     const int status = std::system(cmd.c_str());

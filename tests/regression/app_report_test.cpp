@@ -12,8 +12,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,11 +25,11 @@
 #include "closures/ktgm.hpp"
 #include "compare/analysis.hpp"
 #include "compare/profiles.hpp"
-#include "report/report.hpp"
 #include "core/errors.hpp"
 #include "core/format.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
+#include "report/report.hpp"
 #include "tests/unit/compare_synthetic.hpp"
 #include "tests/unit/test_files.hpp"
 
@@ -37,7 +37,6 @@ using namespace bedwave;
 namespace fs = std::filesystem;
 
 namespace {
-
 
 int run_cli(const std::string& args) {
     const std::string cmd = std::string(BEDWAVE_BINARY) + " " + args + " > /dev/null 2>&1";
@@ -48,8 +47,7 @@ int run_cli(const std::string& args) {
 // A run directory with summary.json and results.h5 as `bedwave run` with stages
 // ["dem", "compare"] writes them (docs/outputs.md), from the synthetic profiles.
 fs::path make_run_dir() {
-    const fs::path d = fs::temp_directory_path() /
-                       ("bedwave_report_" + std::to_string(::getpid()));
+    const fs::path d = fs::temp_directory_path() / ("bedwave_report_" + std::to_string(::getpid()));
     fs::remove_all(d);
     fs::create_directories(d);
     compare::test::Synthetic syn;
@@ -152,11 +150,17 @@ TEST(AppReport, SectionsTablesSelfContainedHtmlAndFigures) {
     }
     const std::vector<std::string> want =
         r.gnuplot_found
-            ? std::vector<std::string>{"Verdict", "The wave", "KTGM on the branches",
-                                       "Comparison with KTGM", "Profiles and more figures",
-                                       "DEM wave", "Run", "Tables"}
-            : std::vector<std::string>{"Verdict", "Comparison with KTGM",
-                                       "Profiles and more figures", "DEM wave", "Run", "Tables"};
+            ? std::vector<std::string>{"Verdict",
+                                       "The wave",
+                                       "KTGM on the branches",
+                                       "Comparison with KTGM",
+                                       "Profiles and more figures",
+                                       "DEM wave",
+                                       "Run",
+                                       "Tables"}
+            : std::vector<std::string>{
+                  "Verdict", "Comparison with KTGM", "Profiles and more figures", "DEM wave", "Run",
+                  "Tables"};
     EXPECT_EQ(r.sections, want);
     // A file with snapshot spreads only (no *_sem, as written before the jackknife) says so.
     if (r.gnuplot_found) {
@@ -171,10 +175,10 @@ TEST(AppReport, SectionsTablesSelfContainedHtmlAndFigures) {
     }
     ASSERT_TRUE(r.gnuplot_found);
     // Every figure whose data the synthetic directory has.
-    for (const char* f : {"profile_phi", "profile_u_z", "profile_T", "profile_pressure",
-                          "normal_stresses", "temperature_tensor", "T_vs_phi", "pressure_vs_phi",
-                          "reduced_pressure_vs_phi", "dudz_over_sqrtT", "rdf_factor_vs_phi",
-                          "mu_s_over_sqrtT", "mu_b_over_sqrtT"}) {
+    for (const char* f :
+         {"profile_phi", "profile_u_z", "profile_T", "profile_pressure", "normal_stresses",
+          "temperature_tensor", "T_vs_phi", "pressure_vs_phi", "reduced_pressure_vs_phi",
+          "dudz_over_sqrtT", "rdf_factor_vs_phi", "mu_s_over_sqrtT", "mu_b_over_sqrtT"}) {
         EXPECT_NE(std::find(r.figures.begin(), r.figures.end(), f), r.figures.end()) << f;
         EXPECT_TRUE(fs::exists(d / "figures" / (std::string(f) + ".svg"))) << f;
         EXPECT_TRUE(fs::exists(d / "figures" / (std::string(f) + ".png"))) << f;
@@ -182,7 +186,8 @@ TEST(AppReport, SectionsTablesSelfContainedHtmlAndFigures) {
     }
     // One inline <svg> per figure in the HTML.
     std::size_t n_svg = 0;
-    for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1))
+    for (std::size_t at = html.find("<svg"); at != std::string::npos;
+         at = html.find("<svg", at + 1))
         ++n_svg;
     EXPECT_EQ(n_svg, r.figures.size());
 
@@ -198,8 +203,8 @@ TEST(AppReport, SectionsTablesSelfContainedHtmlAndFigures) {
 // Only what ran: a dem-only summary (no compare) has no comparison section and no /compare
 // figures.
 TEST(AppReport, OnlySectionsForWhatRan) {
-    const fs::path d = fs::temp_directory_path() /
-                       ("bedwave_report_min_" + std::to_string(::getpid()));
+    const fs::path d =
+        fs::temp_directory_path() / ("bedwave_report_min_" + std::to_string(::getpid()));
     fs::remove_all(d);
     fs::create_directories(d);
     json::Value sum = json::Value::object();
@@ -327,7 +332,8 @@ TEST(AppReport, HeadlineCsvTablesUniqueIdsAndKtgmCurves) {
     const fs::path d = make_run_dir();
     json::Value sum = json::parse_file((d / "summary.json").string());
     const std::pair<const char*, std::pair<double, double>> est[] = {
-        {"speed", {0.40912, 0.0023}}, {"amplitude", {0.2034, 0.0011}},
+        {"speed", {0.40912, 0.0023}},
+        {"amplitude", {0.2034, 0.0011}},
         {"phi_plateau", {0.61056, 0.00146}}};
     for (const auto& [k, vs] : est) {
         sum["dem"]["estimates"][k]["value"] = vs.first;
@@ -373,7 +379,8 @@ TEST(AppReport, HeadlineCsvTablesUniqueIdsAndKtgmCurves) {
     std::set<std::string> ids;
     for (const char* q : {"\"", "'"}) {
         const std::string pat = std::string(" id=") + q;
-        for (std::size_t at = html.find(pat); at != std::string::npos; at = html.find(pat, at + 1)) {
+        for (std::size_t at = html.find(pat); at != std::string::npos;
+             at = html.find(pat, at + 1)) {
             const std::size_t b = at + pat.size(), e = html.find(q, b);
             EXPECT_TRUE(ids.insert(html.substr(b, e - b)).second) << html.substr(b, e - b);
         }
@@ -388,19 +395,23 @@ TEST(AppReport, HeadlineCsvTablesUniqueIdsAndKtgmCurves) {
     kp.restitution = 0.8;
     kp.g0 = closures::G0Kind::CarnahanStarling;
     bool seen_p = false, seen_eos = false;
-    for (const auto& [label, pts] : dat_blocks(test::read_text(d / "figures" / "pressure_vs_phi.dat"))) {
+    for (const auto& [label, pts] :
+         dat_blocks(test::read_text(d / "figures" / "pressure_vs_phi.dat"))) {
         if (label != "KTGM carnahan-starling") continue;  // the compaction curve (keyed)
         seen_p = true;
         ASSERT_EQ(pts.size(), cphi.size());
         for (const auto& [x, y] : pts) {
-            const auto j = static_cast<std::size_t>(
-                std::min_element(cphi.begin(), cphi.end(),
-                                 [&](double a, double b) { return std::fabs(a - x) < std::fabs(b - x); }) -
-                cphi.begin());
+            const auto j = static_cast<std::size_t>(std::min_element(cphi.begin(), cphi.end(),
+                                                                     [&](double a, double b) {
+                                                                         return std::fabs(a - x) <
+                                                                                std::fabs(b - x);
+                                                                     }) -
+                                                    cphi.begin());
             EXPECT_NEAR(y, closures::pressure(cphi[j], cT[j], kp), 1e-5 * std::fabs(y)) << x;
         }
     }
-    for (const auto& [label, pts] : dat_blocks(test::read_text(d / "figures" / "reduced_pressure_vs_phi.dat"))) {
+    for (const auto& [label, pts] :
+         dat_blocks(test::read_text(d / "figures" / "reduced_pressure_vs_phi.dat"))) {
         if (label != "KTGM carnahan-starling") continue;
         seen_eos = true;
         ASSERT_GT(pts.size(), 50u);

@@ -7,9 +7,9 @@
 // i.e. 25 steps per contact) gave speed 0.445, amplitude 0.31 and plateau 0.58; the quickstart
 // (dt_factor 0.02, 60 + 150) gave 0.41, 0.37, 0.61. At t = 30 the wave is still growing
 // (amplitude 0.14), so the band is wide around the developed values: speed 0.2 ... 0.8,
-// amplitude 0.2 ... 0.5, plateau > 0.54. A drifting bed, a missing wave, several voids or a sign error in the
-// frame (speed < 0) all fall outside it. To regenerate the reference numbers, run the scene
-// below with `bedwave run` and read summary.json.
+// amplitude 0.2 ... 0.5, plateau > 0.54. A drifting bed, a missing wave, several voids or a sign
+// error in the frame (speed < 0) all fall outside it. To regenerate the reference numbers, run the
+// scene below with `bedwave run` and read summary.json.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -46,9 +46,9 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
     EXPECT_EQ(s.at("scene").get<std::string>(), "short-wave");
     EXPECT_TRUE(s.contains("version"));
     const auto& d = s.at("dem");
-    for (const char* k : {"particles", "steps", "dt", "t_collision", "wall_s",
-                          "particle_steps_per_s", "superficial_velocity",
-                          "superficial_velocity_grid"}) {
+    for (const char* k :
+         {"particles", "steps", "dt", "t_collision", "wall_s", "particle_steps_per_s",
+          "superficial_velocity", "superficial_velocity_grid"}) {
         EXPECT_TRUE(d.contains(k)) << k;
     }
     EXPECT_EQ(d.at("particles").get<std::int64_t>(), 504);  // round(0.44 * 600 / (pi/6))
@@ -56,8 +56,8 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
         EXPECT_TRUE(d.at("box_average").contains(k)) << k;
     }
     const auto& w = d.at("wave");
-    for (const char* k : {"present", "speed", "amplitude", "phi_plateau", "phi_min",
-                          "waves_in_box", "wavelength", "mode_spectrum", "mode_changed"}) {
+    for (const char* k : {"present", "speed", "amplitude", "phi_plateau", "phi_min", "waves_in_box",
+                          "wavelength", "mode_spectrum", "mode_changed"}) {
         EXPECT_TRUE(w.contains(k)) << k;
     }
     EXPECT_TRUE(w.at("present").get<bool>());
@@ -81,9 +81,9 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
 
     bedwave::H5In h5((out / "results.h5").string());
     EXPECT_TRUE(h5.has_attribute("/", "scene"));
-    for (const char* p : {"/dem/timeseries/t", "/dem/timeseries/temperature",
-                          "/dem/timeseries/kinetic_energy", "/dem/timeseries/superficial_velocity",
-                          "/dem/timeseries/phase"}) {
+    for (const char* p :
+         {"/dem/timeseries/t", "/dem/timeseries/temperature", "/dem/timeseries/kinetic_energy",
+          "/dem/timeseries/superficial_velocity", "/dem/timeseries/phase"}) {
         EXPECT_TRUE(h5.exists(p)) << p;
     }
     const auto z = h5.read("/dem/profiles/z");
@@ -117,8 +117,10 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
         EXPECT_TRUE(std::isfinite(sem)) << b;
         for (const auto& [m, mv] : c.at("branches").at(b).at("g0_models").items()) {
             ASSERT_TRUE(sb.at("g0_models").contains(m)) << b << " " << m;
-            EXPECT_GE(sb.at("g0_models").at(m).at("pressure").at("median_abs_rel_error")
-                          .get<double>(), 0.0) << b << " " << m;
+            EXPECT_GE(
+                sb.at("g0_models").at(m).at("pressure").at("median_abs_rel_error").get<double>(),
+                0.0)
+                << b << " " << m;
         }
         const std::string g = std::string("/compare/") + b + "/";
         for (const char* f : {"phi", "pressure", "mu_s_over_sqrtT"}) {
@@ -131,7 +133,7 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
     std::ifstream md_in(out / "report.md");
     const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
     EXPECT_NE(md.find("## Standard errors"), std::string::npos);
-    EXPECT_EQ(md.find("## Verdict"), md.find("## "));  // the verdict first (issue 14)
+    EXPECT_EQ(md.find("## Verdict"), md.find("## "));       // the verdict first (issue 14)
     EXPECT_NE(md.find("dem.speed | "), std::string::npos);  // value ± sem table
     EXPECT_NE(md.find(" ± "), std::string::npos);
     if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
@@ -144,8 +146,8 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
         std::ifstream dat(out / "figures" / "error_vs_wall_time.dat");
         const std::string text((std::istreambuf_iterator<char>(dat)),
                                std::istreambuf_iterator<char>());
-        for (const char* o : {"# speed sem", "# amplitude sem", "# phi_plateau sem",
-                              "# speed target"})
+        for (const char* o :
+             {"# speed sem", "# amplitude sem", "# phi_plateau sem", "# speed target"})
             EXPECT_NE(text.find(o), std::string::npos) << o;
     }
 }

@@ -32,7 +32,6 @@ namespace {
 
 const fs::path kData = fs::path(BEDWAVE_SOURCE_DIR) / "tests" / "data";
 
-
 // Removes a test's directory at the end unless the test failed (then it is kept to look at).
 struct Cleanup {
     fs::path dir;
@@ -63,7 +62,6 @@ std::string mpi_prefix() {
     return mpiexec() + " -n 2 --oversubscribe ";
 }
 
-
 // The value without timing keys (they differ between any two runs).
 Value without_timings(const Value& v) {
     if (v.is_object()) {
@@ -89,7 +87,8 @@ std::vector<std::string> statuses(const fs::path& out) {
     const Value& pts = s.at("points");
     for (std::size_t i = 0; i < pts.size(); ++i) {
         EXPECT_EQ(pts.at(i).at("index").get<std::int64_t>(), static_cast<long long>(i));
-        r.push_back(pts.at(i).at("dir").get<std::string>() + "|" + pts.at(i).at("status").get<std::string>());
+        r.push_back(pts.at(i).at("dir").get<std::string>() + "|" +
+                    pts.at(i).at("status").get<std::string>());
     }
     return r;
 }
@@ -127,7 +126,8 @@ TEST(SweepCli, SerialJobsAndMpiGiveIdenticalPoints) {
     const Value sj = bedwave::json::parse_file((d / "jobs" / "sweep.json").string());
     EXPECT_EQ(sj.at("runner").get<std::string>(), "jobs");
     std::set<long long> slots;
-    for (std::size_t i = 0; i < 4; ++i) slots.insert(sj.at("points").at(i).at("worker").get<std::int64_t>());
+    for (std::size_t i = 0; i < 4; ++i)
+        slots.insert(sj.at("points").at(i).at("worker").get<std::int64_t>());
     EXPECT_EQ(slots, (std::set<long long>{0, 1}));
     EXPECT_FALSE(fs::exists(d / "jobs" / ".workers"));  // worker records cleaned up
 
@@ -139,7 +139,8 @@ TEST(SweepCli, SerialJobsAndMpiGiveIdenticalPoints) {
     EXPECT_EQ(sm.at("runner").get<std::string>(), "mpi");
     // Static round-robin: point i on rank i % 2.
     for (std::size_t i = 0; i < 4; ++i) {
-        EXPECT_EQ(sm.at("points").at(i).at("worker").get<std::int64_t>(), static_cast<long long>(i % 2));
+        EXPECT_EQ(sm.at("points").at(i).at("worker").get<std::int64_t>(),
+                  static_cast<long long>(i % 2));
     }
 }
 
@@ -152,7 +153,8 @@ TEST(SweepCli, PetscPointsUnderMpiRunOnOneRankEach) {
     const std::string args = "run " + (kData / "sweep_tfm4.toml").string() +
                              " --set tfm.integrator=petsc --set tfm.cells=64 -o ";
     ASSERT_EQ(run(args + (d / "serial").string(), d / "e1"), 0) << test::read_text(d / "e1");
-    ASSERT_EQ(run(args + (d / "mpi").string(), d / "e2", mpi_prefix()), 0) << test::read_text(d / "e2");
+    ASSERT_EQ(run(args + (d / "mpi").string(), d / "e2", mpi_prefix()), 0)
+        << test::read_text(d / "e2");
     expect_same_points(d / "serial", d / "mpi");
 }
 
@@ -194,13 +196,16 @@ TEST(SweepCli, RestartSkipsFinishedPointsAndRerunsTheOthers) {
     ASSERT_EQ(run(cmd + " --jobs 2 --resume", d / "e3"), 0) << test::read_text(d / "e3");
     const Value s3 = bedwave::json::parse_file((out / "sweep.json").string());
     EXPECT_EQ(s3.at("counts").at("skipped-done").get<std::int64_t>(), 4);
-    for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(s3.at("points").at(i).at("worker").get<std::int64_t>(), -1);
+    for (std::size_t i = 0; i < 4; ++i)
+        EXPECT_EQ(s3.at("points").at(i).at("worker").get<std::int64_t>(), -1);
 
     // A changed scene is not "finished": the same directory with another disturbance reruns.
     ASSERT_EQ(run(cmd + " --set tfm.perturbation=0.02", d / "e4"), 0) << test::read_text(d / "e4");
-    EXPECT_EQ(
-        bedwave::json::parse_file((out / "sweep.json").string()).at("counts").at("done").get<std::int64_t>(),
-        4);
+    EXPECT_EQ(bedwave::json::parse_file((out / "sweep.json").string())
+                  .at("counts")
+                  .at("done")
+                  .get<std::int64_t>(),
+              4);
 }
 
 TEST(SweepCli, FailingPointIsReportedAndTheOthersFinish) {
@@ -342,7 +347,8 @@ TEST(SweepCli, SingleSceneUnderMpiIsTheSerialRun) {
     const std::string args =
         "run " + (kData / "sweep_ensemble.toml").string() + " --set dem.realizations=1 -o ";
     ASSERT_EQ(run(args + (d / "serial").string(), d / "e1"), 0) << test::read_text(d / "e1");
-    ASSERT_EQ(run(args + (d / "mpi").string(), d / "e2", mpi_prefix()), 0) << test::read_text(d / "e2");
+    ASSERT_EQ(run(args + (d / "mpi").string(), d / "e2", mpi_prefix()), 0)
+        << test::read_text(d / "e2");
     const Value a =
         without_timings(bedwave::json::parse_file((d / "serial" / "summary.json").string()));
     const Value b =

@@ -8,11 +8,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/errors.hpp"
+#include "core/scene.hpp"
 #include "pipeline/stages.hpp"
 #include "pipeline/sweep_realizations.hpp"
 #include "pipeline/sweep_runner.hpp"
-#include "core/errors.hpp"
-#include "core/scene.hpp"
 
 namespace fs = std::filesystem;
 using namespace bedwave;

@@ -28,7 +28,6 @@ namespace json = bedwave::json;
 
 namespace {
 
-
 // The tolerance study of one integrator: every array has one entry per tolerance (the scene's
 // rtol and atol x 10, 1, 1/10), and no point is the reference itself (error zero by
 // construction) or an error where the run failed. Returns the L1 errors.

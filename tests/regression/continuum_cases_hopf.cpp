@@ -17,7 +17,9 @@ using namespace bedwave::continuum;
 
 namespace {
 
-std::string path_of(const std::string& rel) { return std::string(BEDWAVE_SOURCE_DIR) + "/" + rel; }
+std::string path_of(const std::string& rel) {
+    return std::string(BEDWAVE_SOURCE_DIR) + "/" + rel;
+}
 
 }  // namespace
 

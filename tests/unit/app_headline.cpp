@@ -1,5 +1,5 @@
-// The lines a finished run prints (pipeline/headline.hpp), from a hand-made summary.json: values with
-// their standard errors rounded to the error, the loud lines for lower-bound errors and a
+// The lines a finished run prints (pipeline/headline.hpp), from a hand-made summary.json: values
+// with their standard errors rounded to the error, the loud lines for lower-bound errors and a
 // non-stationary window, and nothing for a directory without a summary.
 #include <gtest/gtest.h>
 
@@ -25,7 +25,8 @@ TEST(Headline, ValuesWithErrorsAndWarnings) {
         "errors": {"blocks": 54, "block_time": 5.5, "tau_int_time": 0.43, "lower_bound": true},
         "stationarity": {"stationary": false}}})";
     const std::string h = bedwave::pipeline::headline(d);
-    EXPECT_NE(h.find("wave present   yes (1 wave in the box, wavelength 6)"), std::string::npos) << h;
+    EXPECT_NE(h.find("wave present   yes (1 wave in the box, wavelength 6)"), std::string::npos)
+        << h;
     EXPECT_NE(h.find("speed          0.3921 ± 0.0026"), std::string::npos) << h;
     EXPECT_NE(h.find("amplitude      0.3911 ± 0.0015"), std::string::npos) << h;
     EXPECT_NE(h.find("plateau phi    0.6182 ± 0.0013"), std::string::npos) << h;

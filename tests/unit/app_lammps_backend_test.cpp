@@ -1,18 +1,18 @@
 // The LAMMPS backend's contract (dem_lammps/lammps_backend.hpp) and the backend dispatch
-// (pipeline/dem_backend.hpp): named refusals, the native path unchanged, and a short LAMMPS run that
-// conserves momentum (the discrete U_s balance of SPEC 2.3 is exact only if the total gas force
-// is N m g: any error would accelerate the whole bed).
+// (pipeline/dem_backend.hpp): named refusals, the native path unchanged, and a short LAMMPS run
+// that conserves momentum (the discrete U_s balance of SPEC 2.3 is exact only if the total gas
+// force is N m g: any error would accelerate the whole bed).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <csignal>
 
-#include "pipeline/dem_backend.hpp"
 #include "app_lammps_test_util.hpp"
 #include "core/errors.hpp"
 #include "dem/observers.hpp"
 #include "dem/run.hpp"
 #include "dem_lammps/lammps_backend.hpp"
+#include "pipeline/dem_backend.hpp"
 
 using namespace bedwave;
 using bedwave::lammps_test::RecordingSink;

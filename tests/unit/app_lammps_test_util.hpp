@@ -24,8 +24,8 @@ inline Scene small_tw_scene(double t_spinup, double t_average, const std::string
         "[gas]\nstokes = 55.0\n"
         "[dem]\ndt_factor = 0.02\nsnapshot_interval = 0.5\ncheckpoint_interval = 0\n"
         "coupling_dz = 1.5\ninitial_temperature = 0.1\nseed = 7\n"
-        "t_spinup = " + std::to_string(t_spinup) + "\nt_average = " + std::to_string(t_average) +
-        "\n" + extra);
+        "t_spinup = " +
+        std::to_string(t_spinup) + "\nt_average = " + std::to_string(t_average) + "\n" + extra);
 }
 
 class RecordingSink : public dem::SnapshotSink {

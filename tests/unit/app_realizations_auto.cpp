@@ -2,17 +2,17 @@
 // realizations side by side and threads, by box size, cores, backend and MPI ranks.
 #include <gtest/gtest.h>
 
-#include "pipeline/realizations_auto.hpp"
 #include "core/errors.hpp"
 #include "core/scene.hpp"
+#include "pipeline/realizations_auto.hpp"
 
 namespace {
 
 bedwave::Scene scene_with(const std::string& size, const std::string& extra = "") {
-    return bedwave::parse_scene_string("[scene]\nname = \"a\"\nstages = [\"dem\"]\n[box]\nsize = " +
-                                           size + "\nphi_avg = 0.44\n[dem]\nrealizations = \"auto\"\n" +
-                                           extra,
-                                       {}, "a.toml");
+    return bedwave::parse_scene_string(
+        "[scene]\nname = \"a\"\nstages = [\"dem\"]\n[box]\nsize = " + size +
+            "\nphi_avg = 0.44\n[dem]\nrealizations = \"auto\"\n" + extra,
+        {}, "a.toml");
 }
 
 }  // namespace
@@ -20,8 +20,8 @@ bedwave::Scene scene_with(const std::string& size, const std::string& extra = ""
 TEST(RealizationsAuto, SceneKeyTakesAutoOrAnInteger) {
     const auto s = scene_with("[10.0, 10.0, 6.0]");
     EXPECT_TRUE(s.dem.realizations_auto);
-    const auto n = bedwave::parse_scene_string(
-        "[scene]\nname = \"a\"\n[dem]\nrealizations = 3\n", {}, "a.toml");
+    const auto n = bedwave::parse_scene_string("[scene]\nname = \"a\"\n[dem]\nrealizations = 3\n",
+                                               {}, "a.toml");
     EXPECT_FALSE(n.dem.realizations_auto);
     EXPECT_EQ(n.dem.realizations, 3);
     try {
@@ -45,9 +45,9 @@ TEST(RealizationsAuto, SmallBoxesUseTheCoresForRealizations) {
     EXPECT_EQ(c.jobs, 2);
     EXPECT_TRUE(c.one_thread);
     EXPECT_NE(c.reason.find("504 particles"), std::string::npos) << c.reason;
-    EXPECT_EQ(choose_realizations(small, 1, 1).realizations, 1);    // one core
-    EXPECT_EQ(choose_realizations(small, 64, 1).realizations, 8);   // capped
-    EXPECT_EQ(choose_realizations(small, 2, 4).realizations, 4);    // one per MPI rank
+    EXPECT_EQ(choose_realizations(small, 1, 1).realizations, 1);   // one core
+    EXPECT_EQ(choose_realizations(small, 64, 1).realizations, 8);  // capped
+    EXPECT_EQ(choose_realizations(small, 2, 4).realizations, 4);   // one per MPI rank
     EXPECT_EQ(choose_realizations(small, 2, 4).jobs, 1);
     const auto big = scene_with("[40.0, 40.0, 40.0]");  // 53 782 particles: threads pay
     c = choose_realizations(big, 2, 1);

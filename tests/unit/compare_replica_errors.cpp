@@ -1,6 +1,6 @@
-// The standard errors of the comparison numbers (compare/replica_errors.hpp): the generic replica errors
-// over summary trees on hand-made trees with hand-computed sems, the per-point sems matched by
-// profile index, the replica reader (/dem/bootstrap), and compare_errors() end to end.
+// The standard errors of the comparison numbers (compare/replica_errors.hpp): the generic replica
+// errors over summary trees on hand-made trees with hand-computed sems, the per-point sems matched
+// by profile index, the replica reader (/dem/bootstrap), and compare_errors() end to end.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,8 +9,8 @@
 #include <unistd.h>
 
 #include "compare/analysis.hpp"
-#include "compare/replica_errors.hpp"
 #include "compare/profiles.hpp"
+#include "compare/replica_errors.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
 #include "tests/unit/compare_synthetic.hpp"
@@ -20,7 +20,9 @@ using namespace bedwave::compare;
 
 namespace {
 
-json::Value parse(const char* s) { return json::parse(s); }
+json::Value parse(const char* s) {
+    return json::parse(s);
+}
 
 }  // namespace
 
@@ -105,9 +107,15 @@ TEST(CompareReplicaErrors, ReplicasFromResultsAndCompareErrors) {
         const std::string b = "/dem/profiles/";
         out.write(b + "z", s.z);
         const std::pair<const char*, const ProfileField*> f[] = {
-            {"phi", &s.phi},           {"u_z", &s.u_z},           {"T", &s.T},
-            {"sigma_xx", &s.sigma_xx}, {"sigma_yy", &s.sigma_yy}, {"sigma_zz", &s.sigma_zz},
-            {"pressure", &s.pressure}, {"g_contact", &s.g_contact}, {"dudz", &s.dudz},
+            {"phi", &s.phi},
+            {"u_z", &s.u_z},
+            {"T", &s.T},
+            {"sigma_xx", &s.sigma_xx},
+            {"sigma_yy", &s.sigma_yy},
+            {"sigma_zz", &s.sigma_zz},
+            {"pressure", &s.pressure},
+            {"g_contact", &s.g_contact},
+            {"dudz", &s.dudz},
             {"dudz_over_sqrtT", &s.dudz_over_sqrtT}};
         std::vector<int> br;
         for (double r : s.dudz_over_sqrtT.mean) br.push_back(r < -0.02 ? -1 : (r > 0.02 ? 1 : 0));
@@ -116,7 +124,8 @@ TEST(CompareReplicaErrors, ReplicasFromResultsAndCompareErrors) {
             out.write(b + name, fld->mean);
             std::vector<double> sd(n, 0.01), rows;
             out.write(b + std::string(name) + "_std", sd);
-            for (std::size_t j = 0; j < B; ++j) rows.insert(rows.end(), fld->mean.begin(), fld->mean.end());
+            for (std::size_t j = 0; j < B; ++j)
+                rows.insert(rows.end(), fld->mean.begin(), fld->mean.end());
             out.write_2d(std::string("/dem/bootstrap/") + name, rows, B, n);
         }
         std::vector<double> brr;

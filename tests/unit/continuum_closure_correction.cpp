@@ -82,7 +82,8 @@ TEST(ClosureCorrection, ConstantFactorScalesThePressureTerm) {
     p.correction->pressure.scale = s;
     const FiniteVolume1D scaled(p, 30);
     std::vector<double> phi, v(30, 0.0);
-    for (int i = 0; i < 30; ++i) phi.push_back(0.4 + 0.1 * std::cos(2.0 * M_PI * plain.z(i) / 12.0));
+    for (int i = 0; i < 30; ++i)
+        phi.push_back(0.4 + 0.1 * std::cos(2.0 * M_PI * plain.z(i) / 12.0));
     const auto u = plain.pack(phi, v, {});
     const double j = plain.solve_j(u.data());
     std::vector<double> r0(u.size()), r1(u.size());
@@ -113,7 +114,8 @@ TEST(ClosureCorrection, FactorShapeAtZeroAndOnEachBranch) {
         const double absr = std::sqrt(r * r + c.eps * c.eps) - c.eps;
         const double expect = 1.0 + k.a * absr + k.b * r * r;
         // The smooth floor shifts x by d^2/4 (1/(x - f_min) - 1/(1 - f_min)) + O(d^4), d = 0.02.
-        const double tol = 1.1e-4 * std::abs(1.0 / (expect - c.floor) - 1.0 / (1.0 - c.floor)) + 1e-12;
+        const double tol =
+            1.1e-4 * std::abs(1.0 / (expect - c.floor) - 1.0 / (1.0 - c.floor)) + 1e-12;
         EXPECT_NEAR(correction_factor(c, c.pressure, r * sT, T), expect, tol) << "r = " << r;
     }
     // C^1 at r = 0: one-sided difference quotients of F both tend to 0.
@@ -147,9 +149,11 @@ TEST(ClosureCorrection, AutoDiffEqualsFiniteDifferences) {
                 xp[k] += h;
                 xm[k] -= h;
                 const double dps = (solid_pressure(p, xp[0], xp[1], xp[2]) -
-                                    solid_pressure(p, xm[0], xm[1], xm[2])) / (2 * h);
+                                    solid_pressure(p, xm[0], xm[1], xm[2])) /
+                                   (2 * h);
                 const double dlam = (longitudinal_viscosity(p, xp[0], xp[1], xp[2]) -
-                                     longitudinal_viscosity(p, xm[0], xm[1], xm[2])) / (2 * h);
+                                     longitudinal_viscosity(p, xm[0], xm[1], xm[2])) /
+                                    (2 * h);
                 // Central differences: O(h^2) truncation + O(eps_mach/h) round-off, ~1e-7
                 // relative here.
                 EXPECT_NEAR(ps.derivatives()[k], dps, 1e-6 * (std::abs(dps) + ps.value()))

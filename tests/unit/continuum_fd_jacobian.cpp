@@ -142,8 +142,7 @@ TEST(FdJacobian, RingEqualsColumnwiseBitForBitKtgm) {
 
 TEST(FdJacobian, WindowEqualsColumnwiseBitForBit) {
     check_window(test::isothermal_hopf_044(), 40, 7, 10);
-    check_window(ktgm_030(), 40, 0, 13);   // ghosts wrap below cell 0
-    check_window(ktgm_030(), 23, 15, 8);   // ghosts wrap past the last cell
-    check_window(ktgm_030(), 20, 0, 20);   // one rank owns the whole ring
+    check_window(ktgm_030(), 40, 0, 13);  // ghosts wrap below cell 0
+    check_window(ktgm_030(), 23, 15, 8);  // ghosts wrap past the last cell
+    check_window(ktgm_030(), 20, 0, 20);  // one rank owns the whole ring
 }
-

@@ -9,11 +9,11 @@
 #include <set>
 #include <vector>
 
-#include "tests/unit/continuum_test_util.hpp"
 #include "continuum/discretisation.hpp"
 #include "continuum/model.hpp"
 #include "core/errors.hpp"
 #include "core/scene.hpp"
+#include "tests/unit/continuum_test_util.hpp"
 
 using namespace bedwave;
 using namespace bedwave::continuum;

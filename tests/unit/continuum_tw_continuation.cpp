@@ -5,14 +5,16 @@
 
 #include <cmath>
 
-#include "tests/unit/continuum_test_util.hpp"
 #include "continuum/continuation.hpp"
+#include "tests/unit/continuum_test_util.hpp"
 
 using namespace bedwave;
 using namespace bedwave::continuum;
 
 namespace {
-TfmParams iso() { return test::isothermal_hopf_044(); }
+TfmParams iso() {
+    return test::isothermal_hopf_044();
+}
 
 Eigen::VectorXd as_vector(const TravellingWave& w) {
     const int n = static_cast<int>(w.u.size());

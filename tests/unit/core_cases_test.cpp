@@ -25,7 +25,8 @@ TEST(Cases, EverySceneParses) {
 }
 
 TEST(Cases, QuickstartIsTheShortOneWaveBox) {
-    const auto s = bedwave::parse_scene_file(std::string(BEDWAVE_SOURCE_DIR) + "/cases/quickstart.toml");
+    const auto s =
+        bedwave::parse_scene_file(std::string(BEDWAVE_SOURCE_DIR) + "/cases/quickstart.toml");
     EXPECT_DOUBLE_EQ(s.box.size[2], 6.0);  // SPEC 2.4: one clean wave forms in a 6-high box
     EXPECT_DOUBLE_EQ(s.box.phi_avg, 0.44);
     EXPECT_TRUE(s.scene.has_stage("dem"));

@@ -47,7 +47,8 @@ TEST(Format, SceneErrorsPrintTheValueAsWritten) {
         const std::string msg = e.what();
         EXPECT_NE(msg.find("0.25"), std::string::npos) << msg;
         EXPECT_EQ(msg.find("0.25000000000000001"), std::string::npos) << msg;
-        EXPECT_NE(msg.find("0.2]"), std::string::npos) << msg;  // the bound, not 0.20000000000000001
+        EXPECT_NE(msg.find("0.2]"), std::string::npos)
+            << msg;  // the bound, not 0.20000000000000001
     }
 }
 

@@ -139,8 +139,8 @@ TEST(Json, DepthLimit) {
 }
 
 TEST(Json, StrictSyntaxErrorsNameThePosition) {
-    for (const char* bad : {"", "{\"a\": 1,}", "[1, 2,]", "01", "NaN", "[1, // c\n2]", "{} x",
-                            "\"\xc3\""}) {
+    for (const char* bad :
+         {"", "{\"a\": 1,}", "[1, 2,]", "01", "NaN", "[1, // c\n2]", "{} x", "\"\xc3\""}) {
         const std::string msg = parse_error(bad);
         EXPECT_NE(msg.find("line"), std::string::npos) << bad << " -> " << msg;
         EXPECT_NE(msg.find("byte"), std::string::npos) << bad << " -> " << msg;

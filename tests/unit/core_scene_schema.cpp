@@ -18,7 +18,6 @@ using namespace bedwave;
 
 namespace {
 
-
 const schema::Key& key(const std::string& section, const std::string& name) {
     for (const auto& s : schema::scene_schema())
         if (s.name == section)

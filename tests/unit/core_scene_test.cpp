@@ -24,8 +24,8 @@ void expect_error(const std::string& toml, const std::vector<std::string>& fragm
     } catch (const InputError& e) {
         const std::string msg = e.what();
         for (const auto& f : fragments) {
-            EXPECT_NE(msg.find(f), std::string::npos) << "message '" << msg << "' lacks '" << f
-                                                      << "'";
+            EXPECT_NE(msg.find(f), std::string::npos)
+                << "message '" << msg << "' lacks '" << f << "'";
         }
     }
 }
@@ -108,16 +108,17 @@ TEST(Scene, CohesionCutoffAndAutoSpinup) {
 }
 
 TEST(Scene, StagesAreRunInCanonicalOrder) {
-    const Scene s =
-        parse_scene_string("[scene]\nstages = [\"stability\", \"dem\", \"tfm\"]\n");
+    const Scene s = parse_scene_string("[scene]\nstages = [\"stability\", \"dem\", \"tfm\"]\n");
     EXPECT_EQ(s.scene.stages, (std::vector<std::string>{"dem", "tfm", "stability"}));
 }
 
 TEST(Scene, OverridesReplaceKeysAndParseTomlValues) {
-    const Scene s = parse_scene_string(
-        "[box]\nphi_avg = 0.3\n",
-        {{"box.phi_avg", "0.5"}, {"dem.coupling_filter", "gaussian"},
-         {"box.size", "[10, 10, 6]"}, {"gas.enabled", "false"}, {"dem.t_spinup", "auto"}});
+    const Scene s =
+        parse_scene_string("[box]\nphi_avg = 0.3\n", {{"box.phi_avg", "0.5"},
+                                                      {"dem.coupling_filter", "gaussian"},
+                                                      {"box.size", "[10, 10, 6]"},
+                                                      {"gas.enabled", "false"},
+                                                      {"dem.t_spinup", "auto"}});
     EXPECT_DOUBLE_EQ(s.box.phi_avg, 0.5);
     EXPECT_EQ(s.dem.coupling_filter, "gaussian");  // bare word taken as a string
     EXPECT_DOUBLE_EQ(s.box.size[2], 6.0);
@@ -165,10 +166,9 @@ TEST(Scene, WorkPrecisionIntegratorsAreLabelsOfIntegratorAndScheme) {
     EXPECT_EQ(parse_scene_string("[tfm]\nintegrator = \"petsc\"\npetsc_scheme = \"arkimex\"\n")
                   .tfm.work_precision_integrators,
               std::vector<std::string>{"petsc-arkimex"});
-    const Scene a = parse_scene_string(
-        "[tfm]\nwork_precision_integrators = [\"petsc-arkimex\", \"ida\"]\n");
-    EXPECT_EQ(a.tfm.work_precision_integrators,
-              (std::vector<std::string>{"petsc-arkimex", "ida"}));
+    const Scene a =
+        parse_scene_string("[tfm]\nwork_precision_integrators = [\"petsc-arkimex\", \"ida\"]\n");
+    EXPECT_EQ(a.tfm.work_precision_integrators, (std::vector<std::string>{"petsc-arkimex", "ida"}));
     const Scene b = parse_scene_string(write_scene_toml(a));
     EXPECT_EQ(b.tfm.work_precision_integrators, a.tfm.work_precision_integrators);
     EXPECT_TRUE(parse_scene_string("", {{"tfm.work_precision_integrators", "[]"}})
@@ -258,9 +258,12 @@ TEST(Scene, FileRoundTripAndMissingFile) {
 
 // ---- bad input: each kind with its message ---------------------------------------------
 TEST(SceneErrors, UnknownKey) {
-    expect_error("[particles]\nstifness = 1e5\n", {"particles.stifness", "known keys", "stiffness"});
+    expect_error("[particles]\nstifness = 1e5\n",
+                 {"particles.stifness", "known keys", "stiffness"});
 }
-TEST(SceneErrors, UnknownSection) { expect_error("[partikles]\n", {"partikles", "section"}); }
+TEST(SceneErrors, UnknownSection) {
+    expect_error("[partikles]\n", {"partikles", "section"});
+}
 TEST(SceneErrors, WrongType) {
     expect_error("[particles]\nstiffness = \"big\"\n", {"particles.stiffness", "big", "number"});
 }
@@ -316,18 +319,20 @@ TEST(SceneErrors, SubgridNotInteger) {
     expect_error("[coarse]\nsubgrid = 2.5\n", {"coarse.subgrid", "integer"});
 }
 TEST(SceneErrors, SamplesPerSnapshotOutOfRange) {
-    expect_error("[coarse]\nsamples_per_snapshot = 0\n", {"coarse.samples_per_snapshot", "0", "[1"});
+    expect_error("[coarse]\nsamples_per_snapshot = 0\n",
+                 {"coarse.samples_per_snapshot", "0", "[1"});
     // More samples than steps in one snapshot interval (0.001 = 14 steps at dt_factor 0.02).
-    expect_error("[scene]\nstages = [\"dem\"]\n[dem]\nsnapshot_interval = 0.001\n"
-                 "[coarse]\nsamples_per_snapshot = 20\n",
-                 {"coarse.samples_per_snapshot", "20", "steps in one dem.snapshot_interval"});
+    expect_error(
+        "[scene]\nstages = [\"dem\"]\n[dem]\nsnapshot_interval = 0.001\n"
+        "[coarse]\nsamples_per_snapshot = 20\n",
+        {"coarse.samples_per_snapshot", "20", "steps in one dem.snapshot_interval"});
 }
 TEST(Scene, SamplesPerSnapshotDefaultIsCutToTheStepsOfAnInterval) {
     const Scene a = parse_scene_string("[scene]\nstages = [\"dem\"]\n");
     EXPECT_EQ(a.coarse.samples_per_snapshot, 10);
     EXPECT_FALSE(a.coarse.samples_per_snapshot_set);
-    const Scene b = parse_scene_string(
-        "[scene]\nstages = [\"dem\"]\n[dem]\nsnapshot_interval = 0.0003\n");
+    const Scene b =
+        parse_scene_string("[scene]\nstages = [\"dem\"]\n[dem]\nsnapshot_interval = 0.0003\n");
     const long long steps = std::llround(0.0003 / b.derived.dt);
     ASSERT_LT(steps, 10);
     EXPECT_EQ(b.coarse.samples_per_snapshot, static_cast<int>(std::max(1LL, steps)));
@@ -342,7 +347,9 @@ TEST(SceneErrors, UnknownObservable) {
 TEST(SceneErrors, SpinupWord) {
     expect_error("[dem]\nt_spinup = \"soon\"\n", {"dem.t_spinup", "soon", "auto"});
 }
-TEST(SceneErrors, NegativeThreads) { expect_error("[dem]\nthreads = -1\n", {"dem.threads", "-1"}); }
+TEST(SceneErrors, NegativeThreads) {
+    expect_error("[dem]\nthreads = -1\n", {"dem.threads", "-1"});
+}
 TEST(SceneErrors, CouplingGridTooCoarse) {
     expect_error("[box]\nsize = [10, 10, 6]\n[dem]\ncoupling_dz = 2.5\n",
                  {"dem.coupling_dz", "2.5", "3 coupling cells"});
@@ -364,8 +371,9 @@ TEST(SceneErrors, CompareWithoutData) {
 TEST(SceneErrors, CompareInputBesideTheDemStage) {
     // A rerun of a re-analysed point (its scene.toml holds compare.input) with the dem stage
     // added back would compare the old data: refused, naming the key.
-    expect_error("[scene]\nstages = [\"dem\", \"compare\"]\n[compare]\ninput = \"old/results.h5\"\n",
-                 {"compare.input", "old/results.h5", "dem"});
+    expect_error(
+        "[scene]\nstages = [\"dem\", \"compare\"]\n[compare]\ninput = \"old/results.h5\"\n",
+        {"compare.input", "old/results.h5", "dem"});
 }
 TEST(SceneErrors, SnapshotIntervalLongerThanWindow) {
     expect_error("[dem]\nt_average = 10\nsnapshot_interval = 20\n",
@@ -377,7 +385,9 @@ TEST(SceneErrors, LammpsBackendParsesUnknownBackendRefused) {
     EXPECT_EQ(parse_scene_string("[dem]\nbackend = \"lammps\"\n").dem.backend, "lammps");
     expect_error("[dem]\nbackend = \"gromacs\"\n", {"dem.backend", "gromacs"});
 }
-TEST(SceneErrors, SectionIsNotATable) { expect_error("box = 3\n", {"box", "table"}); }
+TEST(SceneErrors, SectionIsNotATable) {
+    expect_error("box = 3\n", {"box", "table"});
+}
 TEST(SceneErrors, BadBoolean) {
     expect_error("[gas]\nenabled = \"yes\"\n", {"gas.enabled", "yes", "true or false"});
 }
@@ -395,15 +405,18 @@ TEST(SceneErrors, HugeIntegerIsARangeError) {
 TEST(Scene, ControlCharactersSurviveTheEffectiveScene) {
     const Scene a = parse_scene_string("[scene]\nname = \"a\\rb\\u0001c\"\n");
     const Scene b = parse_scene_string(write_scene_toml(a));
-    EXPECT_EQ(b.scene.name, "a\rb\x01" "c");
+    EXPECT_EQ(b.scene.name,
+              "a\rb\x01"
+              "c");
 }
 
 // The frictional pressure's onset must lie below tfm.phi_max (else the law has no range), and
 // both new keys round-trip through the effective scene.
 TEST(SceneErrors, FrictionalOnsetAbovePhiMax) {
-    expect_error("[scene]\nstages = [\"stability\"]\n[tfm]\nfrictional = true\n"
-                 "frictional_phi_min = 0.63\n",
-                 {"tfm.frictional_phi_min", "0.63", "tfm.phi_max"});
+    expect_error(
+        "[scene]\nstages = [\"stability\"]\n[tfm]\nfrictional = true\n"
+        "frictional_phi_min = 0.63\n",
+        {"tfm.frictional_phi_min", "0.63", "tfm.phi_max"});
     expect_error("[tfm]\nfrictional_fr = -1.0\n", {"tfm.frictional_fr", "-1"});
     const Scene s = parse_scene_string("[tfm]\nfrictional_phi_min = 0.6\nfrictional_fr = 1e-6\n");
     const Scene r = parse_scene_string(write_scene_toml(s));

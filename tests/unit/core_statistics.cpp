@@ -178,8 +178,7 @@ TEST(Statistics, ASlowComponentUnderFastNoiseIsNotMissed) {
     auto x = ar1(n, 0.0, rng);
     const auto slow = ar1(n, 0.99, rng);
     for (std::size_t i = 0; i < n; ++i) x[i] += 0.15 * slow[i];
-    const double exact =
-        std::sqrt(ar1_var_of_mean(n, 0.0) + 0.0225 * ar1_var_of_mean(n, 0.99));
+    const double exact = std::sqrt(ar1_var_of_mean(n, 0.0) + 0.0225 * ar1_var_of_mean(n, 0.99));
     const auto e = st::series_error(x);
     EXPECT_TRUE(e.slow_component);
     EXPECT_GT(e.sem / exact, 0.75) << e.sem << " vs " << exact;

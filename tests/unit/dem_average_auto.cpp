@@ -67,9 +67,9 @@ TEST(DemAverageAuto, SceneKeysReadAndWriteBack) {
     const Scene again = parse_scene_string(write_scene_toml(s), {}, "again.toml");
     EXPECT_TRUE(again.dem.t_average_auto);
     EXPECT_EQ(again.dem.t_average_min, 0.2);
-    EXPECT_THROW((void)parse_scene_string(write_scene_toml(s), {{"dem.t_average_min", "5.0"}},
-                                          "bad.toml"),
-                 InputError);  // min above max
+    EXPECT_THROW(
+        (void)parse_scene_string(write_scene_toml(s), {{"dem.t_average_min", "5.0"}}, "bad.toml"),
+        InputError);  // min above max
 }
 
 TEST(DemAverageAuto, StopsAtTheFirstCheckWhereTheSinkSaysSo) {
@@ -81,7 +81,7 @@ TEST(DemAverageAuto, StopsAtTheFirstCheckWhereTheSinkSaysSo) {
     EXPECT_TRUE(r.completed);
     EXPECT_TRUE(r.target_reached);
     EXPECT_EQ(sink.asked, 3);
-    EXPECT_EQ(sink.averaged, 8);  // 0.4 / 0.05
+    EXPECT_EQ(sink.averaged, 8);               // 0.4 / 0.05
     EXPECT_NEAR(r.t_average_used, 0.4, 1e-3);  // snapshots fall on whole steps
 }
 

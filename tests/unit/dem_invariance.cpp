@@ -1,5 +1,6 @@
-// Invariances of the engine and the driver: 1, 2 and 3 threads bit-identical, restart (engine snapshot and run_dem checkpoint after SIGINT) bit-equal
-// to a continuous run, and blow-up detection that names the step, particle and cause.
+// Invariances of the engine and the driver: 1, 2 and 3 threads bit-identical, restart (engine
+// snapshot and run_dem checkpoint after SIGINT) bit-equal to a continuous run, and blow-up
+// detection that names the step, particle and cause.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -91,7 +92,7 @@ TEST(DemInvariance, EngineRestartIsBitExact) {
         first.step(300);
         const Engine::Snapshot snap = first.save();
         Engine second(scene, 5);  // another state, with its own contact history, overwritten
-        second.step(300);          // by the snapshot (none of its history may survive)
+        second.step(300);         // by the snapshot (none of its history may survive)
         second.restore(snap);
         second.step(500);
         EXPECT_TRUE(bit_equal(cont.state(), second.state())) << threads << " threads";

@@ -241,10 +241,10 @@ TEST(DemNeighborList, HistoryIsContinuousThroughRebuildsAndRenumberings) {
         // contact point now).
         auto step_bound = [&](std::uint32_t a, std::uint32_t b) {
             const std::size_t i = index[a], j = index[b];
-            const double rel = std::hypot(st.vx[i] - st.vx[j], st.vy[i] - st.vy[j],
-                                          st.vz[i] - st.vz[j]) +
-                               0.5 * (std::hypot(st.wx[i], st.wy[i], st.wz[i]) +
-                                      std::hypot(st.wx[j], st.wy[j], st.wz[j]));
+            const double rel =
+                std::hypot(st.vx[i] - st.vx[j], st.vy[i] - st.vy[j], st.vz[i] - st.vz[j]) +
+                0.5 * (std::hypot(st.wx[i], st.wy[i], st.wz[i]) +
+                       std::hypot(st.wx[j], st.wy[j], st.wz[j]));
             return 2.0 * rel * eng.dt();
         };
         std::map<std::pair<std::uint32_t, std::uint32_t>, double> bound;

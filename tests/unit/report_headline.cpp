@@ -65,7 +65,7 @@ TEST(ReportHeadline, MeasuredReadsTheValueAndItsSem) {
     EXPECT_DOUBLE_EQ(c.value, 0.4454);
     EXPECT_DOUBLE_EQ(c.sem, 0.0009);
     EXPECT_FALSE(report::measured(s, "compare.branches.nothing").known());
-    EXPECT_TRUE(c.differs_from(0.44));    // 0.0054 > 2 x 0.0009
+    EXPECT_TRUE(c.differs_from(0.44));     // 0.0054 > 2 x 0.0009
     EXPECT_FALSE(c.differs_from(0.4445));  // 0.0009 < 2 x 0.0009
 }
 
@@ -114,7 +114,8 @@ TEST(ReportHeadline, ViscosityRatioClaimsAgainstKtgmsOwnRatio) {
     put(s, C + "mu_b_over_mu_s", 3.9, 0.3);
     put(s, C + "mu_b2_over_mu_s", 0.93, 0.07);
     // KTGM's own ratio above 1 (dense), and the DEM above it by 3.4 +- 0.3 / 1.2 +- 0.3.
-    s["compare"]["branches"]["compaction"]["g0_models"]["carnahan-starling"]["mu_b_over_mu_s"] = 1.14;
+    s["compare"]["branches"]["compaction"]["g0_models"]["carnahan-starling"]["mu_b_over_mu_s"] =
+        1.14;
     s["compare"]["branches"]["compaction"]["g0_models"]["bagnold"]["mu_b_over_mu_s"] = 1.23;
     put(s, C + "g0_models.carnahan-starling.mu_b_over_mu_s_dem_factor", 3.4, 0.3);
     put(s, C + "g0_models.bagnold.mu_b_over_mu_s_dem_factor", 1.2, 0.3);
@@ -135,7 +136,8 @@ TEST(ReportHeadline, ViscosityRatioClaimsAgainstKtgmsOwnRatio) {
     cs = report::evaluate_claims(s);
     EXPECT_EQ(find(cs, "The measured mu_b/mu_s exceeds KTGM")->verdict, Verdict::holds);
     // Dilute: KTGM's own ratio below 1 for every model, the paper's contrast holds.
-    s["compare"]["branches"]["compaction"]["g0_models"]["carnahan-starling"]["mu_b_over_mu_s"] = 0.8;
+    s["compare"]["branches"]["compaction"]["g0_models"]["carnahan-starling"]["mu_b_over_mu_s"] =
+        0.8;
     s["compare"]["branches"]["compaction"]["g0_models"]["bagnold"]["mu_b_over_mu_s"] = 0.9;
     EXPECT_EQ(find(report::evaluate_claims(s), "KTGM has mu_b < mu_s")->verdict, Verdict::holds);
 }
@@ -161,7 +163,8 @@ TEST(ReportHeadline, KtgmDistanceKeepsTheBestAndTheWorstModel) {
     put(s, b + "carnahan-starling.pressure.median_abs_rel_error", 1.10, 0.008);
     put(s, b + "ma-ahmadi.pressure.median_abs_rel_error", 1.02, 0.007);
     put(s, b + "lun-savage.pressure.median_abs_rel_error", 2.2, 0.1);
-    s["compare"]["branches"]["dilation"]["g0_models"]["lun-savage"]["pressure"]["mean_rel_error"] = 2.0;
+    s["compare"]["branches"]["dilation"]["g0_models"]["lun-savage"]["pressure"]["mean_rel_error"] =
+        2.0;
     const auto d = report::ktgm_distance(s);
     ASSERT_EQ(d.size(), 1u);  // one branch, one quantity present
     EXPECT_EQ(d[0].branch, "dilation");

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <numbers>
 
-#include "report/snapshot_picture.hpp"
 #include "core/h5.hpp"
+#include "report/snapshot_picture.hpp"
 
 namespace bc = bedwave::report;
 namespace fs = std::filesystem;
@@ -18,8 +18,8 @@ TEST(SnapshotPicture, ColourScaleIsWhiteAtZeroAndSaturatesAtTheEnds) {
     EXPECT_DOUBLE_EQ(w[1], 1.0);
     EXPECT_DOUBLE_EQ(w[2], 1.0);
     const auto up = bc::diverging_colour(5.0, 1.0), down = bc::diverging_colour(-5.0, 1.0);
-    EXPECT_GT(up[0], up[2]);      // red for rising
-    EXPECT_GT(down[2], down[0]);  // blue for falling
+    EXPECT_GT(up[0], up[2]);                        // red for rising
+    EXPECT_GT(down[2], down[0]);                    // blue for falling
     EXPECT_EQ(bc::diverging_colour(1.0, 1.0), up);  // clamped beyond umax
 }
 

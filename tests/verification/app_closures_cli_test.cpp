@@ -16,7 +16,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 using Out = test::CliOut;
-inline Out run(const std::string& args) { return test::run_bedwave(args); }
+inline Out run(const std::string& args) {
+    return test::run_bedwave(args);
+}
 
 // Independent formulas.
 double g0_ref(const std::string& m, double phi, double pm) {
@@ -43,14 +45,11 @@ TEST(ClosuresCli, AgreesWithIndependentFormulas) {
         const char* g0;
         double phi, T, e, pm;
     };
-    const Case cases[] = {{"carnahan-starling", 0.05, 0.3, 0.9, 0.63},
-                          {"carnahan-starling", 0.45, 1e-3, 0.7, 0.63},
-                          {"bagnold", 0.3, 0.01, 0.9, 0.63},
-                          {"bagnold", 0.6, 2.0, 1.0, 0.63},
-                          {"lun-savage", 0.52, 0.05, 0.9, 0.63},
-                          {"ma-ahmadi", 0.4, 0.02, 0.8, 0.64356},
-                          {"torquato", 0.3, 0.1, 0.9, 0.63},
-                          {"torquato", 0.58, 0.1, 0.9, 0.63}};
+    const Case cases[] = {
+        {"carnahan-starling", 0.05, 0.3, 0.9, 0.63}, {"carnahan-starling", 0.45, 1e-3, 0.7, 0.63},
+        {"bagnold", 0.3, 0.01, 0.9, 0.63},           {"bagnold", 0.6, 2.0, 1.0, 0.63},
+        {"lun-savage", 0.52, 0.05, 0.9, 0.63},       {"ma-ahmadi", 0.4, 0.02, 0.8, 0.64356},
+        {"torquato", 0.3, 0.1, 0.9, 0.63},           {"torquato", 0.58, 0.1, 0.9, 0.63}};
     for (const auto& c : cases) {
         char args[256];
         std::snprintf(args, sizeof args,

@@ -33,7 +33,8 @@ TEST(LammpsBench, DISABLED_ParticleStepsPerSecond) {
     const int threads = std::atoi(env_or("BEDWAVE_BENCH_THREADS", "1").c_str());
     const char* ranks_env = std::getenv("OMPI_COMM_WORLD_SIZE");
     const int ranks = ranks_env ? std::atoi(ranks_env) : 1;
-    const int rank = std::getenv("OMPI_COMM_WORLD_RANK") ? std::atoi(std::getenv("OMPI_COMM_WORLD_RANK")) : 0;
+    const int rank =
+        std::getenv("OMPI_COMM_WORLD_RANK") ? std::atoi(std::getenv("OMPI_COMM_WORLD_RANK")) : 0;
     // dt from the scene's collision time (k_n 2e5, e 0.9): t_average = steps dt.
     Scene s0 = parse_scene_string("[scene]\nstages = [\"dem\"]\n[box]\nsize = [" + box + "]\n");
     const double dt = s0.derived.dt;

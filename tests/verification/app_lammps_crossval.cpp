@@ -11,10 +11,10 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "pipeline/dem_backend.hpp"
 #include "../unit/app_lammps_test_util.hpp"
 #include "dem/observers.hpp"
 #include "dem_lammps/lammps_backend.hpp"
+#include "pipeline/dem_backend.hpp"
 
 using namespace bedwave;
 using namespace bedwave::lammps_test;
@@ -120,16 +120,17 @@ TEST(LammpsCrossValidation, DISABLED_LongWaveComparison) {
     const auto wn = dem::combine_realizations({&on}), wl = dem::combine_realizations({&ol});
     for (const auto* p : {&wn, &wl}) {
         const auto& w = p->summary;
-        std::printf("%s: wave present %d speed %.4g amplitude %.4g plateau %.4g min %.4g "
-                    "waves %d wavelength %.4g\n",
-                    p == &wn ? "native" : "lammps", w.present, w.speed, w.amplitude,
-                    w.phi_plateau, w.phi_min, w.waves_in_box, w.wavelength);
+        std::printf(
+            "%s: wave present %d speed %.4g amplitude %.4g plateau %.4g min %.4g "
+            "waves %d wavelength %.4g\n",
+            p == &wn ? "native" : "lammps", w.present, w.speed, w.amplitude, w.phi_plateau,
+            w.phi_min, w.waves_in_box, w.wavelength);
     }
     for (const auto* r : {&rn, &rl}) {
         std::printf("%s: T %.4g U_s %.5g U_grid %.5g p %.4g, %.3g particle-steps/s, wall %.1f s\n",
                     r == &rn ? "native" : "lammps", r->box_average.temperature,
-                    r->superficial_velocity, r->superficial_velocity_grid,
-                    r->box_average.pressure, r->particle_steps_per_s, r->wall_s);
+                    r->superficial_velocity, r->superficial_velocity_grid, r->box_average.pressure,
+                    r->particle_steps_per_s, r->wall_s);
     }
     const auto& pn = wn.profiles.phi.mean;
     const auto& pl = wl.profiles.phi.mean;
@@ -143,7 +144,8 @@ TEST(LammpsCrossValidation, DISABLED_LongWaveComparison) {
                     std::sqrt(d2 / static_cast<double>(pn.size())),
                     std::sqrt(s2 / static_cast<double>(pn.size())), pn.size());
         for (std::size_t k = 0; k < pn.size(); k += std::max<std::size_t>(1, pn.size() / 20))
-            std::printf("  xi %.3f  phi native %.4f  lammps %.4f\n", wn.profiles.z[k], pn[k], pl[k]);
+            std::printf("  xi %.3f  phi native %.4f  lammps %.4f\n", wn.profiles.z[k], pn[k],
+                        pl[k]);
     }
     EXPECT_EQ(wn.summary.waves_in_box, wl.summary.waves_in_box);
 }

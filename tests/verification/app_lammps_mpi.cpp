@@ -61,11 +61,12 @@ TEST(LammpsMpi, TwoRanksAgreeWithOneRank) {
         };
         // Blocks of 5 time units (see app_lammps_crossval.cpp); 4 combined standard errors
         // plus a floor for block errors underestimated with 6 blocks.
-        for (const Q& q : {Q{"temperature", a.temperature, b.temperature, 0.05},
-                           Q{"superficial_velocity", a.superficial_velocity,
-                             b.superficial_velocity, 0.005},
-                           Q{"pressure", a.pressure, b.pressure, 0.05}}) {
-            const MeanError m1 = block_mean(window(q.x1), 0, 6), m2 = block_mean(window(q.x2), 0, 6);
+        for (const Q& q :
+             {Q{"temperature", a.temperature, b.temperature, 0.05},
+              Q{"superficial_velocity", a.superficial_velocity, b.superficial_velocity, 0.005},
+              Q{"pressure", a.pressure, b.pressure, 0.05}}) {
+            const MeanError m1 = block_mean(window(q.x1), 0, 6),
+                            m2 = block_mean(window(q.x2), 0, 6);
             std::printf("%-22s 1 rank %.6g +- %.2g   2 ranks %.6g +- %.2g\n", q.name, m1.mean,
                         m1.error, m2.mean, m2.error);
             EXPECT_LE(std::fabs(m1.mean - m2.mean),

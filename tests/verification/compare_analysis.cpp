@@ -114,7 +114,8 @@ TEST(CompareAnalysis, WriteAndSummary) {
 
     const json::Value s = compare_summary(r);
     const auto& c = s.at("branches").at("compaction");
-    EXPECT_EQ(c.at("points").get<std::int64_t>(), static_cast<std::int64_t>(r.compaction.data.size()));
+    EXPECT_EQ(c.at("points").get<std::int64_t>(),
+              static_cast<std::int64_t>(r.compaction.data.size()));
     EXPECT_DOUBLE_EQ(c.at("mean_rate").get<double>(), r.compaction.mean_rate);
     const auto& m = c.at("g0_models").at("lun-savage");
     EXPECT_EQ(m.at("mu_s").at("count").get<std::int64_t>(),
@@ -122,8 +123,8 @@ TEST(CompareAnalysis, WriteAndSummary) {
     EXPECT_NEAR(m.at("rate_correction_fits").at("pressure").at("params").at("a").get<double>(),
                 r.compaction.models[0].fit_pressure->params[0], 1e-15);
     EXPECT_TRUE(s.at("phi_max_fits").at("dilation").at("lun-savage").at("phi_max").is_number());
-    EXPECT_FALSE(
-        json::find(s.at("branches").at("dilation").at("g0_models").at("lun-savage"), "mu_b_compute"));
+    EXPECT_FALSE(json::find(s.at("branches").at("dilation").at("g0_models").at("lun-savage"),
+                            "mu_b_compute"));
 }
 
 // No wave (u_z uniform): every point is "neither"; the analysis reports empty branches and

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <vector>
 
-#include "tests/unit/continuum_test_util.hpp"
 #include "continuum/convergence.hpp"
 #include "continuum/tfm_run.hpp"
+#include "tests/unit/continuum_test_util.hpp"
 
 using namespace bedwave;
 using namespace bedwave::continuum;

@@ -9,10 +9,10 @@
 #include <complex>
 #include <vector>
 
-#include "tests/unit/continuum_test_util.hpp"
 #include "continuum/ida_integrator.hpp"
 #include "continuum/stability.hpp"
 #include "continuum/tfm_run.hpp"
+#include "tests/unit/continuum_test_util.hpp"
 
 using namespace bedwave;
 using namespace bedwave::continuum;

@@ -6,9 +6,9 @@
 #include <complex>
 #include <vector>
 
-#include "tests/unit/continuum_test_util.hpp"
 #include "continuum/ida_integrator.hpp"
 #include "continuum/tfm_run.hpp"
+#include "tests/unit/continuum_test_util.hpp"
 
 using namespace bedwave;
 using namespace bedwave::continuum;

@@ -5,10 +5,10 @@
 
 #include <cmath>
 
-#include "tests/unit/continuum_test_util.hpp"
 #include "continuum/continuation.hpp"
 #include "continuum/stability.hpp"
 #include "continuum/travelling_wave.hpp"
+#include "tests/unit/continuum_test_util.hpp"
 
 using namespace bedwave;
 using namespace bedwave::continuum;
@@ -17,7 +17,9 @@ namespace {
 
 // Isothermal, phi 0.44, T 0.01, Carnahan-Starling, St 55: Hopf point at k_c = 1.665
 // (lambda_c = 3.774), supercritical.
-TfmParams iso() { return test::isothermal_hopf_044(); }
+TfmParams iso() {
+    return test::isothermal_hopf_044();
+}
 
 // ktgm, phi 0.30, Lun-Savage: Hopf point at k_c = 0.658 (lambda_c = 9.54).
 TfmParams ktgm() {

@@ -86,14 +86,12 @@ seed = 101
         double dem::WaveSummary::*value;
         double dem::WaveErrors::*sem;
     };
-    const Obs table[] = {{"speed", &dem::WaveSummary::speed, &dem::WaveErrors::speed},
-                         {"amplitude", &dem::WaveSummary::amplitude, &dem::WaveErrors::amplitude},
-                         {"phi_plateau", &dem::WaveSummary::phi_plateau,
-                          &dem::WaveErrors::phi_plateau},
-                         {"box_temperature", &dem::WaveSummary::box_temperature,
-                          &dem::WaveErrors::box_temperature},
-                         {"box_pressure", &dem::WaveSummary::box_pressure,
-                          &dem::WaveErrors::box_pressure}};
+    const Obs table[] = {
+        {"speed", &dem::WaveSummary::speed, &dem::WaveErrors::speed},
+        {"amplitude", &dem::WaveSummary::amplitude, &dem::WaveErrors::amplitude},
+        {"phi_plateau", &dem::WaveSummary::phi_plateau, &dem::WaveErrors::phi_plateau},
+        {"box_temperature", &dem::WaveSummary::box_temperature, &dem::WaveErrors::box_temperature},
+        {"box_pressure", &dem::WaveSummary::box_pressure, &dem::WaveErrors::box_pressure}};
     for (const auto& ob : table) {
         std::vector<double> x, s;
         for (const auto& r : runs) {
