@@ -3,7 +3,9 @@
 // recursively with the golden files written by an earlier build (tests/data/golden/README.md).
 // Numbers agree to 1e-12 relative (fits: 1e-5, see tolerance_for), strings and booleans
 // exactly, integers exactly; the keys that vary from run to run (timings, the version) are
-// skipped.
+// skipped. Every dataset of their results.h5 is compared too, with a digest (its shape, count,
+// NaN count, sum, sum of |x|, sum of squares, min, max and 16 of its values) written by the
+// earlier build: the files themselves (1.8 MB each for the DEM) stay out of the repository.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/h5.hpp"
 #include "core/json.hpp"
 
 namespace fs = std::filesystem;
@@ -93,8 +96,140 @@ void diff(const json::Value& got, const json::Value& want, const std::string& pa
     }
 }
 
+fs::path out_dir(const std::string& name) {
+    return fs::path(::testing::TempDir()) / ("bedwave_golden_" + name);
+}
+
+// Timings, which differ between any two runs.
+bool varying_dataset(const std::string& path) {
+    return path.find("wall") != std::string::npos ||
+           path.find("particle_steps_per_s") != std::string::npos;
+}
+
+// The digest of one numeric dataset (see the file comment).
+json::Value digest(const bedwave::H5In& h5, const std::string& path) {
+    json::Value d = json::Value::object();
+    json::Value shape = json::Value::array();
+    for (std::size_t n : h5.shape(path)) shape.push_back(static_cast<std::int64_t>(n));
+    d["shape"] = shape;
+    std::vector<double> x;
+    if (h5.shape(path).size() == 2) {
+        x = h5.read_2d(path).data;
+    } else {
+        x = h5.read(path);
+    }
+    double sum = 0.0, sum_abs = 0.0, sum_sq = 0.0, lo = INFINITY, hi = -INFINITY;
+    std::int64_t nan = 0;
+    for (double v : x) {
+        if (std::isnan(v)) {
+            ++nan;
+            continue;
+        }
+        sum += v;
+        sum_abs += std::abs(v);
+        sum_sq += v * v;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+    }
+    d["count"] = static_cast<std::int64_t>(x.size());
+    d["nan"] = nan;
+    d["sum"] = sum;
+    d["sum_abs"] = sum_abs;
+    d["sum_sq"] = sum_sq;
+    d["min"] = lo;
+    d["max"] = hi;
+    json::Value pick = json::Value::array();
+    const std::size_t k = std::min<std::size_t>(16, x.size());
+    for (std::size_t i = 0; i < k; ++i) {
+        const double v = x[k > 1 ? i * (x.size() - 1) / (k - 1) : 0];
+        pick.push_back(std::isnan(v) ? json::Value() : json::Value(v));
+    }
+    d["values"] = pick;
+    return d;
+}
+
+void walk(const bedwave::H5In& h5, const std::string& group, json::Value& out) {
+    for (const std::string& m : h5.list(group)) {
+        const std::string path = (group == "/" ? "/" : group + "/") + m;
+        if (h5.is_group(path)) {
+            walk(h5, path, out);
+        } else if (h5.is_dataset(path) && !varying_dataset(path)) {
+            try {
+                out[path] = digest(h5, path);
+            } catch (const std::exception&) {
+                out[path] = "not numeric";
+            }
+        }
+    }
+}
+
+json::Value results_digest(const fs::path& h5_file) {
+    const bedwave::H5In h5(h5_file.string());
+    json::Value out = json::Value::object();
+    walk(h5, "/", out);
+    return out;
+}
+
+// Every golden dataset is in the new file with the same digest (datasets may be added). A sum
+// is compared relative to the sum of |x| (it may cancel to near zero).
+void diff_results(const json::Value& got, const json::Value& want, const std::string& path,
+                  std::vector<std::string>& d) {
+    for (const auto& [ds, w] : want.items()) {
+        if (!got.contains(ds)) {
+            d.push_back(path + ds + ": dataset missing");
+            continue;
+        }
+        const json::Value& g = got.at(ds);
+        if (!w.is_object() || !g.is_object()) {
+            if (g != w) d.push_back(path + ds + ": differs");
+            continue;
+        }
+        const double tol = tolerance_for(ds);
+        const double scale = std::max(json::number_or_nan(w.at("sum_abs")), 0.0);
+        for (const char* key : {"shape", "count", "nan"})
+            if (g.at(key) != w.at(key)) d.push_back(path + ds + ": " + key + " differs");
+        for (const char* key : {"sum", "sum_abs", "sum_sq", "min", "max"}) {
+            const double a = json::number_or_nan(g.at(key)), b = json::number_or_nan(w.at(key));
+            const double ref = std::string(key) == "sum" ? scale : std::abs(b);
+            if (!(a == b || (std::isnan(a) && std::isnan(b)) ||
+                  std::abs(a - b) <= tol * std::max(std::abs(a), ref)))
+                d.push_back(path + ds + ": " + key + " " + json::dump(g.at(key)) + " != golden " +
+                            json::dump(w.at(key)));
+        }
+        const auto& gv = g.at("values");
+        const auto& wv = w.at("values");
+        if (gv.size() != wv.size()) {
+            d.push_back(path + ds + ": values differ in number");
+            continue;
+        }
+        for (std::size_t i = 0; i < wv.size(); ++i) {
+            const double a = json::number_or_nan(gv.at(i)), b = json::number_or_nan(wv.at(i));
+            const bool both_nan = std::isnan(a) && std::isnan(b);
+            if (!both_nan && !(std::abs(a - b) <= tol * std::max(std::abs(a), std::abs(b))))
+                d.push_back(path + ds + ": value " + std::to_string(i) + " " +
+                            json::dump(gv.at(i)) + " != golden " + json::dump(wv.at(i)));
+        }
+    }
+}
+
+// The results.h5 of the run against tests/data/golden/<name>.results.json. With
+// BEDWAVE_WRITE_GOLDEN_DIGESTS=DIR set, the digest of DIR/<name>/results.h5 (the run of an
+// earlier build) is written there instead (tests/data/golden/README.md).
+void check_results(const std::string& name) {
+    const std::string golden =
+        std::string(BEDWAVE_SOURCE_DIR) + "/tests/data/golden/" + name + ".results.json";
+    if (const char* src = std::getenv("BEDWAVE_WRITE_GOLDEN_DIGESTS")) {
+        json::write_file(golden, results_digest(fs::path(src) / name / "results.h5"));
+        GTEST_SKIP() << "wrote " << golden;
+    }
+    std::vector<std::string> d;
+    diff_results(results_digest(out_dir(name) / "results.h5"), json::parse_file(golden),
+                 name + ":", d);
+    for (const auto& line : d) ADD_FAILURE() << line;
+}
+
 json::Value run(const std::string& name) {
-    const fs::path dir = fs::path(::testing::TempDir()) / ("bedwave_golden_" + name);
+    const fs::path dir = out_dir(name);
     fs::remove_all(dir);
     const std::string scene =
         std::string(BEDWAVE_SOURCE_DIR) + "/tests/data/golden/" + name + ".toml";
@@ -111,11 +246,11 @@ void check(const std::string& name, const std::vector<std::string>& integer_path
                                               "/tests/data/golden/" + name + ".summary.json");
     const json::Value got = run(name);
     std::vector<std::string> d;
-    diff(got, want, name, (fs::path(::testing::TempDir()) / ("bedwave_golden_" + name)).string(),
-         d);
+    diff(got, want, name, out_dir(name).string(), d);
     for (const auto& line : d) ADD_FAILURE() << line;
     for (const auto& p : integer_paths)
         EXPECT_TRUE(json::at_path(got, p).is_number_integer()) << p << " is not an integer";
+    check_results(name);
 }
 
 }  // namespace
