@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
 # Runs every scene of cases/paper/ (the paper's DEM figures) with the comparison and the report:
-# HOURS (about 1 - 1.5 h per 10 x 10 x 18 point on one core). Not part of CI.
+# HOURS (about 30 - 60 min per 10 x 10 x 18 point on two cores). Not part of CI.
 #
-#   scripts/run_paper_cases.sh [--jobs K] [NAME ...]     (default: every scene, K = 2)
+#   scripts/run_paper_cases.sh [--jobs K] [NAME ...]     (default: every scene, K = 1)
+#
+# Every scene runs 2 realizations side by side (dem.realizations = "auto" on 2 cores), so one
+# sweep point at a time fills the machine: K = 1. Each is sized by its error: t_average =
+# "auto" to target_error 0.003 on speed, amplitude and plateau, at least 200 and at most 1000
+# time units per realization, dt_factor 0.02 (docs/numerics.md), snapshots every 0.2 with 10
+# samples each.
 #
 # Outputs in runs/paper/<name>/ (a sweep directory for scenes with [sweep], with its own
 # report). Interrupted? Run the same command again: finished points are skipped (sweep.json),
@@ -10,7 +16,7 @@
 # set showed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-jobs=2
+jobs=1
 names=()
 while [[ $# -gt 0 ]]; do
   case "$1" in

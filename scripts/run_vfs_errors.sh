@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The vfs set with standard errors and the default samples per snapshot (issue 13 targets), and
-# the time-step check on the vfs 0.44 point (issue 13 item 5): each run is 2 realizations side
+# the time-step check on the vfs 0.44 point (issue 13 item 5), at the paper's dt_factor 0.01
+# unless a run sets another (cases/paper/ moved to 0.02 in session 6): each run is 2 realizations side
 # by side (dem.realizations = "auto"), checkpointed every 25 time units. Interrupted? Run it
 # again: finished runs are skipped, the others resume from their checkpoints.
 #
@@ -20,7 +21,7 @@ run() {  # name, then --set overrides
   [[ -d $dir ]] && resume=(--resume)
   echo "== $name -> $dir ($(date +%T))"
   /usr/bin/time -f "== $name: wall %e s" "$B" run cases/paper/lambda_18.toml -o "$dir" "${resume[@]}" \
-    --set dem.snapshot_interval=0.2 --set dem.t_average=100 --set dem.t_spinup_max=400 \
+    --set dem.dt_factor=0.01 --set dem.snapshot_interval=0.2 --set dem.t_average=100 --set dem.t_spinup_max=400 \
     --set dem.checkpoint_interval=25 --set 'dem.realizations="auto"' \
     --set 'scene.stages=["dem","compare","report"]' "$@" || echo "== $name: failed"
 }
