@@ -315,7 +315,8 @@ std::vector<Section> make_schema() {
           integer("realizations", d(&D::realizations), integers(1, 100000),
                   "independent seeds averaged together; \"auto\": as many side by side as the "
                   "machine has cores when the box is below 20000 particles (threads do not pay "
-                  "there), else 1 (pipeline/realizations_auto.hpp; the choice is logged and in "
+                  "there), else 1; in a sweep each point gets its own and the points run side "
+                  "by side (pipeline/realizations_auto.hpp; the choice is logged and in "
                   "summary `dem.realizations_choice`)")
               .or_word("auto", d(&D::realizations_auto)),
           word("backend", d(&D::backend), fixed({"native", "lammps"}),

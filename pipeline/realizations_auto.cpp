@@ -37,4 +37,39 @@ RealizationsChoice choose_realizations(const Scene& scene, unsigned cores, int m
     return c;
 }
 
+RealizationsChoice resolve_sweep_realizations(std::vector<SweepPoint>& points, unsigned cores,
+                                              int mpi_ranks) {
+    RealizationsChoice sweep;
+    sweep.realizations = 0;
+    for (SweepPoint& p : points) {
+        Scene& s = p.scene;
+        if (!s.dem.realizations_auto || !s.scene.has_stage("dem")) continue;
+        RealizationsChoice c;
+        if (mpi_ranks > 1) {
+            c.reason = "1 realization: under mpirun each sweep point runs on one rank";
+        } else {
+            c = choose_realizations(s, cores, 1);
+            if (c.one_thread) {
+                // Said as it runs in a sweep: the points side by side, not the realizations.
+                c.reason = std::to_string(c.realizations) +
+                           " realizations per point, one after the other on one thread, and " +
+                           std::to_string(c.jobs) + " points side by side on " +
+                           std::to_string(cores) + " cores: at " +
+                           std::to_string(s.derived.particles) +
+                           " particles threads do not pay (below " +
+                           std::to_string(kThreadsPayParticles) + "), realizations do";
+            }
+        }
+        s.dem.realizations = c.realizations;
+        s.dem.realizations_auto = false;
+        if (c.one_thread) s.dem.threads = 1;
+        sweep.realizations = std::max(sweep.realizations, c.realizations);
+        sweep.jobs = std::max(sweep.jobs, c.jobs);
+        sweep.one_thread = sweep.one_thread || c.one_thread;
+        if (sweep.reason.find(c.reason) == std::string::npos)
+            sweep.reason += (sweep.reason.empty() ? "" : "; ") + c.reason;
+    }
+    return sweep;
+}
+
 }  // namespace bedwave::pipeline

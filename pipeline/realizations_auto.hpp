@@ -9,6 +9,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/scene.hpp"
 
@@ -27,5 +28,16 @@ struct RealizationsChoice {
 // `cores`: the machine's cores (std::thread::hardware_concurrency); `mpi`: under mpirun with
 // more than one rank (the ranks are then the workers: one realization per rank).
 RealizationsChoice choose_realizations(const Scene& scene, unsigned cores, int mpi_ranks);
+
+// dem.realizations = "auto" in a sweep: every point with a DEM stage and "auto" gets the choice
+// for its own particle count, written into its scene (dem.realizations = R, "auto" cleared,
+// dem.threads = 1 when one thread each), so that the --jobs parent, its workers and the
+// written scenes all see the same numbers. The returned choice is the sweep's: jobs = the most
+// any point wants (the points then run side by side, each its realizations one after the
+// other: the same cores, the same results per hour), realizations the most any point got, the
+// reasons joined. Under mpirun (mpi_ranks > 1) each point runs on one rank and gets 1
+// realization, said so. Points without "auto" are untouched; none with it: realizations 0.
+RealizationsChoice resolve_sweep_realizations(std::vector<SweepPoint>& points, unsigned cores,
+                                              int mpi_ranks);
 
 }  // namespace bedwave::pipeline

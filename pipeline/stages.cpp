@@ -226,6 +226,18 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
     if (w.rank > 0) opt.quiet = true;
 
     if (points.size() > 1) {
+        // dem.realizations = "auto" per point; its cores go to points side by side.
+        const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+        const RealizationsChoice c =
+            resolve_sweep_realizations(points, cores, w.active ? w.size : 1);
+        if (c.realizations > 0) {
+            if (!w.active) opt.jobs = std::max(opt.jobs, c.jobs);
+            opt.realizations_choice = c.reason;
+            opt.realizations_cores = static_cast<int>(cores);
+            if (!opt.quiet) {
+                std::fprintf(stderr, "bedwave: dem.realizations = auto: %s\n", c.reason.c_str());
+            }
+        }
         Distribution how = Distribution::Serial;
         if (w.active && w.size > 1) {
             how = Distribution::Mpi;
@@ -279,9 +291,17 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
 int run_worker(const std::string& path, const std::vector<Override>& overrides,
                const RunOptions& opt, const WorkerRole& role) {
     if (role.record.empty()) throw InputError("--worker-record", "(missing)", "a file path");
-    const auto points = expand_sweep_file(path, overrides);
+    auto points = expand_sweep_file(path, overrides);
     if (role.point >= 0) {
-        return point_worker_main(points, static_cast<std::size_t>(role.point), opt.out_dir, opt,
+        // The parent's choice for "auto", made again the same way (same machine, same rule).
+        RunOptions wopt = opt;
+        const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+        const RealizationsChoice c = resolve_sweep_realizations(points, cores, 1);
+        if (c.realizations > 0) {
+            wopt.realizations_choice = c.reason;
+            wopt.realizations_cores = static_cast<int>(cores);
+        }
+        return point_worker_main(points, static_cast<std::size_t>(role.point), opt.out_dir, wopt,
                                  role.record);
     }
     if (points.size() != 1) {

@@ -2,10 +2,10 @@
 # Runs every scene of cases/paper/ (the paper's DEM figures) with the comparison and the report:
 # HOURS (about 30 - 60 min per 10 x 10 x 18 point on two cores). Not part of CI.
 #
-#   scripts/run_paper_cases.sh [--jobs K] [NAME ...]     (default: every scene, K = 1)
+#   scripts/run_paper_cases.sh [--jobs K] [NAME ...]     (default: every scene)
 #
-# Every scene runs 2 realizations side by side (dem.realizations = "auto" on 2 cores), so one
-# sweep point at a time fills the machine: K = 1. Each is sized by its error: t_average =
+# Every point runs 2 realizations (dem.realizations = "auto" on 2 cores: in a sweep two points
+# side by side, each its realizations one after the other). Each is sized by its error: t_average =
 # "auto" to target_error 0.003 on speed, amplitude and plateau, at least 200 and at most 1000
 # time units per realization, dt_factor 0.02 (docs/numerics.md), snapshots every 0.2 with 10
 # samples each.
@@ -16,11 +16,11 @@
 # set showed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-jobs=1
+jobs=()
 names=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --jobs) jobs="$2"; shift 2 ;;
+    --jobs) jobs=(--jobs "$2"); shift 2 ;;
     *) names+=("$1"); shift ;;
   esac
 done
@@ -33,8 +33,8 @@ for n in "${names[@]}"; do
   out="runs/paper/$n"
   resume=()
   [[ -d $out ]] && resume=(--resume)
-  echo "== $n -> $out (jobs $jobs)"
-  "$B" run "cases/paper/$n.toml" --out "$out" --jobs "$jobs" "${resume[@]}" \
+  echo "== $n -> $out"
+  "$B" run "cases/paper/$n.toml" --out "$out" "${jobs[@]}" "${resume[@]}" \
       --set 'scene.stages=["dem","compare","report"]' || echo "== $n: some points failed (see $out/sweep.json)"
   [[ -d $out && ! -f $out/summary.json ]] && "$B" report "$out" || true
 done

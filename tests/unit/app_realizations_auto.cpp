@@ -56,3 +56,45 @@ TEST(RealizationsAuto, SmallBoxesUseTheCoresForRealizations) {
     const auto lmp = scene_with("[10.0, 10.0, 6.0]", "backend = \"lammps\"\n");
     EXPECT_EQ(choose_realizations(lmp, 2, 1).realizations, 1);
 }
+
+// In a sweep "auto" used to stay unresolved, and every point ran one realization. Now each
+// point gets the choice for its own box, fixed in its scene (so the --jobs workers and the
+// written scenes agree), and the sweep's cores go to points side by side.
+TEST(RealizationsAuto, EverySweepPointGetsItsOwnChoice) {
+    using bedwave::pipeline::resolve_sweep_realizations;
+    const std::string toml =
+        "[scene]\nname = \"a\"\nstages = [\"dem\"]\n[box]\nphi_avg = 0.44\n"
+        "[dem]\nrealizations = \"auto\"\n[sweep]\n"
+        "\"box.size\" = [[10.0, 10.0, 6.0], [40.0, 40.0, 40.0]]\n";
+    auto points = bedwave::expand_sweep_string(toml, {}, "a.toml");
+    ASSERT_EQ(points.size(), 2u);
+    const auto c = resolve_sweep_realizations(points, 2, 1);
+    EXPECT_FALSE(points[0].scene.dem.realizations_auto);
+    EXPECT_EQ(points[0].scene.dem.realizations, 2);  // 504 particles: realizations pay
+    EXPECT_EQ(points[0].scene.dem.threads, 1);
+    EXPECT_EQ(points[1].scene.dem.realizations, 1);  // 53 782 particles: threads pay
+    EXPECT_NE(points[1].scene.dem.threads, 1);
+    EXPECT_EQ(c.realizations, 2);
+    EXPECT_EQ(c.jobs, 2);
+    EXPECT_NE(c.reason.find("504 particles"), std::string::npos) << c.reason;
+    EXPECT_NE(c.reason.find("; "), std::string::npos) << c.reason;  // both reasons
+    // The written scene of a point holds the number, not "auto".
+    const auto again =
+        bedwave::parse_scene_string(bedwave::write_scene_toml(points[0].scene), {}, "w.toml");
+    EXPECT_FALSE(again.dem.realizations_auto);
+    EXPECT_EQ(again.dem.realizations, 2);
+
+    // Under mpirun each point sits on one rank: one realization, said so.
+    auto mpi = bedwave::expand_sweep_string(toml, {}, "a.toml");
+    const auto m = resolve_sweep_realizations(mpi, 2, 4);
+    EXPECT_EQ(mpi[0].scene.dem.realizations, 1);
+    EXPECT_NE(m.reason.find("mpirun"), std::string::npos) << m.reason;
+
+    // Points that give a number are left alone.
+    auto fixed = bedwave::expand_sweep_string(
+        "[scene]\nname = \"a\"\nstages = [\"dem\"]\n[dem]\nrealizations = 3\n[sweep]\n"
+        "\"box.phi_avg\" = [0.4, 0.44]\n",
+        {}, "a.toml");
+    EXPECT_EQ(resolve_sweep_realizations(fixed, 2, 1).realizations, 0);
+    EXPECT_EQ(fixed[1].scene.dem.realizations, 3);
+}
