@@ -223,8 +223,8 @@ void check_results(const std::string& name) {
         GTEST_SKIP() << "wrote " << golden;
     }
     std::vector<std::string> d;
-    diff_results(results_digest(out_dir(name) / "results.h5"), json::parse_file(golden),
-                 name + ":", d);
+    diff_results(results_digest(out_dir(name) / "results.h5"), json::parse_file(golden), name + ":",
+                 d);
     for (const auto& line : d) ADD_FAILURE() << line;
 }
 
