@@ -41,7 +41,8 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
 // matched to 1e-12 there.
 double tolerance_for(const std::string& path) {
     const bool fit = path.find("rate_correction_fits") != std::string::npos ||
-                     path.find("phi_max_fits") != std::string::npos;
+                     path.find("phi_max_fits") != std::string::npos ||
+                     path.find("/fits/") != std::string::npos;  // their results.h5 datasets
     return fit ? 1e-5 : 1e-12;
 }
 
