@@ -33,3 +33,5 @@ run vfs044_dt004 --set box.phi_avg=0.44 --set dem.dt_factor=0.04
 run vfs036_t200 --set box.phi_avg=0.36 --set dem.t_average=200
 run vfs044_t200 --set box.phi_avg=0.44 --set dem.t_average=200
 run vfs052_t200 --set box.phi_avg=0.52 --set dem.t_average=200
+# The last point of the time-step study on the vfs 0.44 point (2 x 100, as the others):
+run vfs044_dt0005 --set box.phi_avg=0.44 --set dem.dt_factor=0.005
