@@ -101,6 +101,13 @@ Series phi_curve(const std::string& model, double e, double lo, double hi,
     return s;
 }
 
+// One phi_curve per g0 model, in the models' order (their colours follow it).
+void add_phi_curves(Figure& f, const std::vector<std::string>& models, double e, double lo,
+                    double hi, double (*fn)(double phi, const closures::KtgmParams& p)) {
+    for (std::size_t k = 0; k < models.size(); ++k)
+        f.series.push_back(phi_curve(models[k], e, lo, hi, fn, k));
+}
+
 double eos_factor(double phi, const closures::KtgmParams& p) {
     return 1.0 + 2.0 * (1.0 + p.restitution) * phi * closures::g0(p.g0, phi, p.phi_max);
 }
@@ -300,8 +307,7 @@ void add_branch_section(const H5Reader& h5, const json::Value& summary, FigureSi
                  {}};
         ErrorBars eb{h5};
         add_dem(f, eb, "reduced_pressure", false);
-        for (std::size_t k = 0; k < models.size(); ++k)
-            f.series.push_back(phi_curve(models[k], e, lo, hi, eos_factor, k));
+        add_phi_curves(f, models, e, lo, hi, eos_factor);
         f.logscale_y = true;
         f.caption =
             "Pressure scaled by phi T: KTGM's EOS makes it a function of phi alone "
@@ -320,8 +326,7 @@ void add_branch_section(const H5Reader& h5, const json::Value& summary, FigureSi
                  {}};
         ErrorBars eb{h5};
         add_dem(f, eb, "g_contact", false);
-        for (std::size_t k = 0; k < models.size(); ++k)
-            f.series.push_back(phi_curve(models[k], e, lo, hi, g0_of, k));
+        add_phi_curves(f, models, e, lo, hi, g0_of);
         f.logscale_y = true;
         f.caption =
             "The DEM's g at contact (extrapolated from five shells) against the "
@@ -339,8 +344,7 @@ void add_branch_section(const H5Reader& h5, const json::Value& summary, FigureSi
                  {}};
         ErrorBars eb{h5};
         add_dem(f, eb, "mu_s_over_sqrtT", true);
-        for (std::size_t k = 0; k < models.size(); ++k)
-            f.series.push_back(phi_curve(models[k], e, lo, hi, mu_s_reduced, k));
+        add_phi_curves(f, models, e, lo, hi, mu_s_reduced);
         f.range_from_values = true;
         f.caption =
             "The effective shear viscosity from sigma_zz - Tr(sigma)/3 = -(4/3) mu_s "
@@ -365,8 +369,7 @@ void add_branch_section(const H5Reader& h5, const json::Value& summary, FigureSi
         b.style = "lc rgb '#000000' pt 4 ps 0.6";
         f.series.push_back(std::move(a));
         f.series.push_back(std::move(b));
-        for (std::size_t k = 0; k < models.size(); ++k)
-            f.series.push_back(phi_curve(models[k], e, lo, hi, mu_b_reduced, k));
+        add_phi_curves(f, models, e, lo, hi, mu_b_reduced);
         f.range_from_values = true;
         f.caption =
             "The bulk viscosity on the compaction branch by the paper's two estimates "
@@ -397,8 +400,7 @@ void add_branch_section(const H5Reader& h5, const json::Value& summary, FigureSi
         Series d{"DEM [compute] / [mu_s]", h5.get(g + "/phi"), std::move(y), std::move(err), false};
         d.style = kDemCompactionStyle;
         f.series.push_back(std::move(d));
-        for (std::size_t k = 0; k < models.size(); ++k)
-            f.series.push_back(phi_curve(models[k], e, lo, hi, mu_ratio, k));
+        add_phi_curves(f, models, e, lo, hi, mu_ratio);
         if (lo < hi) {
             Series one{"mu_b = mu_s", {lo, hi}, {1.0, 1.0}, {}, true};
             one.style = "lc rgb '#555555' dt 3 lw 1";
