@@ -55,23 +55,7 @@ void make_run(const fs::path& d, double dphi, bool with_tfm, bool with_loop) {
     sum["version"] = "test";
     {
         H5Out out(h5);
-        const std::string b = "/dem/profiles/";
-        out.write(b + "z", s.z);
-        const std::pair<const char*, const compare::ProfileField*> f[] = {
-            {"phi", &s.phi},
-            {"u_z", &s.u_z},
-            {"T", &s.T},
-            {"sigma_xx", &s.sigma_xx},
-            {"sigma_yy", &s.sigma_yy},
-            {"sigma_zz", &s.sigma_zz},
-            {"pressure", &s.pressure},
-            {"g_contact", &s.g_contact},
-            {"dudz", &s.dudz},
-            {"dudz_over_sqrtT", &s.dudz_over_sqrtT}};
-        for (const auto& [name, fld] : f) out.write(b + name, fld->mean);
-        std::vector<int> br;
-        for (double r : s.dudz_over_sqrtT.mean) br.push_back(r < -0.02 ? -1 : (r > 0.02 ? 1 : 0));
-        out.write(b + "branch", br);
+        compare::test::write_profile_means(out, s);
     }
     compare::CompareOptions opt;
     opt.g0_models = {"carnahan-starling", "bagnold"};

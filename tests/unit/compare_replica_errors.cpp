@@ -104,24 +104,10 @@ TEST(CompareReplicaErrors, ReplicasFromResultsAndCompareErrors) {
     const std::size_t B = 3, n = s.size();
     {
         H5Out out(path);
+        test::write_profile_means(out, s);
         const std::string b = "/dem/profiles/";
-        out.write(b + "z", s.z);
-        const std::pair<const char*, const ProfileField*> f[] = {
-            {"phi", &s.phi},
-            {"u_z", &s.u_z},
-            {"T", &s.T},
-            {"sigma_xx", &s.sigma_xx},
-            {"sigma_yy", &s.sigma_yy},
-            {"sigma_zz", &s.sigma_zz},
-            {"pressure", &s.pressure},
-            {"g_contact", &s.g_contact},
-            {"dudz", &s.dudz},
-            {"dudz_over_sqrtT", &s.dudz_over_sqrtT}};
-        std::vector<int> br;
-        for (double r : s.dudz_over_sqrtT.mean) br.push_back(r < -0.02 ? -1 : (r > 0.02 ? 1 : 0));
-        out.write(b + "branch", br);
-        for (const auto& [name, fld] : f) {
-            out.write(b + name, fld->mean);
+        const std::vector<int> br = test::branch_labels(s);
+        for (const auto& [name, fld] : test::profile_fields(s)) {
             std::vector<double> sd(n, 0.01), rows;
             out.write(b + std::string(name) + "_std", sd);
             for (std::size_t j = 0; j < B; ++j)

@@ -12,9 +12,12 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "compare/profiles.hpp"
+#include "core/h5.hpp"
 
 namespace bedwave::compare::test {
 
@@ -53,5 +56,35 @@ struct Synthetic {
         return DemProfiles::from_fields(z, phi, u, T, sxx, syy, szz, g);
     }
 };
+
+// The fields of /dem/profiles a run directory holds, with their names there.
+inline std::vector<std::pair<const char*, const ProfileField*>> profile_fields(
+    const DemProfiles& s) {
+    return {{"phi", &s.phi},
+            {"u_z", &s.u_z},
+            {"T", &s.T},
+            {"sigma_xx", &s.sigma_xx},
+            {"sigma_yy", &s.sigma_yy},
+            {"sigma_zz", &s.sigma_zz},
+            {"pressure", &s.pressure},
+            {"g_contact", &s.g_contact},
+            {"dudz", &s.dudz},
+            {"dudz_over_sqrtT", &s.dudz_over_sqrtT}};
+}
+
+// The branch labels of a profile: -1 compaction, +1 dilation, 0 where |du_z/dz|/sqrt(T) <= 0.02.
+inline std::vector<int> branch_labels(const DemProfiles& s) {
+    std::vector<int> br;
+    for (double r : s.dudz_over_sqrtT.mean) br.push_back(r < -0.02 ? -1 : (r > 0.02 ? 1 : 0));
+    return br;
+}
+
+// /dem/profiles of a run directory from s: z, every field's mean and the branch labels.
+inline void write_profile_means(H5Out& out, const DemProfiles& s) {
+    const std::string b = "/dem/profiles/";
+    out.write(b + "z", s.z);
+    for (const auto& [name, fld] : profile_fields(s)) out.write(b + name, fld->mean);
+    out.write(b + "branch", branch_labels(s));
+}
 
 }  // namespace bedwave::compare::test
