@@ -21,11 +21,7 @@ using namespace bedwave::continuum;
 namespace {
 
 TfmParams ktgm_030() {
-    TfmParams p;
-    p.model = TfmModel::Ktgm;
-    p.phi_avg = 0.30;
-    p.ktgm.g0 = closures::G0Kind::LunSavage;
-    return p;
+    return test::ktgm(0.30, closures::G0Kind::LunSavage);
 }
 
 // A smooth state without symmetry: the mean plus a mode and its harmonic in every variable.

@@ -24,6 +24,15 @@ inline TfmParams isothermal(double phi_avg, double T, closures::G0Kind g0, doubl
     return p;
 }
 
+// The ktgm model at phi_avg with g0 (the rest TfmParams' defaults).
+inline TfmParams ktgm(double phi_avg, closures::G0Kind g0) {
+    TfmParams p;
+    p.model = TfmModel::Ktgm;
+    p.phi_avg = phi_avg;
+    p.ktgm.g0 = g0;
+    return p;
+}
+
 // Isothermal, phi 0.44, T 0.01, Carnahan-Starling, St 55, e 0.9: Hopf point at k_c = 1.665
 // (lambda_c = 3.774), supercritical.
 inline TfmParams isothermal_hopf_044() {
