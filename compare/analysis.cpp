@@ -335,6 +335,15 @@ json::Value branch_json(const BranchComparison& b) {
         r["g_contact_median"] = b.ratios->g_contact_median;
         r["reduced_pressure_median_off_plateau"] = b.ratios->reduced_pressure_median_off_plateau;
         r["g_contact_median_off_plateau"] = b.ratios->g_contact_median_off_plateau;
+        r["band_T"] = b.ratios->band_T;
+        r["band_pressure"] = b.ratios->band_pressure;
+        r["band_phi"] = json::Value::array({b.ratios->band_phi_lo, b.ratios->band_phi_hi});
+        r["stated_phi"] = json::Value::array();
+        for (double p : kStatedPhi) r["stated_phi"].push_back(p);
+        r["T_at_stated_phi"] = json::Value::array();
+        for (double x : b.ratios->T_at_stated_phi) r["T_at_stated_phi"].push_back(x);
+        r["pressure_at_stated_phi"] = json::Value::array();
+        for (double x : b.ratios->pressure_at_stated_phi) r["pressure_at_stated_phi"].push_back(x);
         v["compaction_over_dilation"] = std::move(r);
     }
     v["median_sigma_zz_over_xx"] = finite_median(b.data.sigma_zz_over_xx);

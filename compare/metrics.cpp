@@ -63,6 +63,55 @@ ErrorStats error_stats(const std::vector<double>& rel) {
     return s;
 }
 
+namespace {
+
+// log(ratio) against phi along the branch, over the points where the ratio is finite and > 0.
+PhiInterpolator log_ratio_of_phi(const std::vector<double>& phi, const std::vector<double>& ratio) {
+    std::vector<double> x, y;
+    for (std::size_t i = 0; i < phi.size() && i < ratio.size(); ++i) {
+        if (std::isfinite(phi[i]) && std::isfinite(ratio[i]) && ratio[i] > 0.0) {
+            x.push_back(phi[i]);
+            y.push_back(std::log(ratio[i]));
+        }
+    }
+    return PhiInterpolator(x, y);
+}
+
+// exp of the mean of f on kBandSamples uniform points of [lo, hi] (NaN if any is NaN).
+double geometric_band_mean(const PhiInterpolator& log_ratio, double lo, double hi) {
+    if (!log_ratio.usable() || !(hi > lo)) return kNaN;
+    double s = 0.0;
+    for (std::size_t k = 0; k < kBandSamples; ++k) {
+        const double x =
+            lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(kBandSamples - 1);
+        s += log_ratio(std::clamp(x, log_ratio.x_min(), log_ratio.x_max()));
+    }
+    return std::exp(s / static_cast<double>(kBandSamples));
+}
+
+void band_and_stated(const Branch& c, RatioStats& r) {
+    const PhiInterpolator lT = log_ratio_of_phi(c.phi, r.T_ratio);
+    const PhiInterpolator lp = log_ratio_of_phi(c.phi, r.pressure_ratio);
+    r.band_T = r.band_pressure = r.band_phi_lo = r.band_phi_hi = kNaN;
+    r.T_at_stated_phi.assign(kStatedPhi.size(), kNaN);
+    r.pressure_at_stated_phi.assign(kStatedPhi.size(), kNaN);
+    if (!lT.usable() || !lp.usable()) return;
+    // One band for both ratios: the range where both are known.
+    const double lo = std::max(lT.x_min(), lp.x_min());
+    const double hi = std::min(lT.x_max(), lp.x_max());
+    if (!(hi > lo)) return;
+    r.band_phi_lo = lo + 0.25 * (hi - lo);
+    r.band_phi_hi = lo + 0.75 * (hi - lo);
+    r.band_T = geometric_band_mean(lT, r.band_phi_lo, r.band_phi_hi);
+    r.band_pressure = geometric_band_mean(lp, r.band_phi_lo, r.band_phi_hi);
+    for (std::size_t k = 0; k < kStatedPhi.size(); ++k) {
+        r.T_at_stated_phi[k] = std::exp(lT(kStatedPhi[k]));
+        r.pressure_at_stated_phi[k] = std::exp(lp(kStatedPhi[k]));
+    }
+}
+
+}  // namespace
+
 RatioStats compaction_dilation_ratios(const Branch& c, const BulkEstimate& bulk,
                                       const Branch* dilation) {
     RatioStats r;
@@ -98,6 +147,7 @@ RatioStats compaction_dilation_ratios(const Branch& c, const BulkEstimate& bulk,
     r.T_mean = finite_mean(r.T_ratio);
     r.pressure_median = finite_median(r.pressure_ratio);
     r.pressure_mean = finite_mean(r.pressure_ratio);
+    band_and_stated(c, r);
     return r;
 }
 

@@ -5,6 +5,7 @@
 // hotter and more compressed than the dilation branch at the same phi).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -39,8 +40,24 @@ struct RatioStats {
     // sit in the plug, where both branches meet at random close packing, and they would set
     // the median however different the branches are below it.
     double reduced_pressure_median_off_plateau = 0.0, g_contact_median_off_plateau = 0.0;
+    // The ratios as one number each that a point set cannot move (issue 13): the median over
+    // the branch's points weights phi by where the points sit, and a plug-like wave puts most
+    // of them in the plug and on the steep rise below it (at vfs 0.52 the per-point T ratio
+    // spans 4 - 135 and its median moved by 50 % between neighbouring points). band_T and
+    // band_pressure are the geometric means over phi, exp(mean of log ratio on a uniform phi
+    // grid of kBandSamples points), of the ratio interpolated (linearly in log ratio) along the
+    // compaction branch, across the middle half of the phi range of its points with a finite
+    // ratio: [lo + r/4, lo + 3r/4], r = hi - lo, away from both the dilute end and the plug.
+    // NaN with fewer than 2 such points.
+    double band_T = 0.0, band_pressure = 0.0, band_phi_lo = 0.0, band_phi_hi = 0.0;
+    // The ratios at the stated volume fractions kStatedPhi, interpolated the same way (NaN
+    // outside the range of the branch's points with a finite ratio): comparable between runs
+    // of different phi_avg.
+    std::vector<double> T_at_stated_phi, pressure_at_stated_phi;
 };
 inline constexpr double kPlateauMargin = 0.05;
+inline constexpr std::size_t kBandSamples = 201;
+inline constexpr std::array<double, 3> kStatedPhi = {0.3, 0.4, 0.5};
 // dilation: the branch whose g_contact is interpolated at the compaction points' phi (null:
 // g_contact_ratio all NaN).
 RatioStats compaction_dilation_ratios(const Branch& compaction, const BulkEstimate& bulk,

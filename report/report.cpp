@@ -174,8 +174,8 @@ Table headline_table(const json::Value* dem, const json::Value* cmp) {
             const json::Value* bs = json::find_path(*sem, "branches." + b);
             for (const std::string key :
                  {"median_mu_s_over_sqrtT", "median_mu_b_over_sqrtT", "median_mu_b2_over_sqrtT",
-                  "compaction_over_dilation.T_median",
-                  "compaction_over_dilation.pressure_median"}) {
+                  "compaction_over_dilation.T_median", "compaction_over_dilation.pressure_median",
+                  "compaction_over_dilation.band_T", "compaction_over_dilation.band_pressure"}) {
                 const json::Value* v = json::find_path(bv, key);
                 if (!v) continue;
                 const json::Value* e = bs ? json::find_path(*bs, key) : nullptr;

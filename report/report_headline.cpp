@@ -119,17 +119,37 @@ std::vector<Claim> evaluate_claims(const json::Value& summary) {
         }
         out.push_back(std::move(k));
     }
-    // 2. Two branches, compaction much larger.
-    const Measured T_ratio = measured(summary, C + "compaction_over_dilation.T_median");
-    const Measured p_ratio = measured(summary, C + "compaction_over_dilation.pressure_median");
-    if (T_ratio.known() && p_ratio.known()) {
+    // 2. Two branches, compaction much larger. Judged by the geometric mean over the middle of
+    // the branch (compare/metrics.hpp: a median over the points can sit on the steep rise to
+    // the plug and be undetermined, vfs 0.52); the median is shown beside it. Summaries
+    // written before the band existed are judged by the median.
+    const std::string R = C + "compaction_over_dilation.";
+    const Measured T_median = measured(summary, R + "T_median");
+    const Measured p_median = measured(summary, R + "pressure_median");
+    const Measured T_band = measured(summary, R + "band_T");
+    const Measured p_band = measured(summary, R + "band_pressure");
+    if (T_band.known() && p_band.known()) {
+        const json::Value* band = json::find_path(summary, R + "band_phi");
+        std::string where = "over the middle of the branch";
+        if (band && band->is_array() && band->size() == 2)
+            where += " (phi " + fmt::format("{:.2f}", json::number_or_nan((*band)[0])) + " - " +
+                     fmt::format("{:.2f}", json::number_or_nan((*band)[1])) + ")";
         out.push_back(
             {"T and Tr(sigma)/3 lie on two branches; the compaction values are much "
              "larger",
-             "compaction/dilation at equal phi (median): T " + vs(T_ratio) + ", Tr(sigma)/3 " +
-                 vs(p_ratio),
+             "compaction/dilation at equal phi, geometric mean " + where + ": T " + vs(T_band) +
+                 ", Tr(sigma)/3 " + vs(p_band) + "; median over the points: T " + vs(T_median) +
+                 ", Tr(sigma)/3 " + vs(p_median),
+             "both ratios over the middle of the branch above 1 beyond two standard errors",
+             both(above_one(T_band), above_one(p_band))});
+    } else if (T_median.known() && p_median.known()) {
+        out.push_back(
+            {"T and Tr(sigma)/3 lie on two branches; the compaction values are much "
+             "larger",
+             "compaction/dilation at equal phi (median): T " + vs(T_median) + ", Tr(sigma)/3 " +
+                 vs(p_median),
              "both ratios above 1 beyond two standard errors",
-             both(above_one(T_ratio), above_one(p_ratio))});
+             both(above_one(T_median), above_one(p_median))});
     }
     // 3 and 4. Path dependence of the reduced pressure and of the RDF at contact: judged off
     // the plateau (compare/metrics.hpp), where the branches can differ; the median over all

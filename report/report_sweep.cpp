@@ -232,11 +232,13 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         Section s{"Points", {}};
         s.text(
             "One row per point (values from the point's summary.json; compaction/dilation "
-            "ratios at equal phi; closed loop: the first plain-KTGM set ktgm_<g0> started from "
-            "the DEM profile).");
+            "ratios at equal phi, the median over the branch's points and the geometric mean over "
+            "the middle half of its phi range; closed loop: the first plain-KTGM set ktgm_<g0> "
+            "started from the DEM profile).");
         Table t{
             {"index", "label", "status", "phi_avg", "DEM wave", "amplitude", "plateau phi", "speed",
-             "waves in box", "T comp/dil", "Tr(sigma)/3 comp/dil", "median mu_b/sqrt(T) compaction",
+             "waves in box", "T comp/dil", "Tr(sigma)/3 comp/dil", "T comp/dil mid-branch",
+             "Tr(sigma)/3 comp/dil mid-branch", "median mu_b/sqrt(T) compaction",
              "median mu_s/sqrt(T) dilation", "TFM wave", "TFM amplitude", "closed loop"},
             {}};
         for (const Point& p : pts) {
@@ -270,6 +272,13 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
                          sm,
                          "compare.branches.compaction.compaction_over_dilation.pressure_median"),
                      4),
+                 rounded(
+                     path_number(sm, "compare.branches.compaction.compaction_over_dilation.band_T"),
+                     4),
+                 rounded(path_number(sm,
+                                     "compare.branches.compaction.compaction_over_dilation.band_"
+                                     "pressure"),
+                         4),
                  rounded(path_number(sm, "compare.branches.compaction.median_mu_b_over_sqrtT"), 4),
                  rounded(path_number(sm, "compare.branches.dilation.median_mu_s_over_sqrtT"), 4),
                  path_text(sm, "tfm.wave.present"),

@@ -33,5 +33,7 @@ run vfs044_dt004 --set box.phi_avg=0.44 --set dem.dt_factor=0.04
 run vfs036_t200 --set box.phi_avg=0.36 --set dem.t_average=200
 run vfs044_t200 --set box.phi_avg=0.44 --set dem.t_average=200
 run vfs052_t200 --set box.phi_avg=0.52 --set dem.t_average=200
-# The last point of the time-step study on the vfs 0.44 point (2 x 100, as the others):
-run vfs044_dt0005 --set box.phi_avg=0.44 --set dem.dt_factor=0.005
+# The last point of the time-step study on the vfs 0.44 point: one realization of 100 time units
+# (its standard error is then about 1.4x the others'), so that it takes one core, not both, for
+# the ~2.5 h that dt 0.005 costs:
+run vfs044_dt0005_r1 --set box.phi_avg=0.44 --set dem.dt_factor=0.005 --set dem.realizations=1

@@ -108,6 +108,30 @@ TEST(ReportHeadline, ClaimsHoldFailOrStayUnresolvedByTwoStandardErrors) {
     }
 }
 
+// The vfs 0.52 case (docs/reproduction.md): the median T ratio over the points, 20 +- 10, sits on
+// the steep rise to the plug and resolves nothing; the geometric mean over the middle of the
+// branch, 6.25 +- 0.04, decides the claim, and the number shows both.
+TEST(ReportHeadline, TwoBranchesJudgedOverTheMiddleOfTheBranch) {
+    json::Value s = summary_with(19.7, 9.5, 0.362, 0.0015);
+    EXPECT_EQ(find(report::evaluate_claims(s), "T and Tr(sigma)/3")->verdict,
+              Verdict::undetermined);
+    const std::string R = "branches.compaction.compaction_over_dilation.";
+    put(s, R + "band_T", 6.248, 0.036);
+    put(s, R + "band_pressure", 50.55, 0.91);
+    s["compare"]["branches"]["compaction"]["compaction_over_dilation"]["band_phi"] =
+        json::Value::array({0.281, 0.515});
+    const report::Claim* br = find(report::evaluate_claims(s), "T and Tr(sigma)/3");
+    ASSERT_TRUE(br);
+    EXPECT_EQ(br->verdict, Verdict::holds);
+    EXPECT_NE(br->number.find("(phi 0.28 - 0.52): T 6.25 ± 0.04"), std::string::npos) << br->number;
+    EXPECT_NE(br->number.find("median over the points: T 20 ± 10"), std::string::npos)
+        << br->number;
+    // A band ratio within two standard errors of 1 leaves it open, whatever the median says.
+    put(s, R + "band_T", 1.05, 0.04);
+    EXPECT_EQ(find(report::evaluate_claims(s), "T and Tr(sigma)/3")->verdict,
+              Verdict::undetermined);
+}
+
 TEST(ReportHeadline, ViscosityRatioClaimsAgainstKtgmsOwnRatio) {
     json::Value s = summary_with(13.4, 0.11, 0.4454, 0.0009);
     const std::string C = "branches.compaction.";
