@@ -2,20 +2,25 @@
 // scene, and the same initial configuration written as a LAMMPS data file plus the matching
 // LAMMPS input (pair_style gran/hooke/history), so bench/run_bench.sh can time both in one run.
 //
-//   dem_bench [--scene bench|tw] [--steps N] [--threads T] [--box LX,LY,LZ]
+//   dem_bench [--scene bench|tw|tw-plug] [--steps N] [--threads T] [--box LX,LY,LZ]
 //             [--lammps-prefix PATH]
 //
 // "bench": 10 x 10 x 18, phi 0.44, k_n 2e5, e 0.9, mu 0.1, dt = 0.01 t_c, no gas, no gravity,
 //          initial temperature 1.
 // "tw":    the 1D travelling-wave scene (the same box with gas St 55, gravity, dt = 0.02 t_c).
+// "tw-plug": the same from the plug start at dt = 0.01 t_c (cases/paper/lambda_18.toml's start).
+// The last line ends with a digest of the final state (bit-identity across builds).
 // --box changes the box (same phi: N scales with the volume), for thread scaling against N.
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "dem/engine.hpp"
@@ -40,10 +45,33 @@ Scene make_scene(const std::string& name, int threads) {
         s.dem.dt_factor = 0.01;
     } else if (name == "tw") {
         s.dem.dt_factor = 0.02;
+    } else if (name == "tw-plug") {
+        // The scene every paper case runs (cases/paper/lambda_18.toml): the travelling-wave box
+        // from its plug start at the paper's dt, so the dense plug's contacts are in the step
+        // from the first step on, as in a developed wave.
+        s.dem.dt_factor = 0.01;
+        s.dem.initial_state = "plug";
     } else {
-        throw bedwave::InputError("--scene", name, "bench | tw");
+        throw bedwave::InputError("--scene", name, "bench | tw | tw-plug");
     }
     return s;
+}
+
+// FNV-1a over the bits of every position and velocity, in particle-id order: two builds give
+// the same digest only if their trajectories are bit-identical (the A/B check of a refactor of
+// the step, docs/performance.md).
+std::uint64_t state_digest(const bedwave::dem::ParticleState& s) {
+    std::vector<std::size_t> by_id(s.size());
+    for (std::size_t p = 0; p < s.size(); ++p) by_id[s.id.size() == s.size() ? s.id[p] : p] = p;
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::size_t p : by_id) {
+        for (const double v : {s.x[p], s.y[p], s.z[p], s.vx[p], s.vy[p], s.vz[p]}) {
+            std::uint64_t b;
+            std::memcpy(&b, &v, sizeof b);
+            h = (h ^ b) * 1099511628211ull;
+        }
+    }
+    return h;
 }
 
 // LAMMPS data file (atom_style sphere: id type diameter density x y z; velocities with the
@@ -139,9 +167,11 @@ int main(int argc, char** argv) {
         const double work = static_cast<double>(eng.size()) * static_cast<double>(steps);
         std::printf(
             "scene %s particles %zu steps %lld threads %d init_s %.3f wall_s %.3f cpu_s %.3f "
-            "particle_steps_per_s %.6g per_cpu_s %.6g list_builds %lld T_end %.4g\n",
+            "particle_steps_per_s %.6g per_cpu_s %.6g list_builds %lld T_end %.4g "
+            "state_digest %016llx\n",
             scene_name.c_str(), eng.size(), steps, eng.threads(), init_s, wall, cpu, work / wall,
-            work / cpu, eng.neighbors().builds(), eng.stats().temperature);
+            work / cpu, eng.neighbors().builds(), eng.stats().temperature,
+            static_cast<unsigned long long>(state_digest(eng.state())));
     } catch (const bedwave::InputError& e) {
         std::fprintf(stderr, "dem_bench: %s\n", e.what());
         return 2;

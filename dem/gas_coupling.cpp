@@ -253,21 +253,34 @@ bool GasCoupling::particle_pass(std::size_t b, std::size_t e, int slot, int tid,
 template <bool Hat, bool FiniteRe>
 bool GasCoupling::particle_pass_impl(std::size_t b, std::size_t e, int slot, int tid,
                                      const double* vx, const double* vy, const double* vz) {
-    // Partial sums: Sum c (u - v) [3], Sum q u [3], Sum q.
-    double s[7] = {0, 0, 0, 0, 0, 0, 0};
+    // Partial sums: Sum c (u - v) [3], Sum q u [3], Sum q: seven scalars, so that they stay in
+    // registers (an array of seven went to the stack, a store-to-load chain per particle), and
+    // raw restrict pointers, so that the stores below do not make the compiler reload the
+    // vectors' data pointers in every iteration. Same operations in the same order as before:
+    // the trajectory is bit-identical (dem_bench state_digest, docs/performance.md).
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0;
     bool ok = true;
     const std::size_t nw = Hat ? 2 : static_cast<std::size_t>(nw_);
-    const double* phi_k = nodes_.data() + static_cast<std::size_t>(tid) * stride_;
-    const double* ux_k = phi_k + k_;
-    const double* uy_k = phi_k + 2 * k_;
-    const double* uz_k = phi_k + 3 * k_;
+    const int nodes = k_;
+    const double* __restrict phi_k = nodes_.data() + static_cast<std::size_t>(tid) * stride_;
+    const double* __restrict ux_k = phi_k + nodes;
+    const double* __restrict uy_k = phi_k + 2 * nodes;
+    const double* __restrict uz_k = phi_k + 3 * nodes;
+    const double* __restrict wts = w_.data();
+    const int* __restrict first = k0_.data();
+    double* __restrict phi_out = phi_p_.data();
+    double* __restrict ux_out = ux_p_.data();
+    double* __restrict uy_out = uy_p_.data();
+    double* __restrict uz_out = uz_p_.data();
+    double* __restrict c_out = c_p_.data();
+    double* __restrict q_out = q_p_.data();
     const double stokes_factor = 18.0 / stokes_;
     for (std::size_t p = b; p < e; ++p) {
-        const double* w = &w_[p * nw];
-        int k = k0_[p];
+        const double* w = wts + p * nw;
+        int k = first[p];
         double phi = 0, ux = 0, uy = 0, uz = 0;
         if constexpr (Hat) {
-            const int k1 = k + 1 == k_ ? 0 : k + 1;
+            const int k1 = k + 1 == nodes ? 0 : k + 1;
             phi = w[0] * phi_k[k] + w[1] * phi_k[k1];
             ux = w[0] * ux_k[k] + w[1] * ux_k[k1];
             uy = w[0] * uy_k[k] + w[1] * uy_k[k1];
@@ -278,7 +291,7 @@ bool GasCoupling::particle_pass_impl(std::size_t b, std::size_t e, int slot, int
                 ux += w[m] * ux_k[k];
                 uy += w[m] * uy_k[k];
                 uz += w[m] * uz_k[k];
-                if (++k == k_) k = 0;
+                if (++k == nodes) k = 0;
             }
         }
         if (!(phi < 1.0)) {
@@ -297,21 +310,28 @@ bool GasCoupling::particle_pass_impl(std::size_t b, std::size_t e, int slot, int
             c = kMass * (stokes_factor * wen_yu_factor(phi));
         }
         const double q = c / ((1.0 - phi) * (1.0 - phi));
-        phi_p_[p] = phi;
-        ux_p_[p] = ux;
-        uy_p_[p] = uy;
-        uz_p_[p] = uz;
-        c_p_[p] = c;
-        q_p_[p] = q;
-        s[0] += c * (ux - vx[p]);
-        s[1] += c * (uy - vy[p]);
-        s[2] += c * (uz - vz[p]);
-        s[3] += q * ux;
-        s[4] += q * uy;
-        s[5] += q * uz;
-        s[6] += q;
+        phi_out[p] = phi;
+        ux_out[p] = ux;
+        uy_out[p] = uy;
+        uz_out[p] = uz;
+        c_out[p] = c;
+        q_out[p] = q;
+        s0 += c * (ux - vx[p]);
+        s1 += c * (uy - vy[p]);
+        s2 += c * (uz - vz[p]);
+        s3 += q * ux;
+        s4 += q * uy;
+        s5 += q * uz;
+        s6 += q;
     }
-    std::copy(s, s + 7, partial_.begin() + static_cast<std::ptrdiff_t>(8 * slot));
+    double* out = partial_.data() + static_cast<std::size_t>(8 * slot);
+    out[0] = s0;
+    out[1] = s1;
+    out[2] = s2;
+    out[3] = s3;
+    out[4] = s4;
+    out[5] = s5;
+    out[6] = s6;
     return ok;
 }
 
