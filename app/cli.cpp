@@ -128,10 +128,12 @@ int main(int argc, char** argv) {
     run->add_option("--set", sets, "override a key: section.key=value (repeatable)");
     run->add_flag("--resume", resume,
                   "continue from OUT/checkpoint.bin (sweeps, ensembles: every one that exists)");
-    int jobs = 1;
+    int jobs = 0;
     run->add_option("--jobs,-j", jobs,
                     "local worker processes for the sweep points (or, for one scene, its DEM "
-                    "realizations); not with mpirun, where the ranks are the workers")
+                    "realizations); default: one per core where each runs on one thread "
+                    "(small DEM boxes), else 1; not with mpirun, where the ranks are the "
+                    "workers")
         ->check(CLI::Range(1, 4096));
     // Hidden: how a --jobs parent starts its workers (pipeline/sweep_workers.hpp).
     pipeline::WorkerRole role;

@@ -72,4 +72,53 @@ RealizationsChoice resolve_sweep_realizations(std::vector<SweepPoint>& points, u
     return sweep;
 }
 
+namespace {
+
+// The threads the engine gives one DEM piece alone on `cores` cores (dem/engine.cpp setup:
+// dem.threads, or for 0 at least kAutoParticlesPerThread = 1000 particles per thread).
+long long dem_threads_alone(const Scene& s, unsigned cores) {
+    if (s.dem.threads > 0) return s.dem.threads;
+    return std::max<long long>(1, std::min<long long>(cores, s.derived.particles / 1000));
+}
+
+}  // namespace
+
+JobsChoice choose_jobs(const std::vector<SweepPoint>& points, unsigned cores) {
+    JobsChoice c;
+    if (points.empty()) return c;
+    const bool sweep = points.size() > 1;
+    const Scene& first = points.front().scene;
+    const long long pieces = sweep ? static_cast<long long>(points.size())
+                                   : (first.scene.has_stage("dem") ? first.dem.realizations : 1);
+    const std::string what = sweep ? "sweep points" : "realizations";
+    if (pieces < 2) {
+        c.reason = "one piece of work";
+        return c;
+    }
+    if (cores < 2) {
+        c.reason = "one core";
+        return c;
+    }
+    for (const SweepPoint& p : points) {
+        const Scene& s = p.scene;
+        if (!s.scene.has_stage("dem")) continue;
+        if (s.dem.backend != "native") {
+            c.reason =
+                "dem.backend = \"" + s.dem.backend + "\": the " + what + " one after the other";
+            return c;
+        }
+        if (const long long t = dem_threads_alone(s, cores); t > 1) {
+            c.reason = "the " + what + " one after the other: at " +
+                       std::to_string(s.derived.particles) + " particles each uses " +
+                       std::to_string(t) + " threads";
+            return c;
+        }
+    }
+    c.jobs = static_cast<int>(std::min<long long>(pieces, cores));
+    c.reason = std::to_string(c.jobs) + " " + what + " side by side on " + std::to_string(cores) +
+               " cores (each DEM on one thread, where two threads do not pay; --jobs 1 runs "
+               "them one after the other, with the same numbers)";
+    return c;
+}
+
 }  // namespace bedwave::pipeline

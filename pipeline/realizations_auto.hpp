@@ -40,4 +40,18 @@ RealizationsChoice choose_realizations(const Scene& scene, unsigned cores, int m
 RealizationsChoice resolve_sweep_realizations(std::vector<SweepPoint>& points, unsigned cores,
                                               int mpi_ranks);
 
+// --jobs not given ("auto", issue 17 item 2): how many local worker processes a run starts.
+// Independent pieces (the sweep points, or one scene's dem.realizations) run side by side, one
+// per core, when every DEM piece would run on one thread anyway (dem.threads = 1, or 0 with
+// fewer than 2 x 1000 particles: the engine's own rule, dem/engine.cpp), since two threads do
+// not pay on such boxes and two processes do (1.78x results per hour on the vfs 0.44 point).
+// Otherwise, and for the LAMMPS backend, one piece at a time. Who runs a piece never changes its
+// numbers (docs/scaleout.md), so this is a choice of speed only. `pieces`: the sweep points, or
+// the realizations of one scene.
+struct JobsChoice {
+    int jobs = 1;
+    std::string reason;
+};
+JobsChoice choose_jobs(const std::vector<SweepPoint>& points, unsigned cores);
+
 }  // namespace bedwave::pipeline

@@ -174,6 +174,11 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     ctx.summary["stages"] = json::Value::array();
     for (const auto& st : scene.scene.stages) ctx.summary["stages"].push_back(st);
     ctx.summary["status"] = "running";
+    if (!opt.jobs_choice.empty()) {
+        ctx.summary["jobs_choice"]["mode"] = "auto";
+        ctx.summary["jobs_choice"]["jobs"] = opt.jobs;
+        ctx.summary["jobs_choice"]["reason"] = opt.jobs_choice;
+    }
     auto flush_summary = [&] {
         write_text_atomic(out / "summary.json", json::dump(ctx.summary) + "\n");
     };
@@ -219,6 +224,18 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
     auto points = expand_sweep_file(path, overrides);  // validates every point first
     const std::string base = output_root(points, opt);
     const MpiWorld w = mpi_world();
+    // --jobs not given: chosen below (choose_jobs) once the pieces of work are known.
+    const bool jobs_chosen = opt.jobs == 0;
+    if (jobs_chosen) opt.jobs = 1;
+    auto choose_jobs_here = [&](const std::vector<SweepPoint>& pts) {
+        if (!jobs_chosen || w.active) return;
+        const JobsChoice jc = choose_jobs(pts, std::max(1u, std::thread::hardware_concurrency()));
+        if (jc.jobs <= opt.jobs) return;
+        opt.jobs = jc.jobs;
+        opt.jobs_choice = jc.reason;
+        if (!opt.quiet)
+            std::fprintf(stderr, "bedwave: --jobs %d: %s\n", jc.jobs, jc.reason.c_str());
+    };
     if (w.active && opt.jobs > 1) {
         throw InputError("--jobs", std::to_string(opt.jobs),
                          "1 under mpirun (the MPI ranks are the workers)");
@@ -238,6 +255,7 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
                 std::fprintf(stderr, "bedwave: dem.realizations = auto: %s\n", c.reason.c_str());
             }
         }
+        choose_jobs_here(points);
         Distribution how = Distribution::Serial;
         if (w.active && w.size > 1) {
             how = Distribution::Mpi;
@@ -283,6 +301,7 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
     }
     const Scene& scene = points.front().scene;
     opt.out_dir = base;
+    if (distributes_realizations(scene)) choose_jobs_here(points);
     if (w.active && w.size > 1) return run_single_mpi(scene, opt, w);
     if (opt.jobs > 1 && distributes_realizations(scene)) opt.realizations = Distribution::Jobs;
     return run_reporting(scene, opt);

@@ -32,7 +32,8 @@ struct RunOptions {
     std::string out_dir;
     bool resume = false;
     bool quiet = false;
-    int jobs = 1;                                      // --jobs K (local worker processes)
+    int jobs = 1;  // --jobs K (local worker processes); 0: not given, chosen (choose_jobs)
+    std::string jobs_choice;  // why, when chosen: summary.json "jobs_choice"
     Distribution realizations = Distribution::Serial;  // how stage "dem" runs realizations
     WorkerCommand worker;
     // dem.realizations = "auto": what was chosen and why (pipeline/realizations_auto.hpp); recorded

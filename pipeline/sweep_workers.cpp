@@ -69,7 +69,8 @@ std::vector<std::string> worker_argv(const RunOptions& opt, const std::string& o
     }
     a.push_back(exe);
     // Workers never print progress: K interleaved progress lines would be noise.
-    a.insert(a.end(), {"-q", "run", opt.worker.scene_path, "--out", out_dir});
+    // --jobs 1: a worker runs its piece itself (it never starts workers of its own).
+    a.insert(a.end(), {"-q", "run", opt.worker.scene_path, "--out", out_dir, "--jobs", "1"});
     for (const auto& s : opt.worker.sets) a.insert(a.end(), {"--set", s});
     if (opt.resume) a.push_back("--resume");
     return a;

@@ -114,7 +114,7 @@ TEST(SweepCli, SerialJobsAndMpiGiveIdenticalPoints) {
     const fs::path d = test::fresh_dir("identical");
     const Cleanup cleanup{d};
     const std::string scene = (kData / "sweep_tfm4.toml").string();
-    ASSERT_EQ(run("run " + scene + " -o " + (d / "serial").string(), d / "e1"), 0)
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "serial").string() + " --jobs 1", d / "e1"), 0)
         << test::read_text(d / "e1");
     ASSERT_EQ(run("run " + scene + " -o " + (d / "jobs").string() + " --jobs 2", d / "e2"), 0)
         << test::read_text(d / "e2");
@@ -152,7 +152,8 @@ TEST(SweepCli, PetscPointsUnderMpiRunOnOneRankEach) {
     const Cleanup cleanup{d};
     const std::string args = "run " + (kData / "sweep_tfm4.toml").string() +
                              " --set tfm.integrator=petsc --set tfm.cells=64 -o ";
-    ASSERT_EQ(run(args + (d / "serial").string(), d / "e1"), 0) << test::read_text(d / "e1");
+    ASSERT_EQ(run(args + (d / "serial").string() + " --jobs 1", d / "e1"), 0)
+        << test::read_text(d / "e1");
     ASSERT_EQ(run(args + (d / "mpi").string(), d / "e2", mpi_prefix()), 0)
         << test::read_text(d / "e2");
     expect_same_points(d / "serial", d / "mpi");
@@ -212,7 +213,7 @@ TEST(SweepCli, FailingPointIsReportedAndTheOthersFinish) {
     const fs::path d = test::fresh_dir("fail");
     const Cleanup cleanup{d};
     const std::string scene = (kData / "sweep_fail.toml").string();
-    std::vector<std::pair<std::string, std::string>> modes = {{"serial", ""},
+    std::vector<std::pair<std::string, std::string>> modes = {{"serial", " --jobs 1"},
                                                               {"jobs", " --jobs 2"}};
     for (const auto& [name, extra] : modes) {
         const fs::path out = d / name;
@@ -253,7 +254,7 @@ TEST(SweepCli, DistributedRealizationsEqualTheSerialEnsemble) {
     const fs::path d = test::fresh_dir("ensemble");
     const Cleanup cleanup{d};
     const std::string scene = (kData / "sweep_ensemble.toml").string();
-    ASSERT_EQ(run("run " + scene + " -o " + (d / "serial").string(), d / "e1"), 0)
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "serial").string() + " --jobs 1", d / "e1"), 0)
         << test::read_text(d / "e1");
     std::vector<std::string> others = {"jobs"};
     ASSERT_EQ(run("run " + scene + " -o " + (d / "jobs").string() + " --jobs 2", d / "e2"), 0)
@@ -302,7 +303,7 @@ TEST(SweepCli, InterruptedSweepResumesToTheUninterruptedResult) {
     const fs::path d = test::fresh_dir("interrupt");
     const Cleanup cleanup{d};
     const std::string scene = (kData / "sweep_dem4.toml").string();
-    ASSERT_EQ(run("run " + scene + " -o " + (d / "ref").string(), d / "e1"), 0)
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "ref").string() + " --jobs 1", d / "e1"), 0)
         << test::read_text(d / "e1");
     const fs::path out = d / "cut";
     const std::string cmd =
@@ -346,7 +347,8 @@ TEST(SweepCli, SingleSceneUnderMpiIsTheSerialRun) {
     const Cleanup cleanup{d};
     const std::string args =
         "run " + (kData / "sweep_ensemble.toml").string() + " --set dem.realizations=1 -o ";
-    ASSERT_EQ(run(args + (d / "serial").string(), d / "e1"), 0) << test::read_text(d / "e1");
+    ASSERT_EQ(run(args + (d / "serial").string() + " --jobs 1", d / "e1"), 0)
+        << test::read_text(d / "e1");
     ASSERT_EQ(run(args + (d / "mpi").string(), d / "e2", mpi_prefix()), 0)
         << test::read_text(d / "e2");
     const Value a =

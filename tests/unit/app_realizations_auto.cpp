@@ -98,3 +98,54 @@ TEST(RealizationsAuto, EverySweepPointGetsItsOwnChoice) {
     EXPECT_EQ(resolve_sweep_realizations(fixed, 2, 1).realizations, 0);
     EXPECT_EQ(fixed[1].scene.dem.realizations, 3);
 }
+
+// --jobs not given (issue 17 item 2): independent pieces side by side where each runs on one
+// thread, one after the other where threads pay or LAMMPS runs them.
+TEST(JobsAuto, PiecesSideBySideWhereEachRunsOnOneThread) {
+    using bedwave::SweepPoint;
+    using bedwave::pipeline::choose_jobs;
+    auto one = [](const bedwave::Scene& s) {
+        return std::vector<SweepPoint>{SweepPoint{"", {}, s}};
+    };
+    auto scene_with = [](const std::string& size, const std::string& dem) {
+        return bedwave::parse_scene_string(
+            "[scene]\nname = \"a\"\nstages = [\"dem\"]\n[box]\nsize = " + size +
+                "\nphi_avg = 0.44\n[dem]\n" + dem,
+            {}, "a.toml");
+    };
+    // 1513 particles, 2 realizations: side by side on 2 cores (the engine would give each one
+    // thread), capped by the pieces on more cores.
+    const auto vfs = scene_with("[10.0, 10.0, 18.0]", "realizations = 2\n");
+    auto c = choose_jobs(one(vfs), 2);
+    EXPECT_EQ(c.jobs, 2);
+    EXPECT_NE(c.reason.find("2 realizations side by side on 2 cores"), std::string::npos)
+        << c.reason;
+    EXPECT_EQ(choose_jobs(one(vfs), 8).jobs, 2);
+    EXPECT_EQ(choose_jobs(one(vfs), 1).jobs, 1);  // one core
+    // One realization: nothing to run side by side.
+    EXPECT_EQ(choose_jobs(one(scene_with("[10.0, 10.0, 18.0]", "realizations = 1\n")), 2).jobs, 1);
+    // 2965 particles: dem.threads = 0 gives each two threads, so one at a time; with
+    // dem.threads = 1 given, side by side again.
+    const auto wide = scene_with("[14.0, 14.0, 18.0]", "realizations = 2\n");
+    c = choose_jobs(one(wide), 2);
+    EXPECT_EQ(c.jobs, 1);
+    EXPECT_NE(c.reason.find("2 threads"), std::string::npos) << c.reason;
+    EXPECT_EQ(
+        choose_jobs(one(scene_with("[14.0, 14.0, 18.0]", "realizations = 2\nthreads = 1\n")), 2)
+            .jobs,
+        2);
+    // LAMMPS runs its realizations one after the other.
+    EXPECT_EQ(
+        choose_jobs(
+            one(scene_with("[10.0, 10.0, 18.0]", "realizations = 2\nbackend = \"lammps\"\n")), 2)
+            .jobs,
+        1);
+    // A sweep: its points, capped by the cores; a point with a large box keeps them serial.
+    std::vector<SweepPoint> sweep;
+    for (int i = 0; i < 3; ++i) sweep.push_back(SweepPoint{std::to_string(i), {}, vfs});
+    c = choose_jobs(sweep, 2);
+    EXPECT_EQ(c.jobs, 2);
+    EXPECT_NE(c.reason.find("sweep points"), std::string::npos) << c.reason;
+    sweep.push_back(SweepPoint{"big", {}, scene_with("[40.0, 40.0, 40.0]", "realizations = 1\n")});
+    EXPECT_EQ(choose_jobs(sweep, 2).jobs, 1);
+}
