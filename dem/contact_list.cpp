@@ -57,6 +57,21 @@ void ContactList::build_block(int t, const NeighborList& outer, Positions pos,
     for (std::size_t r = 0; r < e - b; ++r)
         for (std::uint32_t k = bl.start[r]; k < bl.start[r + 1]; ++k)
             bl.row[k] = static_cast<std::uint32_t>(b + r);
+    // Mirrors: (i, j) with j < i in this block -> the entry (j, i) of row j (sorted partners).
+    // The outer list is full and the range test is antisymmetric, so (j, i) is there.
+    bl.mirror.assign(bl.partner.size(), kNoMirror);
+    for (std::size_t r = 0; r < e - b; ++r) {
+        const auto i = static_cast<std::uint32_t>(b + r);
+        for (std::uint32_t k = bl.start[r]; k < bl.start[r + 1]; ++k) {
+            const std::uint32_t j = bl.partner[k];
+            if (j >= i || j < b) continue;
+            const auto* first = bl.partner.data() + bl.start[j - b];
+            const auto* last = bl.partner.data() + bl.start[j - b + 1];
+            const auto* it = std::lower_bound(first, last, i);
+            if (it != last && *it == i)
+                bl.mirror[k] = static_cast<std::uint32_t>(it - bl.partner.data());
+        }
+    }
 }
 
 template void ContactList::build_block<true>(int, const NeighborList&, Positions,

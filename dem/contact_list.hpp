@@ -74,6 +74,14 @@ class ContactList {
         return blocks_[static_cast<std::size_t>(t)].row.data();
     }
     std::size_t entries(int t) const { return blocks_[static_cast<std::size_t>(t)].partner.size(); }
+    // For entry k = (i, j) of block t with j < i and row j in the same block: the entry (j, i)
+    // of row j (kNoMirror otherwise). The pair loop evaluates such a pair once, at (j, i), and
+    // reads the result back at (i, j): the force negated and the torque equal, which is what
+    // evaluating (i, j) gives bit for bit (the contact law is exactly antisymmetric, above).
+    static constexpr std::uint32_t kNoMirror = 0xffffffffu;
+    const std::uint32_t* mirror(int t) const {
+        return blocks_[static_cast<std::size_t>(t)].mirror.data();
+    }
     double* xi(int t) { return blocks_[static_cast<std::size_t>(t)].xi.data(); }
     std::size_t entries() const;
 
@@ -86,7 +94,7 @@ class ContactList {
     // Cache-line aligned: two threads building their blocks at the same step push_back into
     // their own vectors, whose headers must not share a line (false sharing).
     struct alignas(64) Block {
-        std::vector<std::uint32_t> start, partner, row, new_start, new_partner;
+        std::vector<std::uint32_t> start, partner, row, mirror, new_start, new_partner;
         std::vector<double> xi, new_xi;
     };
     std::vector<std::size_t> bounds_;

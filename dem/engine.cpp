@@ -193,6 +193,7 @@ void Engine::initial_forces() {
         flags_[par].assign(static_cast<std::size_t>(threads_), Flags{});
     }
     collect_.assign(static_cast<std::size_t>(chunks()), CollectSums{});
+    pair_store_.assign(static_cast<std::size_t>(threads_), PairStoreBlock{});
     if (s_.id.size() != n) {
         s_.id.resize(n);
         for (std::size_t p = 0; p < n; ++p) s_.id[p] = static_cast<std::uint32_t>(p);
@@ -568,10 +569,43 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
     for (std::size_t p = b; p < e; ++p) fxa[p] = fya[p] = fza[p] = txa[p] = tya[p] = tza[p] = 0.0;
     const std::uint32_t* row = cl_.row(tid);
     const std::size_t entries = cl_.entries(tid);
+    const std::uint32_t* mirror = cl_.mirror(tid);
+    std::vector<PairStore>& store_v = pair_store_[static_cast<std::size_t>(tid)].v;
+    if (store_v.size() < entries) store_v.resize(entries + entries / 4 + 16);
+    PairStore* __restrict store = store_v.data();
     // Entries are sorted by row, then partner: each particle's force is summed in partner
-    // order, as a loop over its row would.
+    // order, as a loop over its row would. A pair whose rows are both in this block is
+    // evaluated once, at its entry (j, i) with j < i (row j comes first), and read back at
+    // (i, j): force negated, torque equal, history negated (exactly what evaluating (i, j)
+    // would give: the contact law is antisymmetric bit for bit, dem/contact_list.hpp). Pairs
+    // across blocks are evaluated on both sides, as before.
     for (std::size_t k = 0; k < entries; ++k) {
         const std::uint32_t i = row[k], j = partner[k];
+        if (const std::uint32_t m = mirror[k]; m != ContactList::kNoMirror) {
+            const PairStore& r = store[m];
+            if constexpr (P::history) {
+                double* h = hist + 3 * k;
+                if (r.in) {
+                    const double* hm = hist + 3 * static_cast<std::size_t>(m);
+                    h[0] = -hm[0];
+                    h[1] = -hm[1];
+                    h[2] = -hm[2];
+                } else if (h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0) {
+                    h[0] = h[1] = h[2] = 0.0;
+                }
+            }
+            if (!r.in) continue;
+            fxa[i] += -r.fx;
+            fya[i] += -r.fy;
+            fza[i] += -r.fz;
+            if constexpr (P::torque) {
+                txa[i] += r.tx;
+                tya[i] += r.ty;
+                tza[i] += r.tz;
+            }
+            // Its overlap was seen at (j, i); the stress and the pairs count j < i only.
+            continue;
+        }
         const std::size_t pi = i * X.stride, pj = j * X.stride;
         double dx = X.x[pi] - X.x[pj], dy = X.y[pi] - X.y[pj], dz = X.z[pi] - X.z[pj];
         const double jump = box.minimum_image<P::shear>(dx, dy, dz);
@@ -582,6 +616,7 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
                 double* h = hist + 3 * k;
                 if (h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0) h[0] = h[1] = h[2] = 0.0;
             }
+            store[k].in = 0;
             continue;
         }
         const std::size_t vi = i * vs, vj = j * vs;
@@ -594,6 +629,7 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
         const PairResult r =
             eval(dx, dy, dz, r2, vxp[vi] - vxp[vj] + jump, vyp[vi] - vyp[vj], vzp[vi] - vzp[vj],
                  wsx, wsy, wsz, P::history ? hist + 3 * k : nullptr);
+        store[k] = PairStore{r.fx, r.fy, r.fz, r.tx, r.ty, r.tz, 1};
         fxa[i] += r.fx;
         fya[i] += r.fy;
         fza[i] += r.fz;

@@ -216,6 +216,17 @@ class Engine {
     std::array<double, 9> virial_{};
     double potential_ = 0.0;
     std::vector<PairForce> pairs_out_;
+    // Per thread: the result of each evaluated contact-list entry of this step, read back at
+    // its mirror entry (ContactList::mirror): each pair inside a thread's block is evaluated
+    // once. in = 0: the pair was outside the interaction range.
+    struct PairStore {
+        double fx, fy, fz, tx, ty, tz;
+        int in;
+    };
+    struct alignas(64) PairStoreBlock {
+        std::vector<PairStore> v;
+    };
+    std::vector<PairStoreBlock> pair_store_;
 };
 
 // Number of particles of a scene: round(phi_avg V / (pi/6)).

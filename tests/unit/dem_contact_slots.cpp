@@ -249,3 +249,76 @@ TEST(DemContactSlots, UnknownModelNameIsRefused) {
 
 }  // namespace
 }  // namespace bedwave::dem
+
+namespace bedwave::dem {
+namespace {
+
+// What the pair loop's single evaluation per pair rests on (dem/engine.cpp, ContactList::mirror):
+// evaluating (j, i) (r, dv and xi negated, w_i + w_j the same) gives exactly the negated force,
+// the same torque and the negated history, bit for bit, on random pairs across every branch.
+template <class E>
+void expect_antisymmetric(const ContactParams& p, unsigned seed) {
+    const double dt = 0.02 * p.t_collision;
+    const E eval{p, dt};
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::normal_distribution<double> g(0.0, 1.0);
+    int differ = 0;
+    for (int k = 0; k < 20000; ++k) {
+        double nx = g(rng), ny = g(rng), nz = g(rng);
+        const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+        const double r_max = std::max(p.cutoff(), 1.005);
+        const double r = 0.995 + (r_max - 0.995) * 0.5 * (1.0 + u(rng));
+        const double rx = r * nx / len, ry = r * ny / len, rz = r * nz / len;
+        const double r2 = rx * rx + ry * ry + rz * rz;
+        const double v = 3.0 * std::fabs(g(rng));
+        const double dvx = v * g(rng), dvy = v * g(rng), dvz = v * g(rng);
+        const double wsx = 5.0 * g(rng), wsy = 5.0 * g(rng), wsz = 5.0 * g(rng);
+        const double scale = std::pow(10.0, -7.0 + 5.0 * 0.5 * (1.0 + u(rng)));
+        double xi_ij[3] = {scale * g(rng), scale * g(rng), scale * g(rng)};
+        double xi_ji[3] = {-xi_ij[0], -xi_ij[1], -xi_ij[2]};
+        const PairResult a =
+            eval(rx, ry, rz, r2, dvx, dvy, dvz, wsx, wsy, wsz, E::kHistory ? xi_ij : nullptr);
+        // The reversed pair: r_j - r_i = -(r_i - r_j) exactly, likewise the velocities.
+        const PairResult b =
+            eval(-rx, -ry, -rz, r2, -dvx, -dvy, -dvz, wsx, wsy, wsz, E::kHistory ? xi_ji : nullptr);
+        const bool same = b.fx == -a.fx && b.fy == -a.fy && b.fz == -a.fz && b.tx == a.tx &&
+                          b.ty == a.ty && b.tz == a.tz && b.overlap == a.overlap &&
+                          (!E::kHistory || (xi_ji[0] == -xi_ij[0] && xi_ji[1] == -xi_ij[1] &&
+                                            xi_ji[2] == -xi_ij[2]));
+        if (!same && ++differ <= 3) {
+            EXPECT_EQ(b.fx, -a.fx) << k;
+            EXPECT_EQ(b.tx, a.tx) << k;
+            EXPECT_EQ(xi_ji[0], -xi_ij[0]) << k;
+        }
+    }
+    EXPECT_EQ(differ, 0);
+}
+
+}  // namespace
+
+TEST(DemContactSlots, EveryEvaluatorIsExactlyAntisymmetric) {
+    int combinations = 0;
+    for_each_model(NormalModels{}, [&]<class N>() {
+        for_each_model(DampingModels{}, [&]<class D>() {
+            for_each_model(TangentialModels{}, [&]<class T>() {
+                for_each_model(CohesionModels{}, [&]<class C>() {
+                    using E = ContactEvaluator<N, D, T, C>;
+                    constexpr bool friction = T::kName == CundallStrackTangential::kName;
+                    constexpr bool cohesion = C::kName == HamakerCohesion::kName;
+                    for (bool clamp : {false, true}) {
+                        SCOPED_TRACE(std::string(N::kName) + " / " + std::string(D::kName) + " / " +
+                                     std::string(T::kName) + " / " + std::string(C::kName) +
+                                     (clamp ? " / clamped" : ""));
+                        expect_antisymmetric<E>(params(friction, cohesion, clamp),
+                                                101u + 2u * combinations + (clamp ? 1u : 0u));
+                    }
+                    ++combinations;
+                });
+            });
+        });
+    });
+    EXPECT_GE(combinations, 4);
+}
+
+}  // namespace bedwave::dem

@@ -141,6 +141,26 @@ TEST(DemContactList, EqualsBruteForceInBothRowsAndMirrorsTheHistory) {
     ASSERT_FALSE(brute.empty());
     EXPECT_EQ(contact_pairs_within(cl, s, box, range), brute);
     EXPECT_EQ(cl.entries(), 2 * brute.size());
+    // Mirrors (the pair loop evaluates a pair inside one block once): entry (i, j) with j < i
+    // and j in the same block points at the entry (j, i) of row j; every other entry has none.
+    std::size_t mirrored = 0, across = 0;
+    for (int t = 0; t < cl.blocks(); ++t) {
+        const std::size_t b = cl.row_begin(t), e = cl.row_end(t);
+        for (std::size_t k = 0; k < cl.entries(t); ++k) {
+            const std::uint32_t i = cl.row(t)[k], j = cl.partner(t)[k], m = cl.mirror(t)[k];
+            if (j < i && j >= b && j < e) {
+                ASSERT_NE(m, ContactList::kNoMirror) << i << "-" << j;
+                EXPECT_EQ(cl.row(t)[m], j);
+                EXPECT_EQ(cl.partner(t)[m], i);
+                ++mirrored;
+            } else {
+                EXPECT_EQ(m, ContactList::kNoMirror) << i << "-" << j;
+                across += (j < b || j >= e) ? 1 : 0;
+            }
+        }
+    }
+    EXPECT_GT(mirrored, 100u);
+    EXPECT_GT(across, 10u);  // pairs across the three blocks are evaluated on both sides
     // History in and out: the row of row_of(a, b) holds xi, the other row -xi, and
     // history_entries() gives back exactly what was set (the checkpoint convention).
     std::vector<ContactList::HistoryEntry> h;
