@@ -9,6 +9,9 @@
 #    the same initial configuration via a data file written by dem_bench), one MPI task, one
 #    thread. Prints particle-steps/s of both and the ratio.
 # 2. Travelling-wave scene (gas St 55 and gravity on): bedwave with 1 and 2 threads, speed-up.
+# 3. The paper's travelling-wave scene (cases/paper/lambda_18.toml, plug start, dt 0.01 t_c):
+#    `bedwave run` on the native engine and on the LAMMPS backend, in-loop and whole-process
+#    rates and their ratio (BEDWAVE_BENCH_TW_T time units of spin-up and of averaging, 10).
 #
 # Rates are given per wall second and per CPU second: on a shared machine wall time also counts
 # time the process was waiting for a core, and the CPU-time rate is the fairer comparison.
@@ -23,7 +26,7 @@ while [[ $# -gt 0 ]]; do
         --steps) steps="$2"; shift 2 ;;
         --build-dir) build_dir="$2"; shift 2 ;;
         --out) out="$2"; shift 2 ;;
-        -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
         *) echo "run_bench.sh: unknown option $1" >&2; exit 2 ;;
     esac
 done
@@ -87,4 +90,38 @@ for policy in default passive; do
     awk -v a="$a" -v b="$(field particle_steps_per_s "$two")" -v p="$policy" \
         'BEGIN {printf "speed-up 1 -> 2 threads (wall, %s wait policy): %.2f  (target >= 1.7)\n", p, b / a}'
 done
+echo "== the paper's travelling-wave scene: native against the LAMMPS backend, one core each =="
+# cases/paper/lambda_18.toml at the paper's dt = 0.01 t_c from its plug start (1513 particles),
+# each backend as a whole `bedwave run` (dem stage only, one realization, no checkpoints):
+# the in-loop rate is the run's own dem.particle_steps_per_s_loop (the stepping), the whole-process
+# rate N x steps over the process's wall time (start-up, spin-up checks, observers, output).
+# The same simulated time on both; their trajectories differ (docs/lammps_backend.md).
+bedwave="$build_dir/app/bedwave"
+root="$(cd "$(dirname "$0")/.." && pwd)"
+tw_t="${BEDWAVE_BENCH_TW_T:-10}"
+declare -A tw_loop tw_whole
+for backend in native lammps; do
+    d="$out/tw_$backend"
+    rm -rf "$d"
+    t0=$(date +%s.%N)
+    if ! OMP_NUM_THREADS=1 "$bedwave" -q run "$root/cases/paper/lambda_18.toml" -o "$d" \
+        --set "dem.backend=\"$backend\"" --set dem.dt_factor=0.01 --set dem.realizations=1 \
+        --set dem.threads=1 --set dem.t_spinup="$tw_t" --set dem.t_average="$tw_t" \
+        --set dem.checkpoint_interval=0 --set 'scene.stages=["dem"]' > "$d.log" 2>&1; then
+        echo "$backend: failed (see $d.log)"; continue
+    fi
+    t1=$(date +%s.%N)
+    loop=$(grep -m1 '"particle_steps_per_s_loop"' "$d/summary.json" | sed 's/.*: //; s/,//')
+    steps=$(grep -m1 '"steps"' "$d/summary.json" | tr -dc '0-9')
+    np=$(grep -m1 '"particles"' "$d/summary.json" | tr -dc '0-9')
+    whole=$(awk -v n="$np" -v s="$steps" -v a="$t0" -v b="$t1" 'BEGIN {printf "%.4g", n * s / (b - a)}')
+    tw_loop[$backend]=$loop
+    tw_whole[$backend]=$whole
+    printf "%-7s %s particles, %s steps: in the loop %.4g particle-steps/s, whole process %s\n" \
+        "$backend" "$np" "$steps" "$loop" "$whole"
+done
+if [[ -n ${tw_loop[native]:-} && -n ${tw_loop[lammps]:-} ]]; then
+    awk -v a="${tw_loop[native]}" -v b="${tw_loop[lammps]}" -v c="${tw_whole[native]}" \
+        -v d="${tw_whole[lammps]}" 'BEGIN {printf "ratio native/LAMMPS backend: in the loop %.2f, whole process %.2f  (target >= 2; in-loop target >= 5e7: %s)\n", a / b, c / d, (a >= 5e7 ? "met" : "not met")}'
+fi
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"

@@ -462,6 +462,11 @@ void stage_dem(StageContext& ctx) {
     js["observer_wall_s"] = observer_wall;
     js["particle_steps_per_s"] =
         wall > 0 ? static_cast<double>(r0.particles) * static_cast<double>(steps) / wall : 0.0;
+    // In the loop: the stepping alone (no observers, output or set-up) of this invocation,
+    // the mean over the realizations of each one's rate (bench/run_bench.sh, issue 17).
+    double loop_rate = 0.0;
+    for (const auto& run : runs) loop_rate += run.particle_steps_per_s / static_cast<double>(R);
+    js["particle_steps_per_s_loop"] = loop_rate;
     js["superficial_velocity"] = usup;
     js["superficial_velocity_grid"] = usup_grid;
     js["superficial_velocity_uniform"] = scene.derived.superficial_velocity_uniform;
