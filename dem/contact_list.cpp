@@ -57,19 +57,24 @@ void ContactList::build_block(int t, const NeighborList& outer, Positions pos,
     for (std::size_t r = 0; r < e - b; ++r)
         for (std::uint32_t k = bl.start[r]; k < bl.start[r + 1]; ++k)
             bl.row[k] = static_cast<std::uint32_t>(b + r);
-    // Mirrors: (i, j) with j < i in this block -> the entry (j, i) of row j (sorted partners).
-    // The outer list is full and the range test is antisymmetric, so (j, i) is there.
+    // Mirrors: (i, j) with j < i in this block -> the entry (j, i) of row j. The outer list is
+    // full and the range test is antisymmetric, so (j, i) is there. Rows run in increasing i,
+    // and row j's partners above j are sorted, so they are met in their own order: one cursor
+    // per row (its first partner above the row) finds each mirror in O(1).
     bl.mirror.assign(bl.partner.size(), kNoMirror);
+    bl.cursor.resize(e - b);
+    for (std::size_t r = 0; r < e - b; ++r) {
+        std::uint32_t k = bl.start[r];
+        while (k < bl.start[r + 1] && bl.partner[k] <= b + r) ++k;
+        bl.cursor[r] = k;
+    }
     for (std::size_t r = 0; r < e - b; ++r) {
         const auto i = static_cast<std::uint32_t>(b + r);
         for (std::uint32_t k = bl.start[r]; k < bl.start[r + 1]; ++k) {
             const std::uint32_t j = bl.partner[k];
             if (j >= i || j < b) continue;
-            const auto* first = bl.partner.data() + bl.start[j - b];
-            const auto* last = bl.partner.data() + bl.start[j - b + 1];
-            const auto* it = std::lower_bound(first, last, i);
-            if (it != last && *it == i)
-                bl.mirror[k] = static_cast<std::uint32_t>(it - bl.partner.data());
+            std::uint32_t& m = bl.cursor[j - b];
+            if (m < bl.start[j - b + 1] && bl.partner[m] == i) bl.mirror[k] = m++;
         }
     }
 }

@@ -94,7 +94,7 @@ class ContactList {
     // Cache-line aligned: two threads building their blocks at the same step push_back into
     // their own vectors, whose headers must not share a line (false sharing).
     struct alignas(64) Block {
-        std::vector<std::uint32_t> start, partner, row, mirror, new_start, new_partner;
+        std::vector<std::uint32_t> start, partner, row, mirror, cursor, new_start, new_partner;
         std::vector<double> xi, new_xi;
     };
     std::vector<std::size_t> bounds_;
