@@ -1,9 +1,8 @@
 #include "pipeline/sweep_realizations.hpp"
 
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 
+#include "core/byte_file.hpp"
 #include "core/errors.hpp"
 #include "dem/observers_bytes.hpp"
 #include "pipeline/mpi_env.hpp"
@@ -24,22 +23,6 @@ void put_string(dem::ByteWriter& w, const std::string& s) {
 std::string get_string(dem::ByteReader& r) {
     const auto v = r.get_vector<char>();
     return {v.begin(), v.end()};
-}
-
-std::vector<std::uint8_t> read_bytes(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    if (!in) throw RunError("cannot read " + p.string());
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void write_bytes_atomic(const fs::path& p, const std::vector<std::uint8_t>& b) {
-    const fs::path tmp = p.string() + ".tmp";
-    {
-        std::ofstream o(tmp, std::ios::binary);
-        o.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
-        if (!o) throw RunError("cannot write " + tmp.string());
-    }
-    fs::rename(tmp, p);
 }
 
 // Set when this rank has joined the MPI realization gather (at most once per process).
@@ -190,7 +173,7 @@ std::vector<RealizationOutcome> run_realizations(const Scene& scene, const fs::p
                 const fs::path rec = rec_dir / ("realization_" + std::to_string(r) + ".bin");
                 RealizationOutcome o;
                 try {
-                    o = decode_outcome(read_bytes(rec), scene);
+                    o = decode_outcome(read_file_bytes(rec.string()), scene);
                 } catch (const std::exception&) {
                     o = failed_outcome(r,
                                        "worker " + describe_exit_status(ex.status) +
@@ -229,7 +212,7 @@ int realization_worker_main(const Scene& scene, int r, const RunOptions& opt,
                          "[0, " + std::to_string(scene.dem.realizations) + ")");
     }
     const RealizationOutcome o = run_realization(scene, r, opt.out_dir, opt);
-    write_bytes_atomic(record_path, encode_outcome(o));
+    write_file_bytes_atomic(record_path, encode_outcome(o));
     return 0;
 }
 
