@@ -13,7 +13,9 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "dem/diagnostics.hpp"
@@ -66,17 +68,21 @@ class Backend {
     virtual std::optional<BlowUp> blow_up() const { return std::nullopt; }
 
     // Checkpoints (dem/checkpoint.hpp). A backend without them says so; the driver then writes
-    // none and save/restore are never called.
+    // none and save/restore are never called. A collective backend's checkpoint is rank 0's:
+    // save is called on every rank (it may be collective) but only rank 0's is written, and on
+    // a resume rank 0 reads the file and every rank restores from its bytes.
     virtual bool checkpoints_supported() const = 0;
+    virtual const char* name() const = 0;       // part of a checkpoint's fingerprint
     virtual int threads() const { return 1; }   // part of a checkpoint's fingerprint
-    virtual void save(Checkpoint& c) const;     // fills c.engine
-    virtual void restore(const Checkpoint& c);  // from c.engine
+    virtual void save(Checkpoint& c) const;     // fills c.engine or c.backend_state
+    virtual void restore(const Checkpoint& c);  // from c.engine or c.backend_state
 
     // Collectives (identity on one process): rank 0's value on every rank, and the largest
     // value of all ranks.
     virtual bool root() const { return true; }
     virtual int from_root(int v) { return v; }
     virtual int max_over_ranks(int v) { return v; }
+    virtual void broadcast_from_root(std::vector<std::uint8_t>& /*bytes*/) {}
     // Appended to the progress phase ("spin-up", "averaging"), e.g. " (lammps)".
     virtual const char* label() const { return ""; }
 };

@@ -4,7 +4,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
+#include "core/byte_file.hpp"
 #include "core/errors.hpp"
 
 namespace bedwave::dem {
@@ -16,7 +18,7 @@ constexpr char kTrailer[8] = {'B', 'W', 'E', 'N', 'D', '-', '-', '-'};
 
 class Writer {
   public:
-    explicit Writer(std::ofstream& o) : o_(o) {}
+    explicit Writer(std::ostream& o) : o_(o) {}
     template <class T>
     void pod(const T& v) {
         o_.write(reinterpret_cast<const char*>(&v), sizeof(T));
@@ -28,12 +30,12 @@ class Writer {
     }
 
   private:
-    std::ofstream& o_;
+    std::ostream& o_;
 };
 
 class Reader {
   public:
-    Reader(std::ifstream& i, std::string path) : i_(i), path_(std::move(path)) {}
+    Reader(std::istream& i, std::string path) : i_(i), path_(std::move(path)) {}
     template <class T>
     void pod(T& v) {
         i_.read(reinterpret_cast<char*>(&v), sizeof(T));
@@ -57,7 +59,7 @@ class Reader {
     void check() const {
         if (!i_) fail("truncated or unreadable");
     }
-    std::ifstream& i_;
+    std::istream& i_;
     std::string path_;
 };
 
@@ -107,6 +109,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
         w.pod(e.moved);
         w.pod(e.offset_moved);
         w.vec(c.sink_state);
+        w.vec(std::vector<char>(c.backend.begin(), c.backend.end()));
+        w.vec(c.backend_state);
         o.write(kTrailer, sizeof kTrailer);
         o.flush();
         if (!o) throw RunError("error while writing checkpoint " + tmp);
@@ -116,17 +120,30 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     if (ec) throw RunError("cannot rename " + tmp + " to " + path + ": " + ec.message());
 }
 
+std::vector<std::uint8_t> read_checkpoint_bytes(const std::string& path) {
+    try {
+        return read_file_bytes(path);
+    } catch (const RunError&) {
+        return {};
+    }
+}
+
 Checkpoint read_checkpoint(const std::string& path) {
-    std::ifstream i(path, std::ios::binary);
-    if (!i) throw RunError("cannot resume: no checkpoint at " + path);
+    const std::vector<std::uint8_t> bytes = read_checkpoint_bytes(path);
+    if (bytes.empty()) throw RunError("cannot resume: no checkpoint at " + path);
+    return parse_checkpoint(bytes, path);
+}
+
+Checkpoint parse_checkpoint(const std::vector<std::uint8_t>& bytes, const std::string& path) {
+    std::istringstream i(std::string(bytes.begin(), bytes.end()), std::ios::binary);
     Reader r(i, path);
     char magic[8];
     i.read(magic, sizeof magic);
     if (!i || std::memcmp(magic, kMagic, sizeof magic) != 0) r.fail("not a bedwave DEM checkpoint");
     std::uint32_t version = 0;
     r.pod(version);
-    if (version != kCheckpointVersion)
-        r.fail("format version " + std::to_string(version) + ", this build reads " +
+    if (version != kCheckpointVersion && version != 2)
+        r.fail("format version " + std::to_string(version) + ", this build reads 2 and " +
                std::to_string(kCheckpointVersion));
     Checkpoint c;
     r.pod(c.particles);
@@ -156,6 +173,12 @@ Checkpoint read_checkpoint(const std::string& path) {
     r.pod(e.moved);
     r.pod(e.offset_moved);
     r.vec(c.sink_state);
+    if (version >= 3) {
+        std::vector<char> name;
+        r.vec(name);
+        c.backend.assign(name.begin(), name.end());
+        r.vec(c.backend_state);
+    }
     char trailer[8];
     i.read(trailer, sizeof trailer);
     if (!i || std::memcmp(trailer, kTrailer, sizeof trailer) != 0) r.fail("missing end marker");

@@ -3,6 +3,9 @@
 // offset, lagged U_s, step), the driver's phase and accumulators, the time series so far and
 // the sink's saved state. Written atomically (tmp file, then rename). No random-number state is
 // needed: the RNG is only used to build the initial state.
+//
+// A backend other than the native engine keeps its dynamic state in backend_state (opaque here:
+// the LAMMPS backend's layout is dem_lammps/lammps_checkpoint.hpp) and leaves engine empty.
 #pragma once
 
 #include <cstdint>
@@ -14,7 +17,9 @@
 
 namespace bedwave::dem {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: particle ids, list bookkeeping
+// 2: particle ids, list bookkeeping; 3: the backend's name and state (version 2 is still read:
+// a native checkpoint, empty backend_state).
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 struct Checkpoint {
     // Fingerprint: a resume must match these exactly.
@@ -22,7 +27,8 @@ struct Checkpoint {
     double dt = 0.0;
     std::uint64_t seed = 0;
     std::int32_t realization = 0;
-    std::int32_t threads = 0;
+    std::int32_t threads = 0;        // the LAMMPS backend: its MPI rank count
+    std::string backend = "native";  // Backend::name() of the writer
     // Driver state.
     std::int32_t phase = 0;  // 0 spin-up, 1 averaging
     std::int64_t average_start_step = -1;
@@ -32,9 +38,16 @@ struct Checkpoint {
     DemTimeSeries timeseries;
     Engine::Snapshot engine;
     std::vector<std::uint8_t> sink_state;
+    std::vector<std::uint8_t> backend_state;  // a backend other than native: its own state
 };
 
 void write_checkpoint(const std::string& path, const Checkpoint& c);
 Checkpoint read_checkpoint(const std::string& path);  // RunError if missing or corrupt
+
+// The same in two steps, for a collective backend whose rank 0 reads the file and broadcasts
+// it: the file's bytes (empty if it is missing or unreadable), and the checkpoint they hold
+// (RunError naming path if they are not one).
+std::vector<std::uint8_t> read_checkpoint_bytes(const std::string& path);
+Checkpoint parse_checkpoint(const std::vector<std::uint8_t>& bytes, const std::string& path);
 
 }  // namespace bedwave::dem

@@ -30,6 +30,7 @@ class NativeBackend final : public Backend {
     double superficial_velocity_grid() const override { return eng_.superficial_velocity_grid(); }
 
     bool checkpoints_supported() const override { return true; }
+    const char* name() const override { return "native"; }
     int threads() const override { return eng_.threads(); }
     void save(Checkpoint& c) const override;
     void restore(const Checkpoint& c) override;

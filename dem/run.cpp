@@ -93,7 +93,9 @@ DemRunResult run_dem(Backend& b, const Scene& scene, const DemRunIo& io, Snapsho
     const double t_snap = static_cast<double>(n_snap) * dt;
     const long long min_snaps = std::max<long long>(1, std::llround(d.t_average_min / t_snap));
     const long long check_snaps = std::max<long long>(1, std::llround(d.t_average_check / t_snap));
-    const bool checkpoints = !io.output_dir.empty() && b.checkpoints_supported();
+    // Rank 0's choice: save is collective for a collective backend.
+    const bool checkpoints =
+        b.from_root(!io.output_dir.empty() && b.checkpoints_supported() ? 1 : 0) != 0;
     const std::string ckpt_path = io.output_dir + "/checkpoint.bin";
 
     DemRunResult res;
@@ -111,15 +113,28 @@ DemRunResult run_dem(Backend& b, const Scene& scene, const DemRunIo& io, Snapsho
     st.threads = b.threads();
     if (!res.spinup_converged) st.spinup_converged = 0;
 
-    if (io.resume) {
+    st.backend = b.name();
+    // Rank 0's run directory decides (under mpiexec the other ranks write to scratch).
+    if (b.from_root(io.resume ? 1 : 0) != 0) {
         if (!b.checkpoints_supported())
             throw InputError("--resume", "set", "a DEM backend that writes checkpoints");
-        Checkpoint c = read_checkpoint(ckpt_path);
+        // Rank 0 reads, every rank parses the same bytes: every rank accepts or refuses alike.
+        std::vector<std::uint8_t> bytes;
+        if (b.root()) bytes = read_checkpoint_bytes(ckpt_path);
+        b.broadcast_from_root(bytes);
+        if (bytes.empty()) throw RunError("cannot resume: no checkpoint at " + ckpt_path);
+        Checkpoint c = parse_checkpoint(bytes, ckpt_path);
+        bytes = {};
+        if (c.backend != st.backend) {
+            throw RunError("checkpoint " + ckpt_path + " was written by the " + c.backend +
+                           " DEM backend; this run uses dem.backend = \"" + st.backend + "\"");
+        }
         if (c.particles != st.particles || c.dt != st.dt || c.seed != st.seed ||
             c.realization != st.realization || c.threads != st.threads) {
             throw RunError("checkpoint " + ckpt_path +
                            " belongs to another run (particles, dt, seed, realization or thread "
-                           "count differ); a bit-exact resume needs the same scene and threads");
+                           "count differ; with LAMMPS the thread count is the MPI rank count); a "
+                           "bit-exact resume needs the same scene and threads");
         }
         b.restore(c);
         if (sink) sink->restore_state(c.sink_state);
@@ -133,11 +148,24 @@ DemRunResult run_dem(Backend& b, const Scene& scene, const DemRunIo& io, Snapsho
 
     auto save = [&] {
         if (!checkpoints) return;
-        b.save(st);
+        b.save(st);  // collective for a collective backend
         st.sink_state = sink ? sink->save_state() : std::vector<std::uint8_t>{};
-        write_checkpoint(ckpt_path, st);
+        int ok = 1;
+        std::string why;
+        if (b.root()) {
+            try {
+                write_checkpoint(ckpt_path, st);
+            } catch (const std::exception& e) {
+                ok = 0;
+                why = e.what();
+            }
+        }
+        st.backend_state = {};  // can be large (LAMMPS: its restart file)
+        // A failure on rank 0 stops every rank (none may wait in a collective).
+        if (b.from_root(ok) == 0)
+            throw RunError(b.root() ? why : "rank 0 could not write " + ckpt_path);
     };
-    if (checkpoints) std::filesystem::create_directories(io.output_dir);
+    if (checkpoints && b.root()) std::filesystem::create_directories(io.output_dir);
 
     const double t_end_est = static_cast<double>(spin_steps) * dt + d.t_average;
     Progress progress("dem", t_end_est, io.quiet || !b.root());

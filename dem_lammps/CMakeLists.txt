@@ -39,7 +39,8 @@ endif()
 
 bedwave_library(NAME bedwave_dem_lammps PUBLIC_LIBS bedwave_dem bedwave_core)
 if(_lammps_ok)
-  target_link_libraries(bedwave_dem_lammps PRIVATE LAMMPS::lammps MPI::MPI_CXX)
+  # dl: dem_lammps/lammps_checkpoint.cpp looks up a LAMMPS symbol (Pair::instance_total).
+  target_link_libraries(bedwave_dem_lammps PRIVATE LAMMPS::lammps MPI::MPI_CXX ${CMAKE_DL_LIBS})
   target_compile_definitions(bedwave_dem_lammps PUBLIC BEDWAVE_HAVE_LAMMPS=1)
   message(STATUS "bedwave: LAMMPS ${LAMMPS_VERSION} found, dem.backend = \"lammps\" available")
 else()

@@ -15,6 +15,7 @@
 
 #include <mpi.h>
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -42,6 +43,15 @@ class LammpsGasFix {
     }
     // True once some particle saw a coarse-grained phi >= 1 (collective: equal on every rank).
     bool phi_reached_one() const { return phi_bad_; }
+    // What a checkpoint keeps across steps: the lagged U_s (the finite-Re drag uses the last
+    // step's) and the phi >= 1 flag; everything else is recomputed every step.
+    std::array<double, 3> lagged_superficial_velocity() const {
+        return gas_on_ ? gas_.superficial_velocity() : std::array<double, 3>{};
+    }
+    void restore(const std::array<double, 3>& u_sup, bool phi_reached_one) {
+        if (gas_on_) gas_.set_superficial_velocity(u_sup);
+        phi_bad_ = phi_reached_one;
+    }
     // (The total gas force is not reduced here: a third reduction per step would only
     // duplicate what momentum conservation tests, tests/unit/app_lammps_backend_test.cpp.)
 

@@ -1,15 +1,27 @@
 // The LAMMPS backend as a dem::Backend (dem/backend.hpp) for the one run driver of dem/run.cpp:
 // spin-up ("auto" through the sink), averaging window (dem.t_average, or "auto"), a snapshot and
-// a time-series record every dem.snapshot_interval, the samples between snapshots, and the stop
-// on SIGINT/SIGTERM (without a checkpoint), with the stepping done by LAMMPS in segments.
+// a time-series record every dem.snapshot_interval, the samples between snapshots, checkpoints
+// and the stop on SIGINT/SIGTERM, with the stepping done by LAMMPS in segments.
 //
 // Segments: one per snapshot interval in the spin-up, coarse.samples_per_snapshot per interval
-// in the averaging phase; the first is `run N post no` (full setup), the others
-// `run N pre no post no`. Each segment's setup re-evaluates the forces at the current state,
-// with the full-step velocities (the native engine carries the half-step-velocity forces over):
-// the dashpot, drag and U_s of that one step differ by O(dt) every segment, so the trajectories
-// of the two backends differ by more than round-off even with the same initial state. They
-// agree statistically.
+// in the averaging phase, each `run N post no`. Each segment's setup re-evaluates the forces at
+// the current state, with the full-step velocities (the native engine carries the
+// half-step-velocity forces over): the dashpot, drag and U_s of that one step differ by O(dt)
+// every segment, so the trajectories of the two backends differ by more than round-off even
+// with the same initial state. They agree statistically.
+//
+// Every segment does LAMMPS's full setup (wrap into the box, atom sort, ghosts, neighbour lists
+// built afresh), not `pre no`: then a segment's arithmetic depends only on the state a restart
+// file holds, so a run resumed from a checkpoint (read_restart, whose first `run` must do the
+// full setup) is bit-identical to the run that went on (tests/unit/app_lammps_backend_test.cpp
+// LammpsBackend.RestartEqualsContinuousRun). With `pre no` the lists of the last rebuild were
+// kept, whose pair order (hence the rounding of the force sums) a restart cannot reproduce. The
+// cost is one neighbour-list build per segment.
+//
+// Checkpoints (dem/checkpoint.hpp, Checkpoint::backend_state in dem_lammps/lammps_checkpoint.hpp):
+// write_restart to a temporary file whose bytes rank 0 puts in the checkpoint; a resume writes
+// them back, `clear`s the instance and rebuilds it with the same deck, read_restart in place of
+// read_data.
 #include "core/format.hpp"
 #include "dem_lammps/lammps_backend.hpp"
 
@@ -21,6 +33,7 @@
 #include <library.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,11 +44,14 @@
 #include <random>
 #include <sstream>
 
+#include "core/byte_file.hpp"
 #include "dem/backend.hpp"
+#include "dem/checkpoint.hpp"
 #include "dem/contact_law.hpp"
 #include "dem/diagnostics.hpp"
 #include "dem/engine.hpp"
 #include "dem/initial_state.hpp"
+#include "dem_lammps/lammps_checkpoint.hpp"
 #include "dem_lammps/lammps_gas_fix.hpp"
 #include "dem_lammps/lammps_instance.hpp"
 #include "dem_lammps/lammps_observe.hpp"
@@ -58,17 +74,30 @@ ParticleState initial_particles(const Scene& scene, const PeriodicBox& box, std:
     return make_initial_state(scene, box, n, rng);
 }
 
+// A fresh path in the temporary directory, chosen by the communicator's rank 0 and the same on
+// every rank (only rank 0 reads and writes the LAMMPS files: read_data, read_restart and a
+// single-file write_restart are done by LAMMPS's rank 0).
+std::string shared_temp_path(const LammpsInstance& lmp, const char* ext) {
+    static int counter = 0;
+    std::string path;
+    if (lmp.rank() == 0) {
+        path = (std::filesystem::temp_directory_path() /
+                ("bedwave_lammps_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
+                 ext))
+                   .string();
+    }
+    int n = static_cast<int>(path.size());
+    MPI_Bcast(&n, 1, MPI_INT, 0, lmp.comm());
+    path.resize(static_cast<std::size_t>(n));
+    MPI_Bcast(path.data(), n, MPI_CHAR, 0, lmp.comm());
+    return path;
+}
+
 // LAMMPS data file (atom_style sphere: id type diameter density x y z; velocities with the
-// angular velocities), written by the communicator's rank 0 to a path all ranks share.
+// angular velocities), written by the communicator's rank 0.
 std::string write_data_file(const LammpsInstance& lmp, const ParticleState& s,
                             const PeriodicBox& box) {
-    long long tag = lmp.rank() == 0 ? static_cast<long long>(::getpid()) : 0;
-    MPI_Bcast(&tag, 1, MPI_LONG_LONG, 0, lmp.comm());
-    static int counter = 0;
-    const std::string path =
-        (std::filesystem::temp_directory_path() /
-         ("bedwave_lammps_" + std::to_string(tag) + "_" + std::to_string(counter++) + ".data"))
-            .string();
+    const std::string path = shared_temp_path(lmp, ".data");
     int ok = 1;
     if (lmp.rank() == 0) {
         std::ofstream d(path);
@@ -98,14 +127,20 @@ std::string write_data_file(const LammpsInstance& lmp, const ParticleState& s,
 // particles.clamp_normal (the total normal force clamped at 0). newton off: pair/local and the
 // pair style's own list then store each pair in the list of the same atom (by index), so
 // single() finds the contact history of the pair it is asked about.
+//
+// source makes the system: "read_data FILE" or, on a resume, "read_restart FILE". read_restart
+// keeps the newton setting given before it (the default, on, if none) and stores neither
+// limit_damping nor fixes, computes and neighbour settings, so all of them are given again
+// after it; pair_style with the style already in place only resets its settings (the pair
+// style and the contact history it owns stay those of the restart file).
 std::string input_deck(const Scene& scene, const ContactParams& cp, double dt,
-                       const std::string& data) {
+                       const std::string& source) {
+    const char* comm = "newton off\ncomm_modify vel yes\n";
     std::ostringstream in;
     in.precision(17);
     in << "units lj\natom_style sphere\natom_modify map array\ndimension 3\nboundary p p p\n"
-       << "newton off\ncomm_modify vel yes\n"
-       << "read_data " << data << "\n"
-       << "pair_style gran/hooke/history " << cp.k_n << " " << cp.k_t << " "
+       << comm << source << "\n"
+       << comm << "pair_style gran/hooke/history " << cp.k_n << " " << cp.k_t << " "
        << cp.gamma_n / kReducedMass << " 0.0 " << cp.mu << " 0"
        << (scene.particles.clamp_normal ? " limit_damping" : "") << "\n"
        << "pair_coeff * *\n"
@@ -146,11 +181,12 @@ MPI_Comm open_comm(LammpsRanks ranks) {
 // `run` re-evaluates the forces at its start, so splitting would change the trajectory): the
 // driver's stops (snapshots, samples) are the segment ends, and a stop signal is seen at the
 // next one. The state is gathered to every rank at each stop (gather()), and the blow-up checks
-// scan it at the snapshots. No checkpoints (yet).
+// scan it at the snapshots. Checkpoints: see the top of this file.
 class LammpsDem final : public Backend {
   public:
     LammpsDem(const Scene& scene, int realization, LammpsRanks ranks)
-        : cp_(checked_contact(scene)),
+        : scene_(scene),
+          cp_(checked_contact(scene)),
           dt_(time_step(scene, cp_)),
           box_{scene.box.size[0], scene.box.size[1], scene.box.size[2], 0.0, 0.0},
           n_(particle_count(scene)),
@@ -158,13 +194,8 @@ class LammpsDem final : public Backend {
         // Every rank builds the same state (deterministic); rank 0 writes it.
         state_ = initial_particles(scene, box_, n_, realization);
         const std::string data = write_data_file(lmp_, state_, box_);
-        try {
-            lmp_.commands(input_deck(scene, cp_, dt_, data));
-        } catch (...) {
-            if (root()) std::filesystem::remove(data);
-            throw;
-        }
-        if (root()) std::filesystem::remove(data);
+        if (const int* counter = lammps_pair_instance_counter()) pair_base_ = *counter;
+        build("read_data " + data, data);
         gas_ = std::make_unique<LammpsGasFix>(scene, box_, n_, lmp_.comm(), lmp_.handle());
         lammps_set_fix_external_callback(lmp_.handle(), "bw_gas", &LammpsGasFix::callback,
                                          gas_.get());
@@ -174,12 +205,24 @@ class LammpsDem final : public Backend {
     double t_collision() const override { return cp_.t_collision; }
     long long steps_done() const override { return steps_; }
     void advance(long long n, bool /*collect*/, bool /*pairs*/) override {
-        // The first segment does the full setup; the others skip it (and all the post output).
-        lmp_.command("run " + std::to_string(n) + (steps_ == 0 ? " post no" : " pre no post no"));
+        // The full setup every segment (see the top of this file); no post output.
+        lmp_.command("run " + std::to_string(n) + " post no");
         steps_ += n;
     }
     long long max_advance() const override { return std::numeric_limits<long long>::max(); }
     void gather() override {
+        // compute pair/local walks an occasional neighbour list, which LAMMPS rebuilds only
+        // when the pair style's lists were built after it (Neighbor::build_one). The full setup
+        // of the next segment renumbers the atoms (sort, exchange, ghosts) and rebuilds those
+        // lists at this same step: a list built here before it would look current at the next
+        // stop although its indices are stale, and the pairs it missed would vanish silently.
+        // So the setup is done first (`run 0`; a second setup at this step renumbers nothing),
+        // with the gas state of the last step kept: U_s as it was, and its lag.
+        u_report_ = gas_->superficial_velocity();
+        u_grid_report_ = gas_->superficial_velocity_grid();
+        const auto lag = gas_->lagged_superficial_velocity();
+        lmp_.command("run 0 post no");
+        gas_->restore(lag, gas_->phi_reached_one());
         state_ = gather_particles(lmp_, n_, box_);
         pairs_ = gather_pair_forces(lmp_, state_, box_);
     }
@@ -188,38 +231,150 @@ class LammpsDem final : public Backend {
     const std::vector<PairForce>& pair_forces() const override { return pairs_; }
     const PeriodicBox& box() const override { return box_; }
     std::array<double, 9> virial() const override { return pair_virial(pairs_); }
-    double superficial_velocity() const override { return gas_->superficial_velocity(); }
-    double superficial_velocity_grid() const override { return gas_->superficial_velocity_grid(); }
+    double superficial_velocity() const override { return u_report_; }
+    double superficial_velocity_grid() const override { return u_grid_report_; }
     std::optional<BlowUp> blow_up() const override {
         auto b = find_blow_up(state_, pairs_, gas_->phi_reached_one(), steps_, time(), dt_);
         if (b) b->source = "LAMMPS backend, checked at a snapshot";
         return b;
     }
 
-    bool checkpoints_supported() const override { return false; }
+    // Without the pair-instance counter a restart would drop the contact history silently.
+    bool checkpoints_supported() const override { return pair_base_ >= 0; }
+    const char* name() const override { return "lammps"; }
+    int threads() const override { return lmp_.size(); }  // a resume needs the same rank count
+    void save(Checkpoint& c) const override;
+    void restore(const Checkpoint& c) override;
 
     bool root() const override { return lmp_.rank() == 0; }
-    int from_root(int v) override {
-        MPI_Bcast(&v, 1, MPI_INT, 0, lmp_.comm());
-        return v;
-    }
+    int from_root(int v) override { return bcast(v); }
     int max_over_ranks(int v) override {
         MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT, MPI_MAX, lmp_.comm());
         return v;
     }
+    void broadcast_from_root(std::vector<std::uint8_t>& bytes) override;
     const char* label() const override { return " (lammps)"; }
 
   private:
+    int bcast(int v) const {
+        MPI_Bcast(&v, 1, MPI_INT, 0, lmp_.comm());
+        return v;
+    }
+    // Runs the deck with source making the system; rank 0 removes file (the data or restart
+    // file source reads) afterwards, also on an error.
+    void build(const std::string& source, const std::string& file) {
+        try {
+            lmp_.commands(input_deck(scene_, cp_, dt_, source));
+        } catch (...) {
+            if (root()) std::filesystem::remove(file);
+            throw;
+        }
+        if (root()) std::filesystem::remove(file);
+    }
+
+    Scene scene_;  // the deck is built again on a resume
     ContactParams cp_;
     double dt_;
     PeriodicBox box_;
     std::size_t n_;
-    LammpsInstance lmp_;
+    // mutable: save() (const for the driver) runs write_restart, which leaves the state the run
+    // sees unchanged (the next segment's full setup redoes what it does: wrap, exchange, ghosts).
+    mutable LammpsInstance lmp_;
     std::unique_ptr<LammpsGasFix> gas_;  // after lmp_: its fix exists once the deck has run
     ParticleState state_;                // the initial state until the first gather
     std::vector<PairForce> pairs_;
     long long steps_ = 0;
+    double u_report_ = 0.0, u_grid_report_ = 0.0;  // U_s of the last step before a gather
+    int pair_base_ = -1;  // Pair::instance_total before the deck made the pair style; -1: unknown
 };
+
+void LammpsDem::save(Checkpoint& c) const {
+    LammpsCheckpoint k;
+    k.steps = steps_;
+    k.ranks = lmp_.size();
+    k.pair_instance_base = pair_base_;
+    k.history_instance = lammps_history_instance(lmp_.handle(), false);
+    k.u_sup = gas_->lagged_superficial_velocity();
+    k.phi_reached_one = gas_->phi_reached_one() ? 1 : 0;
+    const std::string path = shared_temp_path(lmp_, ".restart");
+    lmp_.command("write_restart " + path);  // collective: rank 0 writes the one file
+    std::string why;
+    if (root()) {
+        try {
+            k.restart = read_file_bytes(path);
+        } catch (const std::exception& e) {
+            why = e.what();
+        }
+        std::error_code ec;
+        std::filesystem::remove(path, ec);
+    }
+    if (bcast(why.empty() ? 1 : 0) == 0)
+        throw RunError("LAMMPS backend checkpoint: " + (root() ? why : "rank 0 failed"));
+    c.backend_state = k.encode();  // the restart bytes on rank 0 only: it writes the checkpoint
+}
+
+void LammpsDem::restore(const Checkpoint& c) {
+    LammpsCheckpoint k = LammpsCheckpoint::decode(c.backend_state);
+    int* counter = lammps_pair_instance_counter();
+    if (counter == nullptr || k.pair_instance_base < 0)
+        throw RunError("LAMMPS backend resume: this LAMMPS cannot restore the contact history");
+    if (k.ranks != lmp_.size())
+        throw RunError("LAMMPS backend resume: checkpoint of " + std::to_string(k.ranks) +
+                       " MPI ranks, this run has " + std::to_string(lmp_.size()));
+    const std::string path = shared_temp_path(lmp_, ".restart");
+    std::string why;
+    if (root()) {
+        try {
+            write_file_bytes_atomic(path, k.restart);
+        } catch (const std::exception& e) {
+            why = e.what();
+        }
+    }
+    if (bcast(why.empty() ? 1 : 0) == 0)
+        throw RunError("LAMMPS backend resume: " + (root() ? why : "rank 0 failed"));
+    k.restart = {};
+    // The pair style read_restart makes must get the writer's instance number (see
+    // dem_lammps/lammps_checkpoint.hpp); the counter then moves on from the larger value, so
+    // pair styles made later in this process stay distinct.
+    const int before = *counter;
+    lmp_.command("clear");
+    *counter = k.pair_instance_base;
+    try {
+        build("read_restart " + path, path);
+    } catch (...) {
+        *counter = std::max(before, *counter);
+        throw;
+    }
+    *counter = std::max(before, *counter);
+    if (k.history_instance >= 0 &&
+        lammps_history_instance(lmp_.handle(), true) != k.history_instance) {
+        throw RunError(
+            "LAMMPS backend resume: the restarted pair style's history fix is not "
+            "NEIGH_HISTORY_HH" +
+            std::to_string(k.history_instance) +
+            " as in the checkpoint: LAMMPS would drop the contact history");
+    }
+    const auto* step =
+        static_cast<const std::int64_t*>(lammps_extract_global(lmp_.handle(), "ntimestep"));
+    if (step == nullptr || *step != k.steps)
+        throw RunError(
+            "LAMMPS backend resume: the restart file is at another step than the checkpoint");
+    lammps_set_fix_external_callback(lmp_.handle(), "bw_gas", &LammpsGasFix::callback, gas_.get());
+    gas_->restore(k.u_sup, k.phi_reached_one != 0);
+    steps_ = k.steps;
+}
+
+void LammpsDem::broadcast_from_root(std::vector<std::uint8_t>& bytes) {
+    std::uint64_t n = bytes.size();
+    MPI_Bcast(&n, 1, MPI_UINT64_T, 0, lmp_.comm());
+    bytes.resize(static_cast<std::size_t>(n));
+    // In pieces below MPI's int count limit.
+    constexpr std::uint64_t kPiece = 1ULL << 30;
+    for (std::uint64_t off = 0; off < n; off += kPiece) {
+        MPI_Bcast(bytes.data() + off, static_cast<int>(std::min(kPiece, n - off)), MPI_BYTE, 0,
+                  lmp_.comm());
+    }
+}
 
 }  // namespace
 

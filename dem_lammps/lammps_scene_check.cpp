@@ -17,7 +17,7 @@ bool lammps_backend_available() {
 #endif
 }
 
-void check_lammps_scene(const Scene& scene, const DemRunIo& io) {
+void check_lammps_scene(const Scene& scene, const DemRunIo& /*io*/) {
     if (!lammps_backend_available()) {
         throw InputError("dem.backend", "\"lammps\"",
                          "\"native\" (this bedwave was built without LAMMPS: install the Debian "
@@ -36,16 +36,6 @@ void check_lammps_scene(const Scene& scene, const DemRunIo& io) {
         throw InputError("box.shear_rate", shortest(scene.box.shear_rate),
                          "0 with dem.backend = \"lammps\" (Lees-Edwards shear is not implemented "
                          "in the LAMMPS backend; use dem.backend = \"native\")");
-    }
-    if (io.resume) {
-        throw InputError("--resume", "set",
-                         "not with dem.backend = \"lammps\" (the LAMMPS backend writes no "
-                         "checkpoints)");
-    }
-    if (scene.dem.checkpoint_interval > 0.0 && !io.output_dir.empty()) {
-        throw InputError("dem.checkpoint_interval", shortest(scene.dem.checkpoint_interval),
-                         "0 with dem.backend = \"lammps\" (checkpoints are not implemented in the "
-                         "LAMMPS backend)");
     }
 }
 

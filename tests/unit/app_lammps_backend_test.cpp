@@ -6,6 +6,9 @@
 
 #include <cmath>
 #include <csignal>
+#include <filesystem>
+
+#include <unistd.h>
 
 #include "app_lammps_test_util.hpp"
 #include "core/errors.hpp"
@@ -86,16 +89,15 @@ TEST(LammpsBackend, RefusesWhatItCannotExpressByName) {
     Scene sh = s;
     sh.box.shear_rate = 0.2;
     expect_refused(sh, io, "box.shear_rate", "Lees-Edwards");
+    // Checkpoints and --resume are no longer refused (issue 17).
     dem::DemRunIo resume;
     resume.resume = true;
-    expect_refused(s, resume, "--resume", "checkpoints");
+    EXPECT_NO_THROW(dem::check_lammps_scene(s, resume));
     Scene ck = s;
     ck.dem.checkpoint_interval = 100.0;
     dem::DemRunIo out;
     out.output_dir = "/tmp/unused";
-    expect_refused(ck, out, "dem.checkpoint_interval", "checkpoints");
-    // Without an output directory no checkpoint would be written: nothing to refuse.
-    EXPECT_NO_THROW(dem::check_lammps_scene(ck, io));
+    EXPECT_NO_THROW(dem::check_lammps_scene(ck, out));
     // The same refusals through the dispatcher (before any MPI or LAMMPS work).
     coh.dem.backend = "lammps";
     EXPECT_THROW(pipeline::run_dem_backend(coh, io, nullptr), InputError);
@@ -246,9 +248,10 @@ TEST(LammpsBackend, AverageAutoStopsWhereTheNativeDriverStops) {
     EXPECT_EQ(l.timeseries.t, n.timeseries.t);
 }
 
-TEST(LammpsBackend, StopsOnSigtermWithoutACheckpoint) {
+TEST(LammpsBackend, StopsOnSigtermWithoutAnOutputDirAndNoCheckpoint) {
     // The driver's stop-on-signal path: after the snapshot the signal arrived in, the run ends
-    // with completed = false and says that no checkpoint was written.
+    // with completed = false and says that no checkpoint was written (no output directory;
+    // with one, RestartEqualsContinuousRun).
     if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
     dem::DemRunIo io;
     io.quiet = true;
@@ -256,9 +259,144 @@ TEST(LammpsBackend, StopsOnSigtermWithoutACheckpoint) {
     const auto r = pipeline::run_dem_backend(auto_average_scene("lammps"), io, &sink);
     EXPECT_FALSE(r.completed);
     EXPECT_NE(r.stop_reason.find("SIGTERM"), std::string::npos) << r.stop_reason;
-    EXPECT_NE(r.stop_reason.find("no checkpoints"), std::string::npos) << r.stop_reason;
+    EXPECT_NE(r.stop_reason.find("no output dir"), std::string::npos) << r.stop_reason;
     EXPECT_FALSE(r.checkpoint_written);
     EXPECT_EQ(r.timeseries.t.size(), 3u);
     EXPECT_EQ(r.steps,
               3 * dem::run_schedule(auto_average_scene("lammps").dem, r.dt, true).snapshot_steps);
+}
+
+namespace {
+
+// The records of a resumed run (numbered on from the interrupted one's) against those of the
+// continuous run with the same numbers: bit for bit, particles and pair forces.
+void expect_same_trajectory(const lammps_test::TrajectorySink& continuous,
+                            const lammps_test::TrajectorySink& part, const char* what) {
+    ASSERT_FALSE(part.records.empty()) << what;
+    for (const auto& r : part.records) {
+        ASSERT_LT(static_cast<std::size_t>(r.index), continuous.records.size()) << what;
+        const auto& c = continuous.records[static_cast<std::size_t>(r.index)];
+        ASSERT_EQ(r.t, c.t) << what << ", record " << r.index;
+        EXPECT_EQ(r.particles, c.particles)
+            << what << ", record " << r.index << " (t = " << r.t
+            << "): max |difference| = " << lammps_test::max_difference(r, c);
+        EXPECT_EQ(r.pairs, c.pairs) << what << ", record " << r.index;
+    }
+}
+
+// Every touching pair is among the pair forces read back (the contact law's range is the
+// touching distance 1): counted by brute force from the positions of each record.
+void expect_every_contact_reported(const lammps_test::TrajectorySink& sink, const Scene& s) {
+    for (const auto& r : sink.records) {
+        const std::size_t n = r.particles.size() / 9;
+        std::size_t touching = 0;
+        for (std::size_t a = 0; a < n; ++a)
+            for (std::size_t b = a + 1; b < n; ++b) {
+                double d2 = 0.0;
+                for (std::size_t k = 0; k < 3; ++k) {
+                    const double l = s.box.size[k];
+                    double d = r.particles[k * n + a] - r.particles[k * n + b];
+                    d -= l * std::round(d / l);
+                    d2 += d * d;
+                }
+                touching += d2 < 1.0 ? 1 : 0;
+            }
+        EXPECT_EQ(r.pairs.size() / 5, touching) << "record " << r.index << " (t = " << r.t << ")";
+    }
+}
+
+void expect_same_result(const dem::DemRunResult& a, const dem::DemRunResult& b, const char* what) {
+    EXPECT_EQ(a.steps, b.steps) << what;
+    EXPECT_EQ(a.timeseries.t, b.timeseries.t) << what;
+    EXPECT_EQ(a.timeseries.temperature, b.timeseries.temperature) << what;
+    EXPECT_EQ(a.timeseries.pressure, b.timeseries.pressure) << what;
+    EXPECT_EQ(a.timeseries.superficial_velocity, b.timeseries.superficial_velocity) << what;
+    EXPECT_EQ(a.timeseries.superficial_velocity_grid, b.timeseries.superficial_velocity_grid)
+        << what;
+    EXPECT_EQ(a.box_average.temperature, b.box_average.temperature) << what;
+    EXPECT_EQ(a.box_average.pressure, b.box_average.pressure) << what;
+    EXPECT_EQ(a.superficial_velocity, b.superficial_velocity) << what;
+}
+
+}  // namespace
+
+TEST(LammpsBackend, RestartEqualsContinuousRun) {
+    // Restart equals continuous (issue 17), bit for bit: a LAMMPS run stopped by SIGTERM inside
+    // a snapshot interval (between two samples of the averaging phase) and resumed from the
+    // checkpoint it wrote (a LAMMPS restart file plus the gas, driver and sink state) ends
+    // exactly as the run that was never interrupted, particle by particle and in every pair
+    // force; so does one resumed from a periodic checkpoint (at a snapshot). Writing
+    // checkpoints does not change the run either. This holds because every LAMMPS segment
+    // starts with the full setup (dem_lammps/lammps_run.cpp); with `run N pre no` segments the
+    // resumed run differed from the continuous one from its first step at round-off level
+    // (the neighbour lists' pair order, hence the rounding of the force sums), amplified by the
+    // chaotic dynamics to ~1e-2 in positions within 2000 steps.
+    if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
+    Scene s = small_tw_scene(1.0, 2.0);
+    s.dem.backend = "lammps";
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("bedwave_lammps_restart_test_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    dem::DemRunIo none;  // no output directory: no checkpoints
+    none.quiet = true;
+    lammps_test::TrajectorySink cont_sink;
+    const auto cont = dem::run_dem_lammps(s, none, &cont_sink);
+    ASSERT_TRUE(cont.completed);
+    // 2 spin-up snapshots, then 4 averaging intervals of 3 records each.
+    ASSERT_EQ(cont_sink.records.size(), 14u);
+    expect_every_contact_reported(cont_sink, s);
+
+    // Periodic checkpoints (every snapshot) while the run goes on: the same run.
+    Scene sp = s;
+    sp.dem.checkpoint_interval = 0.5;
+    dem::DemRunIo periodic = none;
+    periodic.output_dir = (dir / "periodic").string();
+    lammps_test::TrajectorySink per_sink;
+    const auto per = dem::run_dem_lammps(sp, periodic, &per_sink);
+    ASSERT_TRUE(per.completed);
+    expect_same_trajectory(cont_sink, per_sink, "writing checkpoints");
+    expect_same_result(per, cont, "writing checkpoints");
+    // Its last checkpoint is at the last snapshot but one (t = 2.5): resume from it.
+    periodic.resume = true;
+    lammps_test::TrajectorySink per_resumed_sink;
+    const auto per_resumed = dem::run_dem_lammps(sp, periodic, &per_resumed_sink);
+    ASSERT_TRUE(per_resumed.completed);
+    EXPECT_EQ(per_resumed_sink.records.size(), 3u);
+    expect_same_trajectory(cont_sink, per_resumed_sink, "resumed at a snapshot");
+    expect_same_result(per_resumed, cont, "resumed at a snapshot");
+
+    // Interrupted at the 6th record (the first sample after the snapshot at t = 1.5: a third of
+    // the way into the interval), then resumed.
+    dem::DemRunIo io = none;
+    io.output_dir = (dir / "interrupted").string();
+    lammps_test::TrajectorySink first_sink(6);
+    const auto first = dem::run_dem_lammps(s, io, &first_sink);
+    EXPECT_FALSE(first.completed);
+    EXPECT_TRUE(first.checkpoint_written);
+    EXPECT_NE(first.stop_reason.find("checkpoint written"), std::string::npos) << first.stop_reason;
+    ASSERT_EQ(first_sink.records.size(), 6u);
+    EXPECT_LT(first.steps, cont.steps);
+    EXPECT_NE(first.steps % dem::run_schedule(s.dem, first.dt, true).snapshot_steps, 0);
+    expect_same_trajectory(cont_sink, first_sink, "before the interruption");
+    io.resume = true;
+    lammps_test::TrajectorySink rest_sink;
+    const auto rest = dem::run_dem_lammps(s, io, &rest_sink);
+    ASSERT_TRUE(rest.completed);
+    ASSERT_EQ(rest_sink.records.size(), 8u);
+    EXPECT_EQ(rest_sink.records.front().index, 6);
+    expect_same_trajectory(cont_sink, rest_sink, "resumed inside an interval");
+    expect_every_contact_reported(rest_sink, s);
+    expect_same_result(rest, cont, "resumed inside an interval");
+
+    // A LAMMPS checkpoint is refused by the native engine, by name (and the reverse).
+    Scene native = s;
+    native.dem.backend = "native";
+    native.dem.threads = 1;
+    try {
+        (void)dem::run_dem(native, io, nullptr);
+        ADD_FAILURE() << "the native engine resumed a LAMMPS checkpoint";
+    } catch (const RunError& e) {
+        EXPECT_NE(std::string(e.what()).find("lammps"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove_all(dir);
 }

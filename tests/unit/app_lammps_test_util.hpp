@@ -2,7 +2,10 @@
 // would see (box mean velocity, pair counts, snapshot times).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <csignal>
+#include <cstring>
 #include <numeric>
 #include <set>
 #include <string>
@@ -63,6 +66,71 @@ class RecordingSink : public dem::SnapshotSink {
     bool ok_pairs_ = true;
     int duplicates_ = 0;
 };
+
+// Records every state the driver shows it (snapshots and samples, numbered in order across a
+// resume: the count is its checkpointed state), to compare trajectories bit for bit; raises
+// SIGTERM at callback stop_at (if raise_stop) to interrupt the run there.
+class TrajectorySink : public dem::SnapshotSink {
+  public:
+    struct Record {
+        long long index = 0;
+        double t = 0.0;
+        std::vector<double> particles;  // x, y, z, vx, vy, vz, wx, wy, wz
+        std::vector<double> pairs;      // i, j, f_x, f_y, f_z per pair
+    };
+    explicit TrajectorySink(long long stop_at = -1, bool raise_stop = true)
+        : stop_at_(stop_at), raise_stop_(raise_stop) {}
+    bool wants_pair_forces() const override { return true; }
+    int samples_per_snapshot() const override { return 3; }  // stops inside the intervals too
+    void on_snapshot(dem::Phase, double t, const dem::ParticleState& s, const dem::BoxGeometry&,
+                     const std::vector<dem::PairForce>* pairs) override {
+        record(t, s, pairs);
+    }
+    void on_sample(double t, const dem::ParticleState& s, const dem::BoxGeometry&,
+                   const std::vector<dem::PairForce>* pairs) override {
+        record(t, s, pairs);
+    }
+    bool spinup_complete(double) override { return false; }
+    std::vector<std::uint8_t> save_state() const override {
+        std::vector<std::uint8_t> b(sizeof count_);
+        std::memcpy(b.data(), &count_, sizeof count_);
+        return b;
+    }
+    void restore_state(const std::vector<std::uint8_t>& b) override {
+        if (b.size() == sizeof count_) std::memcpy(&count_, b.data(), sizeof count_);
+    }
+    std::vector<Record> records;
+
+  private:
+    void record(double t, const dem::ParticleState& s, const std::vector<dem::PairForce>* pairs) {
+        Record r;
+        r.index = count_++;
+        r.t = t;
+        for (const auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz})
+            r.particles.insert(r.particles.end(), v->begin(), v->end());
+        if (pairs) {
+            for (const auto& p : *pairs) {
+                r.pairs.insert(r.pairs.end(), {static_cast<double>(p.i), static_cast<double>(p.j),
+                                               p.f[0], p.f[1], p.f[2]});
+            }
+        }
+        const long long index = r.index;
+        records.push_back(std::move(r));
+        if (raise_stop_ && index + 1 == stop_at_) std::raise(SIGTERM);
+    }
+    long long count_ = 0;
+    long long stop_at_;
+    bool raise_stop_;
+};
+
+// The largest |a - b| over two records' particles (infinity if they do not line up).
+inline double max_difference(const TrajectorySink::Record& a, const TrajectorySink::Record& b) {
+    if (a.particles.size() != b.particles.size()) return HUGE_VAL;
+    double m = 0.0;
+    for (std::size_t k = 0; k < a.particles.size(); ++k)
+        m = std::max(m, std::fabs(a.particles[k] - b.particles[k]));
+    return m;
+}
 
 // Mean and standard error of the mean of a correlated series by block averaging (blocks
 // longer than the correlation time make the block means nearly independent).
