@@ -74,8 +74,7 @@ struct DemConfig {
     // not pay (pipeline/realizations_auto.cpp decides, logs and records the choice).
     bool realizations_auto = false;
     std::string backend = "native";           // "native" | "lammps"
-    double checkpoint_interval = 100.0;       // time units between checkpoints (0 = only at exit);
-                                              // default 0 with backend = "lammps" (no checkpoints)
+    double checkpoint_interval = 100.0;       // time units between checkpoints (0 = only at exit)
     double particle_snapshot_interval = 0.0;  // particle dumps (HDF5 + XDMF); 0 = none
     // Relative standard error wanted on the headline wave numbers (speed, amplitude, plateau):
     // sets the projected run time in summary.json dem.convergence.

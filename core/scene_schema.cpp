@@ -320,17 +320,9 @@ std::vector<Section> make_schema() {
                   "summary `dem.realizations_choice`)")
               .or_word("auto", d(&D::realizations_auto)),
           word("backend", d(&D::backend), fixed({"native", "lammps"}),
-               "\"lammps\" needs liblammps-dev; no cohesion, shear or checkpoints: "
-               "docs/lammps_backend.md"),
+               "\"lammps\" needs liblammps-dev; no cohesion or shear: docs/lammps_backend.md"),
           number("checkpoint_interval", d(&D::checkpoint_interval), closed(0, 1e7),
-                 "time units between checkpoints; 0 = only at exit/signal")
-              // The LAMMPS backend writes no checkpoints, so a backend switch alone must not
-              // be refused for a default the user never set.
-              .default_from(
-                  [](Scene& s) {
-                      if (s.dem.backend == "lammps") s.dem.checkpoint_interval = 0.0;
-                  },
-                  "100; 0 with `backend = \"lammps\"` (it writes no checkpoints)"),
+                 "time units between checkpoints; 0 = only at exit/signal"),
           number("particle_snapshot_interval", d(&D::particle_snapshot_interval), closed(0, 1e7),
                  "particle dumps (HDF5 + XDMF); 0 = none"),
           number("target_error", d(&D::target_error), open_closed(0, 1),

@@ -123,8 +123,8 @@ TEST(CliConventions, NumbersPrintInTheirShortestRoundTripForm) {
 }
 
 TEST(CliConventions, ABackendSwitchAloneIsAccepted) {
-    // dem.checkpoint_interval defaults to 100 for the native engine, and to 0 with the LAMMPS
-    // backend (which writes none), so setting only dem.backend is not refused for a default.
+    // dem.checkpoint_interval defaults to 100 with either backend (the LAMMPS backend writes
+    // checkpoints too, issue 17): setting only dem.backend changes no other default.
     const std::string scene = R"([scene]
 name = "lmp"
 stages = ["dem"]
@@ -135,12 +135,11 @@ phi_avg = 0.3
 backend = "lammps"
 )";
     const bedwave::Scene s = bedwave::parse_scene_string(scene, {}, "lmp.toml");
-    EXPECT_EQ(s.dem.checkpoint_interval, 0.0);
+    EXPECT_EQ(s.dem.checkpoint_interval, 100.0);
     const bedwave::Scene n =
         bedwave::parse_scene_string(scene, {{"dem.backend", "\"native\""}}, "lmp.toml");
     EXPECT_EQ(n.dem.checkpoint_interval, 100.0);
     const bedwave::Scene set =
         bedwave::parse_scene_string(scene, {{"dem.checkpoint_interval", "50.0"}}, "lmp.toml");
-    EXPECT_EQ(set.dem.checkpoint_interval, 50.0);  // an explicit value is kept (and refused
-                                                   // later by the LAMMPS backend, by name)
+    EXPECT_EQ(set.dem.checkpoint_interval, 50.0);  // an explicit value is kept
 }
