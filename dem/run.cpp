@@ -285,11 +285,12 @@ DemRunResult run_dem(Backend& b, const Scene& scene, const DemRunIo& io, Snapsho
     if (stop_signal != 0 && !done) {
         save();
         res.completed = false;
-        res.checkpoint_written = checkpoints;
+        res.checkpoint_written = checkpoints && b.root();  // a collective backend's: rank 0's
         res.stop_reason = std::string("stopped by ") +
                           (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") +
                           " at t = " + std::to_string(b.time()) +
-                          (checkpoints                 ? "; checkpoint written to " + ckpt_path
+                          (res.checkpoint_written      ? "; checkpoint written to " + ckpt_path
+                           : checkpoints               ? "; checkpoint written by rank 0"
                            : b.checkpoints_supported() ? "; no output dir, no checkpoint"
                                                        : "; this backend writes no checkpoints");
     } else {

@@ -14,6 +14,7 @@
 #include "dem/run.hpp"
 #include "dem/snapshots.hpp"
 #include "pipeline/dem_backend.hpp"
+#include "pipeline/mpi_env.hpp"
 #include "pipeline/stage_impl.hpp"
 #include "pipeline/sweep_realizations.hpp"
 
@@ -376,7 +377,10 @@ RealizationOutcome run_realization(const Scene& scene, int r,
         // A sweep or ensemble resumed with --resume continues every realization that has a
         // checkpoint and starts the others (interrupted before they began) from scratch.
         io.resume = opt.resume && std::filesystem::exists(io.output_dir + "/checkpoint.bin");
-        if (opt.resume && !io.resume) {
+        // (Under mpiexec a LAMMPS run's ranks > 0 have none of their own: rank 0's is read and
+        // broadcast by the DEM driver, dem/run.cpp.)
+        const bool shares_rank0s = scene.dem.backend == "lammps" && mpi_world().rank > 0;
+        if (opt.resume && !io.resume && !shares_rank0s) {
             std::fprintf(stderr, "bedwave: no checkpoint in %s: realization %d starts from t = 0\n",
                          io.output_dir.c_str(), r);
         }
