@@ -61,7 +61,8 @@ int lammps_history_instance(void* lmp, bool dummy) {
         const std::string id(buf);
         if (id.rfind(prefix, 0) != 0) continue;
         const std::string num = id.substr(prefix.size());
-        if (!num.empty() && num.size() < 9 && num.find_first_not_of("0123456789") == std::string::npos)
+        if (!num.empty() && num.size() < 9 &&
+            num.find_first_not_of("0123456789") == std::string::npos)
             return std::stoi(num);
     }
     return -1;

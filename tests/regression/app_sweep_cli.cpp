@@ -2,7 +2,8 @@
 // mpiexec -n 2 must write the same per-point results (a point's outputs depend on its index
 // only), a restarted sweep skips finished points and reruns the others, a failing point is
 // reported without losing the rest, and DEM realizations distributed over ranks or workers
-// pool to exactly the serial ensemble statistics.
+// pool to exactly the serial ensemble statistics. A LAMMPS run interrupted by a signal resumes
+// to the uninterrupted result.
 //
 // Tolerances: none. Every point and realization is computed by the same deterministic code on
 // one process whoever runs it (IDA; the DEM with threads = 1; PETSc on PETSC_COMM_SELF), so
@@ -23,6 +24,7 @@
 
 #include "core/h5.hpp"
 #include "core/json.hpp"
+#include "dem_lammps/lammps_backend.hpp"
 #include "tests/unit/test_files.hpp"
 
 namespace fs = std::filesystem;
@@ -356,4 +358,67 @@ TEST(SweepCli, SingleSceneUnderMpiIsTheSerialRun) {
     EXPECT_TRUE(a == b) << bedwave::json::dump(b);
     EXPECT_EQ(b.at("status").get<std::string>(), "complete");
     EXPECT_FALSE(fs::exists(d / "mpi" / "sweep.json"));  // one point: no sweep file
+}
+
+// A run with the LAMMPS backend outside mpiexec makes MPI start a singleton daemon (orted),
+// which inherits the open results.h5 and so HDF5's file lock, and outlives bedwave by a fraction
+// of a second: until it has gone the file cannot be opened.
+bedwave::H5In open_h5_when_unlocked(const fs::path& p) {
+    for (int attempt = 0;; ++attempt) {
+        try {
+            return bedwave::H5In(p.string());
+        } catch (const std::exception&) {
+            if (attempt == 50) throw;
+            ::usleep(100000);
+        }
+    }
+}
+
+// A LAMMPS run (dem.backend = "lammps", issue 17) interrupted by SIGINT keeps its checkpoint
+// and its data so far, and `bedwave run --resume` continues it to exactly the uninterrupted
+// result: on 1 rank, and on 2 ranks under mpiexec (rank 0 writes and reads the checkpoint).
+TEST(SweepCli, LammpsRunInterruptedBySigintResumesToTheUninterruptedResult) {
+    if (!bedwave::dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
+    const fs::path d = test::fresh_dir("lammps_resume");
+    const Cleanup cleanup{d};
+    const std::string scene = (kData / "lammps_small_tw.toml").string();
+    struct Case {
+        std::string name, prefix;
+        double sleep_s;  // into the run (1 rank ~2.5 s, 2 ranks ~8 s on the build machine)
+    };
+    std::vector<Case> cases{{"one", "", 1.0}};
+    if (!mpiexec().empty()) cases.push_back({"two", mpi_prefix(), 2.5});
+    for (const Case& c : cases) {
+        const fs::path ref = d / (c.name + "_ref"), out = d / (c.name + "_cut");
+        ASSERT_EQ(run("run " + scene + " -o " + ref.string(), d / "e1", c.prefix), 0)
+            << test::read_text(d / "e1");
+        const std::string cmd =
+            c.prefix + std::string(BEDWAVE_BINARY) + " -q run " + scene + " -o " + out.string();
+        const std::string shell = "( " + cmd + " 2> " + (d / "e2").string() + " & P=$!; sleep " +
+                                  std::to_string(c.sleep_s) + "; kill -INT $P; wait $P )";
+        const int st = std::system(shell.c_str());
+        const int rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
+        if (rc == 0 || !fs::exists(out / "checkpoint.bin")) {
+            GTEST_SKIP() << c.name << ": the signal did not land inside the DEM stage (exit " << rc
+                         << "): " << test::read_text(d / "e2");
+        }
+        const std::string err = test::read_text(d / "e2");
+        EXPECT_NE(err.find("continue with --resume"), std::string::npos) << err;
+        // The data so far: the time series up to the stop.
+        EXPECT_GT(
+            open_h5_when_unlocked(out / "results.h5").read("/dem/timeseries/temperature").size(),
+            0u);
+        ASSERT_EQ(run("run " + scene + " -o " + out.string() + " --resume", d / "e3", c.prefix), 0)
+            << test::read_text(d / "e3");
+        const Value a = without_timings(bedwave::json::parse_file((ref / "summary.json").string()));
+        const Value b = without_timings(bedwave::json::parse_file((out / "summary.json").string()));
+        EXPECT_TRUE(a == b) << c.name << ":\n"
+                            << bedwave::json::dump(a) << "\nvs\n"
+                            << bedwave::json::dump(b);
+        const bedwave::H5In ha = open_h5_when_unlocked(ref / "results.h5");
+        const bedwave::H5In hb = open_h5_when_unlocked(out / "results.h5");
+        for (const char* ds : {"/dem/timeseries/temperature", "/dem/timeseries/pressure",
+                               "/dem/timeseries/superficial_velocity", "/dem/profiles/phi"})
+            EXPECT_EQ(ha.read(ds), hb.read(ds)) << c.name << " " << ds;
+    }
 }

@@ -284,27 +284,6 @@ void expect_same_trajectory(const lammps_test::TrajectorySink& continuous,
     }
 }
 
-// Every touching pair is among the pair forces read back (the contact law's range is the
-// touching distance 1): counted by brute force from the positions of each record.
-void expect_every_contact_reported(const lammps_test::TrajectorySink& sink, const Scene& s) {
-    for (const auto& r : sink.records) {
-        const std::size_t n = r.particles.size() / 9;
-        std::size_t touching = 0;
-        for (std::size_t a = 0; a < n; ++a)
-            for (std::size_t b = a + 1; b < n; ++b) {
-                double d2 = 0.0;
-                for (std::size_t k = 0; k < 3; ++k) {
-                    const double l = s.box.size[k];
-                    double d = r.particles[k * n + a] - r.particles[k * n + b];
-                    d -= l * std::round(d / l);
-                    d2 += d * d;
-                }
-                touching += d2 < 1.0 ? 1 : 0;
-            }
-        EXPECT_EQ(r.pairs.size() / 5, touching) << "record " << r.index << " (t = " << r.t << ")";
-    }
-}
-
 void expect_same_result(const dem::DemRunResult& a, const dem::DemRunResult& b, const char* what) {
     EXPECT_EQ(a.steps, b.steps) << what;
     EXPECT_EQ(a.timeseries.t, b.timeseries.t) << what;
@@ -316,6 +295,13 @@ void expect_same_result(const dem::DemRunResult& a, const dem::DemRunResult& b, 
     EXPECT_EQ(a.box_average.temperature, b.box_average.temperature) << what;
     EXPECT_EQ(a.box_average.pressure, b.box_average.pressure) << what;
     EXPECT_EQ(a.superficial_velocity, b.superficial_velocity) << what;
+}
+
+// Every touching pair is among the pair forces read back.
+void expect_every_contact_reported(const lammps_test::TrajectorySink& sink, const Scene& s) {
+    for (const auto& r : sink.records)
+        EXPECT_EQ(r.pairs.size() / 5, lammps_test::touching_pairs(r, s.box.size))
+            << "record " << r.index << " (t = " << r.t << ")";
 }
 
 }  // namespace

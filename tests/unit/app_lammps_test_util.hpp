@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <csignal>
 #include <cstring>
@@ -78,10 +79,10 @@ class TrajectorySink : public dem::SnapshotSink {
         std::vector<double> particles;  // x, y, z, vx, vy, vz, wx, wy, wz
         std::vector<double> pairs;      // i, j, f_x, f_y, f_z per pair
     };
-    explicit TrajectorySink(long long stop_at = -1, bool raise_stop = true)
-        : stop_at_(stop_at), raise_stop_(raise_stop) {}
+    explicit TrajectorySink(long long stop_at = -1, bool raise_stop = true, int samples = 3)
+        : stop_at_(stop_at), raise_stop_(raise_stop), samples_(samples) {}
     bool wants_pair_forces() const override { return true; }
-    int samples_per_snapshot() const override { return 3; }  // stops inside the intervals too
+    int samples_per_snapshot() const override { return samples_; }  // stops inside intervals
     void on_snapshot(dem::Phase, double t, const dem::ParticleState& s, const dem::BoxGeometry&,
                      const std::vector<dem::PairForce>* pairs) override {
         record(t, s, pairs);
@@ -121,6 +122,7 @@ class TrajectorySink : public dem::SnapshotSink {
     long long count_ = 0;
     long long stop_at_;
     bool raise_stop_;
+    int samples_;
 };
 
 // The largest |a - b| over two records' particles (infinity if they do not line up).
@@ -130,6 +132,25 @@ inline double max_difference(const TrajectorySink::Record& a, const TrajectorySi
     for (std::size_t k = 0; k < a.particles.size(); ++k)
         m = std::max(m, std::fabs(a.particles[k] - b.particles[k]));
     return m;
+}
+
+// The touching pairs (centre distance < 1, minimum image) of a record, by brute force: the
+// contact law's range, so the count of pair forces LAMMPS must report.
+inline std::size_t touching_pairs(const TrajectorySink::Record& r,
+                                  const std::array<double, 3>& box) {
+    const std::size_t n = r.particles.size() / 9;
+    std::size_t touching = 0;
+    for (std::size_t a = 0; a < n; ++a)
+        for (std::size_t b = a + 1; b < n; ++b) {
+            double d2 = 0.0;
+            for (std::size_t k = 0; k < 3; ++k) {
+                double d = r.particles[k * n + a] - r.particles[k * n + b];
+                d -= box[k] * std::round(d / box[k]);
+                d2 += d * d;
+            }
+            touching += d2 < 1.0 ? 1 : 0;
+        }
+    return touching;
 }
 
 // Mean and standard error of the mean of a correlated series by block averaging (blocks

@@ -13,8 +13,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+
+#include <unistd.h>
 
 #include "../unit/app_lammps_test_util.hpp"
+#include "core/errors.hpp"
 #include "dem_lammps/lammps_backend.hpp"
 
 using namespace bedwave;
@@ -75,6 +79,76 @@ TEST(LammpsMpi, TwoRanksAgreeWithOneRank) {
         }
         std::printf("particle-steps/s: 1 rank %.3g, 2 ranks %.3g\n", one.particle_steps_per_s,
                     two.particle_steps_per_s);
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+}
+
+TEST(LammpsMpi, RestartEqualsContinuousOnTwoRanks) {
+    // Restart equals continuous on 2 ranks (issue 17), bit for bit: a 2-rank run stopped by
+    // SIGTERM on rank 0 inside a snapshot interval (the stop reaches rank 1 through the driver's
+    // reduction) writes one checkpoint (rank 0's: LAMMPS's write_restart gathers the atoms of
+    // both ranks), and the 2-rank run resumed from it (rank 0 reads it and broadcasts it;
+    // read_restart deals the atoms out again) ends exactly as the uninterrupted 2-rank run, on
+    // every rank. A resume on another rank count is refused by name.
+    if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
+    const char* size_env = std::getenv("OMPI_COMM_WORLD_SIZE");
+    if (size_env == nullptr || std::atoi(size_env) != 2)
+        GTEST_SKIP() << "needs mpiexec -n 2 (registered as app_lammps_mpi2)";
+    Scene s = small_tw_scene(1.0, 2.0);
+    s.dem.backend = "lammps";
+    dem::DemRunIo none;
+    none.quiet = true;
+    TrajectorySink cont_sink;
+    const auto cont = dem::run_dem_lammps(s, none, &cont_sink, dem::LammpsRanks::World);
+    ASSERT_TRUE(cont.completed);
+    ASSERT_EQ(cont_sink.records.size(), 14u);
+
+    // (MPI is initialised by the first LAMMPS instance.)
+    int rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    long long tag = static_cast<long long>(::getpid());
+    MPI_Bcast(&tag, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("bedwave_lammps_mpi_restart_" + std::to_string(tag));
+    if (rank == 0) std::filesystem::remove_all(dir);
+    MPI_Barrier(MPI_COMM_WORLD);
+
+    dem::DemRunIo io = none;
+    io.output_dir = dir.string();  // the same on both ranks: only rank 0 writes
+    TrajectorySink first_sink(6, rank == 0);
+    const auto first = dem::run_dem_lammps(s, io, &first_sink, dem::LammpsRanks::World);
+    EXPECT_FALSE(first.completed);
+    EXPECT_TRUE(first.checkpoint_written);
+    ASSERT_EQ(first_sink.records.size(), 6u);
+    io.resume = true;
+    TrajectorySink rest_sink;
+    const auto rest = dem::run_dem_lammps(s, io, &rest_sink, dem::LammpsRanks::World);
+    ASSERT_TRUE(rest.completed);
+    ASSERT_EQ(rest_sink.records.size(), 8u);
+    EXPECT_EQ(rest.steps, cont.steps);
+    EXPECT_EQ(rest.timeseries.temperature, cont.timeseries.temperature);
+    EXPECT_EQ(rest.timeseries.pressure, cont.timeseries.pressure);
+    EXPECT_EQ(rest.timeseries.superficial_velocity, cont.timeseries.superficial_velocity);
+    EXPECT_EQ(rest.box_average.temperature, cont.box_average.temperature);
+    for (const auto& r : rest_sink.records) {
+        const auto& c = cont_sink.records.at(static_cast<std::size_t>(r.index));
+        EXPECT_EQ(r.t, c.t) << "rank " << rank << ", record " << r.index;
+        EXPECT_EQ(r.particles, c.particles) << "rank " << rank << ", record " << r.index
+                                            << ": max |difference| = " << max_difference(r, c);
+        EXPECT_EQ(r.pairs, c.pairs) << "rank " << rank << ", record " << r.index;
+    }
+
+    if (rank == 0) {
+        // The same checkpoint on 1 rank: another rank count, refused before any stepping.
+        TrajectorySink one_sink;
+        try {
+            (void)dem::run_dem_lammps(s, io, &one_sink, dem::LammpsRanks::Self);
+            ADD_FAILURE() << "a 2-rank checkpoint resumed on 1 rank";
+        } catch (const RunError& e) {
+            EXPECT_NE(std::string(e.what()).find("MPI rank count"), std::string::npos) << e.what();
+        }
+        EXPECT_TRUE(one_sink.records.empty());
+        std::filesystem::remove_all(dir);
     }
     MPI_Barrier(MPI_COMM_WORLD);
 }
