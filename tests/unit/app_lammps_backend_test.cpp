@@ -268,35 +268,6 @@ TEST(LammpsBackend, StopsOnSigtermWithoutAnOutputDirAndNoCheckpoint) {
 
 namespace {
 
-// The records of a resumed run (numbered on from the interrupted one's) against those of the
-// continuous run with the same numbers: bit for bit, particles and pair forces.
-void expect_same_trajectory(const lammps_test::TrajectorySink& continuous,
-                            const lammps_test::TrajectorySink& part, const char* what) {
-    ASSERT_FALSE(part.records.empty()) << what;
-    for (const auto& r : part.records) {
-        ASSERT_LT(static_cast<std::size_t>(r.index), continuous.records.size()) << what;
-        const auto& c = continuous.records[static_cast<std::size_t>(r.index)];
-        ASSERT_EQ(r.t, c.t) << what << ", record " << r.index;
-        EXPECT_EQ(r.particles, c.particles)
-            << what << ", record " << r.index << " (t = " << r.t
-            << "): max |difference| = " << lammps_test::max_difference(r, c);
-        EXPECT_EQ(r.pairs, c.pairs) << what << ", record " << r.index;
-    }
-}
-
-void expect_same_result(const dem::DemRunResult& a, const dem::DemRunResult& b, const char* what) {
-    EXPECT_EQ(a.steps, b.steps) << what;
-    EXPECT_EQ(a.timeseries.t, b.timeseries.t) << what;
-    EXPECT_EQ(a.timeseries.temperature, b.timeseries.temperature) << what;
-    EXPECT_EQ(a.timeseries.pressure, b.timeseries.pressure) << what;
-    EXPECT_EQ(a.timeseries.superficial_velocity, b.timeseries.superficial_velocity) << what;
-    EXPECT_EQ(a.timeseries.superficial_velocity_grid, b.timeseries.superficial_velocity_grid)
-        << what;
-    EXPECT_EQ(a.box_average.temperature, b.box_average.temperature) << what;
-    EXPECT_EQ(a.box_average.pressure, b.box_average.pressure) << what;
-    EXPECT_EQ(a.superficial_velocity, b.superficial_velocity) << what;
-}
-
 // Every touching pair is among the pair forces read back.
 void expect_every_contact_reported(const lammps_test::TrajectorySink& sink, const Scene& s) {
     for (const auto& r : sink.records)
@@ -316,7 +287,8 @@ TEST(LammpsBackend, RestartEqualsContinuousRun) {
     // starts with the full setup (dem_lammps/lammps_run.cpp); with `run N pre no` segments the
     // resumed run differed from the continuous one from its first step at round-off level
     // (the neighbour lists' pair order, hence the rounding of the force sums), amplified by the
-    // chaotic dynamics to ~1e-2 in positions within 2000 steps.
+    // chaotic dynamics to 4e-2 in positions within 2000 steps (measured on a 150-particle deck
+    // outside bedwave; docs/lammps_backend.md "Checkpoints" lists the other causes found).
     if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
     Scene s = small_tw_scene(1.0, 2.0);
     s.dem.backend = "lammps";
@@ -340,16 +312,16 @@ TEST(LammpsBackend, RestartEqualsContinuousRun) {
     lammps_test::TrajectorySink per_sink;
     const auto per = dem::run_dem_lammps(sp, periodic, &per_sink);
     ASSERT_TRUE(per.completed);
-    expect_same_trajectory(cont_sink, per_sink, "writing checkpoints");
-    expect_same_result(per, cont, "writing checkpoints");
+    lammps_test::expect_same_trajectory(cont_sink, per_sink, "writing checkpoints");
+    lammps_test::expect_same_result(per, cont, "writing checkpoints");
     // Its last checkpoint is at the last snapshot but one (t = 2.5): resume from it.
     periodic.resume = true;
     lammps_test::TrajectorySink per_resumed_sink;
     const auto per_resumed = dem::run_dem_lammps(sp, periodic, &per_resumed_sink);
     ASSERT_TRUE(per_resumed.completed);
     EXPECT_EQ(per_resumed_sink.records.size(), 3u);
-    expect_same_trajectory(cont_sink, per_resumed_sink, "resumed at a snapshot");
-    expect_same_result(per_resumed, cont, "resumed at a snapshot");
+    lammps_test::expect_same_trajectory(cont_sink, per_resumed_sink, "resumed at a snapshot");
+    lammps_test::expect_same_result(per_resumed, cont, "resumed at a snapshot");
 
     // Interrupted at the 6th record (the first sample after the snapshot at t = 1.5: a third of
     // the way into the interval), then resumed.
@@ -363,16 +335,16 @@ TEST(LammpsBackend, RestartEqualsContinuousRun) {
     ASSERT_EQ(first_sink.records.size(), 6u);
     EXPECT_LT(first.steps, cont.steps);
     EXPECT_NE(first.steps % dem::run_schedule(s.dem, first.dt, true).snapshot_steps, 0);
-    expect_same_trajectory(cont_sink, first_sink, "before the interruption");
+    lammps_test::expect_same_trajectory(cont_sink, first_sink, "before the interruption");
     io.resume = true;
     lammps_test::TrajectorySink rest_sink;
     const auto rest = dem::run_dem_lammps(s, io, &rest_sink);
     ASSERT_TRUE(rest.completed);
     ASSERT_EQ(rest_sink.records.size(), 8u);
     EXPECT_EQ(rest_sink.records.front().index, 6);
-    expect_same_trajectory(cont_sink, rest_sink, "resumed inside an interval");
+    lammps_test::expect_same_trajectory(cont_sink, rest_sink, "resumed inside an interval");
     expect_every_contact_reported(rest_sink, s);
-    expect_same_result(rest, cont, "resumed inside an interval");
+    lammps_test::expect_same_result(rest, cont, "resumed inside an interval");
 
     // A LAMMPS checkpoint is refused by the native engine, by name (and the reverse).
     Scene native = s;

@@ -12,8 +12,11 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "core/scene.hpp"
 #include "dem/contact_law.hpp"
+#include "dem/run.hpp"
 #include "dem/snapshot_sink.hpp"
 
 namespace bedwave::lammps_test {
@@ -151,6 +154,35 @@ inline std::size_t touching_pairs(const TrajectorySink::Record& r,
             touching += d2 < 1.0 ? 1 : 0;
         }
     return touching;
+}
+
+// The records of a resumed run (numbered on from the interrupted one's) against those of the
+// continuous run with the same numbers: bit for bit, particles and pair forces.
+inline void expect_same_trajectory(const TrajectorySink& continuous, const TrajectorySink& part,
+                                   const char* what) {
+    ASSERT_FALSE(part.records.empty()) << what;
+    for (const auto& r : part.records) {
+        ASSERT_LT(static_cast<std::size_t>(r.index), continuous.records.size()) << what;
+        const auto& c = continuous.records[static_cast<std::size_t>(r.index)];
+        ASSERT_EQ(r.t, c.t) << what << ", record " << r.index;
+        EXPECT_EQ(r.particles, c.particles) << what << ", record " << r.index << " (t = " << r.t
+                                            << "): max |difference| = " << max_difference(r, c);
+        EXPECT_EQ(r.pairs, c.pairs) << what << ", record " << r.index;
+    }
+}
+
+inline void expect_same_result(const dem::DemRunResult& a, const dem::DemRunResult& b,
+                               const char* what) {
+    EXPECT_EQ(a.steps, b.steps) << what;
+    EXPECT_EQ(a.timeseries.t, b.timeseries.t) << what;
+    EXPECT_EQ(a.timeseries.temperature, b.timeseries.temperature) << what;
+    EXPECT_EQ(a.timeseries.pressure, b.timeseries.pressure) << what;
+    EXPECT_EQ(a.timeseries.superficial_velocity, b.timeseries.superficial_velocity) << what;
+    EXPECT_EQ(a.timeseries.superficial_velocity_grid, b.timeseries.superficial_velocity_grid)
+        << what;
+    EXPECT_EQ(a.box_average.temperature, b.box_average.temperature) << what;
+    EXPECT_EQ(a.box_average.pressure, b.box_average.pressure) << what;
+    EXPECT_EQ(a.superficial_velocity, b.superficial_velocity) << what;
 }
 
 // Mean and standard error of the mean of a correlated series by block averaging (blocks

@@ -118,25 +118,16 @@ TEST(LammpsMpi, RestartEqualsContinuousOnTwoRanks) {
     TrajectorySink first_sink(6, rank == 0);
     const auto first = dem::run_dem_lammps(s, io, &first_sink, dem::LammpsRanks::World);
     EXPECT_FALSE(first.completed);
-    EXPECT_TRUE(first.checkpoint_written);
+    EXPECT_EQ(first.checkpoint_written, rank == 0);  // rank 0's is the one
     ASSERT_EQ(first_sink.records.size(), 6u);
     io.resume = true;
     TrajectorySink rest_sink;
     const auto rest = dem::run_dem_lammps(s, io, &rest_sink, dem::LammpsRanks::World);
     ASSERT_TRUE(rest.completed);
     ASSERT_EQ(rest_sink.records.size(), 8u);
-    EXPECT_EQ(rest.steps, cont.steps);
-    EXPECT_EQ(rest.timeseries.temperature, cont.timeseries.temperature);
-    EXPECT_EQ(rest.timeseries.pressure, cont.timeseries.pressure);
-    EXPECT_EQ(rest.timeseries.superficial_velocity, cont.timeseries.superficial_velocity);
-    EXPECT_EQ(rest.box_average.temperature, cont.box_average.temperature);
-    for (const auto& r : rest_sink.records) {
-        const auto& c = cont_sink.records.at(static_cast<std::size_t>(r.index));
-        EXPECT_EQ(r.t, c.t) << "rank " << rank << ", record " << r.index;
-        EXPECT_EQ(r.particles, c.particles) << "rank " << rank << ", record " << r.index
-                                            << ": max |difference| = " << max_difference(r, c);
-        EXPECT_EQ(r.pairs, c.pairs) << "rank " << rank << ", record " << r.index;
-    }
+    const std::string what = "2 ranks, rank " + std::to_string(rank);
+    expect_same_trajectory(cont_sink, rest_sink, what.c_str());
+    expect_same_result(rest, cont, what.c_str());
 
     if (rank == 0) {
         // The same checkpoint on 1 rank: another rank count, refused before any stepping.
