@@ -15,10 +15,11 @@
 // decisions that steer the run ("auto" spin-up and averaging, samples per snapshot) are rank 0's,
 // broadcast; a stop signal on any rank stops every rank at the next segment end.
 //
-// Not supported (refused by check_lammps_scene with an InputError naming the key): cohesion
-// (particles.bond_number > 0), Lees-Edwards shear (box.shear_rate != 0), checkpoints
-// (dem.checkpoint_interval > 0 with an output directory) and --resume: a run stopped by a signal
-// ends without one. dem.threads is ignored (one thread per MPI rank).
+// Checkpoints and --resume as for the native engine, bit-exact with the same rank count (a
+// LAMMPS restart file plus the gas, driver and sink state: dem_lammps/lammps_checkpoint.hpp,
+// docs/lammps_backend.md). Not supported (refused by check_lammps_scene with an InputError
+// naming the key): cohesion (particles.bond_number > 0) and Lees-Edwards shear
+// (box.shear_rate != 0). dem.threads is ignored (one thread per MPI rank).
 #pragma once
 
 #include "core/scene.hpp"

@@ -132,7 +132,10 @@ std::string write_data_file(const LammpsInstance& lmp, const ParticleState& s,
 // keeps the newton setting given before it (the default, on, if none) and stores neither
 // limit_damping nor fixes, computes and neighbour settings, so all of them are given again
 // after it; pair_style with the style already in place only resets its settings (the pair
-// style and the contact history it owns stay those of the restart file).
+// style and the contact history it owns stay those of the restart file). Not so for pair_style
+// hybrid/overlay (a cohesive overlay): giving it again makes new sub-styles, whose history fix
+// gets another ID and loses the stored history. Such a deck must give only pair_coeff and
+// pair_modify after read_restart (RestartEqualsContinuousRun would fail otherwise).
 std::string input_deck(const Scene& scene, const ContactParams& cp, double dt,
                        const std::string& source) {
     const char* comm = "newton off\ncomm_modify vel yes\n";
