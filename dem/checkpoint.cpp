@@ -128,12 +128,6 @@ std::vector<std::uint8_t> read_checkpoint_bytes(const std::string& path) {
     }
 }
 
-Checkpoint read_checkpoint(const std::string& path) {
-    const std::vector<std::uint8_t> bytes = read_checkpoint_bytes(path);
-    if (bytes.empty()) throw RunError("cannot resume: no checkpoint at " + path);
-    return parse_checkpoint(bytes, path);
-}
-
 Checkpoint parse_checkpoint(const std::vector<std::uint8_t>& bytes, const std::string& path) {
     std::istringstream i(std::string(bytes.begin(), bytes.end()), std::ios::binary);
     Reader r(i, path);

@@ -42,11 +42,10 @@ struct Checkpoint {
 };
 
 void write_checkpoint(const std::string& path, const Checkpoint& c);
-Checkpoint read_checkpoint(const std::string& path);  // RunError if missing or corrupt
 
-// The same in two steps, for a collective backend whose rank 0 reads the file and broadcasts
-// it: the file's bytes (empty if it is missing or unreadable), and the checkpoint they hold
-// (RunError naming path if they are not one).
+// Reading in two steps, so that a collective backend's rank 0 reads the file and broadcasts it
+// (dem/run.cpp): the file's bytes (empty if it is missing or unreadable), and the checkpoint
+// they hold (RunError naming path if they are not one).
 std::vector<std::uint8_t> read_checkpoint_bytes(const std::string& path);
 Checkpoint parse_checkpoint(const std::vector<std::uint8_t>& bytes, const std::string& path);
 

@@ -16,7 +16,8 @@
 // full setup) is bit-identical to the run that went on (tests/unit/app_lammps_backend_test.cpp
 // LammpsBackend.RestartEqualsContinuousRun). With `pre no` the lists of the last rebuild were
 // kept, whose pair order (hence the rounding of the force sums) a restart cannot reproduce. The
-// cost is one neighbour-list build per segment.
+// cost: the setup (a neighbour-list build, an atom sort, a force evaluation) of every segment,
+// and one more at each stop (gather(): for the pair forces), estimated at 1-2 % (not measured).
 //
 // Checkpoints (dem/checkpoint.hpp, Checkpoint::backend_state in dem_lammps/lammps_checkpoint.hpp):
 // write_restart to a temporary file whose bytes rank 0 puts in the checkpoint; a resume writes
