@@ -287,7 +287,7 @@ TEST(LammpsBackend, RestartEqualsContinuousRun) {
     // starts with the full setup (dem_lammps/lammps_run.cpp); with `run N pre no` segments the
     // resumed run differed from the continuous one from its first step at round-off level
     // (the neighbour lists' pair order, hence the rounding of the force sums), amplified by the
-    // chaotic dynamics to 4e-2 in positions within 2000 steps (measured on a 150-particle deck
+    // chaotic dynamics to 4e-2 in the state within 2000 steps (measured on a 150-particle deck
     // outside bedwave; docs/lammps_backend.md "Checkpoints" lists the other causes found).
     if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
     Scene s = small_tw_scene(1.0, 2.0);
