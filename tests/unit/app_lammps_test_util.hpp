@@ -2,14 +2,21 @@
 // would see (box mean velocity, pair counts, snapshot times).
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <csignal>
+#include <cstring>
 #include <numeric>
 #include <set>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "core/scene.hpp"
 #include "dem/contact_law.hpp"
+#include "dem/run.hpp"
 #include "dem/snapshot_sink.hpp"
 
 namespace bedwave::lammps_test {
@@ -63,6 +70,120 @@ class RecordingSink : public dem::SnapshotSink {
     bool ok_pairs_ = true;
     int duplicates_ = 0;
 };
+
+// Records every state the driver shows it (snapshots and samples, numbered in order across a
+// resume: the count is its checkpointed state), to compare trajectories bit for bit; raises
+// SIGTERM at callback stop_at (if raise_stop) to interrupt the run there.
+class TrajectorySink : public dem::SnapshotSink {
+  public:
+    struct Record {
+        long long index = 0;
+        double t = 0.0;
+        std::vector<double> particles;  // x, y, z, vx, vy, vz, wx, wy, wz
+        std::vector<double> pairs;      // i, j, f_x, f_y, f_z per pair
+    };
+    explicit TrajectorySink(long long stop_at = -1, bool raise_stop = true, int samples = 3)
+        : stop_at_(stop_at), raise_stop_(raise_stop), samples_(samples) {}
+    bool wants_pair_forces() const override { return true; }
+    int samples_per_snapshot() const override { return samples_; }  // stops inside intervals
+    void on_snapshot(dem::Phase, double t, const dem::ParticleState& s, const dem::BoxGeometry&,
+                     const std::vector<dem::PairForce>* pairs) override {
+        record(t, s, pairs);
+    }
+    void on_sample(double t, const dem::ParticleState& s, const dem::BoxGeometry&,
+                   const std::vector<dem::PairForce>* pairs) override {
+        record(t, s, pairs);
+    }
+    bool spinup_complete(double) override { return false; }
+    std::vector<std::uint8_t> save_state() const override {
+        std::vector<std::uint8_t> b(sizeof count_);
+        std::memcpy(b.data(), &count_, sizeof count_);
+        return b;
+    }
+    void restore_state(const std::vector<std::uint8_t>& b) override {
+        if (b.size() == sizeof count_) std::memcpy(&count_, b.data(), sizeof count_);
+    }
+    std::vector<Record> records;
+
+  private:
+    void record(double t, const dem::ParticleState& s, const std::vector<dem::PairForce>* pairs) {
+        Record r;
+        r.index = count_++;
+        r.t = t;
+        for (const auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz})
+            r.particles.insert(r.particles.end(), v->begin(), v->end());
+        if (pairs) {
+            for (const auto& p : *pairs) {
+                r.pairs.insert(r.pairs.end(), {static_cast<double>(p.i), static_cast<double>(p.j),
+                                               p.f[0], p.f[1], p.f[2]});
+            }
+        }
+        const long long index = r.index;
+        records.push_back(std::move(r));
+        if (raise_stop_ && index + 1 == stop_at_) std::raise(SIGTERM);
+    }
+    long long count_ = 0;
+    long long stop_at_;
+    bool raise_stop_;
+    int samples_;
+};
+
+// The largest |a - b| over two records' particles (infinity if they do not line up).
+inline double max_difference(const TrajectorySink::Record& a, const TrajectorySink::Record& b) {
+    if (a.particles.size() != b.particles.size()) return HUGE_VAL;
+    double m = 0.0;
+    for (std::size_t k = 0; k < a.particles.size(); ++k)
+        m = std::max(m, std::fabs(a.particles[k] - b.particles[k]));
+    return m;
+}
+
+// The touching pairs (centre distance < 1, minimum image) of a record, by brute force: the
+// contact law's range, so the count of pair forces LAMMPS must report.
+inline std::size_t touching_pairs(const TrajectorySink::Record& r,
+                                  const std::array<double, 3>& box) {
+    const std::size_t n = r.particles.size() / 9;
+    std::size_t touching = 0;
+    for (std::size_t a = 0; a < n; ++a)
+        for (std::size_t b = a + 1; b < n; ++b) {
+            double d2 = 0.0;
+            for (std::size_t k = 0; k < 3; ++k) {
+                double d = r.particles[k * n + a] - r.particles[k * n + b];
+                d -= box[k] * std::round(d / box[k]);
+                d2 += d * d;
+            }
+            touching += d2 < 1.0 ? 1 : 0;
+        }
+    return touching;
+}
+
+// The records of a resumed run (numbered on from the interrupted one's) against those of the
+// continuous run with the same numbers: bit for bit, particles and pair forces.
+inline void expect_same_trajectory(const TrajectorySink& continuous, const TrajectorySink& part,
+                                   const char* what) {
+    ASSERT_FALSE(part.records.empty()) << what;
+    for (const auto& r : part.records) {
+        ASSERT_LT(static_cast<std::size_t>(r.index), continuous.records.size()) << what;
+        const auto& c = continuous.records[static_cast<std::size_t>(r.index)];
+        ASSERT_EQ(r.t, c.t) << what << ", record " << r.index;
+        EXPECT_EQ(r.particles, c.particles) << what << ", record " << r.index << " (t = " << r.t
+                                            << "): max |difference| = " << max_difference(r, c);
+        EXPECT_EQ(r.pairs, c.pairs) << what << ", record " << r.index;
+    }
+}
+
+inline void expect_same_result(const dem::DemRunResult& a, const dem::DemRunResult& b,
+                               const char* what) {
+    EXPECT_EQ(a.steps, b.steps) << what;
+    EXPECT_EQ(a.timeseries.t, b.timeseries.t) << what;
+    EXPECT_EQ(a.timeseries.temperature, b.timeseries.temperature) << what;
+    EXPECT_EQ(a.timeseries.pressure, b.timeseries.pressure) << what;
+    EXPECT_EQ(a.timeseries.superficial_velocity, b.timeseries.superficial_velocity) << what;
+    EXPECT_EQ(a.timeseries.superficial_velocity_grid, b.timeseries.superficial_velocity_grid)
+        << what;
+    EXPECT_EQ(a.box_average.temperature, b.box_average.temperature) << what;
+    EXPECT_EQ(a.box_average.pressure, b.box_average.pressure) << what;
+    EXPECT_EQ(a.superficial_velocity, b.superficial_velocity) << what;
+}
 
 // Mean and standard error of the mean of a correlated series by block averaging (blocks
 // longer than the correlation time make the block means nearly independent).
