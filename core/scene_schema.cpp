@@ -320,7 +320,7 @@ std::vector<Section> make_schema() {
                   "summary `dem.realizations_choice`)")
               .or_word("auto", d(&D::realizations_auto)),
           word("backend", d(&D::backend), fixed({"native", "lammps"}),
-               "\"lammps\" needs liblammps-dev; no cohesion, shear or checkpoints: "
+               "\"lammps\" needs liblammps-dev; no checkpoints: "
                "docs/lammps_backend.md"),
           number("checkpoint_interval", d(&D::checkpoint_interval), closed(0, 1e7),
                  "time units between checkpoints; 0 = only at exit/signal")

@@ -15,13 +15,20 @@
 // decisions that steer the run ("auto" spin-up and averaging, samples per snapshot) are rank 0's,
 // broadcast; a stop signal on any rank stops every rank at the next segment end.
 //
-// Not supported (refused by check_lammps_scene with an InputError naming the key): cohesion
-// (particles.bond_number > 0), Lees-Edwards shear (box.shear_rate != 0), checkpoints
+// Cohesion (particles.bond_number > 0) is a tabulated pair force overlaid on gran/hooke/history
+// (dem_lammps/lammps_cohesion_table.hpp); Lees-Edwards shear (box.shear_rate) a triclinic box
+// sheared by fix deform with remap v, the gas drag and the observers on the peculiar velocity.
+// Not supported (refused by check_lammps_scene with an InputError naming the key): checkpoints
 // (dem.checkpoint_interval > 0 with an output directory) and --resume: a run stopped by a signal
-// ends without one. dem.threads is ignored (one thread per MPI rank).
+// ends without one; a particles.min_separation so small that the cohesion table would need more
+// than CohesionTable::kMaxPoints points (refused when the backend starts). dem.threads is
+// ignored (one thread per MPI rank).
 #pragma once
 
+#include <memory>
+
 #include "core/scene.hpp"
+#include "dem/backend.hpp"
 #include "dem/run.hpp"
 #include "dem/snapshot_sink.hpp"
 
@@ -34,6 +41,11 @@ bool lammps_backend_available();
 // build without LAMMPS (key dem.backend). Called by run_dem_lammps; public for tests and for
 // callers that validate before starting MPI work.
 void check_lammps_scene(const Scene& scene, const DemRunIo& io);
+
+// Initialises MPI now if nobody has (the backend would at its start; no-op without LAMMPS). For
+// a caller that opens files first: OpenMPI's singleton start forks a helper that inherits every
+// open file descriptor (pipeline/stages.cpp: HDF5's lock on results.h5).
+void lammps_prepare_mpi();
 
 // Which processes share the LAMMPS instance.
 enum class LammpsRanks {
@@ -48,5 +60,11 @@ enum class LammpsRanks {
 DemRunResult run_dem_lammps(const Scene& scene, const DemRunIo& io, SnapshotSink* sink);
 DemRunResult run_dem_lammps(const Scene& scene, const DemRunIo& io, SnapshotSink* sink,
                             LammpsRanks ranks);
+
+// The backend itself, started from the given particles instead of the scene's initial state
+// (tests: a two-particle check against dem::Engine(scene, initial)). Drive it through the
+// dem::Backend interface: advance(), then gather() before reading state() and pair_forces().
+std::unique_ptr<Backend> make_lammps_backend(const Scene& scene, const ParticleState& initial,
+                                             LammpsRanks ranks = LammpsRanks::Self);
 
 }  // namespace bedwave::dem

@@ -50,8 +50,8 @@ CohesionTable CohesionTable::design(const ContactParams& cp) {
 
 double CohesionTable::rsq(long long i) const {
     // pair_table.cpp, read_table with RSQ: rlo^2 + (rhi^2 - rlo^2) i / (N - 1).
-    return r_lo * r_lo + (r_hi * r_hi - r_lo * r_lo) * static_cast<double>(i) /
-                             static_cast<double>(points - 1);
+    return r_lo * r_lo +
+           (r_hi * r_hi - r_lo * r_lo) * static_cast<double>(i) / static_cast<double>(points - 1);
 }
 
 double CohesionTable::native_force(double r) const {
@@ -84,8 +84,7 @@ double CohesionTable::max_relative_error(int per_interval) const {
     for (long long i = 0; i + 1 < points; ++i) {
         const double a = rsq(i), b = rsq(i + 1);
         for (int k = 1; k <= per_interval; ++k) {
-            const double r =
-                std::sqrt(a + (b - a) * static_cast<double>(k) / (per_interval + 1.0));
+            const double r = std::sqrt(a + (b - a) * static_cast<double>(k) / (per_interval + 1.0));
             const double n = native_force(r);
             worst = std::max(worst, std::fabs(interpolated_force(r) - n) / std::fabs(n));
         }
@@ -115,9 +114,8 @@ bool CohesionTable::write(const std::string& path, const std::string& keyword) c
     for (long long i = 0; i < points; ++i) {
         const double r = std::sqrt(rsq(i));
         const double s = r - 1.0;
-        const double e = s > delta
-                             ? -force_at_contact * delta * delta * (1.0 / s - 1.0 / s_cut)
-                             : e_kink - force_at_contact * (delta - s);
+        const double e = s > delta ? -force_at_contact * delta * delta * (1.0 / s - 1.0 / s_cut)
+                                   : e_kink - force_at_contact * (delta - s);
         std::fprintf(fp, "%lld %.17g %.17g %.17g\n", i + 1, r, e, native_force(r));
     }
     return std::ferror(fp) == 0;

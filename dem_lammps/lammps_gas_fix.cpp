@@ -18,13 +18,31 @@ LammpsGasFix::LammpsGasFix(const Scene& scene, const PeriodicBox& box, std::size
     weight_ = kMass * scene.box.gravity;
     n_weight_ = static_cast<double>(n_total) * weight_;
     lz_ = box.lz;
+    shear_rate_ = box.shear_rate;
+    ly_ = box.ly;
     // One partial slot (tid 0): LAMMPS runs one thread per rank here.
     if (gas_on_) gas_.configure(scene, box, n_total, 1);
 }
 
-void LammpsGasFix::callback(void* self, std::int64_t /*step*/, int nlocal, int* /*ids*/, double** x,
+void LammpsGasFix::callback(void* self, std::int64_t step, int nlocal, int* ids, double** x,
                             double** f_ext) {
-    static_cast<LammpsGasFix*>(self)->apply(nlocal, x, f_ext);
+    auto* me = static_cast<LammpsGasFix*>(self);
+    auto** f = static_cast<double**>(lammps_extract_atom(me->lmp_, "f"));
+    auto** torque = static_cast<double**>(lammps_extract_atom(me->lmp_, "torque"));
+    SegmentForces& carry = me->carry_;
+    if (carry.is_saved(step)) {
+        // A run's setup at a step already computed (dem_lammps/lammps_segment_forces.hpp): that
+        // step's forces, if every rank has its atoms' ones.
+        std::vector<std::size_t> slot;
+        int ok = carry.locate(nlocal, ids, slot) ? 1 : 0;
+        MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, me->comm_);
+        if (ok) {
+            carry.restore(slot, f, torque, f_ext);
+            return;
+        }
+    }
+    me->apply(nlocal, x, f_ext);
+    if (step == carry.save_step()) carry.save(step, nlocal, ids, f, torque, f_ext);
 }
 
 void LammpsGasFix::apply(int nlocal, double** x, double** f_ext) {
@@ -46,7 +64,10 @@ void LammpsGasFix::apply(int nlocal, double** x, double** f_ext) {
         z -= lz_ * std::floor(z / lz_);
         if (!(z < lz_)) z = 0.0;  // z = L_z after rounding
         z_[i] = z;
-        vx_[i] = v[i][0];
+        // With Lees-Edwards shear the gas shares the mean flow: the drag acts on the peculiar
+        // velocity (as in the native engine). y need not be wrapped: v_x - shear_rate (y - L_y/2)
+        // is the same for an atom and its Lees-Edwards image.
+        vx_[i] = v[i][0] - shear_rate_ * (x[i][1] - 0.5 * ly_);
         vy_[i] = v[i][1];
         vz_[i] = v[i][2];
     }

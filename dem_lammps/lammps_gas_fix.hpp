@@ -8,7 +8,9 @@
 // so U_s is the discrete balance over all N particles and the total vertical gas force is N m g
 // exactly (the horizontal one zero), on any number of ranks: two reductions per step. The callback
 // runs in LAMMPS's post_force, after the first half-kick and drift: velocities are the half-step
-// ones, as in the native engine (dem/engine.hpp).
+// ones, as in the native engine (dem/engine.hpp). The callback can also carry the forces of a
+// step into a later setup at that step (SegmentForces). With Lees-Edwards shear the gas sees the
+// peculiar velocity v_x - shear_rate (y - L_y/2), as in the native engine.
 #pragma once
 
 #if defined(BEDWAVE_HAVE_LAMMPS)
@@ -21,6 +23,7 @@
 #include "core/scene.hpp"
 #include "dem/gas_coupling.hpp"
 #include "dem/periodic_box.hpp"
+#include "dem_lammps/lammps_segment_forces.hpp"
 
 namespace bedwave::dem {
 
@@ -40,6 +43,10 @@ class LammpsGasFix {
     double superficial_velocity_grid() const {
         return gas_on_ ? gas_.superficial_velocity_grid() : 0.0;
     }
+    // Forces carried into a full setup at a step computed already
+    // (dem_lammps/lammps_segment_forces.hpp): the caller says which step to save.
+    SegmentForces& segment_forces() { return carry_; }
+
     // True once some particle saw a coarse-grained phi >= 1 (collective: equal on every rank).
     bool phi_reached_one() const { return phi_bad_; }
     // (The total gas force is not reduced here: a third reduction per step would only
@@ -53,9 +60,11 @@ class LammpsGasFix {
     double weight_ = 0.0;    // m g of one particle
     double n_weight_ = 0.0;  // N m g
     double lz_ = 0.0;
+    double shear_rate_ = 0.0, ly_ = 0.0;  // Lees-Edwards (peculiar v_x for the drag)
     MPI_Comm comm_;
     void* lmp_;
     bool phi_bad_ = false;
+    SegmentForces carry_;
     std::vector<double> z_, vx_, vy_, vz_, fx_, fy_, fz_;
 };
 

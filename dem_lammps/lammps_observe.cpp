@@ -33,16 +33,28 @@ ParticleState gather_particles(LammpsInstance& lmp, std::size_t n, const Periodi
     s.resize(n);
     std::vector<double> buf;
     gather3(lmp, "x", buf, n);
+    std::vector<double> vbuf;
+    gather3(lmp, "v", vbuf, n);
     for (std::size_t k = 0; k < n; ++k) {
-        s.x[k] = wrap(buf[3 * k], box.lx);
-        s.y[k] = wrap(buf[3 * k + 1], box.ly);
-        s.z[k] = wrap(buf[3 * k + 2], box.lz);
+        s.vx[k] = vbuf[3 * k];
+        s.vy[k] = vbuf[3 * k + 1];
+        s.vz[k] = vbuf[3 * k + 2];
     }
-    gather3(lmp, "v", buf, n);
-    for (std::size_t k = 0; k < n; ++k) {
-        s.vx[k] = buf[3 * k];
-        s.vy[k] = buf[3 * k + 1];
-        s.vz[k] = buf[3 * k + 2];
+    if (box.shear_rate != 0.0) {
+        // An atom LAMMPS has not remapped yet (it does so when it re-neighbours) may sit
+        // outside [0, L_y): its Lees-Edwards image (x shifted by the offset, v_x by the jump).
+        for (std::size_t k = 0; k < n; ++k) {
+            s.x[k] = buf[3 * k];
+            s.y[k] = buf[3 * k + 1];
+            s.z[k] = buf[3 * k + 2];
+            box.wrap(s.x[k], s.y[k], s.z[k], s.vx[k]);
+        }
+    } else {
+        for (std::size_t k = 0; k < n; ++k) {
+            s.x[k] = wrap(buf[3 * k], box.lx);
+            s.y[k] = wrap(buf[3 * k + 1], box.ly);
+            s.z[k] = wrap(buf[3 * k + 2], box.lz);
+        }
     }
     gather3(lmp, "omega", buf, n);
     for (std::size_t k = 0; k < n; ++k) {
@@ -75,9 +87,13 @@ std::vector<PairForce> gather_pair_forces(LammpsInstance& lmp, const ParticleSta
         o[0] = pp[r][0];
         o[1] = pp[r][1];
         o[2] = pf[r][0];
-        o[3] = pf[r][1] + pf[r][4];
-        o[4] = pf[r][2] + pf[r][5];
-        o[5] = pf[r][3] + pf[r][6];
+        // The tangential part only for touching pairs: under hybrid/overlay gran's single() is
+        // not called beyond contact (its cut-off is the contact distance) and p1..p3 would
+        // repeat the previous pair's.
+        const double t = pf[r][0] < 1.0 ? 1.0 : 0.0;
+        o[3] = pf[r][1] + t * pf[r][4];
+        o[4] = pf[r][2] + t * pf[r][5];
+        o[5] = pf[r][3] + t * pf[r][6];
     }
     MPI_Allreduce(MPI_IN_PLACE, &mismatch, 1, MPI_INT, MPI_MAX, lmp.comm());
     if (mismatch) {
@@ -109,7 +125,11 @@ std::vector<PairForce> gather_pair_forces(LammpsInstance& lmp, const ParticleSta
         }
         const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
         double dx = s.x[ia] - s.x[ib], dy = s.y[ia] - s.y[ib], dz = s.z[ia] - s.z[ib];
-        box.minimum_image<false>(dx, dy, dz);
+        if (box.shear_rate != 0.0) {
+            box.minimum_image<true>(dx, dy, dz);
+        } else {
+            box.minimum_image<false>(dx, dy, dz);
+        }
         const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
         // The gathered positions are the ones LAMMPS used (ghosts are exact images): only a
         // row matched to the wrong pair can differ by more than round-off.

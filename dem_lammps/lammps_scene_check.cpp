@@ -5,7 +5,9 @@
 
 #include "core/errors.hpp"
 #include "core/format.hpp"
+#include "dem/contact_law.hpp"
 #include "dem_lammps/lammps_backend.hpp"
+#include "dem_lammps/lammps_cohesion_table.hpp"
 
 namespace bedwave::dem {
 
@@ -24,18 +26,8 @@ void check_lammps_scene(const Scene& scene, const DemRunIo& io) {
                          "packages liblammps-dev and lammps, and reconfigure)");
     }
     if (scene.particles.bond_number > 0.0) {
-        // Cohesion would need a tabulated pair added to gran/hooke/history (pair_style hybrid
-        // /overlay): not implemented.
-        throw InputError("particles.bond_number", shortest(scene.particles.bond_number),
-                         "0 with dem.backend = \"lammps\" (cohesion is not implemented in the "
-                         "LAMMPS backend; use dem.backend = \"native\")");
-    }
-    if (scene.box.shear_rate != 0.0) {
-        // Lees-Edwards would need fix deform with remap v and the gas drag on the peculiar
-        // velocity: not implemented.
-        throw InputError("box.shear_rate", shortest(scene.box.shear_rate),
-                         "0 with dem.backend = \"lammps\" (Lees-Edwards shear is not implemented "
-                         "in the LAMMPS backend; use dem.backend = \"native\")");
+        // Throws InputError on particles.min_separation when the table would be too large.
+        (void)CohesionTable::design(ContactParams::derive(scene.particles));
     }
     if (io.resume) {
         throw InputError("--resume", "set",

@@ -80,12 +80,16 @@ TEST(LammpsBackend, RefusesWhatItCannotExpressByName) {
     Scene s = small_tw_scene(0, 1);
     dem::DemRunIo io;
     EXPECT_NO_THROW(dem::check_lammps_scene(s, io));
+    // Cohesion and Lees-Edwards shear run (tests/verification/app_lammps_cohesion_shear.cpp);
+    // a minimum separation too small for the cohesion table is refused by name.
     Scene coh = s;
     coh.particles.bond_number = 1.0;
-    expect_refused(coh, io, "particles.bond_number", "cohesion");
+    EXPECT_NO_THROW(dem::check_lammps_scene(coh, io));
+    coh.particles.min_separation = 1e-8;
+    expect_refused(coh, io, "particles.min_separation", "cohesion table");
     Scene sh = s;
     sh.box.shear_rate = 0.2;
-    expect_refused(sh, io, "box.shear_rate", "Lees-Edwards");
+    EXPECT_NO_THROW(dem::check_lammps_scene(sh, io));
     dem::DemRunIo resume;
     resume.resume = true;
     expect_refused(s, resume, "--resume", "checkpoints");

@@ -1,8 +1,8 @@
 // The cohesion table of the LAMMPS backend (dem_lammps/lammps_cohesion_table.*): the native
 // Hamaker law with a minimum separation (dem/contact/cohesion_hamaker.hpp) as LAMMPS's linear
 // table interpolates it. Runs without LAMMPS: the interpolation is LAMMPS's (pair_table.cpp,
-// `match` case) written out, and the LAMMPS runs in tests/verification/app_lammps_cohesion_shear.cpp
-// check the same numbers through LAMMPS itself.
+// `match` case) written out, and the LAMMPS runs in
+// tests/verification/app_lammps_cohesion_shear.cpp check the same numbers through LAMMPS itself.
 #include <gtest/gtest.h>
 
 #include <cmath>
