@@ -12,6 +12,7 @@
 #include "continuum/petsc_integrator.hpp"
 #include "core/errors.hpp"
 #include "core/version.hpp"
+#include "dem_lammps/lammps_backend.hpp"
 #include "pipeline/headline.hpp"
 #include "pipeline/mpi_env.hpp"
 #include "pipeline/realizations_auto.hpp"
@@ -181,8 +182,10 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     // PETSc initialises MPI, and OpenMPI's singleton start forks a helper process that inherits
     // every open file descriptor, with HDF5's lock on results.h5: the report stage could then
     // not reopen the file after closing it ("H5Fopen failed"). So PETSc starts before the file
-    // is open.
+    // is open. The LAMMPS backend initialises MPI the same way (cases/paper/raytraced.toml with
+    // dem.backend = "lammps" failed in its report stage before).
     if (tfm_stage_runs_petsc(scene)) continuum::petsc_ensure_initialized();
+    if (has_stage(scene, "dem") && scene.dem.backend == "lammps") dem::lammps_prepare_mpi();
     ctx.open_results();
     for (const auto& st : scene.scene.stages) {
         const auto t0 = std::chrono::steady_clock::now();
