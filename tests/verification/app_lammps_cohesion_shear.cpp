@@ -392,3 +392,50 @@ TEST(LammpsShear, HomogeneousShearFlowStatisticsEqualNative) {
     EXPECT_LT(block_mean(sn.sigma_xy, w, kBlocks).mean, 0.0);
     std::printf("wall native %.3g s, lammps %.3g s\n", nat.wall_s, lmp.wall_s);
 }
+
+TEST(LammpsShear, GasDrivenParticlesAcrossTheBoundaryEqualNativeToRoundOff) {
+    // Lees-Edwards with the gas and gravity, frictionless (mu = 0: no contact arm, the one term
+    // in which LAMMPS's law differs from the native one): 16 particles in a 4 x 4 x 6 box
+    // sheared at 0.2, thrown across y at |v_y| = 2, held up by the drag on their peculiar
+    // velocity, colliding after t ~ 2. The velocities equal the native engine's to round-off
+    // (measured 1.2e-12 after the collisions) through 8 Lees-Edwards crossings.
+    if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
+    Scene s = parse_scene_string(
+        "[scene]\nstages = [\"dem\"]\n[box]\nsize = [4.0, 4.0, 6.0]\nphi_avg = 0.0872664626\n"
+        "shear_rate = 0.2\n[particles]\nstiffness = 2e4\nfriction = 0\n[gas]\nstokes = 55.0\n"
+        "[dem]\ndt_factor = 0.02\ncheckpoint_interval = 0\nthreads = 1\n");
+    dem::ParticleState init;
+    init.resize(16);
+    for (std::size_t q = 0; q < 16; ++q) {
+        init.x[q] = 1.0 + 2.0 * static_cast<double>(q % 2);
+        init.y[q] = 1.0 + 2.0 * static_cast<double>((q / 2) % 2);
+        init.z[q] = 0.75 + 1.5 * static_cast<double>(q / 4);
+        init.vy[q] = (q % 2 ? 1.0 : -1.0) * 2.0;
+        init.vx[q] = 0.2 * (init.y[q] - 2.0);
+    }
+    dem::Engine nat(s, init);
+    ASSERT_EQ(nat.state().size(), 16u);
+    auto lmp = dem::make_lammps_backend(s, init);
+    const long long seg = static_cast<long long>(std::llround(0.1 / nat.dt()));
+    double worst = 0.0;
+    int crossings = 0;
+    std::vector<double> y_prev(init.y.begin(), init.y.end());
+    for (int k = 0; k < 50; ++k) {
+        nat.step(seg, false, false);
+        lmp->advance(seg, false, false);
+        lmp->gather();
+        const auto& a = nat.state();
+        const auto& b = lmp->state();
+        for (std::size_t q = 0; q < 16; ++q) {
+            worst = std::max({worst, std::fabs(a.vx[q] - b.vx[q]), std::fabs(a.vy[q] - b.vy[q]),
+                              std::fabs(a.vz[q] - b.vz[q])});
+            if (std::fabs(a.y[q] - y_prev[q]) > 2.0) ++crossings;
+            y_prev[q] = a.y[q];
+        }
+        EXPECT_NEAR(lmp->superficial_velocity(), nat.superficial_velocity(), 1e-9) << k;
+    }
+    std::printf("5 time units, %d crossings of y: max |v_lammps - v_native| = %.3g\n", crossings,
+                worst);
+    EXPECT_GE(crossings, 8);
+    EXPECT_LT(worst, 1e-9);
+}
