@@ -160,6 +160,33 @@ void expect_same_statistic(const char* what, const std::vector<double>& a,
     EXPECT_LE(std::fabs(ma.mean - mb.mean), 4.0 * se + floor_rel * std::fabs(ma.mean)) << what;
 }
 
+// One scene on the native engine, then on LAMMPS (one thread, quiet), each with a StressSink.
+struct BackendPair {
+    StressSink sn, sl;
+    dem::DemRunResult nat, lmp;
+};
+void run_both(Scene s, BackendPair& r) {
+    s.dem.threads = 1;
+    dem::DemRunIo io;
+    io.quiet = true;
+    s.dem.backend = "native";
+    r.nat = pipeline::run_dem_backend(s, io, &r.sn);
+    s.dem.backend = "lammps";
+    r.lmp = pipeline::run_dem_backend(s, io, &r.sl);
+    ASSERT_EQ(r.nat.timeseries.t.size(), r.lmp.timeseries.t.size());
+    ASSERT_EQ(r.sn.sigma_xy.size(), r.sl.sigma_xy.size());
+}
+
+// T, U_s and Tr(sigma)/3 of the run driver's time series from snapshot `first` on.
+void expect_same_box_statistics(const BackendPair& r, std::size_t first) {
+    const auto &a = r.nat.timeseries, &b = r.lmp.timeseries;
+    expect_same_statistic("temperature", a.temperature, b.temperature, 0.05, first);
+    expect_same_statistic("superficial_velocity", a.superficial_velocity, b.superficial_velocity,
+                          0.005, first);
+    expect_same_statistic("pressure", a.pressure, b.pressure, 0.05, first);
+    std::printf("wall native %.3g s, lammps %.3g s\n", r.nat.wall_s, r.lmp.wall_s);
+}
+
 }  // namespace
 
 TEST(LammpsCohesion, PairForcesEqualTheNativeLaw) {
@@ -237,25 +264,12 @@ TEST(LammpsCohesion, SmallBosBoxStatisticsEqualNative) {
     Scene s = small_tw_scene(10.0, average_time(), "");
     s.dem.seed = seed();
     s.particles.bond_number = 2.0;
-    s.dem.threads = 1;
-    dem::DemRunIo io;
-    io.quiet = true;
-    StressSink sn, sl;
-    const auto nat = pipeline::run_dem_backend(s, io, &sn);
-    s.dem.backend = "lammps";
-    const auto lmp = pipeline::run_dem_backend(s, io, &sl);
-    ASSERT_EQ(nat.timeseries.t.size(), lmp.timeseries.t.size());
-    const std::size_t w = 20;  // the averaging window: after the spin-up
-    expect_same_statistic("temperature", nat.timeseries.temperature, lmp.timeseries.temperature,
-                          0.05, w);
-    expect_same_statistic("superficial_velocity", nat.timeseries.superficial_velocity,
-                          lmp.timeseries.superficial_velocity, 0.005, w);
-    expect_same_statistic("pressure", nat.timeseries.pressure, lmp.timeseries.pressure, 0.05, w);
+    BackendPair r;
+    run_both(s, r);
+    expect_same_box_statistics(r, 20);  // the averaging window: after the spin-up
     // The sink's stress is the time series' (the same box_stats on the same pair forces).
-    ASSERT_EQ(sl.pressure.size(), lmp.timeseries.pressure.size());
-    EXPECT_NEAR(sl.pressure.back(), lmp.timeseries.pressure.back(),
-                1e-12 * std::fabs(lmp.timeseries.pressure.back()));
-    std::printf("wall native %.3g s, lammps %.3g s\n", nat.wall_s, lmp.wall_s);
+    EXPECT_NEAR(r.sl.pressure.back(), r.lmp.timeseries.pressure.back(),
+                1e-12 * std::fabs(r.lmp.timeseries.pressure.back()));
 }
 
 TEST(LammpsShear, FirstSnapshotFollowsNative) {
@@ -264,24 +278,19 @@ TEST(LammpsShear, FirstSnapshotFollowsNative) {
     if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
     Scene s = small_tw_scene(0.0, 0.5, "");
     s.box.shear_rate = 0.2;
-    s.dem.threads = 1;
-    dem::DemRunIo io;
-    io.quiet = true;
-    StressSink sn, sl;
-    const auto nat = pipeline::run_dem_backend(s, io, &sn);
-    s.dem.backend = "lammps";
-    const auto lmp = pipeline::run_dem_backend(s, io, &sl);
+    BackendPair r;
+    run_both(s, r);
+    const StressSink &sn = r.sn, &sl = r.sl;
     ASSERT_FALSE(sn.temperature.empty());
-    ASSERT_EQ(sn.temperature.size(), sl.temperature.size());
-    std::printf("pressure %.6g / %.6g\n", sn.pressure[0], sl.pressure[0]);
+    const double un = r.nat.timeseries.superficial_velocity[0],
+                 ul = r.lmp.timeseries.superficial_velocity[0];
     std::printf(
-        "t 0.5: T %.6g / %.6g, sigma_xy %.6g / %.6g (kinetic %.6g / %.6g), U_s %.6g / %.6g\n",
-        sn.temperature[0], sl.temperature[0], sn.sigma_xy[0], sl.sigma_xy[0],
-        sn.sigma_xy_kinetic[0], sl.sigma_xy_kinetic[0], nat.timeseries.superficial_velocity[0],
-        lmp.timeseries.superficial_velocity[0]);
+        "t 0.5: T %.6g / %.6g, pressure %.6g / %.6g, sigma_xy %.6g / %.6g (kinetic %.6g / "
+        "%.6g), U_s %.6g / %.6g\n",
+        sn.temperature[0], sl.temperature[0], sn.pressure[0], sl.pressure[0], sn.sigma_xy[0],
+        sl.sigma_xy[0], sn.sigma_xy_kinetic[0], sl.sigma_xy_kinetic[0], un, ul);
     EXPECT_NEAR(sl.temperature[0], sn.temperature[0], 0.02 * sn.temperature[0]);
-    EXPECT_NEAR(lmp.timeseries.superficial_velocity[0], nat.timeseries.superficial_velocity[0],
-                1e-3 * nat.timeseries.superficial_velocity[0]);
+    EXPECT_NEAR(ul, un, 1e-3 * un);
     // The kinetic shear stress (peculiar velocities, Lees-Edwards images): measured 1.2 %
     // apart. A box without the velocity jump, or the lab-frame velocity in the stress, would be
     // off by far more. (The contact part, 99 % of sigma_xy here, is carried by a few contacts
@@ -298,22 +307,10 @@ TEST(LammpsShear, SmallShearedBoxStatisticsEqualNative) {
     Scene s = small_tw_scene(10.0, average_time(), "");
     s.dem.seed = seed();
     s.box.shear_rate = 0.2;
-    s.dem.threads = 1;
-    dem::DemRunIo io;
-    io.quiet = true;
-    StressSink sn, sl;
-    const auto nat = pipeline::run_dem_backend(s, io, &sn);
-    s.dem.backend = "lammps";
-    const auto lmp = pipeline::run_dem_backend(s, io, &sl);
-    ASSERT_EQ(sn.sigma_xy.size(), sl.sigma_xy.size());
-    const std::size_t w = 20;
-    expect_same_statistic("temperature", nat.timeseries.temperature, lmp.timeseries.temperature,
-                          0.05, w);
-    expect_same_statistic("superficial_velocity", nat.timeseries.superficial_velocity,
-                          lmp.timeseries.superficial_velocity, 0.005, w);
-    expect_same_statistic("pressure", nat.timeseries.pressure, lmp.timeseries.pressure, 0.05, w);
-    expect_same_statistic("sigma_xy", sn.sigma_xy, sl.sigma_xy, 0.05, w);
-    std::printf("wall native %.3g s, lammps %.3g s\n", nat.wall_s, lmp.wall_s);
+    BackendPair r;
+    run_both(s, r);
+    expect_same_box_statistics(r, 20);
+    expect_same_statistic("sigma_xy", r.sn.sigma_xy, r.sl.sigma_xy, 0.05, 20);
 }
 
 TEST(LammpsShear, PairsAcrossTheShearedBoundaryFollowNative) {
@@ -377,20 +374,14 @@ TEST(LammpsShear, HomogeneousShearFlowStatisticsEqualNative) {
         "[dem]\ndt_factor = 0.02\ninitial_temperature = 0.1\nsnapshot_interval = 0.1\n"
         "t_spinup = 5\nt_average = 40\ncheckpoint_interval = 0\nthreads = 1\nseed = 3\n");
     s.dem.t_average = average_time() / 5.0;  // 40 by default
-    dem::DemRunIo io;
-    io.quiet = true;
-    StressSink sn, sl;
-    const auto nat = pipeline::run_dem_backend(s, io, &sn);
-    s.dem.backend = "lammps";
-    const auto lmp = pipeline::run_dem_backend(s, io, &sl);
-    ASSERT_EQ(sn.sigma_xy.size(), sl.sigma_xy.size());
+    BackendPair r;
+    run_both(s, r);
     const std::size_t w = 50;
-    expect_same_statistic("temperature", sn.temperature, sl.temperature, 0.02, w);
-    expect_same_statistic("pressure", sn.pressure, sl.pressure, 0.02, w);
-    expect_same_statistic("sigma_xy", sn.sigma_xy, sl.sigma_xy, 0.02, w);
+    expect_same_statistic("temperature", r.sn.temperature, r.sl.temperature, 0.02, w);
+    expect_same_statistic("pressure", r.sn.pressure, r.sl.pressure, 0.02, w);
+    expect_same_statistic("sigma_xy", r.sn.sigma_xy, r.sl.sigma_xy, 0.02, w);
     // Not vacuous: the shear stress opposes the flow (momentum flows down the gradient).
-    EXPECT_LT(block_mean(sn.sigma_xy, w, kBlocks).mean, 0.0);
-    std::printf("wall native %.3g s, lammps %.3g s\n", nat.wall_s, lmp.wall_s);
+    EXPECT_LT(block_mean(r.sn.sigma_xy, w, kBlocks).mean, 0.0);
 }
 
 TEST(LammpsShear, GasDrivenParticlesAcrossTheBoundaryEqualNativeToRoundOff) {
