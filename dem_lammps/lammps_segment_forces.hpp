@@ -6,7 +6,9 @@
 // see the images across y one shear_rate L_y dt ahead. The fix external callback
 // (dem_lammps/lammps_gas_fix.*) saves, at the step it is told, the pair forces and torques
 // LAMMPS has summed (atom f and torque at post_force) and the external force it adds; called
-// again at that same step (the setup) it puts them back, by atom ID, instead of computing.
+// again at that same step (the setup) it puts them back, by atom ID, instead of computing. On
+// several ranks the setup may have moved an atom to another rank; then every rank computes the
+// forces instead (with the images one step ahead: one force evaluation off, at t = 0).
 #pragma once
 
 #if defined(BEDWAVE_HAVE_LAMMPS)
