@@ -320,7 +320,8 @@ std::vector<Section> make_schema() {
                   "summary `dem.realizations_choice`)")
               .or_word("auto", d(&D::realizations_auto)),
           word("backend", d(&D::backend), fixed({"native", "lammps"}),
-               "\"lammps\" needs liblammps-dev; no cohesion or shear: docs/lammps_backend.md"),
+               "\"lammps\" needs liblammps-dev; a sheared LAMMPS run writes no checkpoints: "
+               "docs/lammps_backend.md"),
           number("checkpoint_interval", d(&D::checkpoint_interval), closed(0, 1e7),
                  "time units between checkpoints; 0 = only at exit/signal"),
           number("particle_snapshot_interval", d(&D::particle_snapshot_interval), closed(0, 1e7),

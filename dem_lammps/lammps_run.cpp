@@ -4,25 +4,28 @@
 // and the stop on SIGINT/SIGTERM, with the stepping done by LAMMPS in segments.
 //
 // Segments: one per snapshot interval in the spin-up, coarse.samples_per_snapshot per interval
-// in the averaging phase, each `run N post no`. Each segment's setup re-evaluates the forces at
-// the current state, with the full-step velocities (the native engine carries the
-// half-step-velocity forces over): the dashpot, drag and U_s of that one step differ by O(dt)
-// every segment, so the trajectories of the two backends differ by more than round-off even
-// with the same initial state. They agree statistically.
+// in the averaging phase. The rule depends on the box (docs/lammps_backend.md, "Segments"):
 //
-// Every segment does LAMMPS's full setup (wrap into the box, atom sort, ghosts, neighbour lists
-// built afresh), not `pre no`: then a segment's arithmetic depends only on the state a restart
-// file holds, so a run resumed from a checkpoint (read_restart, whose first `run` must do the
-// full setup) is bit-identical to the run that went on (tests/unit/app_lammps_backend_test.cpp
-// LammpsBackend.RestartEqualsContinuousRun). With `pre no` the lists of the last rebuild were
-// kept, whose pair order (hence the rounding of the force sums) a restart cannot reproduce. The
-// cost: the setup (a neighbour-list build, an atom sort, a force evaluation) of every segment,
-// and one more at each stop (gather(): for the pair forces), estimated at 1-2 % (not measured).
+// - Without shear every segment is `run N post no`, LAMMPS's full setup (wrap into the box, atom
+//   sort, ghosts, neighbour lists built afresh, the forces re-evaluated at the current state
+//   with the full-step velocities; the native engine carries the half-step-velocity forces
+//   over, so the two backends' trajectories differ by O(dt) every segment and agree
+//   statistically). A segment's arithmetic then depends only on the state a restart file
+//   holds, so a run resumed from a checkpoint (read_restart, whose first `run` must do the full
+//   setup) is bit-identical to the run that went on (LammpsBackend.RestartEqualsContinuousRun,
+//   LammpsBackend.CohesiveRestartEqualsContinuousRun). With `pre no` the lists of the last
+//   rebuild were kept, whose pair order a restart cannot reproduce.
+// - With Lees-Edwards shear the first segment is `run N post no` and the others
+//   `run N pre no post no`: the tilt runs one step ahead of the forces (input_deck), and a full
+//   setup would re-evaluate the forces of step n with the images of step n+1. A `pre no` run has
+//   no setup: LAMMPS keeps its force arrays, as the native engine does. A restart cannot
+//   reproduce that (its first run must do the setup), so a sheared run writes no checkpoints
+//   (check_lammps_scene refuses dem.checkpoint_interval > 0 and --resume by name).
 //
 // Checkpoints (dem/checkpoint.hpp, Checkpoint::backend_state in dem_lammps/lammps_checkpoint.hpp):
 // write_restart to a temporary file whose bytes rank 0 puts in the checkpoint; a resume writes
 // them back, `clear`s the instance and rebuilds it with the same deck, read_restart in place of
-// read_data.
+// read_data (for a cohesive deck: no pair_style after it, input_deck).
 #include "core/format.hpp"
 #include "dem_lammps/lammps_backend.hpp"
 
@@ -42,6 +45,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -53,6 +57,7 @@
 #include "dem/engine.hpp"
 #include "dem/initial_state.hpp"
 #include "dem_lammps/lammps_checkpoint.hpp"
+#include "dem_lammps/lammps_cohesion_table.hpp"
 #include "dem_lammps/lammps_gas_fix.hpp"
 #include "dem_lammps/lammps_instance.hpp"
 #include "dem_lammps/lammps_observe.hpp"
@@ -105,8 +110,11 @@ std::string write_data_file(const LammpsInstance& lmp, const ParticleState& s,
         d.precision(17);
         d << "bedwave initial state (dem/initial_state.*)\n\n"
           << s.size() << " atoms\n1 atom types\n\n";
-        d << "0 " << box.lx << " xlo xhi\n0 " << box.ly << " ylo yhi\n0 " << box.lz
-          << " zlo zhi\n\n";
+        d << "0 " << box.lx << " xlo xhi\n0 " << box.ly << " ylo yhi\n0 " << box.lz << " zlo zhi\n";
+        // With Lees-Edwards shear the box is triclinic (tilt xy = the image offset, 0 at the
+        // start).
+        if (box.shear_rate != 0.0) d << box.offset << " 0 0 xy xz yz\n";
+        d << "\n";
         // Diameter 1 and density 1: mass pi/6, the bedwave units (rho_s = d_p = 1).
         d << "Atoms # sphere\n\n";
         for (std::size_t i = 0; i < s.size(); ++i)
@@ -122,6 +130,18 @@ std::string write_data_file(const LammpsInstance& lmp, const ParticleState& s,
     return path;
 }
 
+// The cohesion table file (dem_lammps/lammps_cohesion_table.hpp), written by rank 0 (the only
+// rank pair_coeff reads it on) to the scratch directory; removed once the deck has read it.
+constexpr const char* kCohesionKeyword = "BEDWAVE_HAMAKER";
+
+std::string write_cohesion_table(const LammpsInstance& lmp, const CohesionTable& table) {
+    const std::string path = shared_temp_path(lmp, ".table");
+    int ok = lmp.rank() == 0 ? (table.write(path, kCohesionKeyword) ? 1 : 0) : 1;
+    MPI_Bcast(&ok, 1, MPI_INT, 0, lmp.comm());
+    if (!ok) throw RunError("LAMMPS backend: cannot write the cohesion table " + path);
+    return path;
+}
+
 // The input deck: the native contact law in LAMMPS's parametrisation. gran/hooke/history has
 // F_n = k_n delta - m_eff gamma_n v_n with m_eff = m/2 = m*: its gamma_n is ours over m*.
 // gamma_t = 0 (dampflag 0): the native tangential law has no dashpot. limit_damping is
@@ -129,30 +149,68 @@ std::string write_data_file(const LammpsInstance& lmp, const ParticleState& s,
 // pair style's own list then store each pair in the list of the same atom (by index), so
 // single() finds the contact history of the pair it is asked about.
 //
+// Cohesion (table != nullptr): the tabulated central force overlaid on gran/hooke/history
+// (hybrid/overlay), so that the contact force and its Coulomb cap stay those of gran alone and
+// the attraction is added for every pair inside the cut-off, as in the native evaluator. The
+// table's pair_coeff comes first: some LAMMPS versions of hybrid/overlay copy the extra single()
+// values (pair/local's p1 p2 p3, the tangential force) only from the sub-style named last for a
+// type pair.
+//
 // source makes the system: "read_data FILE" or, on a resume, "read_restart FILE". read_restart
 // keeps the newton setting given before it (the default, on, if none) and stores neither
-// limit_damping nor fixes, computes and neighbour settings, so all of them are given again
-// after it; pair_style with the style already in place only resets its settings (the pair
-// style and the contact history it owns stay those of the restart file). Not so for pair_style
-// hybrid/overlay (a cohesive overlay): giving it again makes new sub-styles, whose history fix
-// gets another ID and loses the stored history. Such a deck must give only pair_coeff and
-// pair_modify after read_restart (RestartEqualsContinuousRun would fail otherwise).
+// fixes, computes nor neighbour settings, so all of them are given again after it. The pair
+// style: gran/hooke/history given again with the style already in place only resets its
+// settings (limit_damping included; the pair style and the contact history it owns stay those
+// of the restart file). hybrid/overlay given again would make new sub-styles, whose history fix
+// gets another ID and loses the stored history: after read_restart a cohesive deck gives only
+// the pair_coeff lines (the restart file holds the sub-styles and their settings, not the
+// table's coefficients). LammpsBackend.CohesiveRestartEqualsContinuousRun checks it.
+//
+// Lees-Edwards shear: a triclinic box whose tilt xy is the image offset, sheared by `fix deform
+// ... xy vel (shear_rate L_y) remap v` (an atom crossing y gets the velocity jump in x, as do the
+// ghost images' velocities: comm_modify vel yes). fix deform sets the box at the end of a step;
+// the native engine advances the offset before the drift, so the box of step n's forces must be
+// offset(t_n): the tilt runs one step ahead. LammpsDem's constructor evaluates the forces at
+// t = 0 with tilt 0 (`run 0`), then sets the tilt to shear_rate L_y dt and re-issues fix deform
+// from there; every `run` carries `start 0 stop <far>` (kShearRunSuffix), so that fix deform
+// interpolates over one fixed span from the tilt it was issued with and the tilt after step n
+// is offset(t_(n+1)) in every segment, those with `pre no` included (LammpsDem::check_tilt
+// verifies it). The first segment's full setup re-evaluates the forces at t = 0 with the tilt
+// of t = dt: the callback puts the forces of the `run 0` back (dem_lammps/
+// lammps_segment_forces.hpp). The later segments (`pre no`) have no setup: LAMMPS carries its
+// forces over, as the native engine does. (Sheared runs write no checkpoints: see the top.)
+constexpr const char* kShearRunSuffix = " start 0 stop 1000000000000";
+
 std::string input_deck(const Scene& scene, const ContactParams& cp, double dt,
-                       const std::string& source) {
+                       const std::string& source, bool restart, const PeriodicBox& box,
+                       const CohesionTable* table, const std::string& table_path) {
     const char* comm = "newton off\ncomm_modify vel yes\n";
     std::ostringstream in;
     in.precision(17);
+    std::ostringstream gran;
+    gran.precision(17);
+    gran << "gran/hooke/history " << cp.k_n << " " << cp.k_t << " " << cp.gamma_n / kReducedMass
+         << " 0.0 " << cp.mu << " 0" << (scene.particles.clamp_normal ? " limit_damping" : "");
     in << "units lj\natom_style sphere\natom_modify map array\ndimension 3\nboundary p p p\n"
        << comm << source << "\n"
-       << comm << "pair_style gran/hooke/history " << cp.k_n << " " << cp.k_t << " "
-       << cp.gamma_n / kReducedMass << " 0.0 " << cp.mu << " 0"
-       << (scene.particles.clamp_normal ? " limit_damping" : "") << "\n"
-       << "pair_coeff * *\n"
-       << "neighbor " << kSkin << " bin\nneigh_modify delay 0 every 1 check yes\n"
+       << comm;
+    if (table) {
+        if (!restart) {
+            in << "pair_style hybrid/overlay " << gran.str() << " table linear " << table->points
+               << "\n";
+        }
+        in << "pair_coeff * * table " << table_path << " " << kCohesionKeyword << "\n"
+           << "pair_coeff * * gran/hooke/history\n";
+    } else {
+        in << "pair_style " << gran.str() << "\npair_coeff * *\n";
+    }
+    in << "neighbor " << kSkin << " bin\nneigh_modify delay 0 every 1 check yes\n"
        << "fix bw_nve all nve/sphere\n"
        << "fix bw_gas all external pf/callback 1 1\n"
-       << "timestep " << dt << "\n"
-       << "compute bw_pair all pair/local dist fx fy fz p1 p2 p3\n"
+       << "timestep " << dt << "\n";
+    if (box.shear_rate != 0.0)
+        in << "fix bw_shear all deform 1 xy vel " << box.jump() << " remap v\n";
+    in << "compute bw_pair all pair/local dist fx fy fz p1 p2 p3\n"
        << "compute bw_prop all property/local patom1 patom2\n"
        << "thermo_modify lost error\n";
     return in.str();
@@ -181,52 +239,96 @@ MPI_Comm open_comm(LammpsRanks ranks) {
     return ranks == LammpsRanks::World ? MPI_COMM_WORLD : MPI_COMM_SELF;
 }
 
-// LAMMPS as a DEM backend (dem/backend.hpp). Stepping: one `run` per advance, never split (each
-// `run` re-evaluates the forces at its start, so splitting would change the trajectory): the
-// driver's stops (snapshots, samples) are the segment ends, and a stop signal is seen at the
-// next one. The state is gathered to every rank at each stop (gather()), and the blow-up checks
-// scan it at the snapshots. Checkpoints: see the top of this file.
+// LAMMPS as a DEM backend (dem/backend.hpp). Stepping: one `run` per advance, never split (a
+// `run` with a setup re-evaluates the forces at its start, so splitting would change the
+// trajectory): the driver's stops (snapshots, samples) are the segment ends, and a stop signal is
+// seen at the next one. The state is gathered to every rank at each stop (gather()), and the
+// blow-up checks scan it at the snapshots. Segments and checkpoints: see the top of this file.
 class LammpsDem final : public Backend {
   public:
-    LammpsDem(const Scene& scene, int realization, LammpsRanks ranks)
+    // initial: the particles to start from (nullptr: the native engine's initial state of this
+    // realization).
+    LammpsDem(const Scene& scene, int realization, LammpsRanks ranks,
+              const ParticleState* initial = nullptr)
         : scene_(scene),
           cp_(checked_contact(scene)),
           dt_(time_step(scene, cp_)),
-          box_{scene.box.size[0], scene.box.size[1], scene.box.size[2], 0.0, 0.0},
+          box_{scene.box.size[0], scene.box.size[1], scene.box.size[2], scene.box.shear_rate, 0.0},
           n_(particle_count(scene)),
           lmp_(open_comm(ranks)) {
         // Every rank builds the same state (deterministic); rank 0 writes it.
-        state_ = initial_particles(scene, box_, n_, realization);
+        if (initial) {
+            if (initial->size() != n_)
+                throw InputError("initial state", std::to_string(initial->size()) + " particles",
+                                 std::to_string(n_) + " (the scene's N)");
+            state_ = *initial;
+        } else {
+            state_ = initial_particles(scene, box_, n_, realization);
+        }
+        if (cp_.cohesion()) table_ = CohesionTable::design(cp_);
         const std::string data = write_data_file(lmp_, state_, box_);
         if (const int* counter = lammps_pair_instance_counter()) pair_base_ = *counter;
-        build("read_data " + data, data);
+        build("read_data " + data, data, false);
         gas_ = std::make_unique<LammpsGasFix>(scene, box_, n_, lmp_.comm(), lmp_.handle());
         lammps_set_fix_external_callback(lmp_.handle(), "bw_gas", &LammpsGasFix::callback,
                                          gas_.get());
+        if (box_.shear_rate != 0.0) {
+            // The forces at t = 0 with the tilt 0, carried into the first segment; then the tilt
+            // one step ahead (input_deck).
+            gas_->segment_forces().save_at(0);
+            lmp_.command("run 0 post no");
+            std::ostringstream c;
+            c.precision(17);
+            c << "unfix bw_shear\nchange_box all xy final " << box_.jump() * dt_ << " units box\n"
+              << "fix bw_shear all deform 1 xy vel " << box_.jump() << " remap v\n";
+            lmp_.commands(c.str());
+        }
     }
 
     double dt() const override { return dt_; }
     double t_collision() const override { return cp_.t_collision; }
     long long steps_done() const override { return steps_; }
     void advance(long long n, bool /*collect*/, bool /*pairs*/) override {
-        // The full setup every segment (see the top of this file); no post output.
-        lmp_.command("run " + std::to_string(n) + " post no");
+        // No shear: the full setup every segment. Shear: the first segment only. No post output.
+        const bool sheared = box_.shear_rate != 0.0;
+        try {
+            lmp_.command("run " + std::to_string(n) +
+                         (sheared && steps_ > 0 ? " pre no post no" : " post no") +
+                         (sheared ? kShearRunSuffix : ""));
+        } catch (const RunError& e) {
+            if (std::string(e.what()).find("table inner cutoff") == std::string::npos) throw;
+            throw RunError(std::string(e.what()) +
+                           " (LAMMPS backend: a pair overlapped by more than " +
+                           shortest(CohesionTable::kMaxOverlap) +
+                           ", the range of the cohesion table; the native engine calls an "
+                           "overlap of 0.5 a blow-up, the cohesive LAMMPS backend this)");
+        }
         steps_ += n;
+        if (sheared) {
+            // The native offset after steps_ steps (it advances by shear_rate L_y dt a step).
+            box_.offset = box_.jump() * dt_ * static_cast<double>(steps_);
+            box_.offset -= box_.lx * std::floor(box_.offset / box_.lx);
+            check_tilt();
+        }
     }
     long long max_advance() const override { return std::numeric_limits<long long>::max(); }
     void gather() override {
-        // compute pair/local walks an occasional neighbour list, which LAMMPS rebuilds only
-        // when the pair style's lists were built after it (Neighbor::build_one). The full setup
-        // of the next segment renumbers the atoms (sort, exchange, ghosts) and rebuilds those
-        // lists at this same step: a list built here before it would look current at the next
-        // stop although its indices are stale, and the pairs it missed would vanish silently.
-        // So the setup is done first (`run 0`; a second setup at this step renumbers nothing),
-        // with the gas state of the last step kept: U_s as it was, and its lag.
         u_report_ = gas_->superficial_velocity();
         u_grid_report_ = gas_->superficial_velocity_grid();
-        const auto lag = gas_->lagged_superficial_velocity();
-        lmp_.command("run 0 post no");
-        gas_->restore(lag, gas_->phi_reached_one());
+        if (box_.shear_rate == 0.0) {
+            // compute pair/local walks an occasional neighbour list, which LAMMPS rebuilds only
+            // when the pair style's lists were built after it (Neighbor::build_one). The full
+            // setup of the next segment renumbers the atoms (sort, exchange, ghosts) and
+            // rebuilds those lists at this same step: a list built here before it would look
+            // current at the next stop although its indices are stale, and the pairs it missed
+            // would vanish silently. So the setup is done first (`run 0`; a second setup at this
+            // step renumbers nothing), with the gas state of the last step kept: U_s as it was,
+            // and its lag. (A sheared run's later segments have no setup, and a `run 0` there
+            // would replace the carried forces by ones with the images one step ahead.)
+            const auto lag = gas_->lagged_superficial_velocity();
+            lmp_.command("run 0 post no");
+            gas_->restore(lag, gas_->phi_reached_one());
+        }
         state_ = gather_particles(lmp_, n_, box_);
         pairs_ = gather_pair_forces(lmp_, state_, box_);
     }
@@ -243,8 +345,11 @@ class LammpsDem final : public Backend {
         return b;
     }
 
-    // Without the pair-instance counter a restart would drop the contact history silently.
-    bool checkpoints_supported() const override { return pair_base_ >= 0; }
+    // Without the pair-instance counter a restart would drop the contact history silently; a
+    // sheared run's `pre no` segments cannot be restarted (see the top of this file).
+    bool checkpoints_supported() const override {
+        return pair_base_ >= 0 && box_.shear_rate == 0.0;
+    }
     const char* name() const override { return "lammps"; }
     int threads() const override { return lmp_.size(); }  // a resume needs the same rank count
     void save(Checkpoint& c) const override;
@@ -264,16 +369,41 @@ class LammpsDem final : public Backend {
         MPI_Bcast(&v, 1, MPI_INT, 0, lmp_.comm());
         return v;
     }
-    // Runs the deck with source making the system; rank 0 removes file (the data or restart
-    // file source reads) afterwards, also on an error.
-    void build(const std::string& source, const std::string& file) {
+    // Runs the deck with source making the system (restart: read_restart); rank 0 removes file
+    // (the data or restart file source reads) and the cohesion table afterwards, also on an
+    // error.
+    void build(const std::string& source, const std::string& file, bool restart) {
+        std::vector<std::string> scratch{file};
+        auto remove_scratch = [&] {
+            if (root())
+                for (const auto& f : scratch) std::filesystem::remove(f);
+        };
         try {
-            lmp_.commands(input_deck(scene_, cp_, dt_, source));
+            if (table_) scratch.push_back(write_cohesion_table(lmp_, *table_));
+            lmp_.commands(input_deck(scene_, cp_, dt_, source, restart, box_,
+                                     table_ ? &*table_ : nullptr, table_ ? scratch[1] : ""));
         } catch (...) {
-            if (root()) std::filesystem::remove(file);
+            remove_scratch();
             throw;
         }
-        if (root()) std::filesystem::remove(file);
+        remove_scratch();
+    }
+
+    // LAMMPS's tilt xy must be the offset of the next step (input_deck): a fix deform that
+    // restarted from a later tilt, or interpolated over another span, would shear the box at
+    // another rate, silently.
+    void check_tilt() const {
+        double lo[3], hi[3], xy = 0, yz = 0, xz = 0;
+        int periodic[3], changed = 0;
+        lammps_extract_box(lmp_.handle(), lo, hi, &xy, &yz, &xz, periodic, &changed);
+        double d = xy - (box_.offset + box_.jump() * dt_);
+        d -= box_.lx * std::nearbyint(d / box_.lx);
+        if (!(std::fabs(d) < 1e-9 * box_.lx)) {
+            throw RunError("LAMMPS backend: box tilt xy = " + shortest(xy) +
+                           " is not the Lees-Edwards offset of the next step, " +
+                           shortest(box_.offset + box_.jump() * dt_) + " (mod L_x), at step " +
+                           std::to_string(steps_));
+        }
     }
 
     Scene scene_;  // the deck is built again on a resume
@@ -281,6 +411,7 @@ class LammpsDem final : public Backend {
     double dt_;
     PeriodicBox box_;
     std::size_t n_;
+    std::optional<CohesionTable> table_;  // particles.bond_number > 0
     // mutable: save() (const for the driver) runs write_restart, which leaves the state the run
     // sees unchanged (the next segment's full setup redoes what it does: wrap, exchange, ghosts).
     mutable LammpsInstance lmp_;
@@ -344,7 +475,7 @@ void LammpsDem::restore(const Checkpoint& c) {
     lmp_.command("clear");
     *counter = k.pair_instance_base;
     try {
-        build("read_restart " + path, path);
+        build("read_restart " + path, path, true);
     } catch (...) {
         *counter = std::max(before, *counter);
         throw;
@@ -382,6 +513,16 @@ void LammpsDem::broadcast_from_root(std::vector<std::uint8_t>& bytes) {
 
 }  // namespace
 
+void lammps_prepare_mpi() {
+    ensure_mpi_initialized();
+}
+
+std::unique_ptr<Backend> make_lammps_backend(const Scene& scene, const ParticleState& initial,
+                                             LammpsRanks ranks) {
+    check_lammps_scene(scene, DemRunIo{});
+    return std::make_unique<LammpsDem>(scene, 0, ranks, &initial);
+}
+
 DemRunResult run_dem_lammps(const Scene& scene, const DemRunIo& io, SnapshotSink* sink,
                             LammpsRanks ranks) {
     const auto started = std::chrono::steady_clock::now();
@@ -399,6 +540,14 @@ namespace bedwave::dem {
 
 DemRunResult run_dem_lammps(const Scene& scene, const DemRunIo& io, SnapshotSink*, LammpsRanks) {
     check_lammps_scene(scene, io);  // throws InputError("dem.backend", ...) in this build
+    throw RunError("LAMMPS backend unavailable in this build");
+}
+
+void lammps_prepare_mpi() {}
+
+std::unique_ptr<Backend> make_lammps_backend(const Scene& scene, const ParticleState&,
+                                             LammpsRanks) {
+    check_lammps_scene(scene, DemRunIo{});  // throws in this build
     throw RunError("LAMMPS backend unavailable in this build");
 }
 

@@ -5,7 +5,9 @@
 
 #include "core/errors.hpp"
 #include "core/format.hpp"
+#include "dem/contact_law.hpp"
 #include "dem_lammps/lammps_backend.hpp"
+#include "dem_lammps/lammps_cohesion_table.hpp"
 
 namespace bedwave::dem {
 
@@ -17,25 +19,30 @@ bool lammps_backend_available() {
 #endif
 }
 
-void check_lammps_scene(const Scene& scene, const DemRunIo& /*io*/) {
+void check_lammps_scene(const Scene& scene, const DemRunIo& io) {
     if (!lammps_backend_available()) {
         throw InputError("dem.backend", "\"lammps\"",
                          "\"native\" (this bedwave was built without LAMMPS: install the Debian "
                          "packages liblammps-dev and lammps, and reconfigure)");
     }
     if (scene.particles.bond_number > 0.0) {
-        // Cohesion would need a tabulated pair added to gran/hooke/history (pair_style hybrid
-        // /overlay): not implemented.
-        throw InputError("particles.bond_number", shortest(scene.particles.bond_number),
-                         "0 with dem.backend = \"lammps\" (cohesion is not implemented in the "
-                         "LAMMPS backend; use dem.backend = \"native\")");
+        // Throws InputError on particles.min_separation when the table would be too large.
+        (void)CohesionTable::design(ContactParams::derive(scene.particles));
     }
+    // A sheared run carries its forces across segments without a setup (`run N pre no`,
+    // dem_lammps/lammps_run.cpp), which a LAMMPS restart cannot reproduce: no checkpoints.
     if (scene.box.shear_rate != 0.0) {
-        // Lees-Edwards would need fix deform with remap v and the gas drag on the peculiar
-        // velocity: not implemented.
-        throw InputError("box.shear_rate", shortest(scene.box.shear_rate),
-                         "0 with dem.backend = \"lammps\" (Lees-Edwards shear is not implemented "
-                         "in the LAMMPS backend; use dem.backend = \"native\")");
+        if (io.resume) {
+            throw InputError("--resume", "set",
+                             "not with dem.backend = \"lammps\" and box.shear_rate != 0 (a "
+                             "sheared LAMMPS run writes no checkpoints: docs/lammps_backend.md)");
+        }
+        if (scene.dem.checkpoint_interval > 0.0 && !io.output_dir.empty()) {
+            throw InputError("dem.checkpoint_interval", shortest(scene.dem.checkpoint_interval),
+                             "0 with dem.backend = \"lammps\" and box.shear_rate != 0 (a sheared "
+                             "LAMMPS run cannot be restarted bit-exactly, so it writes no "
+                             "checkpoints: docs/lammps_backend.md)");
+        }
     }
 }
 

@@ -83,13 +83,27 @@ TEST(LammpsBackend, RefusesWhatItCannotExpressByName) {
     Scene s = small_tw_scene(0, 1);
     dem::DemRunIo io;
     EXPECT_NO_THROW(dem::check_lammps_scene(s, io));
+    // Cohesion and Lees-Edwards shear run (tests/verification/app_lammps_cohesion_shear.cpp);
+    // a minimum separation too small for the cohesion table is refused by name.
     Scene coh = s;
     coh.particles.bond_number = 1.0;
-    expect_refused(coh, io, "particles.bond_number", "cohesion");
+    EXPECT_NO_THROW(dem::check_lammps_scene(coh, io));
+    coh.particles.min_separation = 1e-8;
+    expect_refused(coh, io, "particles.min_separation", "cohesion table");
     Scene sh = s;
     sh.box.shear_rate = 0.2;
-    expect_refused(sh, io, "box.shear_rate", "Lees-Edwards");
-    // Checkpoints and --resume are no longer refused (issue 17).
+    EXPECT_NO_THROW(dem::check_lammps_scene(sh, io));
+    // A sheared run writes no checkpoints (its `pre no` segments cannot be restarted).
+    dem::DemRunIo sh_out;
+    sh_out.output_dir = "/tmp/unused";
+    sh.dem.checkpoint_interval = 100.0;
+    expect_refused(sh, sh_out, "dem.checkpoint_interval", "sheared");
+    sh.dem.checkpoint_interval = 0.0;
+    EXPECT_NO_THROW(dem::check_lammps_scene(sh, sh_out));
+    dem::DemRunIo sh_resume;
+    sh_resume.resume = true;
+    expect_refused(sh, sh_resume, "--resume", "sheared");
+    // Checkpoints and --resume of unsheared runs (cohesive or not) are not refused (issue 17).
     dem::DemRunIo resume;
     resume.resume = true;
     EXPECT_NO_THROW(dem::check_lammps_scene(s, resume));
