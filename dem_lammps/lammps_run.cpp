@@ -164,7 +164,8 @@ std::string write_cohesion_table(const LammpsInstance& lmp, const CohesionTable&
 // of the restart file). hybrid/overlay given again would make new sub-styles, whose history fix
 // gets another ID and loses the stored history: after read_restart a cohesive deck gives only
 // the pair_coeff lines (the restart file holds the sub-styles and their settings, not the
-// table's coefficients). LammpsBackend.CohesiveRestartEqualsContinuousRun checks it.
+// table's coefficients). LammpsBackend.CohesiveRestartEqualsContinuousRun checks it, with
+// clamp_normal: the resumed cohesive run keeps limit_damping (that test fails when it is lost).
 //
 // Lees-Edwards shear: a triclinic box whose tilt xy is the image offset, sheared by `fix deform
 // ... xy vel (shear_rate L_y) remap v` (an atom crossing y gets the velocity jump in x, as do the

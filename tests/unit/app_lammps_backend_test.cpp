@@ -372,3 +372,44 @@ TEST(LammpsBackend, RestartEqualsContinuousRun) {
     }
     std::filesystem::remove_all(dir);
 }
+
+TEST(LammpsBackend, CohesiveRestartEqualsContinuousRun) {
+    // A cohesive LAMMPS run (pair_style hybrid/overlay: gran/hooke/history + the Hamaker table)
+    // stopped by SIGTERM inside a snapshot interval and resumed ends bit for bit as the run
+    // that went on. The resume gives only the pair_coeff lines after read_restart: a second
+    // hybrid/overlay pair_style would make new sub-styles whose history fix gets another ID,
+    // and the contact history would be lost (the resume checks the ID, and the trajectories
+    // here would differ). clamp_normal: limit_damping must survive the restart too (it does;
+    // this test fails when the resumed deck lacks it, measured by giving hybrid/overlay again
+    // without limit_damping, with the pair-instance counter set so the history survived).
+    if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
+    Scene s = small_tw_scene(1.0, 2.0);
+    s.dem.backend = "lammps";
+    s.particles.bond_number = 1.0;
+    s.particles.clamp_normal = true;
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("bedwave_lammps_coh_restart_test_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    dem::DemRunIo none;
+    none.quiet = true;
+    lammps_test::TrajectorySink cont_sink;
+    const auto cont = dem::run_dem_lammps(s, none, &cont_sink);
+    ASSERT_TRUE(cont.completed);
+    ASSERT_EQ(cont_sink.records.size(), 14u);
+
+    dem::DemRunIo io = none;
+    io.output_dir = dir.string();
+    lammps_test::TrajectorySink first_sink(6);
+    const auto first = dem::run_dem_lammps(s, io, &first_sink);
+    EXPECT_FALSE(first.completed);
+    EXPECT_TRUE(first.checkpoint_written);
+    lammps_test::expect_same_trajectory(cont_sink, first_sink, "cohesive, before the interruption");
+    io.resume = true;
+    lammps_test::TrajectorySink rest_sink;
+    const auto rest = dem::run_dem_lammps(s, io, &rest_sink);
+    ASSERT_TRUE(rest.completed);
+    ASSERT_EQ(rest_sink.records.size(), 8u);
+    lammps_test::expect_same_trajectory(cont_sink, rest_sink, "cohesive, resumed");
+    lammps_test::expect_same_result(rest, cont, "cohesive, resumed");
+    std::filesystem::remove_all(dir);
+}
