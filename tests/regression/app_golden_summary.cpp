@@ -24,8 +24,9 @@ namespace json = bedwave::json;
 
 namespace {
 
-const std::set<std::string> kVarying = {"wall_s",       "particle_steps_per_s", "version",
-                                        "stage_wall_s", "observer_wall_s",      "projected_wall_s"};
+const std::set<std::string> kVarying = {
+    "wall_s",           "particle_steps_per_s",     "version", "stage_wall_s", "observer_wall_s",
+    "projected_wall_s", "particle_steps_per_s_loop"};
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
     for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))

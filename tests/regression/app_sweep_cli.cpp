@@ -69,7 +69,8 @@ Value without_timings(const Value& v) {
     if (v.is_object()) {
         Value out = Value::object();
         for (const auto& [k, x] : v.items()) {
-            if (k.find("wall") != std::string::npos || k == "particle_steps_per_s") continue;
+            if (k.find("wall") != std::string::npos || k.rfind("particle_steps_per_s", 0) == 0)
+                continue;
             out[k] = without_timings(x);
         }
         return out;
