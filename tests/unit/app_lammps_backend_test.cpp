@@ -289,6 +289,32 @@ void expect_every_contact_reported(const lammps_test::TrajectorySink& sink, cons
             << "record " << r.index << " (t = " << r.t << ")";
 }
 
+// Runs s into io.output_dir stopped at the 6th record (the first sample after the snapshot at
+// t = 1.5: a third of the way into the interval), then resumes it into rest_sink: both parts
+// must be the continuous run (cont_sink, cont) bit for bit.
+void interrupt_and_resume(const Scene& s, dem::DemRunIo io,
+                          const lammps_test::TrajectorySink& cont_sink,
+                          const dem::DemRunResult& cont, const std::string& what,
+                          lammps_test::TrajectorySink& rest_sink) {
+    lammps_test::TrajectorySink first_sink(6);
+    const auto first = dem::run_dem_lammps(s, io, &first_sink);
+    EXPECT_FALSE(first.completed) << what;
+    EXPECT_TRUE(first.checkpoint_written) << what;
+    EXPECT_NE(first.stop_reason.find("checkpoint written"), std::string::npos) << first.stop_reason;
+    ASSERT_EQ(first_sink.records.size(), 6u) << what;
+    EXPECT_LT(first.steps, cont.steps) << what;
+    EXPECT_NE(first.steps % dem::run_schedule(s.dem, first.dt, true).snapshot_steps, 0) << what;
+    lammps_test::expect_same_trajectory(cont_sink, first_sink,
+                                        (what + ", before the interruption").c_str());
+    io.resume = true;
+    const auto rest = dem::run_dem_lammps(s, io, &rest_sink);
+    ASSERT_TRUE(rest.completed) << what;
+    ASSERT_EQ(rest_sink.records.size(), 8u) << what;
+    EXPECT_EQ(rest_sink.records.front().index, 6) << what;
+    lammps_test::expect_same_trajectory(cont_sink, rest_sink, (what + ", resumed").c_str());
+    lammps_test::expect_same_result(rest, cont, (what + ", resumed").c_str());
+}
+
 }  // namespace
 
 TEST(LammpsBackend, RestartEqualsContinuousRun) {
@@ -337,28 +363,13 @@ TEST(LammpsBackend, RestartEqualsContinuousRun) {
     lammps_test::expect_same_trajectory(cont_sink, per_resumed_sink, "resumed at a snapshot");
     lammps_test::expect_same_result(per_resumed, cont, "resumed at a snapshot");
 
-    // Interrupted at the 6th record (the first sample after the snapshot at t = 1.5: a third of
-    // the way into the interval), then resumed.
+    // Interrupted inside an interval, then resumed.
     dem::DemRunIo io = none;
     io.output_dir = (dir / "interrupted").string();
-    lammps_test::TrajectorySink first_sink(6);
-    const auto first = dem::run_dem_lammps(s, io, &first_sink);
-    EXPECT_FALSE(first.completed);
-    EXPECT_TRUE(first.checkpoint_written);
-    EXPECT_NE(first.stop_reason.find("checkpoint written"), std::string::npos) << first.stop_reason;
-    ASSERT_EQ(first_sink.records.size(), 6u);
-    EXPECT_LT(first.steps, cont.steps);
-    EXPECT_NE(first.steps % dem::run_schedule(s.dem, first.dt, true).snapshot_steps, 0);
-    lammps_test::expect_same_trajectory(cont_sink, first_sink, "before the interruption");
-    io.resume = true;
     lammps_test::TrajectorySink rest_sink;
-    const auto rest = dem::run_dem_lammps(s, io, &rest_sink);
-    ASSERT_TRUE(rest.completed);
-    ASSERT_EQ(rest_sink.records.size(), 8u);
-    EXPECT_EQ(rest_sink.records.front().index, 6);
-    lammps_test::expect_same_trajectory(cont_sink, rest_sink, "resumed inside an interval");
+    interrupt_and_resume(s, io, cont_sink, cont, "inside an interval", rest_sink);
     expect_every_contact_reported(rest_sink, s);
-    lammps_test::expect_same_result(rest, cont, "resumed inside an interval");
+    io.resume = true;
 
     // A LAMMPS checkpoint is refused by the native engine, by name (and the reverse).
     Scene native = s;
@@ -399,17 +410,7 @@ TEST(LammpsBackend, CohesiveRestartEqualsContinuousRun) {
 
     dem::DemRunIo io = none;
     io.output_dir = dir.string();
-    lammps_test::TrajectorySink first_sink(6);
-    const auto first = dem::run_dem_lammps(s, io, &first_sink);
-    EXPECT_FALSE(first.completed);
-    EXPECT_TRUE(first.checkpoint_written);
-    lammps_test::expect_same_trajectory(cont_sink, first_sink, "cohesive, before the interruption");
-    io.resume = true;
     lammps_test::TrajectorySink rest_sink;
-    const auto rest = dem::run_dem_lammps(s, io, &rest_sink);
-    ASSERT_TRUE(rest.completed);
-    ASSERT_EQ(rest_sink.records.size(), 8u);
-    lammps_test::expect_same_trajectory(cont_sink, rest_sink, "cohesive, resumed");
-    lammps_test::expect_same_result(rest, cont, "cohesive, resumed");
+    interrupt_and_resume(s, io, cont_sink, cont, "cohesive", rest_sink);
     std::filesystem::remove_all(dir);
 }
