@@ -406,7 +406,13 @@ TEST(SweepCli, LammpsRunInterruptedBySigintResumesToTheUninterruptedResult) {
                          << "): " << test::read_text(d / "e2");
         }
         const std::string err = test::read_text(d / "e2");
-        EXPECT_NE(err.find("continue with --resume"), std::string::npos) << err;
+        // The stop's message: on one rank always. Under mpiexec, Open MPI's mpiexec answers the
+        // SIGINT by tearing down its I/O forwarding while the ranks finish their segment, so
+        // rank 0's message is sometimes lost (seen in CI: empty stderr, checkpoint written);
+        // the checkpoint and the resume below are what is checked there.
+        if (c.prefix.empty()) {
+            EXPECT_NE(err.find("continue with --resume"), std::string::npos) << err;
+        }
         // The data so far: the time series up to the stop.
         EXPECT_GT(
             open_h5_when_unlocked(out / "results.h5").read("/dem/timeseries/temperature").size(),
