@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::uint32_t kOutcomeMagic = 0x42575231;  // "BWR1"
+constexpr std::uint32_t kOutcomeMagic = 0x42575232;  // "BWR2": with the "auto" averaging
 
 void put_string(dem::ByteWriter& w, const std::string& s) {
     w.put_vector(std::vector<char>(s.begin(), s.end()));
@@ -66,6 +66,8 @@ std::vector<std::uint8_t> encode_outcome(const RealizationOutcome& o) {
     w.put<std::uint8_t>(r.spinup_converged ? 1 : 0);
     w.put<std::uint8_t>(r.completed ? 1 : 0);
     put_string(w, r.stop_reason);
+    w.put(r.t_average_used);
+    w.put<std::uint8_t>(r.target_reached ? 1 : 0);
     w.put_bytes(o.observer && o.error.empty() ? o.observer->save_state()
                                               : std::vector<std::uint8_t>{});
     return w.take();
@@ -100,6 +102,8 @@ RealizationOutcome decode_outcome(const std::vector<std::uint8_t>& bytes, const 
     r.spinup_converged = rd.get<std::uint8_t>() != 0;
     r.completed = rd.get<std::uint8_t>() != 0;
     r.stop_reason = get_string(rd);
+    r.t_average_used = rd.get<double>();
+    r.target_reached = rd.get<std::uint8_t>() != 0;
     const auto state = rd.get_vector<std::uint8_t>();
     if (!rd.done()) rd.fail();
     if (o.error.empty()) {

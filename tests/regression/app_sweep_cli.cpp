@@ -296,6 +296,29 @@ TEST(SweepCli, DistributedRealizationsEqualTheSerialEnsemble) {
     }
 }
 
+// dem.t_average = "auto" with the realizations in workers: how long each averaged and whether
+// it reached the target travel back to the parent (they did not: a --jobs run reported
+// t_average_used 0 and "stopped at the maximum" whatever happened).
+TEST(SweepCli, AutoAveragingOfDistributedRealizationsIsReportedAsSerial) {
+    const fs::path d = test::fresh_dir("ensemble_auto");
+    const Cleanup cleanup{d};
+    const std::string scene =
+        (kData / "sweep_ensemble.toml").string() +
+        " --set dem.t_average=\"auto\" --set dem.t_average_min=4" +
+        " --set dem.t_average_max=8 --set dem.t_average_check=2 --set dem.target_error=0.5";
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "serial").string() + " --jobs 1", d / "e1"), 0)
+        << test::read_text(d / "e1");
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "jobs").string() + " --jobs 2", d / "e2"), 0)
+        << test::read_text(d / "e2");
+    const Value a =
+        without_timings(bedwave::json::parse_file((d / "serial" / "summary.json").string()));
+    const Value b =
+        without_timings(bedwave::json::parse_file((d / "jobs" / "summary.json").string()));
+    const Value& auto_a = a.at("dem").at("t_average_auto");
+    EXPECT_GE(auto_a.at("t_average_used").get<double>(), 4.0) << bedwave::json::dump(auto_a);
+    EXPECT_TRUE(a == b) << bedwave::json::dump(b.at("dem").at("t_average_auto"));
+}
+
 // Ctrl-C (SIGINT to the --jobs parent) stops the sweep cleanly: running DEM points write their
 // checkpoint, sweep.json is written, the exit code is non-zero; the same command with --resume
 // then finishes with every point equal to an uninterrupted serial sweep (restart = continuous).
