@@ -113,29 +113,54 @@ ContactParams params(bool friction, bool cohesion, bool clamp) {
 }
 
 // Random pairs across the interaction range (overlapping, cohesive gaps inside and beyond the
-// minimum separation), random velocities and spins, histories from zero to far beyond the
-// Coulomb cap; the composed evaluator E against the fused formulas on each.
+// minimum separation), random velocities and spins, and the scale of a history (1e-7 to 1e-2:
+// from nothing to far beyond the Coulomb cap), for the tests below. The draws come in a fixed
+// order from one stream, so a seed gives the same pairs in every test.
+struct RandomPairs {
+    struct Pair {
+        double rx, ry, rz, r2, dvx, dvy, dvz, wsx, wsy, wsz, scale;
+    };
+    double r_max;
+    std::mt19937_64 rng;
+    std::uniform_real_distribution<double> u{-1.0, 1.0};
+    std::normal_distribution<double> g{0.0, 1.0};
+    // Without cohesion the pair loop skips r >= 1, but the evaluator must open xi there.
+    RandomPairs(const ContactParams& p, unsigned seed)
+        : r_max(std::max(p.cutoff(), 1.005)), rng(seed) {}
+    Pair next() {
+        Pair q;
+        const double nx = g(rng), ny = g(rng), nz = g(rng);
+        const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+        const double r = 0.995 + (r_max - 0.995) * 0.5 * (1.0 + u(rng));
+        q.rx = r * nx / len;
+        q.ry = r * ny / len;
+        q.rz = r * nz / len;
+        q.r2 = q.rx * q.rx + q.ry * q.ry + q.rz * q.rz;
+        const double v = 3.0 * std::fabs(g(rng));
+        q.dvx = v * g(rng);
+        q.dvy = v * g(rng);
+        q.dvz = v * g(rng);
+        q.wsx = 5.0 * g(rng);
+        q.wsy = 5.0 * g(rng);
+        q.wsz = 5.0 * g(rng);
+        q.scale = std::pow(10.0, -7.0 + 5.0 * 0.5 * (1.0 + u(rng)));
+        return q;
+    }
+};
+
+// The composed evaluator E against the fused formulas on each of RandomPairs' pairs, with
+// histories of its scale (zero for every fifth pair).
 template <class E, bool Friction, bool Cohesion>
 Branches expect_equal_to_fused(bool clamp, unsigned seed) {
     const ContactParams p = params(Friction, Cohesion, clamp);
     const double dt = 0.02 * p.t_collision;
     const E eval{p, dt};
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    std::normal_distribution<double> g(0.0, 1.0);
+    RandomPairs pairs(p, seed);
+    auto& g = pairs.g;
+    auto& rng = pairs.rng;
     Branches b;
     for (int k = 0; k < 20000; ++k) {
-        double nx = g(rng), ny = g(rng), nz = g(rng);
-        const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
-        // Without cohesion the pair loop skips r >= 1, but the evaluator must open xi there.
-        const double r_max = std::max(p.cutoff(), 1.005);
-        const double r = 0.995 + (r_max - 0.995) * 0.5 * (1.0 + u(rng));
-        const double rx = r * nx / len, ry = r * ny / len, rz = r * nz / len;
-        const double r2 = rx * rx + ry * ry + rz * rz;
-        const double v = 3.0 * std::fabs(g(rng));
-        const double dvx = v * g(rng), dvy = v * g(rng), dvz = v * g(rng);
-        const double wsx = 5.0 * g(rng), wsy = 5.0 * g(rng), wsz = 5.0 * g(rng);
-        const double scale = std::pow(10.0, -7.0 + 5.0 * 0.5 * (1.0 + u(rng)));
+        const auto [rx, ry, rz, r2, dvx, dvy, dvz, wsx, wsy, wsz, scale] = pairs.next();
         double xi_a[3] = {0, 0, 0};
         if (k % 5 != 0)
             xi_a[0] = scale * g(rng), xi_a[1] = scale * g(rng), xi_a[2] = scale * g(rng);
@@ -260,21 +285,12 @@ template <class E>
 void expect_antisymmetric(const ContactParams& p, unsigned seed) {
     const double dt = 0.02 * p.t_collision;
     const E eval{p, dt};
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    std::normal_distribution<double> g(0.0, 1.0);
+    RandomPairs pairs(p, seed);
+    auto& g = pairs.g;
+    auto& rng = pairs.rng;
     int differ = 0;
     for (int k = 0; k < 20000; ++k) {
-        double nx = g(rng), ny = g(rng), nz = g(rng);
-        const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
-        const double r_max = std::max(p.cutoff(), 1.005);
-        const double r = 0.995 + (r_max - 0.995) * 0.5 * (1.0 + u(rng));
-        const double rx = r * nx / len, ry = r * ny / len, rz = r * nz / len;
-        const double r2 = rx * rx + ry * ry + rz * rz;
-        const double v = 3.0 * std::fabs(g(rng));
-        const double dvx = v * g(rng), dvy = v * g(rng), dvz = v * g(rng);
-        const double wsx = 5.0 * g(rng), wsy = 5.0 * g(rng), wsz = 5.0 * g(rng);
-        const double scale = std::pow(10.0, -7.0 + 5.0 * 0.5 * (1.0 + u(rng)));
+        const auto [rx, ry, rz, r2, dvx, dvy, dvz, wsx, wsy, wsz, scale] = pairs.next();
         double xi_ij[3] = {scale * g(rng), scale * g(rng), scale * g(rng)};
         double xi_ji[3] = {-xi_ij[0], -xi_ij[1], -xi_ij[2]};
         const PairResult a =
