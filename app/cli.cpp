@@ -128,6 +128,11 @@ int main(int argc, char** argv) {
     run->add_option("--set", sets, "override a key: section.key=value (repeatable)");
     run->add_flag("--resume", resume,
                   "continue from OUT/checkpoint.bin (sweeps, ensembles: every one that exists)");
+    std::vector<std::string> reuse;
+    run->add_option("--reuse", reuse,
+                    "sweeps: copy a point from a finished run of the same scene (name aside) "
+                    "under DIR, DIR/*/ or DIR/*/*/ instead of running it (repeatable)")
+        ->check(CLI::ExistingDirectory);
     int jobs = 0;
     run->add_option("--jobs,-j", jobs,
                     "local worker processes for the sweep points (or, for one scene, its DEM "
@@ -211,6 +216,7 @@ int main(int argc, char** argv) {
             opt.resume = resume;
             opt.quiet = quiet;
             opt.jobs = jobs;
+            opt.reuse = reuse;
             opt.worker.scene_path = scene_path;
             opt.worker.sets = sets;
             if (role.point >= 0 || role.realization >= 0) {

@@ -40,6 +40,10 @@ struct RunOptions {
     // in summary.json "dem.realizations_choice". Empty when the scene gave a number.
     std::string realizations_choice;
     int realizations_cores = 0;
+    // --reuse DIR (sweeps): a point that is not complete in OUT is copied from a complete run of
+    // the same scene (its name aside) under DIR, DIR/*/ or DIR/*/*/ before anything runs
+    // (pipeline/sweep_runner.hpp, reuse_complete_runs).
+    std::vector<std::string> reuse;
 };
 
 // True when the scene's engine is itself parallel over MPI_COMM_WORLD (tfm.integrator =

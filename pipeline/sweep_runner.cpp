@@ -1,5 +1,6 @@
 #include "pipeline/sweep_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -25,19 +26,50 @@ std::string read_text(const fs::path& p) {
 }
 
 // scene.toml without the lines that carry the build's version (a rebuilt binary must not
-// rerun a finished sweep).
-std::string without_version(const std::string& toml) {
+// rerun a finished sweep) and without the scene's name (a label: the same physics under
+// another name is the same run, which --reuse relies on).
+std::string comparable_scene_text(const std::string& toml) {
     std::istringstream in(toml);
-    std::string line, out;
+    std::string line, out, table;
     while (std::getline(in, line)) {
+        if (line.rfind('[', 0) == 0) table = line;
         if (line.rfind("version", 0) == 0 ||
-            (line.rfind('#', 0) == 0 && line.find("version") != std::string::npos)) {
+            (line.rfind('#', 0) == 0 && line.find("version") != std::string::npos) ||
+            (table == "[scene]" && line.rfind("name = ", 0) == 0)) {
             continue;
         }
         out += line;
         out += '\n';
     }
     return out;
+}
+
+bool run_is_complete(const fs::path& dir, const std::string& comparable) {
+    try {
+        if (!fs::exists(dir / "summary.json") || !fs::exists(dir / "scene.toml")) return false;
+        const json::Value s = json::parse_file((dir / "summary.json").string());
+        const json::Value* st = json::find(s, "status");
+        if (st == nullptr || !st->is_string() || st->get<std::string>() != "complete") return false;
+        return comparable_scene_text(read_text(dir / "scene.toml")) == comparable;
+    } catch (const std::exception&) {
+        return false;  // unreadable: run it again
+    }
+}
+
+// Copies a finished run into dir: every file but the checkpoints (the run is complete; they
+// are large and a copy would only be read by a --resume that never happens).
+void copy_run(const fs::path& from, const fs::path& to) {
+    fs::create_directories(to);
+    for (auto it = fs::recursive_directory_iterator(from); it != fs::recursive_directory_iterator();
+         ++it) {
+        const fs::path rel = fs::relative(it->path(), from);
+        if (it->is_directory()) {
+            fs::create_directories(to / rel);
+        } else if (it->is_regular_file() && it->path().filename() != "checkpoint.bin") {
+            fs::copy_file(it->path(), to / rel, fs::copy_options::overwrite_existing);
+        }
+    }
+    write_text_atomic(to / "reused_from.txt", fs::absolute(from).string() + "\n");
 }
 
 const char* runner_name(Distribution how) {
@@ -137,16 +169,45 @@ std::string point_dir_name(std::size_t i, const std::string& label) {
 }
 
 bool point_is_complete(const fs::path& dir, const Scene& scene) {
-    try {
-        if (!fs::exists(dir / "summary.json") || !fs::exists(dir / "scene.toml")) return false;
-        const json::Value s = json::parse_file((dir / "summary.json").string());
-        const json::Value* st = json::find(s, "status");
-        if (st == nullptr || !st->is_string() || st->get<std::string>() != "complete") return false;
-        return without_version(read_text(dir / "scene.toml")) ==
-               without_version(write_scene_toml(scene));
-    } catch (const std::exception&) {
-        return false;  // unreadable: run it again
+    return run_is_complete(dir, comparable_scene_text(write_scene_toml(scene)));
+}
+
+std::optional<fs::path> find_complete_run(const std::vector<std::string>& roots,
+                                          const Scene& scene) {
+    const std::string want = comparable_scene_text(write_scene_toml(scene));
+    for (const auto& root : roots) {
+        std::vector<fs::path> dirs = {root};
+        std::error_code ec;
+        for (const auto& a : fs::directory_iterator(root, ec)) {
+            if (!a.is_directory() || a.path().filename().string().rfind('.', 0) == 0) continue;
+            dirs.push_back(a.path());
+            for (const auto& b : fs::directory_iterator(a.path(), ec)) {
+                if (b.is_directory()) dirs.push_back(b.path());
+            }
+        }
+        std::sort(dirs.begin(), dirs.end());  // the same choice on every file system
+        for (const auto& d : dirs) {
+            if (run_is_complete(d, want)) return d;
+        }
     }
+    return std::nullopt;
+}
+
+int reuse_complete_runs(const std::vector<SweepPoint>& points, const fs::path& base,
+                        const std::vector<std::string>& roots) {
+    int reused = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const fs::path dir = base / point_dir_name(i, points[i].label);
+        if (point_is_complete(dir, points[i].scene)) continue;
+        const auto from = find_complete_run(roots, points[i].scene);
+        if (!from) continue;
+        if (fs::exists(dir)) fs::remove_all(dir);  // an unfinished run of the same point
+        copy_run(*from, dir);
+        std::fprintf(stderr, "bedwave: sweep point %zu (%s): reused %s (the same scene)\n", i,
+                     points[i].label.c_str(), from->string().c_str());
+        ++reused;
+    }
+    return reused;
 }
 
 PointRecord run_point(const SweepPoint& point, std::size_t i, const fs::path& base,
@@ -204,6 +265,7 @@ int run_sweep(const std::vector<SweepPoint>& points, const fs::path& base, const
     const MpiWorld w = how == Distribution::Mpi ? mpi_world() : MpiWorld{};
     const bool root = w.rank == 0;
     if (root) fs::create_directories(base);
+    if (root && !opt.reuse.empty()) reuse_complete_runs(points, base, opt.reuse);
     int workers = 1;
 
     if (how == Distribution::Serial) {

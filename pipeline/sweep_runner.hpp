@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,8 +49,20 @@ std::string sanitize_name(const std::string& s);
 // "<i>_<sanitized label>".
 std::string point_dir_name(std::size_t i, const std::string& label);
 
-// dir holds a finished run of exactly this scene (see "skipped-done" above).
+// dir holds a finished run of exactly this scene (see "skipped-done" above). The scene's name
+// and the build's version do not count: both are labels.
 bool point_is_complete(const std::filesystem::path& dir, const Scene& scene);
+
+// A complete run of this scene (name aside) in root, root/*/ or root/*/*/ for the first root
+// that has one (directories in sorted order; hidden ones skipped), or none.
+std::optional<std::filesystem::path> find_complete_run(const std::vector<std::string>& roots,
+                                                       const Scene& scene);
+
+// --reuse: every point not complete in base that has a complete run of its scene under the
+// roots gets a copy of it (all files but checkpoint.bin, plus reused_from.txt naming the
+// source), logged on stderr; the sweep then skips it as "skipped-done". Returns the count.
+int reuse_complete_runs(const std::vector<SweepPoint>& points, const std::filesystem::path& base,
+                        const std::vector<std::string>& roots);
 
 // Runs point i into base/point_dir_name(i, label), or skips it when complete. Never throws
 // for a failed run (the record says failed and why; the message is also on stderr).

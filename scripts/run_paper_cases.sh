@@ -12,8 +12,11 @@
 #
 # Outputs in runs/paper/<name>/ (a sweep directory for scenes with [sweep], with its own
 # report). Interrupted? Run the same command again: finished points are skipped (sweep.json),
-# DEM runs continue from their checkpoints (--resume). docs/reproduction.md says what the vfs
-# set showed.
+# DEM runs continue from their checkpoints (--resume). A point whose scene (its name aside) was
+# already run to the end in another set is copied, not run again (--reuse runs/paper): the
+# baseline e 0.9, mu 0.1, k_n 2e5, Bo 0, no shear at phi_avg 0.44 is point 0 of ideal, bos,
+# stiffness and appendix_sheared. BEDWAVE_BIN=path runs another binary (a copy keeps a long
+# run safe from rebuilds). docs/reproduction.md says what each set showed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=()
@@ -27,14 +30,19 @@ done
 if [[ ${#names[@]} -eq 0 ]]; then
   for f in cases/paper/*.toml; do names+=("$(basename "$f" .toml)"); done
 fi
-B=./build/app/bedwave
+B=${BEDWAVE_BIN:-./build/app/bedwave}
 [[ -x $B ]] || bash scripts/build.sh
 for n in "${names[@]}"; do
   out="runs/paper/$n"
   resume=()
   [[ -d $out ]] && resume=(--resume)
-  echo "== $n -> $out"
-  "$B" run "cases/paper/$n.toml" --out "$out" "${jobs[@]}" "${resume[@]}" \
+  echo "== $n -> $out ($(date -u +%FT%TZ))"
+  mkdir -p runs/paper
+  t0=$(date +%s)
+  "$B" run "cases/paper/$n.toml" --out "$out" "${jobs[@]}" "${resume[@]}" --reuse runs/paper \
       --set 'scene.stages=["dem","compare","report"]' || echo "== $n: some points failed (see $out/sweep.json)"
   [[ -d $out && ! -f $out/summary.json ]] && "$B" report "$out" || true
+  # The wall time of this invocation (a resumed set adds up its lines): docs/performance.md.
+  echo "$n $(( $(date +%s) - t0 )) s wall, $(nproc) cores, ended $(date -u +%FT%TZ)" |
+    tee -a runs/paper/wall_times.txt
 done

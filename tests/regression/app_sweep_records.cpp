@@ -137,6 +137,63 @@ TEST(SweepRecords, CompleteMeansStatusCompleteAndTheSameScene) {
     EXPECT_FALSE(point_is_complete(d, s));
 }
 
+TEST(SweepRecords, ReuseCopiesAFinishedRunOfTheSameSceneUnderAnotherName) {
+    const fs::path d =
+        fs::path(::testing::TempDir()) / ("bedwave_sweep_reuse_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    struct Cleanup {
+        fs::path dir;
+        ~Cleanup() { fs::remove_all(dir); }
+    } cleanup{d};
+    // A finished run in another set: the same physics, another name, a checkpoint left over.
+    Scene done = tiny_scene();
+    done.scene.name = "another-set/0_x=1";
+    const fs::path src = d / "runs" / "other_set" / "0_x=1";
+    fs::create_directories(src / "realization_0");
+    std::ofstream(src / "scene.toml") << write_scene_toml(done);
+    std::ofstream(src / "summary.json") << "{\"status\": \"complete\"}";
+    std::ofstream(src / "results.h5") << "data";
+    std::ofstream(src / "realization_0" / "checkpoint.bin") << "big";
+    // A decoy: the same name and a different seed.
+    Scene other = tiny_scene();
+    other.dem.seed = 99;
+    const fs::path decoy = d / "runs" / "aaa" / "0_y";
+    fs::create_directories(decoy);
+    std::ofstream(decoy / "scene.toml") << write_scene_toml(other);
+    std::ofstream(decoy / "summary.json") << "{\"status\": \"complete\"}";
+
+    const Scene want = tiny_scene();
+    ASSERT_NE(want.scene.name, done.scene.name);
+    const auto found = find_complete_run({(d / "runs").string()}, want);
+    ASSERT_TRUE(found.has_value());
+    EXPECT_EQ(*found, src);
+    EXPECT_EQ(find_complete_run({(d / "runs").string()}, other), decoy);
+    Scene nowhere = tiny_scene();
+    nowhere.dem.seed = 7;
+    EXPECT_FALSE(find_complete_run({(d / "runs").string()}, nowhere).has_value());
+
+    // Point 0 is found and copied (without the checkpoint); point 1 has no finished run.
+    std::vector<SweepPoint> points(2);
+    points[0].label = "x=1";
+    points[0].scene = want;
+    points[1].label = "x=2";
+    points[1].scene = nowhere;
+    const fs::path base = d / "sweep";
+    fs::create_directories(base / point_dir_name(0, "x=1"));
+    std::ofstream(base / point_dir_name(0, "x=1") / "stale.txt") << "unfinished";
+    EXPECT_EQ(reuse_complete_runs(points, base, {(d / "runs").string()}), 1);
+    const fs::path p0 = base / point_dir_name(0, "x=1");
+    EXPECT_TRUE(point_is_complete(p0, want));
+    EXPECT_TRUE(fs::exists(p0 / "results.h5"));
+    EXPECT_TRUE(fs::is_directory(p0 / "realization_0"));
+    EXPECT_FALSE(fs::exists(p0 / "realization_0" / "checkpoint.bin"));
+    EXPECT_FALSE(fs::exists(p0 / "stale.txt"));  // the unfinished run it replaced
+    EXPECT_TRUE(fs::exists(p0 / "reused_from.txt"));
+    EXPECT_FALSE(fs::exists(base / point_dir_name(1, "x=2")));
+    // Complete now: a second pass copies nothing.
+    EXPECT_EQ(reuse_complete_runs(points, base, {(d / "runs").string()}), 0);
+}
+
 TEST(SweepRecords, ParallelEngineRule) {
     Scene s = tiny_scene();
     EXPECT_FALSE(scene_uses_parallel_engine(s));
