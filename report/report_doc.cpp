@@ -224,6 +224,7 @@ bool draw(const fs::path& figdir, const Figure& f, const std::string& png_termin
         double lo = 0.0, hi = 0.0;
         if (f.range_from_values && value_range(f.series, lo, hi))
             body << "set yrange [" << lo << ":" << hi << "]\n";
+        if (f.pad_x) body << "set offsets graph 0.05, graph 0.05, 0, 0\n";
         body << plot << "\n";
     } else {
         // Stacked panels on one x axis: tick labels and the x label on the bottom panel only,
@@ -257,6 +258,9 @@ bool draw(const fs::path& figdir, const Figure& f, const std::string& png_termin
             } else {
                 body << "unset arrow 1\nunset label 1\n";
             }
+            if (f.key_panel >= 0)
+                body << (k == f.key_panel ? "set key inside top right opaque box\n"
+                                          : "unset key\n");
             // An empty panel still takes its place, so that the others keep theirs.
             body << (plot.empty() ? "plot NaN notitle" : plot) << "\n";
         }

@@ -108,6 +108,11 @@ struct Figure {
     bool logscale_x = false;  // (work-precision)
     bool logscale_y = false;
     std::string caption = {};  // printed under the figure when not empty (what the error bars are)
+    // Panels: the one panel (index) that shows the key, top right; -1: no key (one series).
+    int key_panel = -1;
+    // Single plot: 5 % of the x range added on each side (points at the ends of a sweep keep
+    // their error bars in view).
+    bool pad_x = false;
 };
 
 // "value ± sem" rounded to the error: bedwave::with_error (core/format.hpp), the one helper.

@@ -22,6 +22,7 @@
 #include "core/errors.hpp"
 #include "core/format.hpp"
 #include "core/scene.hpp"
+#include "report/headline.hpp"
 #include "report/report_doc.hpp"
 
 namespace bedwave::report {
@@ -170,6 +171,146 @@ void compare_field(const Point& p, const std::string& branch, const std::string&
     f.series.push_back({point_name(p) + " " + label, h.get(g + "/phi"), std::move(y), {}, false});
 }
 
+// "value ± sem" of dem.estimates.<name> (older summaries: dem.wave.<name> alone).
+std::string wave_number(const json::Value& sm, const char* name) {
+    const Measured m =
+        sm.is_object() ? measured(sm, std::string("dem.estimates.") + name) : Measured{};
+    if (m.known()) return with_error(m.value, m.sem);
+    return rounded(path_number(sm, (std::string("dem.wave.") + name).c_str()), 4);
+}
+
+// "value ± sem" of a compare.<path> number with its compare.sem.<path>.
+std::string compare_number(const json::Value& sm, const char* path) {
+    const Measured m = sm.is_object() ? measured(sm, path) : Measured{};
+    if (!m.known()) return "";
+    return std::isfinite(m.sem) ? with_error(m.value, m.sem) : rounded(m.value, 4);
+}
+
+// The paper's profile figure of a set: every point's co-travelling phi, u_z, T and
+// Tr(sigma)/3 on one z axis, each a line in a band of +- its standard error.
+Figure profiles_figure(const std::vector<Point>& pts) {
+    Figure f{"sweep_profiles",
+             "the co-travelling profiles of every point (bands: +- standard error)",
+             "z / d_p (co-travelling)",
+             "",
+             {}};
+    const std::pair<const char*, const char*> fields[] = {
+        {"phi", "phi"}, {"u_z", "u_z"}, {"T", "T"}, {"pressure", "Tr(sigma)/3"}};
+    for (const auto& [field, label] : fields) {
+        Panel panel{label, {}};
+        for (const Point& p : pts) {
+            if (!p.h5) continue;
+            const H5Reader h{&*p.h5};
+            auto z = h.get("/dem/profiles/z"), y = h.get(std::string("/dem/profiles/") + field);
+            if (z.empty() || z.size() != y.size()) continue;
+            auto sem = h.get(std::string("/dem/profiles/") + field + "_sem");
+            if (sem.size() != y.size()) sem.clear();
+            Series c{point_name(p), std::move(z), std::move(y), std::move(sem), true};
+            c.band = !c.err.empty();
+            c.markers = false;
+            panel.series.push_back(std::move(c));
+        }
+        if (!panel.series.empty()) f.panels.push_back(std::move(panel));
+    }
+    f.arrow_label = "gravity to -z";
+    f.key_panel = 2;  // T: flat outside its peak
+    return f;
+}
+
+// The swept number of a point whose label is one "key=value" with a numeric value (the
+// x axis of the wave numbers in a one-key sweep), NaN otherwise.
+double single_swept_value(const Point& p, std::string* key) {
+    const auto eq = p.label.find('=');
+    if (eq == std::string::npos || p.label.find('=', eq + 1) != std::string::npos)
+        return std::nan("");
+    char* end = nullptr;
+    const std::string v = p.label.substr(eq + 1);
+    const double x = std::strtod(v.c_str(), &end);
+    if (end == v.c_str() || *end != '\0') return std::nan("");
+    *key = p.label.substr(0, eq);
+    return x;
+}
+
+// Wave amplitude, plateau and speed with their standard errors against the swept key (one
+// numeric key) or, when the points' wavelengths differ, against the wavelength with one
+// series per phi_avg and the two-fluid continuation branch of that phi_avg where a point
+// has /tfm/continuation (the paper's amps figure). Empty figures when neither applies.
+std::vector<Figure> wave_number_figures(const std::vector<Point>& pts) {
+    std::vector<Figure> out;
+    std::string key;
+    bool one_key = true;
+    double lmin = INFINITY, lmax = -INFINITY;
+    for (const Point& p : pts) {
+        std::string k;
+        if (!std::isfinite(single_swept_value(p, &k)) || (!key.empty() && k != key))
+            one_key = false;
+        if (key.empty()) key = k;
+        const double l = path_number(p.summary, "dem.wave.wavelength");
+        if (std::isfinite(l)) {
+            lmin = std::min(lmin, l);
+            lmax = std::max(lmax, l);
+        }
+    }
+    const bool by_wavelength = lmax - lmin > 1e-9;
+    if (key == "box.phi_avg") one_key = false;  // drawn against phi_avg already
+    if (!one_key && !by_wavelength) return out;
+    for (const auto& [name, label] :
+         {std::pair{"amplitude", "amplitude"}, std::pair{"phi_plateau", "plateau phi"},
+          std::pair{"speed", "speed"}}) {
+        Figure f{std::string("sweep_") + name + (by_wavelength ? "_vs_wavelength" : "_vs_key"),
+                 std::string("wave ") + label + " (+- standard error) vs " +
+                     (by_wavelength ? std::string("wavelength") : key),
+                 by_wavelength ? "wavelength / d_p" : key,
+                 label,
+                 {}};
+        f.pad_x = true;
+        std::vector<std::pair<double, Series>> groups;  // by phi_avg
+        std::vector<double> with_branch;
+        for (const Point& p : pts) {
+            const Measured m = measured(p.summary, std::string("dem.estimates.") + name);
+            std::string k;
+            const double x = by_wavelength ? path_number(p.summary, "dem.wave.wavelength")
+                                           : single_swept_value(p, &k);
+            if (!m.known() || !std::isfinite(x)) continue;
+            const double g = by_wavelength ? p.phi_avg : 0.0;
+            auto it = std::find_if(groups.begin(), groups.end(),
+                                   [&](const auto& q) { return std::abs(q.first - g) < 1e-9; });
+            if (it == groups.end()) {
+                groups.push_back(
+                    {g, Series{by_wavelength ? "DEM phi_avg = " + rounded(g, 4) : "DEM",
+                               {},
+                               {},
+                               {},
+                               true}});
+                it = groups.end() - 1;
+            }
+            it->second.x.push_back(x);
+            it->second.y.push_back(m.value);
+            it->second.err.push_back(std::isfinite(m.sem) ? m.sem : 0.0);
+            // The two-fluid branch of this phi_avg, once.
+            if (by_wavelength && p.h5 &&
+                std::none_of(with_branch.begin(), with_branch.end(),
+                             [&](double v) { return std::abs(v - g) < 1e-9; })) {
+                const H5Reader h{&*p.h5};
+                auto lam = h.get("/tfm/continuation/lambda");
+                auto y = h.get(std::string("/tfm/continuation/") + name);
+                if (!lam.empty() && lam.size() == y.size()) {
+                    Series b{"two-fluid branch phi_avg = " + rounded(g, 4),
+                             std::move(lam),
+                             std::move(y),
+                             {},
+                             true};
+                    b.markers = false;
+                    f.series.push_back(std::move(b));
+                    with_branch.push_back(g);
+                }
+            }
+        }
+        for (auto& [g, series] : groups) f.series.insert(f.series.begin(), std::move(series));
+        if (!f.series.empty()) out.push_back(std::move(f));
+    }
+    return out;
+}
 }  // namespace
 
 bool is_sweep_dir(const std::string& dir) {
@@ -234,7 +375,8 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
             "One row per point (values from the point's summary.json; compaction/dilation "
             "ratios at equal phi, the median over the branch's points and the geometric mean over "
             "the middle half of its phi range; closed loop: the first plain-KTGM set ktgm_<g0> "
-            "started from the DEM profile).");
+            "started from the DEM profile). Wave numbers and mid-branch ratios are value ± "
+            "standard error (dem.estimates, compare.sem) where the point has one.");
         Table t{
             {"index", "label", "status", "phi_avg", "DEM wave", "amplitude", "plateau phi", "speed",
              "waves in box", "T comp/dil", "Tr(sigma)/3 comp/dil", "T comp/dil mid-branch",
@@ -260,10 +402,8 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
             t.rows.push_back(
                 {p.index >= 0 ? std::to_string(p.index) : "", p.label, status,
                  rounded(p.phi_avg, 4), path_text(sm, "dem.wave.present"),
-                 rounded(path_number(sm, "dem.wave.amplitude"), 4),
-                 rounded(path_number(sm, "dem.wave.phi_plateau"), 4),
-                 rounded(path_number(sm, "dem.wave.speed"), 4),
-                 path_text(sm, "dem.wave.waves_in_box"),
+                 wave_number(sm, "amplitude"), wave_number(sm, "phi_plateau"),
+                 wave_number(sm, "speed"), path_text(sm, "dem.wave.waves_in_box"),
                  rounded(path_number(
                              sm, "compare.branches.compaction.compaction_over_dilation.T_median"),
                          4),
@@ -272,13 +412,10 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
                          sm,
                          "compare.branches.compaction.compaction_over_dilation.pressure_median"),
                      4),
-                 rounded(
-                     path_number(sm, "compare.branches.compaction.compaction_over_dilation.band_T"),
-                     4),
-                 rounded(path_number(sm,
-                                     "compare.branches.compaction.compaction_over_dilation.band_"
-                                     "pressure"),
-                         4),
+                 compare_number(sm, "compare.branches.compaction.compaction_over_dilation.band_T"),
+                 compare_number(sm,
+                                "compare.branches.compaction.compaction_over_dilation.band_"
+                                "pressure"),
                  rounded(path_number(sm, "compare.branches.compaction.median_mu_b_over_sqrtT"), 4),
                  rounded(path_number(sm, "compare.branches.dilation.median_mu_s_over_sqrtT"), 4),
                  path_text(sm, "tfm.wave.present"),
@@ -342,10 +479,20 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
             compare_field(p, "compaction", "mu_b_over_sqrtT", "[compute]", MB);
             compare_field(p, "compaction", "mu_b2_over_sqrtT", "[compute2]", MB);
         }
+        sink.add(s, profiles_figure(pts));
+        for (const Figure& f : wave_number_figures(pts)) sink.add(s, f);
         for (const Figure* f : {&T, &P, &R, &MS, &MB}) sink.add(s, *f);
-        // Wave numbers against phi_avg: DEM, the tfm stage, and the closed loop's plain sets.
+        // Wave numbers against phi_avg: DEM, the tfm stage, and the closed loop's plain sets
+        // (when the sweep varies phi_avg: one x value draws nothing).
+        double phi_lo = INFINITY, phi_hi = -INFINITY;
+        for (const Point& p : pts) {
+            if (!std::isfinite(p.phi_avg)) continue;
+            phi_lo = std::min(phi_lo, p.phi_avg);
+            phi_hi = std::max(phi_hi, p.phi_avg);
+        }
         for (const auto& [key, label] :
              {std::pair{"amplitude", "amplitude"}, std::pair{"phi_plateau", "plateau phi"}}) {
+            if (!(phi_hi - phi_lo > 1e-9)) break;
             Figure f{std::string("sweep_") + key + "_vs_phi_avg",
                      std::string("wave ") + label + " vs phi_avg",
                      "phi_avg",

@@ -24,6 +24,7 @@
 #include "compare/analysis.hpp"
 #include "compare/closed_loop.hpp"
 #include "compare/profiles.hpp"
+#include "core/format.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
 #include "report/report.hpp"
@@ -241,6 +242,67 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
         std::string(BEDWAVE_BINARY) + " report '" + d.string() + "' > /dev/null 2>&1";
     const int status = std::system(cmd.c_str());
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    fs::remove_all(d);
+}
+
+// Adds dem.estimates.{amplitude, phi_plateau, speed} = {value, sem} (and the wavelength) to a
+// make_run point's summary.json.
+void set_estimates(const fs::path& d, double amplitude, double sem, double wavelength) {
+    json::Value sum = json::parse_file((d / "summary.json").string());
+    for (const char* k : {"amplitude", "phi_plateau", "speed"}) {
+        const double v = std::string(k) == "amplitude" ? amplitude : 0.5;
+        sum["dem"]["estimates"][k]["value"] = v;
+        sum["dem"]["estimates"][k]["sem"] = sem;
+    }
+    sum["dem"]["wave"]["wavelength"] = wavelength;
+    json::write_file((d / "summary.json").string(), sum);
+}
+
+// A sweep over one key other than phi_avg (the stokes, bos, stiffness sets): the profiles of
+// every point on one z axis, the wave numbers with their standard errors against the key, and
+// no figure against the one phi_avg. A sweep of wavelengths (the amps and lambda sets): the
+// amplitude against the wavelength, with the two-fluid continuation branch of a point that has
+// one.
+TEST(AppReportSweep, SetFiguresAgainstTheSweptKeyAndTheWavelength) {
+    const fs::path d = test::fresh_dir("bedwave_report_sweep_key");
+    make_run(d / "0_gas.stokes=55", 0.0, true, false);
+    make_run(d / "1_gas.stokes=14", 0.0, false, false);
+    set_estimates(d / "0_gas.stokes=55", 0.2, 0.004, 18.0);
+    set_estimates(d / "1_gas.stokes=14", 0.15, 0.003, 18.0);
+    const report::ReportResult r = report::write_report(d.string());
+    const std::string md = test::read_text(d / "report.md");
+    // The points table carries value +- standard error.
+    EXPECT_NE(md.find("| " + with_error(0.2, 0.004) + " |"), std::string::npos) << md;
+    EXPECT_NE(md.find("| " + with_error(0.15, 0.003) + " |"), std::string::npos);
+    if (gnuplot()) {
+        auto has = [&](const char* f) {
+            return std::find(r.figures.begin(), r.figures.end(), f) != r.figures.end();
+        };
+        EXPECT_TRUE(has("sweep_profiles"));
+        EXPECT_TRUE(has("sweep_amplitude_vs_key"));
+        EXPECT_TRUE(has("sweep_speed_vs_key"));
+        EXPECT_FALSE(has("sweep_amplitude_vs_phi_avg"));  // one phi_avg: nothing to draw
+        EXPECT_FALSE(has("sweep_amplitude_vs_wavelength"));
+        const std::string prof = test::read_text(d / "figures" / "sweep_profiles.dat");
+        EXPECT_NE(prof.find("# gas.stokes=55"), std::string::npos);
+        EXPECT_NE(prof.find("# gas.stokes=14"), std::string::npos);
+        const std::string key = test::read_text(d / "figures" / "sweep_amplitude_vs_key.dat");
+        // x = the key's value, y = the amplitude, the error bar = its standard error (sorted).
+        EXPECT_NE(key.find("14 0.15 0.003\n55 0.2 0.004\n"), std::string::npos) << key;
+    }
+    // Now the second point has twice the wavelength: amplitude vs wavelength, with the branch.
+    set_estimates(d / "1_gas.stokes=14", 0.15, 0.003, 36.0);
+    const report::ReportResult r2 = report::write_report(d.string());
+    if (gnuplot()) {
+        EXPECT_NE(std::find(r2.figures.begin(), r2.figures.end(), "sweep_amplitude_vs_wavelength"),
+                  r2.figures.end());
+        const std::string w = test::read_text(d / "figures" / "sweep_amplitude_vs_wavelength.dat");
+        EXPECT_NE(w.find("# DEM phi_avg = 0.45\n18 0.2 0.004\n36 0.15 0.003\n"), std::string::npos)
+            << w;
+        EXPECT_NE(w.find("# two-fluid branch phi_avg = 0.45\n4 0.01\n6 0.1\n9 0.2\n"),
+                  std::string::npos)
+            << w;
+    }
     fs::remove_all(d);
 }
 
