@@ -112,6 +112,7 @@ ClosedLoopOptions ClosedLoopOptions::from_scene(const Scene& s) {
     o.k_min = s.stability.k_min;
     o.k_max = s.stability.k_max;
     o.k_points = s.stability.points;
+    o.cells = s.compare.closed_loop_cells;
     return o;
 }
 

@@ -159,7 +159,8 @@ struct CompareConfig {
                                           "torquato"};
     bool fits = true;
     bool closed_loop = false;
-    std::string input;  // results.h5 to compare when the scene has no "dem" stage
+    int closed_loop_cells = 96;  // the closed loop's grid on one wavelength (its grid check)
+    std::string input;           // results.h5 to compare when the scene has no "dem" stage
 };
 
 struct ReportConfig {

@@ -490,9 +490,13 @@ std::vector<Section> make_schema() {
                "true: after the comparison, run the two-fluid (ktgm) model with plain KTGM, the "
                "fitted phi_max and the fitted rate corrections for each compare.g0_models "
                "entry, from a small disturbance and from the DEM profile, at the DEM's "
-               "phi_avg, St, e and wavelength (compare/closed_loop.hpp; 96 cells on one "
+               "phi_avg, St, e and wavelength (compare/closed_loop.hpp; closed_loop_cells on one "
                "wavelength, t_end 300, IDA; about a second per run): /compare/closed_loop, "
                "summary compare.closed_loop"),
+          integer("closed_loop_cells", at(&Scene::compare, &Cm::closed_loop_cells),
+                  integers(16, 4096),
+                  "cells of the closed loop's two-fluid runs on one wavelength (rerun with twice "
+                  "as many to see its grid error)"),
           text("input", at(&Scene::compare, &Cm::input), "results.h5 to compare")
               .constrained("required when \"compare\" runs without \"dem\", empty with it",
                            [](const Scene& s) {

@@ -50,9 +50,14 @@ bool run_is_complete(const fs::path& dir, const std::string& comparable) {
         const json::Value s = json::parse_file((dir / "summary.json").string());
         const json::Value* st = json::find(s, "status");
         if (st == nullptr || !st->is_string() || st->get<std::string>() != "complete") return false;
-        return comparable_scene_text(read_text(dir / "scene.toml")) == comparable;
+        // Read back and written again by this build, so that a key added since (written
+        // with its default) does not make every finished run look like another scene.
+        const std::string stored = read_text(dir / "scene.toml");
+        if (comparable_scene_text(stored) == comparable) return true;
+        const Scene back = parse_scene_string(stored, {}, (dir / "scene.toml").string());
+        return comparable_scene_text(write_scene_toml(back)) == comparable;
     } catch (const std::exception&) {
-        return false;  // unreadable: run it again
+        return false;  // unreadable, or a key this build no longer has: run it again
     }
 }
 

@@ -128,6 +128,18 @@ TEST(SweepRecords, CompleteMeansStatusCompleteAndTheSameScene) {
     other.insert(at + 11, "9.9.9-other+");
     std::ofstream(d / "scene.toml") << other;
     EXPECT_TRUE(point_is_complete(d, s));
+    // A key added to the schema since the run (absent from its scene.toml, so at its
+    // default) does not matter either: the stored scene is read back by this build.
+    {
+        std::string older = toml;
+        const auto k = older.find("\nclosed_loop = ");
+        ASSERT_NE(k, std::string::npos);
+        older.erase(k + 1, older.find('\n', k + 1) - k);
+        ASSERT_EQ(older.find("\nclosed_loop = "), std::string::npos);
+        std::ofstream(d / "scene.toml") << older;
+        EXPECT_TRUE(point_is_complete(d, s));
+        std::ofstream(d / "scene.toml") << toml;
+    }
     // ... another scene does.
     Scene s2 = s;
     s2.dem.seed = 99;
