@@ -155,7 +155,9 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     const fs::path out = opt.out_dir;
     fs::create_directories(out);
     json::Value kept = json::Value::object();
-    if (!opt.resume && reanalysis_in_place(scene, out)) {
+    // (With --resume too: a compare-only run has nothing to resume, and dropping the earlier
+    // stages' summary would lose the DEM's numbers.)
+    if (reanalysis_in_place(scene, out)) {
         kept = earlier_summary_to_keep(scene, out);
         if (fs::exists(out / "scene.toml") && json::find(kept, "earlier_stages")) {
             const auto& es = kept.at("earlier_stages");

@@ -426,5 +426,14 @@ TEST(AppReanalysis, CompareInPlaceKeepsTheDemSummaryAndScene) {
     EXPECT_NE(json::find(after, "compare"), nullptr);
     EXPECT_EQ(test::read_text(d / "run" / "scene_dem.toml"), "# the DEM scene\n");
     EXPECT_TRUE(H5In((d / "run" / "results.h5").string()).exists("/dem/profiles/phi"));
+    // Again with --resume (session 7's reruns were made so, and lost the dem block).
+    const int again =
+        std::system((std::string(BEDWAVE_BINARY) + " run '" + toml.string() + "' --out '" +
+                     (d / "run").string() + "' --resume > '" + (d / "log").string() + "' 2>&1")
+                        .c_str());
+    ASSERT_TRUE(WIFEXITED(again) && WEXITSTATUS(again) == 0) << test::read_text(d / "log");
+    const json::Value resumed = json::parse_file((d / "run" / "summary.json").string());
+    ASSERT_NE(json::find(resumed, "dem"), nullptr);
+    EXPECT_EQ(json::dump(resumed.at("dem")), json::dump(before.at("dem")));
     fs::remove_all(d);
 }
