@@ -18,6 +18,7 @@
 #include "core/format.hpp"
 #include "core/h5.hpp"
 #include "core/scene.hpp"
+#include "core/wave_shape.hpp"
 
 namespace bedwave::compare {
 
@@ -91,14 +92,7 @@ DemWave dem_wave_from(const DemProfiles& p, const json::Value* dem, double box_l
         const auto [mn, mx] = std::minmax_element(w.phi.begin(), w.phi.end());
         w.amplitude = *mx - *mn;
         w.phi_min = *mn;
-        double s = 0.0;
-        int c = 0;
-        for (double x : w.phi)
-            if (x >= *mx - 0.01) {
-                s += x;
-                ++c;
-            }
-        w.phi_plateau = s / c;
+        w.phi_plateau = plateau_phi(w.phi, *mx);
         w.speed = kNaN;
         w.present = w.amplitude > 0.01;
     }

@@ -14,6 +14,7 @@
 #include "core/h5.hpp"
 #include "core/progress.hpp"
 #include "core/scene.hpp"
+#include "core/wave_shape.hpp"
 
 namespace bedwave::continuum {
 
@@ -141,15 +142,7 @@ WaveSummary analyse_wave(const std::vector<TfmSnapshot>& snaps, double length,
     const auto [mn, mx] = std::minmax_element(last.begin(), last.end());
     w.amplitude = *mx - *mn;
     w.phi_min = *mn;
-    double s = 0.0;
-    int cnt = 0;
-    for (double x : last) {
-        if (x >= *mx - 0.01) {
-            s += x;
-            ++cnt;
-        }
-    }
-    w.phi_plateau = s / cnt;
+    w.phi_plateau = plateau_phi(last, *mx);
     // Dominant mode of the last profile.
     const int nmax = static_cast<int>(last.size()) / 2;
     double best = -1.0;

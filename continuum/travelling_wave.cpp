@@ -12,6 +12,7 @@
 
 #include "closures/scalar.hpp"
 #include "continuum/uniform.hpp"
+#include "core/wave_shape.hpp"
 
 namespace bedwave::continuum {
 
@@ -59,15 +60,7 @@ void TravellingWave::update_diagnostics() {
     phi_max = *std::max_element(p.begin(), p.end());
     phi_min = *std::min_element(p.begin(), p.end());
     amplitude = phi_max - phi_min;
-    double s = 0.0;
-    int n = 0;
-    for (double x : p) {
-        if (x >= phi_max - 0.01) {
-            s += x;
-            ++n;
-        }
-    }
-    phi_plateau = s / n;
+    phi_plateau = plateau_phi(p, phi_max);
 }
 
 // ---- WaveSystem -------------------------------------------------------------------------------

@@ -37,6 +37,12 @@ inline double collision_time(double k_n, double gamma_n) {
     return kPi / std::sqrt(k_n / kReducedMass - g * g);
 }
 
+// The van der Waals force at (and inside) the minimum separation, the largest of the law of
+// SPEC 2.2: Bo is that force over the particle weight m g = pi/6.
+inline double cohesion_force_at_contact(double bond_number) {
+    return bond_number * kMass;
+}
+
 // N = round(phi_avg V / (pi/6)) in a box of edges `size`.
 inline long long particle_count(const std::array<double, 3>& size, double phi_avg) {
     const double v = size[0] * size[1] * size[2];

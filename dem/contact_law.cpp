@@ -25,7 +25,7 @@ ContactParams ContactParams::derive(const ParticlesConfig& c) {
     p.k_t = contact::tangential_stiffness(c.stiffness, c.poisson);
     p.mu = c.friction;
     p.clamp_normal = c.clamp_normal;
-    p.cohesion_force = c.bond_number * kMass;  // Bo is the contact force over the weight
+    p.cohesion_force = contact::cohesion_force_at_contact(c.bond_number);
     p.delta = c.min_separation;
     // F_c(s_cut) = 1e-4 F_c(delta) at s_cut = 100 delta; none without cohesion.
     p.s_cut = c.bond_number > 0.0 ? 100.0 * c.min_separation : 0.0;

@@ -12,6 +12,7 @@
 
 #include "core/errors.hpp"
 #include "core/statistics.hpp"
+#include "core/wave_shape.hpp"
 #include "dem/wave.hpp"
 
 namespace bedwave::dem {
@@ -358,14 +359,7 @@ void fill_summary(const Pool& pool, const WaveProfiles& prof, WaveSummary& sum) 
     sum.phi_max = *std::max_element(pm.begin(), pm.end());
     sum.phi_min = *std::min_element(pm.begin(), pm.end());
     sum.amplitude = sum.phi_max - sum.phi_min;
-    double plateau = 0.0;
-    int np = 0;
-    for (double v : pm)
-        if (v >= sum.phi_max - 0.01) {
-            plateau += v;
-            ++np;
-        }
-    sum.phi_plateau = plateau / np;
+    sum.phi_plateau = plateau_phi(pm, sum.phi_max);
     double std_mean = 0.0;
     for (double s : prof.phi.std) std_mean += s;
     std_mean /= static_cast<double>(prof.phi.std.size());
