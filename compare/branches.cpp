@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 namespace bedwave::compare {
 
@@ -16,13 +17,21 @@ double hypot3(double a, double b, double c) {
 }
 
 Branch build_branch(const DemProfiles& p, const std::vector<int>& labels, BranchKind kind) {
+    std::vector<std::size_t> index;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (labels[i] == static_cast<int>(kind)) index.push_back(i);
+    }
+    std::stable_sort(index.begin(), index.end(),
+                     [&](std::size_t a, std::size_t c) { return p.phi.mean[a] < p.phi.mean[c]; });
+    return branch_of_points(p, std::move(index), kind);
+}
+
+}  // namespace
+
+Branch branch_of_points(const DemProfiles& p, std::vector<std::size_t> index, BranchKind kind) {
     Branch b;
     b.kind = kind;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        if (labels[i] == static_cast<int>(kind)) b.index.push_back(i);
-    }
-    std::stable_sort(b.index.begin(), b.index.end(),
-                     [&](std::size_t a, std::size_t c) { return p.phi.mean[a] < p.phi.mean[c]; });
+    b.index = std::move(index);
     const bool has_g = p.g_contact.mean.size() == p.size();
     const bool has_sxx = p.sigma_xx.mean.size() == p.size();
     const bool has_szz = p.sigma_zz.mean.size() == p.size();
@@ -62,8 +71,6 @@ Branch build_branch(const DemProfiles& p, const std::vector<int>& labels, Branch
     return b;
 }
 
-}  // namespace
-
 std::string branch_name(BranchKind k) {
     return k == BranchKind::Compaction ? "compaction" : "dilation";
 }
@@ -74,18 +81,21 @@ int branch_label(double dudz, double T, double threshold) {
     return dudz < 0.0 ? -1 : +1;
 }
 
+std::vector<int> profile_labels(const DemProfiles& p, double threshold) {
+    if (p.branch.size() == p.size()) return p.branch;
+    std::vector<int> labels(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        labels[i] = branch_label(p.dudz.mean[i], p.T.mean[i], threshold);
+    }
+    return labels;
+}
+
 BranchSplit split_branches(const DemProfiles& p, double threshold) {
     p.validate();
     BranchSplit s;
     s.threshold = threshold;
-    std::vector<int> labels = p.branch;
-    if (labels.size() != p.size()) {
-        s.labels_recomputed = true;
-        labels.resize(p.size());
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            labels[i] = branch_label(p.dudz.mean[i], p.T.mean[i], threshold);
-        }
-    }
+    s.labels_recomputed = p.branch.size() != p.size();
+    const std::vector<int> labels = profile_labels(p, threshold);
     s.compaction = build_branch(p, labels, BranchKind::Compaction);
     s.dilation = build_branch(p, labels, BranchKind::Dilation);
     return s;

@@ -45,7 +45,16 @@ struct BranchSplit {
 // Branch label of one point by the SPEC 2.6 rule.
 int branch_label(double dudz, double T, double threshold = 0.02);
 
+// The label of every profile point: the stored ones, or the SPEC 2.6 rule when the profile
+// has none.
+std::vector<int> profile_labels(const DemProfiles& p, double threshold = 0.02);
+
 // Split using the stored labels, or the SPEC 2.6 rule when the profile has none.
 BranchSplit split_branches(const DemProfiles& p, double threshold = 0.02);
+
+// The profile points `index` (in that order) as a Branch of the given kind: what
+// split_branches() builds for each branch, for analyses over another point set (the whole
+// profile in z order, compare/stress_analyses.hpp). Indices must be < p.size().
+Branch branch_of_points(const DemProfiles& p, std::vector<std::size_t> index, BranchKind kind);
 
 }  // namespace bedwave::compare

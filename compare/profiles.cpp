@@ -95,7 +95,7 @@ void DemProfiles::validate() const {
     need(dudz_over_sqrtT, "dudz_over_sqrtT");
     for (const auto& [f, name] :
          {std::pair{&sigma_xx, "sigma_xx"}, std::pair{&sigma_zz, "sigma_zz"},
-          std::pair{&g_contact, "g_contact"}}) {
+          std::pair{&sigma_xy, "sigma_xy"}, std::pair{&g_contact, "g_contact"}}) {
         if (!f->mean.empty()) need(*f, name);
     }
     if (!branch.empty() && branch.size() != n) {
@@ -116,6 +116,7 @@ const std::pair<const char*, ProfileField DemProfiles::*> kFields[] = {
     {"sigma_xx", &DemProfiles::sigma_xx},
     {"sigma_yy", &DemProfiles::sigma_yy},
     {"sigma_zz", &DemProfiles::sigma_zz},
+    {"sigma_xy", &DemProfiles::sigma_xy},
     {"pressure", &DemProfiles::pressure},
     {"g_contact", &DemProfiles::g_contact},
     {"dudz", &DemProfiles::dudz},

@@ -20,6 +20,9 @@ struct DemProfiles {
     std::vector<double> z;  // co-travelling coordinate on one wavelength
     ProfileField phi, u_z, T, T_xx, T_yy, T_zz;
     ProfileField sigma_xx, sigma_yy, sigma_zz, pressure;  // pressure = Tr(sigma)/3
+    // The shear stress of a Lees-Edwards run (du_x/dy = box.shear_rate): compression-positive
+    // like the rest, so simple shear gives sigma_xy = -mu du_x/dy. Empty in files without it.
+    ProfileField sigma_xy;
     ProfileField g_contact, dudz, dudz_over_sqrtT;
     std::vector<int> branch;  // -1 compaction, +1 dilation, 0 neither; empty = not stored
 

@@ -92,6 +92,34 @@ json::Value replica_sem_tree(const json::Value& full, const std::vector<json::Va
     return s ? std::move(*s) : json::Value::object();
 }
 
+json::Value value_sem_tree(const json::Value& values, const json::Value* sem) {
+    if (values.is_number()) {
+        json::Value v = json::Value::object();
+        v["value"] = values;
+        v["sem"] = sem && sem->is_number() ? *sem : json::Value();
+        return v;
+    }
+    if (values.is_object()) {
+        json::Value out = json::Value::object();
+        for (const auto& [k, m] : values.items())
+            out[k] = value_sem_tree(m, sem ? json::find(*sem, k) : nullptr);
+        return out;
+    }
+    if (values.is_array()) {
+        json::Value out = json::Value::array();
+        for (std::size_t i = 0; i < values.size(); ++i) {
+            const bool has = sem && sem->is_array() && i < sem->size();
+            out.push_back(value_sem_tree(values[i], has ? &(*sem)[i] : nullptr));
+        }
+        return out;
+    }
+    return values;
+}
+
+double effective_variance_correction(double c) {
+    return std::isfinite(c) && c >= 1.0 ? c : 1.0;
+}
+
 std::vector<double> replica_sem_points(const std::vector<std::size_t>& index,
                                        const std::vector<std::vector<std::size_t>>& rep_index,
                                        const std::vector<const std::vector<double>*>& rep_value,
@@ -126,9 +154,7 @@ CompareErrors compare_errors(const json::Value& full_summary,
     const auto t0 = std::chrono::steady_clock::now();
     CompareErrors e;
     e.blocks = replicas.size();
-    e.variance_correction = std::isfinite(variance_correction) && variance_correction >= 1.0
-                                ? variance_correction
-                                : 1.0;
+    e.variance_correction = effective_variance_correction(variance_correction);
     std::vector<json::Value> sums;
     for (const auto& rp : replicas) {
         // A replica the analysis refuses (too few points on a branch without that block) has

@@ -31,6 +31,15 @@ namespace bedwave::compare {
 json::Value replica_sem_tree(const json::Value& full, const std::vector<json::Value>& replicas,
                              double scale = 1.0);
 
+// The tree `values` with every number x replaced by {"value": x, "sem": s}, s the number at the
+// same place in `sem` (a replica_sem_tree), null where `sem` has none or is null. Objects and
+// arrays keep their shape; strings, booleans and nulls are copied.
+json::Value value_sem_tree(const json::Value& values, const json::Value* sem);
+
+// The variance correction the bootstrap sems are scaled by: c as the dem stage stored it, 1
+// when it is NaN or below 1 (files without the attribute).
+double effective_variance_correction(double c);
+
 // Per point of a full-analysis array (profile points `index`), the bootstrap sem over the
 // replicas' arrays matched by profile index; NaN where any replica lacks the point.
 std::vector<double> replica_sem_points(const std::vector<std::size_t>& index,
