@@ -30,11 +30,16 @@ struct Measured {
     bool known() const { return value == value; }
     // |value - ref| > 2 sem: resolved from ref (false without a finite sem).
     bool differs_from(double ref) const;
+    // value - 2 sem > ref, value + 2 sem < ref: resolved above / below ref (false without a
+    // finite sem).
+    bool above(double ref) const;
+    bool below(double ref) const;
 };
 
-// summary.json at `path` (dotted): "dem.estimates.<name>" gives value and sem of the estimate;
-// "compare.<path>" gives the value and its sem at compare.sem.<path>; anything else the value
-// alone.
+// summary.json at `path` (dotted): an object {value, sem} there (dem.estimates.<name>, the
+// stress analyses compare.burnett, compare.normal_stresses, compare.tensile) gives both; any
+// other "compare.<path>" gives the value and its sem at compare.sem.<path>; anything else the
+// value alone.
 Measured measured(const json::Value& summary, const std::string& path);
 
 enum class Verdict { holds, fails, undetermined };

@@ -403,6 +403,7 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
                   "Fits: rate corrections Q_DEM = Q_KTGM (1 + a|r| + b r^2) and effective phi_max");
         secs.push_back(std::move(s));
     }
+    add_stress_sections(h5, summary, sink, secs);
 
     // The other figures of the DEM profiles and the comparison.
     std::vector<Figure> figs = build_figures(h5, summary);

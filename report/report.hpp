@@ -8,7 +8,10 @@
 // branches (T_vs_phi, pressure_vs_phi, reduced_pressure_vs_phi, g_contact_vs_phi,
 // mu_s_over_sqrtT, mu_b_over_sqrtT, mu_b_over_mu_s: DEM points with standard errors and the
 // KTGM curve of every g0 model; report_figures.cpp), Standard errors, Comparison with KTGM
-// (metrics and fits), Profiles and more figures (profile_{phi,u_z,T,pressure},
+// (metrics and fits), the stress analyses when they apply (report_stresses.cpp: Normal-stress
+// difference against the Burnett estimate (burnett_estimate), Normal-stress differences
+// (normal_stress_differences; shear_viscosity for a sheared bed), Tensile strength of the
+// cohesive bed (tensile_pressure)), Profiles and more figures (profile_{phi,u_z,T,pressure},
 // normal_stresses, temperature_tensor, dudz_over_sqrtT, rdf_factor_vs_phi), then, when present
 // (report_tfm.cpp): Two-fluid model (tfm stage: final phi profile tfm_phi_final, wave table),
 // Two-fluid stability (tfm_growth_rate, tfm_phase_speed: s(k)), Two-fluid continuation

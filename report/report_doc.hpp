@@ -183,6 +183,12 @@ extern const char* const kDemDilationStyle;
 // Two-fluid stages (tfm, stability, continuation, work-precision), only what is present.
 void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
                       std::vector<Section>& secs);
+// The stress analyses (compare.burnett, compare.normal_stresses, compare.tensile and
+// /compare/{burnett, normal_stresses, tensile}; report_stresses.cpp), a section for each one
+// that applies: the Burnett estimate against sigma_zz - sigma_xx, the normal-stress
+// differences (and the shear viscosity of a sheared bed), the tensile strength against Rumpf.
+void add_stress_sections(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
+                         std::vector<Section>& secs);
 // The closed loop (compare.closed_loop in summary.json, /compare/closed_loop in results.h5).
 void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
                              std::vector<Section>& secs);

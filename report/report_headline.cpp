@@ -46,6 +46,71 @@ Verdict both(Verdict a, Verdict b) {
     return Verdict::undetermined;
 }
 
+// The claims of the appendix and of the cohesion section (SPEC 8) from the stress analyses
+// (compare/stress_analyses.hpp), each only when its analysis ran.
+void stress_claims(const json::Value& summary, std::vector<Claim>& out) {
+    auto applies = [&](const char* path) {
+        const json::Value* v = json::find_path(summary, path);
+        return v && v->is_boolean() && v->get<bool>();
+    };
+    if (applies("compare.burnett.applies")) {
+        const Measured r = measured(summary, "compare.burnett.ratio_of_maxima");
+        const Measured lr = measured(summary, "compare.burnett.log10_ratio_of_maxima");
+        if (r.known())
+            out.push_back({"sigma_zz - sigma_xx is not a Burnett-order effect (appendix)",
+                           "largest |sigma_zz - sigma_xx| over the largest Burnett estimate C "
+                           "phi lambda^2 (du_z/dz)^2 (C = 1): " +
+                               vs(r) + " (log10 " + vs(lr) + ")",
+                           "log10 of the ratio above 1 beyond two standard errors (below 0: "
+                           "does not hold)",
+                           lr.above(1.0)   ? Verdict::holds
+                           : lr.below(0.0) ? Verdict::fails
+                                           : Verdict::undetermined});
+    }
+    if (applies("compare.normal_stresses.shear.applies")) {
+        const Measured r = measured(summary, "compare.normal_stresses.xx_yy_over_zz_xx.compaction");
+        const Measured a = measured(summary, "compare.normal_stresses.xx_yy_over_zz_xx.all");
+        if (r.known())
+            out.push_back(
+                {"A sheared bed keeps sigma_zz - sigma_xx much larger than sigma_xx - "
+                 "sigma_yy (appendix)",
+                 "|sigma_xx - sigma_yy| / |sigma_zz - sigma_xx| of the z-means: " + vs(r) +
+                     " on the compaction branch, " + vs(a) + " over the profile",
+                 "the compaction-branch ratio below 1/3 beyond two standard errors "
+                 "(above 1/3: does not hold)",
+                 r.below(1.0 / 3.0)   ? Verdict::holds
+                 : r.above(1.0 / 3.0) ? Verdict::fails
+                                      : Verdict::undetermined});
+    }
+    if (applies("compare.tensile.applies")) {
+        const Measured p = measured(summary, "compare.tensile.min_pressure");
+        const json::Value* b = json::find_path(summary, "compare.tensile.branch_at_min");
+        const std::string where = b && b->is_string() ? b->get<std::string>() : "";
+        if (p.known())
+            out.push_back({"A cohesive bed is in tension (Tr(sigma)/3 < 0) in the dilation region",
+                           "most negative Tr(sigma)/3 " + vs(p) + " (" + where + " branch)",
+                           "the minimum below 0 beyond two standard errors and on the dilation "
+                           "branch (above 0, or tensile elsewhere: does not hold)",
+                           p.below(0.0)   ? (where == "dilation" ? Verdict::holds : Verdict::fails)
+                           : p.above(0.0) ? Verdict::fails
+                                          : Verdict::undetermined});
+        const Measured r = measured(summary, "compare.tensile.ratio");
+        const Measured lr = measured(summary, "compare.tensile.log10_ratio");
+        const double f3 = std::log10(3.0);  // ten within a factor 3
+        if (r.known() && p.below(0.0))
+            out.push_back({"The tensile strength is about an order of magnitude below Rumpf's",
+                           "Rumpf's (9/8)((1 - eps)/eps) F_max at the phi of the minimum over "
+                           "the measured -min Tr(sigma)/3: " +
+                               vs(r) + " (log10 " + vs(lr) + ")",
+                           "log10 of the ratio within 1 +- log10(3) (ten within a factor 3) "
+                           "beyond two standard errors; outside it beyond two standard errors: "
+                           "does not hold",
+                           lr.above(1.0 - f3) && lr.below(1.0 + f3)   ? Verdict::holds
+                           : lr.below(1.0 - f3) || lr.above(1.0 + f3) ? Verdict::fails
+                                                                      : Verdict::undetermined});
+    }
+}
+
 }  // namespace
 
 bool Measured::differs_from(double ref) const {
@@ -53,16 +118,23 @@ bool Measured::differs_from(double ref) const {
            std::fabs(value - ref) > 2.0 * sem;
 }
 
+bool Measured::above(double ref) const {
+    return std::isfinite(value) && std::isfinite(sem) && value - 2.0 * sem > ref;
+}
+
+bool Measured::below(double ref) const {
+    return std::isfinite(value) && std::isfinite(sem) && value + 2.0 * sem < ref;
+}
+
 Measured measured(const json::Value& summary, const std::string& path) {
     Measured m;
-    if (path.rfind("dem.estimates.", 0) == 0) {
-        const json::Value* e = json::find_path(summary, path);
-        if (e && e->is_object()) {
-            m.value = json::number_at(*e, "value");
-            m.sem = json::number_at(*e, "sem");
-        }
+    // A number stored with its error, {value, sem} (dem.estimates, the stress analyses).
+    if (const json::Value* e = json::find_path(summary, path); e && e->is_object()) {
+        m.value = json::number_at(*e, "value");
+        m.sem = json::number_at(*e, "sem");
         return m;
     }
+    if (path.rfind("dem.estimates.", 0) == 0) return m;
     m.value = number_path(summary, path);
     if (path.rfind("compare.", 0) == 0) {
         std::string sem_path = "compare.sem.";
@@ -257,6 +329,7 @@ std::vector<Claim> evaluate_claims(const json::Value& summary) {
              "DEM/KTGM factor: " + factors,
              "the factor above 1 beyond two standard errors for every g0 model", exceeds});
     }
+    stress_claims(summary, out);
     return out;
 }
 
