@@ -12,6 +12,7 @@
 #include "compare/analysis.hpp"
 #include "compare/closed_loop.hpp"
 #include "compare/replica_errors.hpp"
+#include "compare/stress_analyses.hpp"
 #include "continuum/model.hpp"
 #include "core/errors.hpp"
 #include "pipeline/stage_impl.hpp"
@@ -37,6 +38,14 @@ double dem_variance_correction(const StageContext& ctx, const std::string& input
     }
     const json::Value* v = json::find_path(*s, "dem.errors.variance_correction");
     return v && v->is_number() ? v->get<double>() : std::nan("");
+}
+
+// The DEM run's effective scene: this run's, or the one stored with compare.input (this
+// run's when that file carries none).
+Scene dem_scene_of(const StageContext& ctx, const std::string& input) {
+    if (input == (ctx.out / "results.h5").string()) return ctx.scene;
+    const std::string text = compare::read_scene_text(input);
+    return text.empty() ? ctx.scene : parse_scene_string(text, {}, input + ":/scene");
 }
 }  // namespace
 
@@ -84,6 +93,18 @@ void stage_compare(StageContext& ctx) {
         summary["sem"] = err.sem;
         summary["errors"] = compare::compare_errors_json(err);
     }
+    // The appendix's normal-stress analyses and the tensile strength of a cohesive bed
+    // (compare/stress_analyses.hpp), each number with its error from the same replicas.
+    {
+        const compare::StressOptions sopt = compare::stress_options(dem_scene_of(ctx, input), opt);
+        const compare::StressAnalyses sa = compare::analyse_stresses(prof, sopt);
+        compare::StressErrors serr;
+        if (!replicas.empty())
+            serr = compare::stress_errors(sa, replicas, sopt, variance_correction);
+        compare::write_stress_analyses(ctx.results, sa, replicas.empty() ? nullptr : &serr);
+        const json::Value stresses = compare::stress_summary(sa, serr.sem);
+        for (const auto& [k, v] : stresses.items()) summary[k] = v;
+    }
     ctx.results.flush();
     ctx.summary["compare"] = std::move(summary);
     ctx.summary["compare"]["input"] = input;
@@ -96,12 +117,10 @@ void stage_closed_loop(StageContext& ctx, const compare::DemProfiles& prof,
     // The DEM scene: this run's, or the one stored with compare.input (its phi_avg, St, e,
     // box); its summary.json (wave numbers, U_s) next to that results.h5 when there is one.
     const std::string own = (ctx.out / "results.h5").string();
-    Scene dem_scene = ctx.scene;
+    Scene dem_scene = dem_scene_of(ctx, input);
     json::Value dem_summary;
     const json::Value* dem = json::find(ctx.summary, "dem");
     if (input != own) {
-        const std::string text = compare::read_scene_text(input);
-        if (!text.empty()) dem_scene = parse_scene_string(text, {}, input + ":/scene");
         const auto sj = std::filesystem::path(input).parent_path() / "summary.json";
         dem = nullptr;
         if (std::filesystem::exists(sj)) {

@@ -129,6 +129,31 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
         }
     }
     EXPECT_TRUE(h5.exists("/compare/compaction/mu_b_over_sqrtT_sem"));
+    // The stress analyses (compare/stress_analyses.hpp): the Burnett estimate and the
+    // normal-stress differences apply to every run, each number {value, sem} with a finite,
+    // positive sem; an unsheared bed without cohesion says why it has no shear viscosity and
+    // no tensile strength.
+    for (const char* k :
+         {"burnett.ratio_of_maxima", "burnett.log10_ratio_of_maxima", "burnett.max_abs_estimate",
+          "burnett.normalised_difference.compaction", "normal_stresses.zz_minus_xx.compaction",
+          "normal_stresses.xx_minus_yy.all"}) {
+        const auto* v = bedwave::json::find_path(c, k);
+        ASSERT_TRUE(v && v->is_object()) << k;
+        const double sem = bedwave::json::number_at(*v, "sem");
+        EXPECT_TRUE(std::isfinite(sem) && sem > 0.0) << k;
+    }
+    EXPECT_FALSE(c.at("normal_stresses").at("shear").at("applies").get<bool>());
+    EXPECT_NE(c.at("normal_stresses")
+                  .at("shear")
+                  .at("reason")
+                  .get<std::string>()
+                  .find("box.shear_rate = 0"),
+              std::string::npos);
+    EXPECT_FALSE(c.at("tensile").at("applies").get<bool>());
+    EXPECT_NE(c.at("tensile").at("reason").get<std::string>().find("particles.bond_number = 0"),
+              std::string::npos);
+    EXPECT_EQ(h5.read("/compare/burnett/measured_sem").size(), z.size());
+    EXPECT_EQ(h5.read_attribute_int("/compare/tensile", "applies"), 0);
     EXPECT_TRUE(h5.has_attribute("/dem/bootstrap", "variance_correction"));
     std::ifstream md_in(out / "report.md");
     const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
