@@ -22,6 +22,7 @@
 #include "core/errors.hpp"
 #include "core/format.hpp"
 #include "core/scene.hpp"
+#include "report/headline.hpp"
 #include "report/report_doc.hpp"
 
 namespace bedwave::report {
@@ -108,6 +109,10 @@ void load(const fs::path& d, Point& p) {
             p.phi_avg = json::number_or_nan(*v);
 }
 
+std::string vs_text(const Measured& m) {
+    return with_error(m.value, m.sem);
+}
+
 std::string path_text(const json::Value& s, const char* path) {
     const json::Value* v = s.is_object() ? json::find_path(s, path) : nullptr;
     return v ? value_text(*v) : "";
@@ -116,6 +121,79 @@ std::string path_text(const json::Value& s, const char* path) {
 double path_number(const json::Value& s, const char* path) {
     const json::Value* v = s.is_object() ? json::find_path(s, path) : nullptr;
     return v && (v->is_number() || v->is_null()) ? json::number_or_nan(*v) : std::nan("");
+}
+
+// The stress analyses of every point side by side (compare/stress_analyses.hpp): the paper's
+// case (i) compares (sigma_zz - sigma_xx)/(Tr(sigma)/3) between ideal and realistic particles
+// (cases/paper/ideal.toml), its cohesion section the tensile strength between Bond numbers
+// (cases/paper/bos.toml). Nothing when no point has them.
+void add_stress_points(const std::vector<Point>& pts, std::vector<Section>& secs) {
+    auto cell = [](const json::Value& sm, const std::string& path) {
+        if (!sm.is_object()) return std::string();
+        const Measured m = measured(sm, path);
+        return m.known() ? with_error(m.value, m.sem) : std::string();
+    };
+    auto applies = [](const json::Value& sm, const char* path) {
+        const json::Value* v = sm.is_object() ? json::find_path(sm, path) : nullptr;
+        return v && v->is_boolean() && v->get<bool>();
+    };
+    const std::string Q = "compare.burnett.normalised_difference.compaction";
+    Table t{
+        {"index", "label", "e", "du_x/dy", "Bo", "(sigma_zz - sigma_xx)/(Tr(sigma)/3) compaction",
+         "log10 measured/Burnett", "|xx - yy|/|zz - xx| compaction", "mu_shear", "tensile strength",
+         "log10 Rumpf/measured"},
+        {}};
+    // The compaction-branch normalised difference at the lowest and the highest e.
+    const Point *lo = nullptr, *hi = nullptr;
+    for (const Point& p : pts) {
+        const json::Value& sm = p.summary;
+        if (!applies(sm, "compare.burnett.applies")) continue;
+        const double e = path_number(sm, "compare.restitution");
+        const bool sheared = applies(sm, "compare.normal_stresses.shear.applies");
+        const bool cohesive = applies(sm, "compare.tensile.applies");
+        t.rows.push_back(
+            {p.index >= 0 ? std::to_string(p.index) : "", p.label, rounded(e, 3),
+             sheared ? rounded(path_number(sm, "compare.normal_stresses.shear.shear_rate"), 3)
+                     : "0",
+             cohesive ? rounded(path_number(sm, "compare.tensile.bond_number"), 3) : "0",
+             cell(sm, Q), cell(sm, "compare.burnett.log10_ratio_of_maxima"),
+             cell(sm, "compare.normal_stresses.xx_yy_over_zz_xx.compaction"),
+             sheared ? cell(sm, "compare.normal_stresses.shear.mean_mu_shear") : "",
+             cohesive ? cell(sm, "compare.tensile.measured") : "",
+             cohesive ? cell(sm, "compare.tensile.log10_ratio") : ""});
+        if (!measured(sm, Q).known() || !std::isfinite(e)) continue;
+        if (!lo || e < path_number(lo->summary, "compare.restitution")) lo = &p;
+        if (!hi || e > path_number(hi->summary, "compare.restitution")) hi = &p;
+    }
+    if (t.rows.empty()) return;
+    Section s{"Stress analyses across the points", {}};
+    std::string text =
+        "The appendix's normal-stress analyses and the tensile strength of each point "
+        "(compare.burnett, compare.normal_stresses, compare.tensile of its summary.json; ± "
+        "standard errors; a blank where the analysis does not apply).";
+    if (lo && hi && lo != hi &&
+        path_number(lo->summary, "compare.restitution") <
+            path_number(hi->summary, "compare.restitution")) {
+        const Measured a = measured(lo->summary, Q), b = measured(hi->summary, Q);
+        const Measured d{b.value - a.value, std::hypot(a.sem, b.sem)};
+        text += " (sigma_zz - sigma_xx)/(Tr(sigma)/3) on the compaction branch is " + vs_text(a) +
+                " at e = " + rounded(path_number(lo->summary, "compare.restitution"), 3) +
+                " (point " + lo->label + ") and " + vs_text(b) +
+                " at e = " + rounded(path_number(hi->summary, "compare.restitution"), 3) +
+                " (point " + hi->label + "): ";
+        text += !std::isfinite(d.sem) || !(d.sem > 0.0)
+                    ? "they differ by " + vs_text(d) + "; without standard errors not judged."
+                : d.differs_from(0.0)
+                    ? "they differ by " + vs_text(d) +
+                          " beyond two standard errors, so here the normal-stress difference "
+                          "depends on the inelasticity."
+                    : "they agree within two standard errors (difference " + vs_text(d) +
+                          "): no dependence on the inelasticity is resolved, as the paper "
+                          "found ('not a strong function of inelasticity').";
+    }
+    s.text(text);
+    s.add(std::move(t), "sweep_stress_analyses", "Stress analyses of every point", true);
+    secs.push_back(std::move(s));
 }
 
 std::string point_name(const Point& p) {
@@ -300,6 +378,7 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         }
         secs.push_back(std::move(s));
     }
+    add_stress_points(pts, secs);
     FigureSink sink = make_sink(d, options.png, &res);
     {
         Section s{"Figures across the points", {}};

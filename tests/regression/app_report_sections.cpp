@@ -24,6 +24,7 @@
 #include "compare/analysis.hpp"
 #include "compare/closed_loop.hpp"
 #include "compare/profiles.hpp"
+#include "compare/stress_analyses.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
 #include "report/report.hpp"
@@ -42,7 +43,8 @@ bool gnuplot() {
 // A run directory: synthetic DEM profiles (phase of phi shifted by `phase`, phi offset `dphi`)
 // compared; with_tfm adds tfm/stability/continuation/work-precision data; with_loop runs the
 // closed loop (short: 24 cells, t_end 4).
-void make_run(const fs::path& d, double dphi, bool with_tfm, bool with_loop) {
+void make_run(const fs::path& d, double dphi, bool with_tfm, bool with_loop,
+              double restitution = 0.9) {
     fs::create_directories(d);
     compare::test::Synthetic syn;
     syn.n = 60;
@@ -58,6 +60,7 @@ void make_run(const fs::path& d, double dphi, bool with_tfm, bool with_loop) {
         compare::test::write_profile_means(out, s);
     }
     compare::CompareOptions opt;
+    opt.restitution = restitution;
     opt.g0_models = {"carnahan-starling", "bagnold"};
     const auto prof = compare::read_dem_profiles(h5);
     const compare::CompareResult res = compare::analyse(prof, opt);
@@ -70,6 +73,14 @@ void make_run(const fs::path& d, double dphi, bool with_tfm, bool with_loop) {
     sum["compare"] = compare::compare_summary(res);
     H5Out out(h5, H5Mode::ReadWrite);
     compare::write_compare(out, res);
+    // The stress analyses (no replicas: every sem null), as the compare stage adds them.
+    compare::StressOptions so;
+    so.restitution = restitution;
+    so.g0_models = opt.g0_models;
+    const compare::StressAnalyses sa = compare::analyse_stresses(prof, so);
+    compare::write_stress_analyses(out, sa, nullptr);
+    const json::Value stresses = compare::stress_summary(sa, json::Value::object());
+    for (const auto& [k, v] : stresses.items()) sum["compare"][k] = v;
     if (with_loop) {
         continuum::TfmParams base;
         base.phi_avg = 0.45 + dphi;
@@ -144,7 +155,8 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
     const std::string md = test::read_text(d / "report.md");
     for (const char* h :
          {"Two-fluid model", "Two-fluid stability", "Two-fluid continuation",
-          "Two-fluid work-precision", "Closed loop: two-fluid model with the measured closures"}) {
+          "Two-fluid work-precision", "Closed loop: two-fluid model with the measured closures",
+          "Normal-stress difference against the Burnett estimate", "Normal-stress differences"}) {
         EXPECT_NE(md.find(std::string("## ") + h + "\n"), std::string::npos) << h;
         EXPECT_NE(std::find(r.sections.begin(), r.sections.end(), h), r.sections.end()) << h;
     }
@@ -178,7 +190,8 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
          {"tfm_phi_final", "tfm_amplitude_vs_t", "tfm_growth_rate", "tfm_phase_speed",
           "continuation_amplitude_vs_lambda", "continuation_speed_vs_lambda",
           "continuation_plateau_vs_lambda", "tfm_work_precision", "tfm_work_precision_tolerance",
-          "closed_loop_phi_ktgm_dem_profile", "closed_loop_phi_rate_disturbance"}) {
+          "closed_loop_phi_ktgm_dem_profile", "closed_loop_phi_rate_disturbance",
+          "burnett_estimate", "normal_stress_differences"}) {
         EXPECT_NE(std::find(r.figures.begin(), r.figures.end(), f), r.figures.end()) << f;
         EXPECT_TRUE(fs::exists(d / "figures" / (std::string(f) + ".svg"))) << f;
     }
@@ -192,15 +205,21 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
 TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
     const fs::path d = test::fresh_dir("bedwave_report_sweep");
     make_run(d / "0_box.phi_avg=0.40", -0.05, false, false);
-    make_run(d / "1_box.phi_avg=0.45", 0.0, false, false);
+    make_run(d / "1_box.phi_avg=0.45", 0.0, false, false, 1.0);
     // Point 1 has its own report: the sweep links to it; point 0 links to its summary.json.
     report::write_report((d / "1_box.phi_avg=0.45").string());
     ASSERT_TRUE(report::is_sweep_dir(d.string()));
     auto check = [&](const report::ReportResult& r, bool with_json) {
         EXPECT_EQ(r.points, 2u);
         const std::string md = test::read_text(d / "report.md");
-        for (const char* h : {"Sweep", "Points", "Figures across the points"})
+        for (const char* h :
+             {"Sweep", "Points", "Stress analyses across the points", "Figures across the points"})
             EXPECT_NE(md.find(std::string("## ") + h + "\n"), std::string::npos) << h;
+        // The paper's case (i) across the points: the normalised difference at the lowest and
+        // the highest e (no replicas here, so no error and no conclusion beyond the numbers).
+        EXPECT_NE(md.find("at e = 0.9 (point box.phi_avg=0.40) and"), std::string::npos);
+        EXPECT_NE(md.find("at e = 1 (point box.phi_avg=0.45): they differ by"), std::string::npos);
+        EXPECT_NE(md.find("without standard errors not judged"), std::string::npos);
         EXPECT_NE(md.find("](1_box.phi_avg=0.45/report.html)"), std::string::npos);
         EXPECT_NE(md.find("](0_box.phi_avg=0.40/summary.json)"), std::string::npos);
         // Point 0's row: index, label, status (sweep.json's, or the scan's note), phi_avg.

@@ -201,3 +201,80 @@ TEST(ReportHeadline, KtgmDistanceKeepsTheBestAndTheWorstModel) {
     EXPECT_EQ(report::compared_g0_models(s),
               (std::vector<std::string>{"carnahan-starling", "ma-ahmadi", "lun-savage"}));
 }
+
+namespace {
+
+// compare.<path> = {value, sem}: how the stress analyses store their numbers.
+void put_pair(json::Value& s, const std::string& path, double v, double sem) {
+    put_at(s, "compare." + path + ".value", v);
+    put_at(s, "compare." + path + ".sem", sem);
+}
+
+json::Value stress_summary(double log10_burnett, double xx_yy, double min_p, const char* branch,
+                           double log10_rumpf) {
+    json::Value s = json::Value::object();
+    s["compare"]["burnett"]["applies"] = true;
+    put_pair(s, "burnett.ratio_of_maxima", std::pow(10.0, log10_burnett), 100.0);
+    put_pair(s, "burnett.log10_ratio_of_maxima", log10_burnett, 0.2);
+    s["compare"]["normal_stresses"]["applies"] = true;
+    s["compare"]["normal_stresses"]["shear"]["applies"] = true;
+    put_pair(s, "normal_stresses.xx_yy_over_zz_xx.compaction", xx_yy, 0.05);
+    put_pair(s, "normal_stresses.xx_yy_over_zz_xx.all", xx_yy, 0.05);
+    s["compare"]["tensile"]["applies"] = true;
+    s["compare"]["tensile"]["branch_at_min"] = branch;
+    put_pair(s, "tensile.min_pressure", min_p, 0.01);
+    put_pair(s, "tensile.ratio", std::pow(10.0, log10_rumpf), 2.0);
+    put_pair(s, "tensile.log10_ratio", log10_rumpf, 0.1);
+    return s;
+}
+
+}  // namespace
+
+TEST(ReportHeadline, MeasuredReadsAValueSemPair) {
+    const json::Value s = stress_summary(3.0, 0.1, -0.1, "dilation", 1.0);
+    const report::Measured m = report::measured(s, "compare.tensile.min_pressure");
+    EXPECT_DOUBLE_EQ(m.value, -0.1);
+    EXPECT_DOUBLE_EQ(m.sem, 0.01);
+    EXPECT_TRUE(m.below(-0.07));  // -0.1 + 0.02
+    EXPECT_FALSE(m.below(-0.09));
+    EXPECT_TRUE(m.above(-0.13));
+    EXPECT_FALSE(m.above(-0.11));
+}
+
+// The claims of the appendix and of cohesion: holds, does not hold, not resolved.
+TEST(ReportHeadline, StressClaims) {
+    const char* burnett = "sigma_zz - sigma_xx is not a Burnett-order effect";
+    const char* sheared = "A sheared bed keeps";
+    const char* tension = "A cohesive bed is in tension";
+    const char* rumpf = "The tensile strength is about an order of magnitude";
+    {
+        const auto cs = report::evaluate_claims(stress_summary(3.0, 0.1, -0.1, "dilation", 1.0));
+        EXPECT_EQ(find(cs, burnett)->verdict, Verdict::holds);  // log10 3 +- 0.2 above 1
+        EXPECT_EQ(find(cs, sheared)->verdict, Verdict::holds);  // 0.1 + 0.1 below 1/3
+        EXPECT_EQ(find(cs, tension)->verdict, Verdict::holds);
+        EXPECT_EQ(find(cs, rumpf)->verdict, Verdict::holds);  // log10 1 within 1 +- 0.477
+    }
+    {
+        const auto cs = report::evaluate_claims(stress_summary(-0.5, 0.6, -0.1, "compaction", 2.0));
+        EXPECT_EQ(find(cs, burnett)->verdict, Verdict::fails);  // the estimate exceeds it
+        EXPECT_EQ(find(cs, sheared)->verdict, Verdict::fails);
+        EXPECT_EQ(find(cs, tension)->verdict, Verdict::fails);  // tensile, but not in dilation
+        EXPECT_EQ(find(cs, rumpf)->verdict, Verdict::fails);    // a hundred
+    }
+    {
+        const auto cs = report::evaluate_claims(stress_summary(1.2, 0.3, 0.01, "dilation", 1.0));
+        EXPECT_EQ(find(cs, burnett)->verdict, Verdict::undetermined);  // 1.2 - 0.4 < 1
+        EXPECT_EQ(find(cs, sheared)->verdict, Verdict::undetermined);
+        EXPECT_EQ(find(cs, tension)->verdict, Verdict::undetermined);  // 0.01 +- 0.02
+        EXPECT_FALSE(find(cs, rumpf));  // no tension resolved: no strength to judge
+    }
+    // An analysis that does not apply makes no claim.
+    json::Value s = stress_summary(3.0, 0.1, -0.1, "dilation", 1.0);
+    s["compare"]["normal_stresses"]["shear"]["applies"] = false;
+    s["compare"]["tensile"]["applies"] = false;
+    const auto cs = report::evaluate_claims(s);
+    EXPECT_TRUE(find(cs, burnett));
+    EXPECT_FALSE(find(cs, sheared));
+    EXPECT_FALSE(find(cs, tension));
+    EXPECT_FALSE(find(cs, rumpf));
+}
