@@ -46,8 +46,7 @@ S mean_free_path(const S& phi, G0Kind kind = G0Kind::CarnahanStarling, double ph
 // C phi lambda(phi)^2 (du_z/dz)^2: the Burnett-order sigma_zz - sigma_xx of a 1D wave.
 template <class S>
 S burnett_normal_stress_difference(const S& phi, const S& dudz, double C = kBurnettC,
-                                   G0Kind kind = G0Kind::CarnahanStarling,
-                                   double phi_max = 0.63) {
+                                   G0Kind kind = G0Kind::CarnahanStarling, double phi_max = 0.63) {
     const S lambda = mean_free_path(phi, kind, phi_max);
     return C * phi * lambda * lambda * dudz * dudz;
 }

@@ -21,8 +21,7 @@ template <class S>
 S rumpf_tensile_strength(const S& phi, double force_at_contact) {
     const double p = value_of(phi);
     if (!(p > 0.0 && p < 1.0)) {
-        throw DomainError("Rumpf tensile strength: phi = " + std::to_string(p) +
-                          " outside (0, 1)");
+        throw DomainError("Rumpf tensile strength: phi = " + std::to_string(p) + " outside (0, 1)");
     }
     const S eps = 1.0 - phi;
     return (9.0 / 8.0) * ((1.0 - eps) / eps) * force_at_contact;

@@ -58,12 +58,14 @@ ByScope by_scope(const std::vector<double>& v, const std::vector<int>& labels, S
 }
 
 ByScope scope_means(const std::vector<double>& v, const std::vector<int>& labels) {
-    return by_scope(v, labels, [](const std::vector<double>& x) { return finite_mean(x); }, true);
+    return by_scope(
+        v, labels, [](const std::vector<double>& x) { return finite_mean(x); }, true);
 }
 
 ByScope abs_ratio(const ByScope& num, const ByScope& den) {
     return {std::fabs(num.compaction) / std::fabs(den.compaction),
-            std::fabs(num.dilation) / std::fabs(den.dilation), std::fabs(num.all) / std::fabs(den.all)};
+            std::fabs(num.dilation) / std::fabs(den.dilation),
+            std::fabs(num.all) / std::fabs(den.all)};
 }
 
 double log10_or_nan(double x) {
@@ -474,10 +476,11 @@ json::Value stress_summary(const StressAnalyses& a, const json::Value& sem) {
             o["tensile"] = t.tensile;
             o["branch_at_min"] = branch_text(t.branch_at_min);
             if (!t.tensile)
-                o["note"] = "not tensile: Tr(sigma)/3 never goes negative on the averaged "
-                            "profile (its minimum is " +
-                            rounded(t.min_pressure, 4) +
-                            "), so there is no tensile strength to compare with Rumpf's";
+                o["note"] =
+                    "not tensile: Tr(sigma)/3 never goes negative on the averaged "
+                    "profile (its minimum is " +
+                    rounded(t.min_pressure, 4) +
+                    "), so there is no tensile strength to compare with Rumpf's";
             merge(o, sub(paired, "tensile"));
             if (!t.tensile) {
                 for (const char* k : {"measured", "ratio", "log10_ratio"}) o.erase(k);

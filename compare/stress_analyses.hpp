@@ -10,10 +10,10 @@
 //    Enskog's lambda = 1/(6 sqrt(2) phi g0_CS(phi)), against the measured sigma_zz - sigma_xx;
 //    ratio = |sigma_zz - sigma_xx| / estimate (C's sign is not known, so magnitudes are
 //    compared). Numbers: the maxima over z of |estimate| and of |sigma_zz - sigma_xx|, their
-//    ratio (measured over estimate) and its log10, the median of the per-point ratio on each branch, and the
-//    z-mean of (sigma_zz - sigma_xx)/(Tr(sigma)/3) per branch and over the profile (the
-//    paper's "not a strong function of inelasticity": compare it between runs of e = 1 and
-//    e < 1).
+//    ratio (measured over estimate) and its log10, the median of the per-point ratio on each
+//    branch, and the z-mean of (sigma_zz - sigma_xx)/(Tr(sigma)/3) per branch and over the
+//    profile (the paper's "not a strong function of inelasticity": compare it between runs of
+//    e = 1 and e < 1).
 // 2. Normal-stress differences (always, given the stress): sigma_zz - sigma_xx and sigma_xx -
 //    sigma_yy per point, their z-means on each branch and over the profile, and the ratio of
 //    the magnitudes of the means |<sigma_xx - sigma_yy>| / |<sigma_zz - sigma_xx>| (appendix
@@ -88,8 +88,8 @@ struct KtgmShearViscosity {
     std::string g0_model;
     std::vector<double> mu_s, ratio;  // per point; NaN where KTGM is masked (phi >= phi_max)
     std::vector<int> valid;
-    std::size_t points = 0;  // valid points with a finite ratio
-    double mean_mu_s = kNoValue;      // z-mean of KTGM's mu_s over those points
+    std::size_t points = 0;            // valid points with a finite ratio
+    double mean_mu_s = kNoValue;       // z-mean of KTGM's mu_s over those points
     double ratio_of_means = kNoValue;  // z-mean of mu_shear over them / mean_mu_s
     double median_ratio = kNoValue;    // median of the per-point mu_shear / mu_s
 };
@@ -119,13 +119,13 @@ struct TensileAnalysis {
     bool tensile = false;  // the averaged Tr(sigma)/3 goes negative somewhere
     std::size_t at = 0;    // profile point of the most negative Tr(sigma)/3
     double min_pressure = kNoValue, z_at_min = kNoValue, phi_at_min = kNoValue;
-    int branch_at_min = 0;         // -1 compaction, +1 dilation, 0 neither
-    double measured = kNoValue;    // -min Tr(sigma)/3: the tensile strength when tensile
-    double rumpf = kNoValue;       // at phi_at_min
+    int branch_at_min = 0;          // -1 compaction, +1 dilation, 0 neither
+    double measured = kNoValue;     // -min Tr(sigma)/3: the tensile strength when tensile
+    double rumpf = kNoValue;        // at phi_at_min
     double phi_plateau = kNoValue;  // SPEC 2.6 (core/wave_shape.hpp)
     double rumpf_at_plateau = kNoValue;
-    double ratio = kNoValue;          // rumpf / measured (NaN unless measured > 0)
-    double log10_ratio = kNoValue;    // (as BurnettAnalysis::log10_ratio_of_maxima)
+    double ratio = kNoValue;            // rumpf / measured (NaN unless measured > 0)
+    double log10_ratio = kNoValue;      // (as BurnettAnalysis::log10_ratio_of_maxima)
     std::vector<double> rumpf_profile;  // Rumpf at the local phi of each point
 };
 

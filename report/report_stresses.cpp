@@ -20,7 +20,6 @@ std::string vs(const Measured& m) {
     return with_error(m.value, m.sem);
 }
 
-
 bool flag(const json::Value& summary, const std::string& path) {
     const json::Value* v = json::find_path(summary, path);
     return v && v->is_boolean() && v->get<bool>();
@@ -139,8 +138,7 @@ void burnett_section(const H5Reader& h5, const json::Value& summary, FigureSink&
         const auto z = h5.get(g + "z");
         const auto m = h5.get(g + "measured");
         const auto err = eb(g + "measured");
-        Series pos{"sigma_zz - sigma_xx > 0", z,
-                   masked(m, [](double x) { return x > 0.0; }), err};
+        Series pos{"sigma_zz - sigma_xx > 0", z, masked(m, [](double x) { return x > 0.0; }), err};
         pos.style = kDemCompactionStyle;
         Series neg{"sigma_zz - sigma_xx < 0 (magnitude)", z,
                    magnitudes(masked(m, [](double x) { return x < 0.0; })), err};
@@ -169,11 +167,12 @@ void shear_part(const H5Reader& h5, const json::Value& summary, FigureSink& sink
     const std::string S = "compare.normal_stresses.shear.";
     if (!flag(summary, "compare.normal_stresses.shear.applies")) {
         const std::string why = text_at(summary, S + "reason");
-        if (!why.empty()) s.text("The shear viscosity of a sheared bed is not computed: " + why + ".");
+        if (!why.empty())
+            s.text("The shear viscosity of a sheared bed is not computed: " + why + ".");
         return;
     }
-    const double rate = json::number_at(*json::find_path(summary, "compare.normal_stresses.shear"),
-                                        "shear_rate");
+    const double rate =
+        json::number_at(*json::find_path(summary, "compare.normal_stresses.shear"), "shear_rate");
     const Measured mu = measured(summary, S + "mean_mu_shear");
     std::string t = "Sheared bed (Lees-Edwards, du_x/dy = " + rounded(rate, 3) +
                     "): the shear viscosity mu_shear = -sigma_xy/(du_x/dy) (the stress is "

@@ -76,10 +76,10 @@ void every_number_has_a_standard_error() {
                       T = "compare.tensile.";
     ASSERT_TRUE(json::at_path(s, B + "applies").get<bool>());
     EXPECT_EQ(json::at_path(s, B + "C").get<double>(), 1.0);
-    for (const char* k : {"max_abs_estimate", "max_abs_measured", "ratio_of_maxima",
-                          "log10_ratio_of_maxima", "median_ratio.compaction",
-                          "median_ratio.dilation", "normalised_difference.compaction",
-                          "normalised_difference.dilation", "normalised_difference.all"})
+    for (const char* k :
+         {"max_abs_estimate", "max_abs_measured", "ratio_of_maxima", "log10_ratio_of_maxima",
+          "median_ratio.compaction", "median_ratio.dilation", "normalised_difference.compaction",
+          "normalised_difference.dilation", "normalised_difference.all"})
         expect_with_error(s, B + k);
     ASSERT_TRUE(json::at_path(s, N + "applies").get<bool>());
     for (const char* q : {"zz_minus_xx", "xx_minus_yy", "xx_yy_over_zz_xx"})
@@ -130,8 +130,7 @@ void profiles_and_their_errors_in_results() {
          {"/compare/burnett/z", "/compare/burnett/estimate", "/compare/burnett/measured",
           "/compare/burnett/estimate_sem", "/compare/burnett/measured_sem",
           "/compare/burnett/ratio_sem", "/compare/normal_stresses/zz_minus_xx_sem",
-          "/compare/normal_stresses/xx_minus_yy_sem",
-          "/compare/normal_stresses/shear/mu_shear_sem",
+          "/compare/normal_stresses/xx_minus_yy_sem", "/compare/normal_stresses/shear/mu_shear_sem",
           "/compare/normal_stresses/shear/ktgm/lun-savage/ratio_sem", "/compare/tensile/rumpf",
           "/compare/tensile/rumpf_sem"}) {
         ASSERT_TRUE(h5.exists(p)) << p;
@@ -150,14 +149,15 @@ void profiles_and_their_errors_in_results() {
 void report_has_a_section_for_each() {
     std::ifstream in(run_dir() / "out" / "report.md");
     const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    for (const char* h : {"## Normal-stress difference against the Burnett estimate",
-                          "## Normal-stress differences", "## Tensile strength of the cohesive bed"})
+    for (const char* h :
+         {"## Normal-stress difference against the Burnett estimate",
+          "## Normal-stress differences", "## Tensile strength of the cohesive bed"})
         EXPECT_NE(md.find(h), std::string::npos) << h;
     EXPECT_NE(md.find("A sheared bed keeps sigma_zz - sigma_xx much larger"), std::string::npos);
     EXPECT_NE(md.find("sigma_zz - sigma_xx is not a Burnett-order effect"), std::string::npos);
     if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
-        for (const char* f :
-             {"burnett_estimate", "normal_stress_differences", "shear_viscosity", "tensile_pressure"})
+        for (const char* f : {"burnett_estimate", "normal_stress_differences", "shear_viscosity",
+                              "tensile_pressure"})
             EXPECT_TRUE(fs::exists(run_dir() / "out" / "figures" / (std::string(f) + ".svg"))) << f;
     }
 }

@@ -298,8 +298,8 @@ TEST(StressAnalyses, StandardErrorsFromReplicas) {
     const json::Value& r = sum.at("burnett").at("ratio_of_maxima");
     EXPECT_NEAR(r.at("value").get<double>(), 25.0, 1e-8);
     EXPECT_NEAR(r.at("sem").get<double>(), want, 1e-8 * want);
-    EXPECT_NEAR(sum.at("burnett").at("median_ratio").at("compaction").at("sem").get<double>(),
-                want, 1e-8 * want);
+    EXPECT_NEAR(sum.at("burnett").at("median_ratio").at("compaction").at("sem").get<double>(), want,
+                1e-8 * want);
     // The estimate does not depend on the stress: its error is 0, not null.
     EXPECT_NEAR(sum.at("burnett").at("max_abs_estimate").at("sem").get<double>(), 0.0, 1e-18);
     // A variance correction below 1 (or NaN) is taken as 1.
