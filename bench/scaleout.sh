@@ -89,12 +89,15 @@ dt=$(derived "$lx,$ly,$lz" dt)
 n_full=$(derived "$lx,$ly,$lz" particles)
 n_half=$(derived "$lx,$ly,$half_lz" particles)
 # The steps of each phase as multiples of dt (17 digits), so that N is what runs.
+# The driver spins up in whole snapshot intervals: N is rounded to a whole number of them.
 k_snap=$(awk -v dt="$dt" -v n="$steps" 'BEGIN {k = int(0.02 / dt + 0.5); if (4 * k > n) k = int(n / 4); print (k < 1) ? 1 : k}')
+n_spin=$(awk -v k="$k_snap" -v n="$steps" 'BEGIN {s = int((n - 2 * k) / k + 0.5); print (s < 1) ? 1 : s}')
 t_of() { awk -v k="$1" -v dt="$dt" 'BEGIN {printf "%.17g", k * dt}'; }
-sets=(--set dem.dt_factor=0.01 --set dem.realizations=1 --set "dem.t_spinup=$(t_of $((steps - 2 * k_snap)))"
+sets=(--set dem.dt_factor=0.01 --set dem.realizations=1 --set "dem.t_spinup=$(t_of $((n_spin * k_snap)))"
       --set "dem.t_average=$(t_of $((2 * k_snap)))" --set "dem.snapshot_interval=$(t_of "$k_snap")"
       --set coarse.samples_per_snapshot=1 --set 'scene.stages=["dem"]')
-echo "scene: $scene, dt = $dt (0.01 t_c), $steps steps per run, a snapshot every $k_snap steps"
+echo "scene: $scene, dt = $dt (0.01 t_c), $(((n_spin + 2) * k_snap)) steps per run:" \
+    "$n_spin snapshots of spin-up and 2 of averaging, one every $k_snap steps"
 echo "boxes: $lx x $ly x $lz ($n_full particles), $lx x $ly x $half_lz ($n_half particles)"
 echo "bedwave: $("$bedwave" --version), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 
