@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Strong and weak scaling of the DEM from 1 to 2 ranks (threads) on the 40 x 40 x 72 box
-# (issue 17; results in docs/scaleout.md "The DEM on 1 and 2 cores").
+# (issue 17; results in docs/scaleout.md "One box on 1 and 2 cores").
 #
 #   bench/scaleout.sh [--steps N] [--rounds R] [--max-wall S] [--quick] [--bedwave BIN]
 #                     [--out DIR] [--box LX,LY,LZ]
@@ -8,10 +8,11 @@
 # The scene is the paper's travelling wave (cases/paper/lambda_18.toml: phi_avg 0.44, St 55,
 # gravity, e 0.9, mu 0.1, k_n 2e5, plug start) at the paper's dt = 0.01 t_c, in the box
 # LX x LY x LZ (default 40 x 40 x 72, 96807 particles) and in LX x LY x LZ/2 (half the particles)
-# for the weak scaling. Each run is a whole `bedwave run` (dem stage, one realization) of N steps
-# (default 4000): the spin-up, then 2 snapshots of averaging, a snapshot every 0.02 time units
-# (the paper's sample spacing, 0.2 / 10 samples; with --quick or a small N every N/4 steps), so
-# the LAMMPS backend runs in segments of the paper's length. Six runs per round:
+# for the weak scaling. Each run is a whole `bedwave run` (dem stage, one realization) of about N
+# steps (default 4000, rounded to whole snapshot intervals: 3892): the spin-up, then 2 snapshots
+# of averaging, a snapshot every 0.02 time units (the paper's sample spacing, 0.2 / 10 samples;
+# with --quick or a small N every N/4 steps), so that the LAMMPS backend runs in segments of the
+# paper's length. Six runs per round:
 #
 #   L1  dem.backend = "lammps", mpiexec -n 1      full box     L1h  the same, half box
 #   L2  dem.backend = "lammps", mpiexec -n 2      full box
