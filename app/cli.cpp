@@ -182,6 +182,11 @@ int main(int argc, char** argv) {
     auto* rep = app.add_subcommand("report", "write the report of a finished run directory");
     std::string rep_dir;
     rep->add_option("dir", rep_dir, "run directory (with results.h5 and summary.json)")->required();
+    std::vector<std::string> rep_branches;
+    rep->add_option("--branches", rep_branches,
+                    "sweep reports: two-fluid runs with a continuation stage whose amplitude "
+                    "branches are drawn beside the DEM's (e.g. runs of cases/tfm/isothermal-05X)")
+        ->check(CLI::ExistingDirectory);
     auto* docs = app.add_subcommand(
         "scene-docs", "print docs/scenes.md, generated from the scene schema (scene_schema.cpp)");
     // -q/--quiet is the top-level flag; each subcommand lets it through, so `bedwave run X -q`
@@ -197,7 +202,7 @@ int main(int argc, char** argv) {
     Progress::set_global_quiet(quiet);
     try {
         if (*clo) return closures_command(phi, T, e, g0_name, phi_max, stokes, as_json);
-        if (*rep) return report_command(rep_dir);
+        if (*rep) return report_command(rep_dir, rep_branches);
         if (*docs) {
             std::cout << schema::scene_docs_markdown();
             return 0;

@@ -6,9 +6,12 @@
 
 namespace bedwave::app {
 
-int report_command(const std::string& dir) {
-    // InputError (no summary.json and not a sweep directory) propagates: exit 2.
-    const report::ReportResult r = report::write_report(dir);
+int report_command(const std::string& dir, const std::vector<std::string>& branches) {
+    // InputError (no summary.json and not a sweep directory, or a --branches run without a
+    // continuation) propagates: exit 2.
+    report::ReportOptions opt;
+    opt.branches = branches;
+    const report::ReportResult r = report::write_report(dir, opt);
     std::fprintf(stderr, "bedwave report: wrote %s/report.md and %s/report.html (%zu figures%s",
                  dir.c_str(), dir.c_str(), r.figures.size(),
                  r.gnuplot_found ? "" : "; gnuplot not found on PATH");

@@ -355,6 +355,10 @@ ReportResult write_report(const std::string& dir, const ReportOptions& options) 
         throw InputError("report dir", '"' + dir + '"',
                          "a finished run directory containing summary.json");
     }
+    if (!options.branches.empty()) {
+        throw InputError("--branches", '"' + options.branches.front() + '"',
+                         "only with a sweep directory (\"" + dir + "\" is one run)");
+    }
     const json::Value summary = json::parse_file((d / "summary.json").string());
     std::optional<H5In> in;
     if (fs::exists(d / "results.h5")) in.emplace((d / "results.h5").string());

@@ -49,6 +49,12 @@ struct ReportResult {
 struct ReportOptions {
     bool html = true, markdown = true;
     bool png = true;  // DIR/figures/*.png besides the *.svg the HTML inlines
+    // Sweep reports: run directories of two-fluid continuations (/tfm/continuation in their
+    // results.h5, phi_avg from their stored scene) whose branches are drawn beside the sweep's
+    // DEM wave numbers against the wavelength (`bedwave report DIR --branches RUN ...`; the
+    // amps set against cases/tfm/isothermal-05X). InputError naming the directory if one has
+    // no continuation.
+    std::vector<std::string> branches;
 };
 
 // Writes the report of run directory `dir`. InputError (exit 2) naming the directory if it has

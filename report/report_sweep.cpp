@@ -40,6 +40,38 @@ struct Point {
     std::string legend;  // the point's name in the figures' keys
 };
 
+// A two-fluid continuation branch from another run directory (ReportOptions::branches).
+struct ExternalBranch {
+    std::string name;  // the directory's name
+    double phi_avg = std::nan("");
+    std::vector<double> lambda, amplitude, speed, phi_plateau;
+};
+
+ExternalBranch load_branch(const std::string& dir) {
+    const fs::path d(dir), h5 = d / "results.h5";
+    ExternalBranch b;
+    b.name = d.filename().empty() ? d.parent_path().filename().string() : d.filename().string();
+    if (fs::exists(h5)) {
+        const H5In in(h5.string());
+        const H5Reader h{&in};
+        b.lambda = h.get("/tfm/continuation/lambda");
+        b.amplitude = h.get("/tfm/continuation/amplitude");
+        b.speed = h.get("/tfm/continuation/speed");
+        b.phi_plateau = h.get("/tfm/continuation/phi_plateau");
+    }
+    if (b.lambda.empty() || b.lambda.size() != b.amplitude.size()) {
+        throw InputError("--branches", '"' + dir + '"',
+                         "a run directory whose results.h5 has /tfm/continuation (a scene with "
+                         "the \"continuation\" stage that found a branch)");
+    }
+    try {
+        const std::string text = compare::read_scene_text(h5.string());
+        if (!text.empty()) b.phi_avg = parse_scene_string(text, {}, dir).box.phi_avg;
+    } catch (const std::exception&) {
+    }
+    return b;
+}
+
 long numeric_prefix(const std::string& name) {
     char* end = nullptr;
     const long v = std::strtol(name.c_str(), &end, 10);
@@ -312,7 +344,8 @@ double single_swept_value(const Point& p, std::string* key) {
 // numeric key) or, when the points' wavelengths differ, against the wavelength with one
 // series per phi_avg and the two-fluid continuation branch of that phi_avg where a point
 // has /tfm/continuation (the paper's amps figure). Empty figures when neither applies.
-std::vector<Figure> wave_number_figures(const std::vector<Point>& pts) {
+std::vector<Figure> wave_number_figures(const std::vector<Point>& pts,
+                                        const std::vector<ExternalBranch>& external) {
     std::vector<Figure> out;
     std::string key;
     bool one_key = true;
@@ -381,6 +414,23 @@ std::vector<Figure> wave_number_figures(const std::vector<Point>& pts) {
                     f.series.push_back(std::move(b));
                     with_branch.push_back(g);
                 }
+            }
+        }
+        if (by_wavelength) {
+            for (const ExternalBranch& e : external) {
+                const std::string key = name;
+                const std::vector<double>& y = key == "amplitude" ? e.amplitude
+                                               : key == "speed"   ? e.speed
+                                                                  : e.phi_plateau;
+                if (y.size() != e.lambda.size()) continue;
+                Series b{"two-fluid " + e.name + " phi_avg = " + rounded(e.phi_avg, 4),
+                         e.lambda,
+                         y,
+                         {},
+                         true};
+                b.markers = false;
+                b.style = "dt 2";
+                f.series.push_back(std::move(b));
             }
         }
         for (auto& [g, series] : groups) f.series.insert(f.series.begin(), std::move(series));
@@ -558,7 +608,9 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
             compare_field(p, "compaction", "mu_b2_over_sqrtT", "[compute2]", MB);
         }
         sink.add(s, profiles_figure(pts));
-        for (const Figure& f : wave_number_figures(pts)) sink.add(s, f);
+        std::vector<ExternalBranch> external;
+        for (const auto& b : options.branches) external.push_back(load_branch(b));
+        for (const Figure& f : wave_number_figures(pts, external)) sink.add(s, f);
         for (const Figure* f : {&T, &P, &R, &MS, &MB}) sink.add(s, *f);
         // Wave numbers against phi_avg: DEM, the tfm stage, and the closed loop's plain sets
         // (when the sweep varies phi_avg: one x value draws nothing).

@@ -15,7 +15,10 @@
 # DEM runs continue from their checkpoints (--resume). A point whose scene (its name aside) was
 # already run to the end in another set is copied, not run again (--reuse runs/paper): the
 # baseline e 0.9, mu 0.1, k_n 2e5, Bo 0, no shear at phi_avg 0.44 is point 0 of ideal, bos,
-# stiffness and appendix_sheared. BEDWAVE_BIN=path runs another binary (a copy keeps a long
+# stiffness and appendix_sheared. The amps sweep report draws the two-fluid branches of
+# cases/tfm/isothermal-05X beside the DEM (`bedwave report DIR --branches RUN ...`).
+# (Edit this file by writing a new one and renaming it over: a running bash reads it as it
+# goes.) BEDWAVE_BIN=path runs another binary (a copy keeps a long
 # run safe from rebuilds). docs/reproduction.md says what each set showed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,7 +44,17 @@ for n in "${names[@]}"; do
   t0=$(date +%s)
   "$B" run "cases/paper/$n.toml" --out "$out" "${jobs[@]}" "${resume[@]}" --reuse runs/paper \
       --set 'scene.stages=["dem","compare","report"]' || echo "== $n: some points failed (see $out/sweep.json)"
-  [[ -d $out && ! -f $out/summary.json ]] && "$B" report "$out" || true
+  branches=()
+  if [[ $n == amps ]]; then
+    # The paper's amps figure: the DEM amplitudes against the two-fluid amplitude branches of
+    # the same phi_avg (cases/tfm/isothermal-05X, about 2 min in all).
+    for p in 054 056 058; do
+      d=runs/tfm/isothermal-$p
+      [[ -f $d/summary.json ]] || "$B" -q run "cases/tfm/isothermal-$p.toml" -o "$d" || true
+      [[ -f $d/results.h5 ]] && branches+=(--branches "$d")
+    done
+  fi
+  [[ -d $out && ! -f $out/summary.json ]] && "$B" report "$out" "${branches[@]}" || true
   # The wall time of this invocation (a resumed set adds up its lines): docs/performance.md.
   echo "$n $(( $(date +%s) - t0 )) s wall, $(nproc) cores, ended $(date -u +%FT%TZ)" |
     tee -a runs/paper/wall_times.txt

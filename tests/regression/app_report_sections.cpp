@@ -25,6 +25,7 @@
 #include "compare/closed_loop.hpp"
 #include "compare/profiles.hpp"
 #include "compare/stress_analyses.hpp"
+#include "core/errors.hpp"
 #include "core/format.hpp"
 #include "core/h5.hpp"
 #include "core/json.hpp"
@@ -322,6 +323,24 @@ TEST(AppReportSweep, SetFiguresAgainstTheSweptKeyAndTheWavelength) {
                   std::string::npos)
             << w;
     }
+    // Branches of other two-fluid runs (bedwave report DIR --branches RUN ...): drawn beside
+    // the DEM's; refused for a run without a continuation, and for a single-run report.
+    const fs::path tfm = test::fresh_dir("bedwave_report_sweep_branch");
+    make_run(tfm / "iso", 0.0, true, false);
+    report::ReportOptions opt;
+    opt.branches = {(tfm / "iso").string()};
+    const report::ReportResult r3 = report::write_report(d.string(), opt);
+    if (gnuplot()) {
+        const std::string w = test::read_text(d / "figures" / "sweep_amplitude_vs_wavelength.dat");
+        EXPECT_NE(w.find("# two-fluid iso phi_avg = "), std::string::npos) << w;
+        EXPECT_NE(w.find("4 0.01\n6 0.1\n9 0.2\n\n\n# two-fluid iso"), std::string::npos) << w;
+        EXPECT_FALSE(r3.figures.empty());
+    }
+    opt.branches = {(d / "1_gas.stokes=14").string()};  // a DEM run: no /tfm/continuation
+    EXPECT_THROW(report::write_report(d.string(), opt), InputError);
+    opt.branches = {(tfm / "iso").string()};
+    EXPECT_THROW(report::write_report((d / "0_gas.stokes=55").string(), opt), InputError);
+    fs::remove_all(tfm);
     fs::remove_all(d);
 }
 
