@@ -373,7 +373,7 @@ std::vector<KtgmDistance> ktgm_distance(const json::Value& summary) {
     const std::vector<std::string> models = compared_g0_models(summary);
     const std::pair<const char*, const char*> quantities[] = {
         {"pressure", "pressure Tr(sigma)/3 (p_s at the measured phi, T)"},
-        {"T_relation", "the T relation (T from KTGM's EOS and the measured pressure)"},
+        {"T_relation", "T relation (T from KTGM's EOS and the measured pressure)"},
         {"mu_s", "shear viscosity mu_s"},
         {"mu_b_compute", "bulk viscosity mu_b ([compute])"},
         {"g_contact", "g at contact (g0)"}};
