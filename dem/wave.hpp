@@ -114,7 +114,14 @@ struct WaveSummary {
     double t_used_begin = 0.0, t_used_end = 0.0;  // span of the averaged snapshots
     // Time means of the z-mean of the coarse-grained profiles (NaN when not requested).
     double box_phi = 0.0, box_temperature = 0.0, box_pressure = 0.0;
+    // The share of the wavelength the plug fills: the fraction of the averaged co-travelling
+    // profile's points with phi > kPlugPhi (issue 15 compares the one-wave states of the 18
+    // box by it: 51 % from the plug start, 35 % in a coarsened LAMMPS run).
+    double plug_fraction = 0.0;
 };
+
+// The phi above which a point of the averaged profile belongs to the plug (plug_fraction).
+inline constexpr double kPlugPhi = 0.55;
 
 // Standard errors of the summary numbers (NaN where not available).
 struct WaveErrors {
@@ -125,6 +132,7 @@ struct WaveErrors {
     double phi_max = std::numeric_limits<double>::quiet_NaN();
     double box_temperature = std::numeric_limits<double>::quiet_NaN();
     double box_pressure = std::numeric_limits<double>::quiet_NaN();
+    double plug_fraction = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The headline numbers of a wave, with their standard errors: what the error against run
@@ -147,7 +155,8 @@ inline constexpr HeadlineNumber kWaveNumbers[] = {
     {"phi_min", &WaveSummary::phi_min, &WaveErrors::phi_min},
     {"phi_max", &WaveSummary::phi_max, &WaveErrors::phi_max},
     {"box_temperature", &WaveSummary::box_temperature, &WaveErrors::box_temperature},
-    {"box_pressure", &WaveSummary::box_pressure, &WaveErrors::box_pressure}};
+    {"box_pressure", &WaveSummary::box_pressure, &WaveErrors::box_pressure},
+    {"plug_fraction", &WaveSummary::plug_fraction, &WaveErrors::plug_fraction}};
 
 // How the errors were made (core/statistics.hpp). The snapshots of each used realization are
 // cut into contiguous blocks of `block_snapshots` (the last block takes the remainder); every

@@ -110,6 +110,7 @@ json::Value wave_json(const dem::WaveSummary& s, const dem::WaveProfiles& p) {
     w["amplitude"] = s.amplitude;
     w["phi_plateau"] = s.phi_plateau;
     w["phi_min"] = s.phi_min;
+    w["plug_fraction"] = s.plug_fraction;
     w["waves_in_box"] = s.waves_in_box;
     w["wavelength"] = s.wavelength;
     w["mode_spectrum"] = json::Value(s.mode_spectrum);
