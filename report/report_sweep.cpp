@@ -418,10 +418,10 @@ std::vector<Figure> wave_number_figures(const std::vector<Point>& pts,
         }
         if (by_wavelength) {
             for (const ExternalBranch& e : external) {
-                const std::string key = name;
-                const std::vector<double>& y = key == "amplitude" ? e.amplitude
-                                               : key == "speed"   ? e.speed
-                                                                  : e.phi_plateau;
+                const std::string field = name;
+                const std::vector<double>& y = field == "amplitude" ? e.amplitude
+                                               : field == "speed"   ? e.speed
+                                                                    : e.phi_plateau;
                 if (y.size() != e.lambda.size()) continue;
                 Series b{"two-fluid " + e.name + " phi_avg = " + rounded(e.phi_avg, 4),
                          e.lambda,
