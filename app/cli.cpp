@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "app/report_cmd.hpp"
+#include "app/status_cmd.hpp"
 #include "closures/registry.hpp"
 #include "core/errors.hpp"
 #include "core/format.hpp"
@@ -187,11 +188,15 @@ int main(int argc, char** argv) {
                     "sweep reports: two-fluid runs with a continuation stage whose amplitude "
                     "branches are drawn beside the DEM's (e.g. runs of cases/tfm/isothermal-05X)")
         ->check(CLI::ExistingDirectory);
+    auto* sta = app.add_subcommand(
+        "status", "where the runs under a directory stand (checkpoints and summaries, read only)");
+    std::string sta_dir;
+    sta->add_option("dir", sta_dir, "a run, sweep or ensemble directory")->required();
     auto* docs = app.add_subcommand(
         "scene-docs", "print docs/scenes.md, generated from the scene schema (scene_schema.cpp)");
     // -q/--quiet is the top-level flag; each subcommand lets it through, so `bedwave run X -q`
     // and `bedwave -q run X` both work.
-    for (CLI::App* sub : {run, clo, uni, rep, docs}) sub->fallthrough();
+    for (CLI::App* sub : {run, clo, uni, rep, sta, docs}) sub->fallthrough();
 
     try {
         app.parse(argc, argv);
@@ -203,6 +208,7 @@ int main(int argc, char** argv) {
     try {
         if (*clo) return closures_command(phi, T, e, g0_name, phi_max, stokes, as_json);
         if (*rep) return report_command(rep_dir, rep_branches);
+        if (*sta) return status_command(sta_dir);
         if (*docs) {
             std::cout << schema::scene_docs_markdown();
             return 0;

@@ -19,7 +19,8 @@
 # cases/tfm/isothermal-05X beside the DEM (`bedwave report DIR --branches RUN ...`).
 # (Edit this file by writing a new one and renaming it over: a running bash reads it as it
 # goes.) BEDWAVE_BIN=path runs another binary (a copy keeps a long
-# run safe from rebuilds). docs/reproduction.md says what each set showed.
+# run safe from rebuilds). `bedwave status runs/paper/<set>` shows how far a set is.
+# docs/reproduction.md says what each set showed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=()

@@ -1,0 +1,95 @@
+#include "app/status_cmd.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/errors.hpp"
+#include "core/json.hpp"
+#include "dem/checkpoint.hpp"
+
+namespace bedwave::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+RunStatus status_of(const fs::path& d) {
+    RunStatus r;
+    r.dir = d.string();
+    if (fs::exists(d / "summary.json")) {
+        try {
+            const json::Value s = json::parse_file((d / "summary.json").string());
+            if (const json::Value* st = json::find(s, "status"); st && st->is_string())
+                r.status = st->get<std::string>();
+        } catch (const std::exception&) {
+            r.status = "(unreadable summary.json)";
+        }
+    }
+    const fs::path ck = d / "checkpoint.bin";
+    if (!fs::exists(ck)) return r;
+    r.has_checkpoint = true;
+    try {
+        const dem::Checkpoint c =
+            dem::parse_checkpoint(dem::read_checkpoint_bytes(ck.string()), ck.string());
+        r.phase = c.phase == 1 ? "averaging" : "spin-up";
+        r.t = c.timeseries.t.empty() ? 0.0 : c.timeseries.t.back();
+        r.t_average_start = c.average_start_step >= 0
+                                ? static_cast<double>(c.average_start_step) * c.dt
+                                : -1.0;
+        r.snapshots = static_cast<long long>(c.average_snapshots);
+        r.particles = static_cast<long long>(c.particles);
+    } catch (const std::exception& e) {
+        r.error = e.what();
+    }
+    return r;
+}
+
+bool is_run_dir(const fs::path& d) {
+    return fs::exists(d / "checkpoint.bin") || fs::exists(d / "summary.json");
+}
+
+void collect(const fs::path& d, int depth, std::vector<RunStatus>& out) {
+    if (is_run_dir(d)) out.push_back(status_of(d));
+    if (depth == 0) return;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(d, ec)) {
+        if (!e.is_directory() || e.path().filename().string().rfind('.', 0) == 0) continue;
+        collect(e.path(), depth - 1, out);
+    }
+}
+
+}  // namespace
+
+std::vector<RunStatus> find_run_status(const std::string& dir) {
+    std::vector<RunStatus> out;
+    if (fs::is_directory(dir)) collect(dir, 3, out);
+    std::sort(out.begin(), out.end(),
+              [](const RunStatus& a, const RunStatus& b) { return a.dir < b.dir; });
+    return out;
+}
+
+int status_command(const std::string& dir) {
+    const std::vector<RunStatus> runs = find_run_status(dir);
+    if (runs.empty()) {
+        throw InputError("status dir", '"' + dir + '"',
+                         "a directory holding run directories (a checkpoint.bin or a "
+                         "summary.json in it or in its subdirectories)");
+    }
+    for (const RunStatus& r : runs) {
+        std::printf("%s: %s", r.dir.c_str(), r.status.empty() ? "(no summary)" : r.status.c_str());
+        if (!r.error.empty()) {
+            std::printf("; checkpoint unreadable: %s", r.error.c_str());
+        } else if (r.has_checkpoint) {
+            std::printf("; checkpoint at t = %.1f, %s", r.t, r.phase.c_str());
+            if (r.t_average_start >= 0.0)
+                std::printf(" since t = %.1f (%.1f time units, %lld snapshots)", r.t_average_start,
+                            r.t - r.t_average_start, r.snapshots);
+            std::printf(", %lld particles", r.particles);
+        }
+        std::printf("\n");
+    }
+    return 0;
+}
+
+}  // namespace bedwave::app

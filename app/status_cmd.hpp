@@ -1,0 +1,30 @@
+// `bedwave status DIR`: where the runs under DIR stand, read from their checkpoints and
+// summaries without touching them (a long background run's workers print nothing: -q).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace bedwave::app {
+
+// One run directory found under DIR: its checkpoint (DIR/checkpoint.bin) and/or summary.json.
+struct RunStatus {
+    std::string dir;
+    std::string status;  // summary.json "status" ("running", "complete", "failed"), or ""
+    bool has_checkpoint = false;
+    std::string phase;  // "spin-up" or "averaging" (from the checkpoint)
+    double t = 0.0;     // the last time series point of the checkpoint
+    double t_average_start = -1.0;  // where averaging began (-1: still spinning up)
+    long long snapshots = 0;        // averaged snapshots so far
+    long long particles = 0;
+    std::string error;  // the checkpoint could not be read: why
+};
+
+// Every run directory under dir (dir itself, and down to three levels: sweep points and their
+// realizations), sorted by path; hidden directories skipped.
+std::vector<RunStatus> find_run_status(const std::string& dir);
+
+// Prints one line per run directory; InputError (exit 2) when dir holds none.
+int status_command(const std::string& dir);
+
+}  // namespace bedwave::app
