@@ -34,9 +34,8 @@ RunStatus status_of(const fs::path& d) {
             dem::parse_checkpoint(dem::read_checkpoint_bytes(ck.string()), ck.string());
         r.phase = c.phase == 1 ? "averaging" : "spin-up";
         r.t = c.timeseries.t.empty() ? 0.0 : c.timeseries.t.back();
-        r.t_average_start = c.average_start_step >= 0
-                                ? static_cast<double>(c.average_start_step) * c.dt
-                                : -1.0;
+        r.t_average_start =
+            c.average_start_step >= 0 ? static_cast<double>(c.average_start_step) * c.dt : -1.0;
         r.snapshots = static_cast<long long>(c.average_snapshots);
         r.particles = static_cast<long long>(c.particles);
     } catch (const std::exception& e) {

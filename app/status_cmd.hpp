@@ -12,8 +12,8 @@ struct RunStatus {
     std::string dir;
     std::string status;  // summary.json "status" ("running", "complete", "failed"), or ""
     bool has_checkpoint = false;
-    std::string phase;  // "spin-up" or "averaging" (from the checkpoint)
-    double t = 0.0;     // the last time series point of the checkpoint
+    std::string phase;              // "spin-up" or "averaging" (from the checkpoint)
+    double t = 0.0;                 // the last time series point of the checkpoint
     double t_average_start = -1.0;  // where averaging began (-1: still spinning up)
     long long snapshots = 0;        // averaged snapshots so far
     long long particles = 0;

@@ -19,8 +19,8 @@ namespace fs = std::filesystem;
 TEST(AppStatus, CheckpointsSayWhereEachRealizationStands) {
     const fs::path d = test::fresh_dir("bedwave_status");
     const fs::path scene = fs::path(BEDWAVE_SOURCE_DIR) / "tests" / "data" / "sweep_ensemble.toml";
-    const std::string cmd = std::string(BEDWAVE_BINARY) + " -q run '" + scene.string() +
-                            "' -o '" + (d / "run").string() +
+    const std::string cmd = std::string(BEDWAVE_BINARY) + " -q run '" + scene.string() + "' -o '" +
+                            (d / "run").string() +
                             "' --jobs 1 --set dem.checkpoint_interval=4 > /dev/null 2>&1";
     const int rc = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
@@ -49,8 +49,8 @@ TEST(AppStatus, CheckpointsSayWhereEachRealizationStands) {
     EXPECT_TRUE(WIFEXITED(s1) && WEXITSTATUS(s1) == 0);
     fs::create_directories(d / "empty");
     EXPECT_THROW(app::status_command((d / "empty").string()), InputError);
-    const std::string bad = std::string(BEDWAVE_BINARY) + " status '" + (d / "empty").string() +
-                            "' > /dev/null 2>&1";
+    const std::string bad =
+        std::string(BEDWAVE_BINARY) + " status '" + (d / "empty").string() + "' > /dev/null 2>&1";
     const int s2 = std::system(bad.c_str());
     EXPECT_TRUE(WIFEXITED(s2) && WEXITSTATUS(s2) == 2);
     fs::remove_all(d);
