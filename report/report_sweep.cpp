@@ -40,6 +40,17 @@ struct Point {
     std::string legend;  // the point's name in the figures' keys
 };
 
+// box.phi_avg of the effective scene stored in results.h5 (attribute "scene"), NaN when the
+// file has none or it does not parse.
+double stored_phi_avg(const fs::path& h5, const std::string& name) {
+    try {
+        const std::string text = compare::read_scene_text(h5.string());
+        if (!text.empty()) return parse_scene_string(text, {}, name).box.phi_avg;
+    } catch (const std::exception&) {
+    }
+    return std::nan("");
+}
+
 // A two-fluid continuation branch from another run directory (ReportOptions::branches).
 struct ExternalBranch {
     std::string name;  // the directory's name
@@ -64,11 +75,7 @@ ExternalBranch load_branch(const std::string& dir) {
                          "a run directory whose results.h5 has /tfm/continuation (a scene with "
                          "the \"continuation\" stage that found a branch)");
     }
-    try {
-        const std::string text = compare::read_scene_text(h5.string());
-        if (!text.empty()) b.phi_avg = parse_scene_string(text, {}, dir).box.phi_avg;
-    } catch (const std::exception&) {
-    }
+    b.phi_avg = stored_phi_avg(h5, dir);
     return b;
 }
 
@@ -129,13 +136,7 @@ void load(const fs::path& d, Point& p) {
         }
     }
     // phi_avg: the point's effective scene (results.h5 attribute), else its box average.
-    if (p.h5) {
-        try {
-            const std::string text = compare::read_scene_text((pd / "results.h5").string());
-            if (!text.empty()) p.phi_avg = parse_scene_string(text, {}, p.dir).box.phi_avg;
-        } catch (const std::exception&) {
-        }
-    }
+    if (p.h5) p.phi_avg = stored_phi_avg(pd / "results.h5", p.dir);
     if (!std::isfinite(p.phi_avg) && p.summary.is_object())
         if (const json::Value* v = json::find_path(p.summary, "dem.box_average.phi"))
             p.phi_avg = json::number_or_nan(*v);
@@ -459,20 +460,20 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
                          "sweep.json or <i>_<label>/summary.json points");
     }
     for (Point& p : pts) load(d, p);
-    {
+    // Whether the points differ in phi_avg (the finite ones).
+    const bool phi_varies = [&] {
         double lo = INFINITY, hi = -INFINITY;
         for (const Point& p : pts)
             if (std::isfinite(p.phi_avg)) {
                 lo = std::min(lo, p.phi_avg);
                 hi = std::max(hi, p.phi_avg);
             }
-        // The legend name of a point: its phi_avg, or its label when the sweep varies
-        // something else (four points at one phi_avg named "phi_avg = 0.44" name nothing).
-        const bool by_label = !(hi - lo > 1e-9);
-        for (Point& p : pts)
-            p.legend =
-                by_label && !p.label.empty() ? p.label : "phi_avg = " + rounded(p.phi_avg, 4);
-    }
+        return hi - lo > 1e-9;
+    }();
+    // The legend name of a point: its phi_avg, or its label when the sweep varies something
+    // else (four points at one phi_avg named "phi_avg = 0.44" name nothing).
+    for (Point& p : pts)
+        p.legend = !phi_varies && !p.label.empty() ? p.label : "phi_avg = " + rounded(p.phi_avg, 4);
     ReportResult res;
     res.points = pts.size();
     std::vector<Section> secs;
@@ -614,15 +615,9 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         for (const Figure* f : {&T, &P, &R, &MS, &MB}) sink.add(s, *f);
         // Wave numbers against phi_avg: DEM, the tfm stage, and the closed loop's plain sets
         // (when the sweep varies phi_avg: one x value draws nothing).
-        double phi_lo = INFINITY, phi_hi = -INFINITY;
-        for (const Point& p : pts) {
-            if (!std::isfinite(p.phi_avg)) continue;
-            phi_lo = std::min(phi_lo, p.phi_avg);
-            phi_hi = std::max(phi_hi, p.phi_avg);
-        }
         for (const auto& [key, label] :
              {std::pair{"amplitude", "amplitude"}, std::pair{"phi_plateau", "plateau phi"}}) {
-            if (!(phi_hi - phi_lo > 1e-9)) break;
+            if (!phi_varies) break;
             Figure f{std::string("sweep_") + key + "_vs_phi_avg",
                      std::string("wave ") + label + " vs phi_avg",
                      "phi_avg",
