@@ -12,7 +12,9 @@ endif()
 option(BEDWAVE_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(BEDWAVE_TESTS "Build the test suite" ON)
 option(BEDWAVE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
-option(BEDWAVE_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+option(BEDWAVE_NATIVE
+       "Compile the DEM engine (dem/) for the build machine's CPU (-march=native): the same numbers bit for bit, faster; OFF for a binary that runs on any x86-64"
+       ON)
 
 # Warnings for our own targets only (dependencies' headers are SYSTEM). -Wnull-dereference is
 # left out: GCC 12 reports it falsely inside libstdc++ containers (vector::data after resize).
@@ -24,8 +26,13 @@ target_compile_options(bedwave_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 if(BEDWAVE_WERROR)
   target_compile_options(bedwave_warnings INTERFACE -Werror)
 endif()
+# No contraction of a * b + c into a fused multiply-add anywhere: every result is then the same
+# with and without -march (the x86-64 baseline has no FMA), so BEDWAVE_NATIVE only changes the
+# speed (scripts/check_without_lammps.sh compares a portable build's trajectory with this one's).
+add_compile_options(-ffp-contract=off)
 if(BEDWAVE_NATIVE)
-  add_compile_options(-march=native)
+  message(STATUS "bedwave: the DEM engine is compiled for this CPU (-march=native; "
+                 "-DBEDWAVE_NATIVE=OFF for a portable binary, same numbers)")
 endif()
 
 # ---- dependencies: Debian packages only, found, never fetched -------------------------------

@@ -5,6 +5,11 @@
 # and per CPU second, run by run (the pairs), then their medians.
 #
 #   bench/ab_bench.sh OLD_DEM_BENCH NEW_DEM_BENCH [--rounds R] [--steps N] [--scenes "bench tw"]
+#
+# Scene "wave" is tw-plug started from a developed wave: dem_bench --checkpoint
+# $BENCH_WAVE_CHECKPOINT (default runs/vfs_errors/vfs044/realization_0/checkpoint.bin, a
+# realization of scripts/run_vfs_errors.sh; any native checkpoint of the 10 x 10 x 18, phi 0.44,
+# dt 0.01 t_c scene will do). Each pair's state digests must agree (a bit-identical change).
 set -euo pipefail
 
 if [[ $# -lt 2 ]]; then sed -n '2,8p' "$0"; exit 2; fi
@@ -23,7 +28,14 @@ while [[ $# -gt 0 ]]; do
 done
 
 field() { awk -v k="$1" '{for (i = 1; i < NF; ++i) if ($i == k) print $(i + 1)}' <<< "$2"; }
-run() { OMP_NUM_THREADS=1 "$1" --scene "$2" --steps "$steps" --threads 1; }
+wave_ckpt="${BENCH_WAVE_CHECKPOINT:-$(cd "$(dirname "$0")/.." && pwd)/runs/vfs_errors/vfs044/realization_0/checkpoint.bin}"
+run() {
+    if [[ $2 == wave ]]; then
+        OMP_NUM_THREADS=1 "$1" --scene tw-plug --checkpoint "$wave_ckpt" --steps "$steps" --threads 1
+    else
+        OMP_NUM_THREADS=1 "$1" --scene "$2" --steps "$steps" --threads 1
+    fi
+}
 
 for scene in $scenes; do
     echo "== $scene, $steps steps, $rounds rounds, A = $a, B = $b =="
@@ -40,6 +52,8 @@ for scene in $scenes; do
         echo "A: $la"
         echo "B: $lb"
         [[ "$(field T_end "$la")" == "$(field T_end "$lb")" ]] || echo "T_end differs between A and B"
+        [[ "$(field state_digest "$la")" == "$(field state_digest "$lb")" ]] ||
+            echo "state_digest differs between A and B: the trajectories are not bit-identical"
         ratios_wall+=("$(awk -v x="$(field particle_steps_per_s "$lb")" -v y="$(field particle_steps_per_s "$la")" 'BEGIN {printf "%.3f", x / y}')")
         ratios_cpu+=("$(awk -v x="$(field per_cpu_s "$lb")" -v y="$(field per_cpu_s "$la")" 'BEGIN {printf "%.3f", x / y}')")
     done

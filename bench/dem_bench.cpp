@@ -3,7 +3,7 @@
 // LAMMPS input (pair_style gran/hooke/history), so bench/run_bench.sh can time both in one run.
 //
 //   dem_bench [--scene bench|tw|tw-plug] [--steps N] [--threads T] [--box LX,LY,LZ]
-//             [--lammps-prefix PATH]
+//             [--checkpoint PATH] [--lammps-prefix PATH]
 //
 // "bench": 10 x 10 x 18, phi 0.44, k_n 2e5, e 0.9, mu 0.1, dt = 0.01 t_c, no gas, no gravity,
 //          initial temperature 1.
@@ -11,6 +11,9 @@
 // "tw-plug": the same from the plug start at dt = 0.01 t_c (cases/paper/lambda_18.toml's start).
 // The last line ends with a digest of the final state (bit-identity across builds).
 // --box changes the box (same phi: N scales with the volume), for thread scaling against N.
+// --checkpoint PATH starts "tw-plug" from the engine state of a run's checkpoint.bin (a developed
+// wave of the same box, e.g. a realization of scripts/run_vfs_errors.sh's vfs 0.44 run): the
+// step as the paper's runs spend most of their time in it, not the plug's first steps.
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -23,6 +26,7 @@
 #include <vector>
 
 #include "core/errors.hpp"
+#include "dem/checkpoint.hpp"
 #include "dem/engine.hpp"
 
 using bedwave::Scene;
@@ -114,7 +118,7 @@ void write_lammps(const std::string& prefix, const Engine& e, long long steps) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string scene_name = "bench", lammps_prefix, box;
+    std::string scene_name = "bench", lammps_prefix, box, checkpoint;
     long long steps = 20000;
     int threads = 1;
     for (int a = 1; a < argc; ++a) {
@@ -134,12 +138,14 @@ int main(int argc, char** argv) {
             threads = std::atoi(next().c_str());
         else if (arg == "--box")
             box = next();
+        else if (arg == "--checkpoint")
+            checkpoint = next();
         else if (arg == "--lammps-prefix")
             lammps_prefix = next();
         else {
             std::fprintf(stderr,
-                         "usage: dem_bench [--scene bench|tw] [--steps N] [--threads T] "
-                         "[--box LX,LY,LZ] [--lammps-prefix PATH]\n");
+                         "usage: dem_bench [--scene bench|tw|tw-plug] [--steps N] [--threads T] "
+                         "[--box LX,LY,LZ] [--checkpoint PATH] [--lammps-prefix PATH]\n");
             return 2;
         }
     }
@@ -154,6 +160,16 @@ int main(int argc, char** argv) {
         }
         const auto t_init = std::chrono::steady_clock::now();
         Engine eng(scene, 0);
+        if (!checkpoint.empty()) {
+            if (scene_name != "tw-plug")
+                throw bedwave::InputError("--checkpoint", checkpoint, "only with --scene tw-plug");
+            const auto c = bedwave::dem::parse_checkpoint(
+                bedwave::dem::read_checkpoint_bytes(checkpoint), checkpoint);
+            if (c.dt != eng.dt() || c.engine.particles.size() != eng.size())
+                throw bedwave::InputError("--checkpoint", checkpoint,
+                                          "a native checkpoint of the tw-plug scene (same N, dt)");
+            eng.restore(c.engine);
+        }
         const double init_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_init).count();
         if (!lammps_prefix.empty()) write_lammps(lammps_prefix, eng, steps);
@@ -167,11 +183,13 @@ int main(int argc, char** argv) {
         const double work = static_cast<double>(eng.size()) * static_cast<double>(steps);
         std::printf(
             "scene %s particles %zu steps %lld threads %d init_s %.3f wall_s %.3f cpu_s %.3f "
-            "particle_steps_per_s %.6g per_cpu_s %.6g list_builds %lld T_end %.4g "
-            "state_digest %016llx\n",
+            "particle_steps_per_s %.6g per_cpu_s %.6g list_builds %lld "
+            "contact_entries_per_particle "
+            "%.3g T_end %.4g state_digest %016llx\n",
             scene_name.c_str(), eng.size(), steps, eng.threads(), init_s, wall, cpu, work / wall,
-            work / cpu, eng.neighbors().builds(), eng.stats().temperature,
-            static_cast<unsigned long long>(state_digest(eng.state())));
+            work / cpu, eng.neighbors().builds(),
+            static_cast<double>(eng.contacts().entries()) / static_cast<double>(eng.size()),
+            eng.stats().temperature, static_cast<unsigned long long>(state_digest(eng.state())));
     } catch (const bedwave::InputError& e) {
         std::fprintf(stderr, "dem_bench: %s\n", e.what());
         return 2;
