@@ -192,7 +192,11 @@ std::string input_deck(const Scene& scene, const ContactParams& cp, double dt,
     gran.precision(17);
     gran << "gran/hooke/history " << cp.k_n << " " << cp.k_t << " " << cp.gamma_n / kReducedMass
          << " 0.0 " << cp.mu << " 0" << (scene.particles.clamp_normal ? " limit_damping" : "");
+    // The rank grid splits x and y only: the travelling wave varies along z, so a z split gives
+    // one rank the plug and the other the void (68 % of the particles on one of 2 ranks at the
+    // plug start); every rank a full z column is 1.22x faster on 2 ranks (docs/scaleout.md).
     in << "units lj\natom_style sphere\natom_modify map array\ndimension 3\nboundary p p p\n"
+       << "processors * * 1\n"
        << comm << source << "\n"
        << comm;
     if (table) {
