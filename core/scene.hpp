@@ -79,6 +79,10 @@ struct DemConfig {
     // Relative standard error wanted on the headline wave numbers (speed, amplitude, plateau):
     // sets the projected run time in summary.json dem.convergence.
     double target_error = 0.01;
+    // The averaging window of every realization cut into this many consecutive parts, each
+    // with its wave numbers and their standard errors (summary dem.windows): whether the wave
+    // still changes during the window, and towards what. 1 = none.
+    int time_windows = 1;
 };
 
 struct CoarseConfig {

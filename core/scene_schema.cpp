@@ -328,7 +328,13 @@ std::vector<Section> make_schema() {
                  "particle dumps (HDF5 + XDMF); 0 = none"),
           number("target_error", d(&D::target_error), open_closed(0, 1),
                  "relative standard error wanted on the wave speed, amplitude and plateau: "
-                 "`dem.convergence` projects the averaging and wall time to reach it")},
+                 "`dem.convergence` projects the averaging and wall time to reach it"),
+          integer("time_windows", d(&D::time_windows), integers(1, 100),
+                  "the averaging window cut into this many consecutive parts, each with the "
+                  "wave numbers and their standard errors (summary `dem.windows`, results "
+                  "/dem/windows, a figure in the report): whether the wave still changes, and "
+                  "towards what; each part should hold a few blocks (dem.errors.block_time); "
+                  "1 = none")},
          average_auto_bounds,
          ""});
 

@@ -1,6 +1,7 @@
 // Stage "dem": runs dem.realizations independent DEM realizations with the wave observers,
 // pools them in the co-travelling frame and writes /dem/... to results.h5 and "dem" to
 // summary.json (SPEC section 6).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -198,6 +199,57 @@ json::Value errors_json(const dem::WaveErrorInfo& e, double snapshot_interval) {
     o["variance_correction"] = e.variance_correction;
     o["lower_bound"] = !e.converged;
     return o;
+}
+
+// Time windows (dem.time_windows = K > 1; summary "dem.windows", /dem/windows): every
+// realization's averaging window cut into K consecutive parts of equal length, and the wave
+// numbers of each part (all realizations' k-th parts together) with their standard errors. The
+// correlation is the full window's (as for the convergence parts: a part's own tau_int is
+// biased low). The times are the realizations' mean of each part's start and end.
+void write_windows(StageContext& ctx, json::Value& js,
+                   const std::vector<const dem::WaveObserver*>& obs, const dem::WaveResult& full,
+                   const std::vector<dem::DemRunResult>& runs, int windows) {
+    if (windows <= 1) return;
+    const auto K = static_cast<std::size_t>(windows);
+    std::vector<double> t_begin(K, 0.0), t_end(K, 0.0), f_begin(K), f_end(K);
+    const double R = static_cast<double>(runs.size());
+    for (std::size_t k = 0; k < K; ++k) {
+        f_begin[k] = static_cast<double>(k) / static_cast<double>(K);
+        f_end[k] = static_cast<double>(k + 1) / static_cast<double>(K);
+        for (const auto& run : runs) {
+            const double t1 = run.timeseries.t.empty() ? 0.0 : run.timeseries.t.back();
+            const double t0 = std::min(run.t_spinup_used, t1);
+            t_begin[k] += (t0 + f_begin[k] * (t1 - t0)) / R;
+            t_end[k] += (t0 + f_end[k] * (t1 - t0)) / R;
+        }
+    }
+    std::vector<dem::WaveResult> parts;
+    for (std::size_t k = 0; k < K; ++k) {
+        dem::CombineOptions o;
+        o.begin_fraction = f_begin[k];
+        o.fraction = f_end[k];
+        o.reference = &full.errors;
+        parts.push_back(dem::combine_realizations(obs, o));
+    }
+    json::Value w = json::Value::object();
+    w["count"] = windows;
+    w["t_begin"] = json::Value(t_begin);
+    w["t_end"] = json::Value(t_end);
+    ctx.results.write("/dem/windows/t_begin", t_begin, "sqrt(d_p/g)");
+    ctx.results.write("/dem/windows/t_end", t_end, "sqrt(d_p/g)");
+    for (const auto& n : dem::kWaveNumbers) {
+        std::vector<double> value, sem;
+        for (const auto& p : parts) {
+            value.push_back(p.summary.*n.value);
+            sem.push_back(p.errors.sem.*n.sem);
+        }
+        w[n.name]["value"] = json::Value(value);
+        w[n.name]["sem"] = json::Value(sem);
+        ctx.results.write(std::string("/dem/windows/") + n.name + "/value", value,
+                          "as the observable");
+        ctx.results.write(std::string("/dem/windows/") + n.name + "/sem", sem, "as the observable");
+    }
+    js["windows"] = w;
 }
 
 // Error against run time (summary.json "dem.convergence", /dem/convergence): the standard
@@ -495,6 +547,7 @@ void stage_dem(StageContext& ctx) {
         wall_avg_total += t_end > 0.0 ? run.wall_s * t_avg / t_end : 0.0;
     }
     write_convergence(ctx, js, obs, wave, t_avg_total, wall_avg_total);
+    write_windows(ctx, js, obs, wave, runs, scene.dem.time_windows);
     if (scene.dem.t_average_auto) {
         // dem.t_average = "auto": how long each realization averaged, and whether it got there.
         bool all = true;

@@ -301,6 +301,13 @@ void add_errors_section(const json::Value* dem, const json::Value* cmp, FigureSi
         if (!sink.add(s, f) && !has_data(f))
             s.text("dem.convergence has no standard errors to draw.");
     }
+    if (const json::Value* w = dem ? json::find(*dem, "windows") : nullptr) {
+        sink.add(s, windows_figure({{"", w}}, "time_windows"));
+        if (const std::string drift = windows_drift_text(*w); !drift.empty()) s.text(drift);
+        Table wt = windows_table(*w);
+        if (!wt.rows.empty())
+            s.add(std::move(wt), "time_windows", "The wave per time window (dem.windows)");
+    }
     secs.push_back(std::move(s));
 }
 

@@ -194,6 +194,15 @@ void add_tfm_sections(const H5Reader& h5, const json::Value& summary, FigureSink
 // differences (and the shear viscosity of a sheared bed), the tensile strength against Rumpf.
 void add_stress_sections(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
                          std::vector<Section>& secs);
+// Time windows (summary dem.windows, dem.time_windows > 1; report_windows.cpp). The figure:
+// speed on top, amplitude, plateau phi and plug fraction below, against each window's mid-time,
+// with standard errors, one colour per run (runs: legend and its dem.windows; an empty legend
+// for a single run). The table: one row per window. The text: each number's last window
+// against its first (z), decided at 3 standard errors.
+Figure windows_figure(const std::vector<std::pair<std::string, const json::Value*>>& runs,
+                      const std::string& name);
+Table windows_table(const json::Value& windows);
+std::string windows_drift_text(const json::Value& windows);
 // The closed loop (compare.closed_loop in summary.json, /compare/closed_loop in results.h5).
 void add_closed_loop_section(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
                              std::vector<Section>& secs);

@@ -609,6 +609,19 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
             compare_field(p, "compaction", "mu_b2_over_sqrtT", "[compute2]", MB);
         }
         sink.add(s, profiles_figure(pts));
+        // The wave per time window of every point that has them (dem.time_windows > 1): the
+        // multiplicity study's figure (where each start goes), and each point's drift.
+        std::vector<std::pair<std::string, const json::Value*>> windows;
+        for (const Point& p : pts)
+            if (const json::Value* w =
+                    p.summary.is_object() ? json::find_path(p.summary, "dem.windows") : nullptr)
+                windows.emplace_back(p.legend, w);
+        if (!windows.empty()) {
+            sink.add(s, windows_figure(windows, "sweep_windows"));
+            for (const auto& [legend, w] : windows)
+                if (const std::string t = windows_drift_text(*w); !t.empty())
+                    s.text(legend + ": " + t);
+        }
         std::vector<ExternalBranch> external;
         for (const auto& b : options.branches) external.push_back(load_branch(b));
         for (const Figure& f : wave_number_figures(pts, external)) sink.add(s, f);

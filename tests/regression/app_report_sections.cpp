@@ -278,6 +278,21 @@ void set_estimates(const fs::path& d, double amplitude, double sem, double wavel
     json::write_file((d / "summary.json").string(), sum);
 }
 
+// dem.windows of a point (dem.time_windows = 2): the speed 0.5 then `speed2`, the plug
+// fraction 0.3 then 0.5, each +- 0.01.
+void set_windows(const fs::path& d, double speed2) {
+    json::Value sum = json::parse_file((d / "summary.json").string());
+    json::Value& w = sum["dem"]["windows"];
+    w["count"] = 2;
+    w["t_begin"] = json::Value(std::vector<double>{200.0, 700.0});
+    w["t_end"] = json::Value(std::vector<double>{700.0, 1200.0});
+    w["speed"]["value"] = json::Value(std::vector<double>{0.5, speed2});
+    w["plug_fraction"]["value"] = json::Value(std::vector<double>{0.3, 0.5});
+    for (const char* k : {"speed", "plug_fraction"})
+        w[k]["sem"] = json::Value(std::vector<double>{0.01, 0.01});
+    json::write_file((d / "summary.json").string(), sum);
+}
+
 // A sweep over one key other than phi_avg (the stokes, bos, stiffness sets): the profiles of
 // every point on one z axis, the wave numbers with their standard errors against the key, and
 // no figure against the one phi_avg. A sweep of wavelengths (the amps and lambda sets): the
@@ -309,6 +324,31 @@ TEST(AppReportSweep, SetFiguresAgainstTheSweptKeyAndTheWavelength) {
         const std::string key = test::read_text(d / "figures" / "sweep_amplitude_vs_key.dat");
         // x = the key's value, y = the amplitude, the error bar = its standard error (sorted).
         EXPECT_NE(key.find("14 0.15 0.003\n55 0.2 0.004\n"), std::string::npos) << key;
+        EXPECT_FALSE(has("sweep_windows"));  // no point has dem.windows
+    }
+    // Time windows (the multiplicity set): every point's windows on one figure, and each
+    // point's first window against its last, decided at 3 standard errors.
+    set_windows(d / "0_gas.stokes=55", 0.51);
+    set_windows(d / "1_gas.stokes=14", 0.40);
+    {
+        const report::ReportResult rw = report::write_report(d.string());
+        const std::string mw = test::read_text(d / "report.md");
+        EXPECT_NE(mw.find("gas.stokes=55: First window against the last: speed " +
+                          with_error(0.5, 0.01) + " -> " + with_error(0.51, 0.01) + " (z = 0.71)"),
+                  std::string::npos)
+            << mw;
+        EXPECT_NE(mw.find("speed " + with_error(0.5, 0.01) + " -> " + with_error(0.4, 0.01) +
+                          " (z = -7.1, changes)"),
+                  std::string::npos);
+        if (gnuplot()) {
+            EXPECT_NE(std::find(rw.figures.begin(), rw.figures.end(), "sweep_windows"),
+                      rw.figures.end());
+            const std::string wd = test::read_text(d / "figures" / "sweep_windows.dat");
+            // x = the window's middle, y = the speed, the error bar = its standard error.
+            EXPECT_NE(wd.find("# gas.stokes=14: speed\n450 0.5 0.01\n950 0.4 0.01\n"),
+                      std::string::npos)
+                << wd;
+        }
     }
     // Now the second point has twice the wavelength: amplitude vs wavelength, with the branch.
     set_estimates(d / "1_gas.stokes=14", 0.15, 0.003, 36.0);

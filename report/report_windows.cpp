@@ -1,0 +1,117 @@
+// The wave numbers per time window (summary dem.windows; pipeline/stage_dem.cpp write_windows):
+// the figure, the table and the drift sentences of the run report and the sweep report.
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/format.hpp"
+#include "report/report_doc.hpp"
+
+namespace bedwave::report::detail {
+
+namespace {
+
+std::vector<double> array_at(const json::Value& v, const char* path) {
+    std::vector<double> out;
+    const json::Value* a = json::find_path(v, path);
+    if (a && a->is_array())
+        for (const auto& x : *a) out.push_back(json::number_or_nan(x));
+    return out;
+}
+
+std::vector<double> mid_times(const json::Value& w) {
+    const std::vector<double> b = array_at(w, "t_begin"), e = array_at(w, "t_end");
+    std::vector<double> m;
+    for (std::size_t k = 0; k < b.size() && k < e.size(); ++k) m.push_back(0.5 * (b[k] + e[k]));
+    return m;
+}
+
+struct Quantity {
+    const char* key;
+    const char* label;
+    int point_type;
+};
+constexpr Quantity kPhiQuantities[] = {{"amplitude", "amplitude", 7},
+                                       {"phi_plateau", "plateau phi", 5},
+                                       {"plug_fraction", "plug fraction (phi > 0.55)", 9}};
+
+}  // namespace
+
+Figure windows_figure(const std::vector<std::pair<std::string, const json::Value*>>& runs,
+                      const std::string& name) {
+    Figure f{name, "the wave per time window", "t (middle of the window)", "", {}};
+    Panel speed{"speed", {}}, phi{"phi, fraction", {}};
+    int colour = 0;
+    for (const auto& [legend, w] : runs) {
+        if (!w) continue;
+        const std::vector<double> t = mid_times(*w);
+        if (t.empty()) continue;
+        const std::string lc = "lc " + std::to_string(++colour);
+        const std::string prefix = legend.empty() ? "" : legend + ": ";
+        speed.series.push_back(
+            {prefix + "speed", t, array_at(*w, "speed.value"), array_at(*w, "speed.sem"), true});
+        speed.series.back().style = lc + " pt 7";
+        for (const Quantity& q : kPhiQuantities) {
+            const std::string key = q.key;
+            phi.series.push_back({prefix + q.label, t, array_at(*w, (key + ".value").c_str()),
+                                  array_at(*w, (key + ".sem").c_str()), true});
+            phi.series.back().style = lc + " pt " + std::to_string(q.point_type);
+        }
+    }
+    if (speed.series.empty()) return f;
+    f.panels = {std::move(speed), std::move(phi)};
+    f.key_panel = 1;
+    f.caption =
+        "The averaging window cut into dem.time_windows consecutive parts of equal length "
+        "(summary dem.windows): each part's wave speed (top), amplitude, plateau phi and plug "
+        "fraction (phi > 0.55, below) at the middle of its time span, with its standard error "
+        "(block bootstrap with the full window's correlation time; all realizations' k-th "
+        "parts together). A stationary wave gives level rows within their error bars; a "
+        "trend says the wave still develops, and towards what.";
+    return f;
+}
+
+Table windows_table(const json::Value& w) {
+    Table t{{"window", "t", "speed", "amplitude", "plateau phi", "phi_min", "plug fraction"}, {}};
+    const std::vector<double> b = array_at(w, "t_begin"), e = array_at(w, "t_end");
+    for (std::size_t k = 0; k < b.size() && k < e.size(); ++k) {
+        std::vector<std::string> row{std::to_string(k + 1),
+                                     rounded(b[k], 4) + " - " + rounded(e[k], 4)};
+        for (const char* key : {"speed", "amplitude", "phi_plateau", "phi_min", "plug_fraction"}) {
+            const std::vector<double> v = array_at(w, (std::string(key) + ".value").c_str()),
+                                      s = array_at(w, (std::string(key) + ".sem").c_str());
+            row.push_back(k < v.size() ? with_error(v[k], k < s.size() ? s[k] : std::nan("")) : "");
+        }
+        t.rows.push_back(std::move(row));
+    }
+    return t;
+}
+
+std::string windows_drift_text(const json::Value& w) {
+    std::string out;
+    int drifting = 0, compared = 0;
+    for (const char* key : {"speed", "amplitude", "phi_plateau", "plug_fraction"}) {
+        const std::vector<double> v = array_at(w, (std::string(key) + ".value").c_str()),
+                                  s = array_at(w, (std::string(key) + ".sem").c_str());
+        if (v.size() < 2 || s.size() != v.size()) continue;
+        const double a = v.front(), b = v.back(), sa = s.front(), sb = s.back();
+        const double z = (b - a) / std::hypot(sa, sb);
+        if (!std::isfinite(z)) continue;
+        ++compared;
+        const bool moved = std::fabs(z) > 3.0;
+        drifting += moved ? 1 : 0;
+        out += (out.empty() ? "" : "; ") + std::string(key) + " " + with_error(a, sa) + " -> " +
+               with_error(b, sb) + " (z = " + rounded(z, 2) + (moved ? ", changes" : "") + ")";
+    }
+    if (compared == 0) return "";
+    return "First window against the last: " + out + ". " +
+           (drifting == 0
+                ? std::string("None differs by more than 3 standard errors: at this "
+                              "resolution the wave is developed over the window.")
+                : std::to_string(drifting) + " of them " + (drifting == 1 ? "differs" : "differ") +
+                      " by more than 3 standard errors: the wave still changes over "
+                      "the window.");
+}
+
+}  // namespace bedwave::report::detail
