@@ -31,4 +31,25 @@ inline double plateau_phi(std::span<const double> phi) {
     return plateau_phi(phi, *std::max_element(phi.begin(), phi.end()));
 }
 
+// The share of one wavelength where phi > threshold, for a periodic profile on evenly spaced
+// points, phi piecewise linear between them: it moves continuously with the profile, so its
+// block bootstrap gives a standard error (a count of points above the threshold moves in steps
+// of 1/n, and every resample of a developed wave gave the same count: sem 0). NaN when empty.
+inline double fraction_above(std::span<const double> phi, double threshold) {
+    const std::size_t n = phi.size();
+    if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+    double above = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double a = phi[i] - threshold, b = phi[i + 1 == n ? 0 : i + 1] - threshold;
+        if (a > 0.0 && b > 0.0) {
+            above += 1.0;
+        } else if (a > 0.0) {
+            above += a / (a - b);  // the crossing inside the interval
+        } else if (b > 0.0) {
+            above += b / (b - a);
+        }
+    }
+    return above / static_cast<double>(n);
+}
+
 }  // namespace bedwave

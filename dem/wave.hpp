@@ -114,9 +114,10 @@ struct WaveSummary {
     double t_used_begin = 0.0, t_used_end = 0.0;  // span of the averaged snapshots
     // Time means of the z-mean of the coarse-grained profiles (NaN when not requested).
     double box_phi = 0.0, box_temperature = 0.0, box_pressure = 0.0;
-    // The share of the wavelength the plug fills: the fraction of the averaged co-travelling
-    // profile's points with phi > kPlugPhi (issue 15 compares the one-wave states of the 18
-    // box by it: 51 % from the plug start, 35 % in a coarsened LAMMPS run).
+    // The share of the wavelength the plug fills: where the averaged co-travelling profile,
+    // linear between its points, has phi > kPlugPhi (core/wave_shape.hpp fraction_above;
+    // issue 15 compares the one-wave states of the 18 box by it: 51 % from the plug start,
+    // 35 % in a coarsened LAMMPS run).
     double plug_fraction = 0.0;
 };
 

@@ -3,11 +3,13 @@
 // "no wave", and the pooling of realizations.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
 #include <random>
 
+#include "core/wave_shape.hpp"
 #include "dem/wave.hpp"
 
 using namespace bedwave::dem;
@@ -286,4 +288,38 @@ TEST(WaveFrame, RealizationsArePooledEachWithItsOwnPhase) {
         EXPECT_NEAR(r.profiles.phi.mean[m], wave1(r.profiles.z[m]), 3e-4);
         EXPECT_NEAR(r.profiles.phi.std[m], 0.01 * std::sqrt(n / (n - 1)), 2e-4);
     }
+}
+
+// The plug fraction (dem.wave.plug_fraction): the share of the wavelength where the profile,
+// linear between its points, exceeds the threshold. phi = 0.4 + 0.3 cos(2 pi z / L) exceeds
+// 0.55 where cos > 1/2, a third of the wavelength; linear interpolation misplaces each crossing
+// by O(h^2 phi''/phi'), below 1e-4 of the wavelength at 120 points. The number moves
+// continuously when the profile shifts by a fraction of a point (a count of points would jump
+// by 1/n), and all-above / all-below give 1 / 0.
+TEST(WaveShape, PlugFractionIsTheContinuousShareAboveTheThreshold) {
+    const int n = 120;
+    auto profile = [&](double shift) {
+        std::vector<double> phi(n);
+        for (int i = 0; i < n; ++i)
+            phi[i] = 0.4 + 0.3 * std::cos(2.0 * std::numbers::pi * (i + shift) / n);
+        return phi;
+    };
+    EXPECT_NEAR(bedwave::fraction_above(profile(0.0), 0.55), 1.0 / 3.0, 1e-4);
+    double lo = 1.0, hi = 0.0;
+    for (double shift = 0.0; shift < 1.0; shift += 0.1) {
+        const double f = bedwave::fraction_above(profile(shift), 0.55);
+        lo = std::min(lo, f);
+        hi = std::max(hi, f);
+    }
+    EXPECT_LT(hi - lo, 1e-4);  // a point count would change by 1/120 = 0.0083 here
+    EXPECT_GT(hi - lo, 0.0);   // but it is not blind to the shift either
+    EXPECT_EQ(bedwave::fraction_above(std::vector<double>(8, 0.6), 0.55), 1.0);
+    EXPECT_EQ(bedwave::fraction_above(std::vector<double>(8, 0.5), 0.55), 0.0);
+    // One point above, its neighbours at 0.5 and 0.6: a triangle of base 2 h and height 0.05
+    // above 0.55 crosses it half-way to each neighbour: one interval in eight.
+    // (0.6 - 0.55 and 0.5 - 0.55 are not exact in binary: 1e-12.)
+    EXPECT_NEAR(
+        bedwave::fraction_above(std::vector<double>{0.6, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5}, 0.55),
+        1.0 / 8.0, 1e-12);
+    EXPECT_TRUE(std::isnan(bedwave::fraction_above(std::vector<double>{}, 0.55)));
 }
