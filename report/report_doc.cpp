@@ -258,9 +258,20 @@ bool draw(const fs::path& figdir, const Figure& f, const std::string& png_termin
             } else {
                 body << "unset arrow 1\nunset label 1\n";
             }
-            if (f.key_panel >= 0)
-                body << (k == f.key_panel ? "set key inside top right opaque box\n"
-                                          : "unset key\n");
+            if (f.key_panel >= 0) {
+                if (k == f.key_panel) {
+                    // Headroom above the data for the key (about 16 px a line in a 170 px
+                    // panel), so that the opaque box hides none of the curves (it hid the
+                    // T peak of the sweep profiles).
+                    int entries = 0;
+                    for (const Series& sr : p.series) entries += sr.label.empty() ? 0 : 1;
+                    const double share = std::min(0.6, (16.0 * entries + 20.0) / 170.0);
+                    body << "set key inside top right opaque box\nset offsets 0, 0, graph "
+                         << share / (1.0 - share) << ", 0\n";
+                } else {
+                    body << "unset key\nset offsets 0, 0, 0, 0\n";
+                }
+            }
             // An empty panel still takes its place, so that the others keep theirs.
             body << (plot.empty() ? "plot NaN notitle" : plot) << "\n";
         }
