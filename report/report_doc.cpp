@@ -273,7 +273,8 @@ bool draw(const fs::path& figdir, const Figure& f, const std::string& png_termin
                 }
             }
             // An empty panel still takes its place, so that the others keep theirs.
-            body << (plot.empty() ? "plot NaN notitle" : plot) << "\n";
+            // (With a y range: gnuplot refuses to autoscale a plot with no defined point.)
+            body << (plot.empty() ? "plot [][0:1] NaN notitle" : plot) << "\n";
         }
         body << "unset multiplot\n";
     }

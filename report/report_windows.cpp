@@ -1,6 +1,7 @@
 // The wave numbers per time window (summary dem.windows; pipeline/stage_dem.cpp write_windows):
 // the figure, the table and the drift sentences of the run report and the sweep report.
 #include <cmath>
+#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,45 +31,51 @@ std::vector<double> mid_times(const json::Value& w) {
 struct Quantity {
     const char* key;
     const char* label;
-    int point_type;
 };
-constexpr Quantity kPhiQuantities[] = {{"amplitude", "amplitude", 7},
-                                       {"phi_plateau", "plateau phi", 5},
-                                       {"plug_fraction", "plug fraction (phi > 0.55)", 9}};
+constexpr Quantity kWindowQuantities[] = {{"speed", "speed"},
+                                          {"amplitude", "amplitude"},
+                                          {"phi_plateau", "plateau phi"},
+                                          {"plug_fraction", "plug fraction"}};
 
 }  // namespace
 
 Figure windows_figure(const std::vector<std::pair<std::string, const json::Value*>>& runs,
                       const std::string& name) {
     Figure f{name, "the wave per time window", "t (middle of the window)", "", {}};
-    Panel speed{"speed", {}}, phi{"phi, fraction", {}};
-    int colour = 0;
+    std::vector<Panel> panels;
+    for (const Quantity& q : kWindowQuantities) panels.push_back({q.label, {}});
+    int colour = 0, drawn = 0;
     for (const auto& [legend, w] : runs) {
         if (!w) continue;
         const std::vector<double> t = mid_times(*w);
         if (t.empty()) continue;
-        const std::string lc = "lc " + std::to_string(++colour);
-        const std::string prefix = legend.empty() ? "" : legend + ": ";
-        speed.series.push_back(
-            {prefix + "speed", t, array_at(*w, "speed.value"), array_at(*w, "speed.sem"), true});
-        speed.series.back().style = lc + " pt 7";
-        for (const Quantity& q : kPhiQuantities) {
-            const std::string key = q.key;
-            phi.series.push_back({prefix + q.label, t, array_at(*w, (key + ".value").c_str()),
-                                  array_at(*w, (key + ".sem").c_str()), true});
-            phi.series.back().style = lc + " pt " + std::to_string(q.point_type);
+        ++drawn;
+        const std::string style = "lc " + std::to_string(++colour) + " pt 7";
+        for (std::size_t k = 0; k < std::size(kWindowQuantities); ++k) {
+            const std::string key = kWindowQuantities[k].key;
+            std::vector<double> v = array_at(*w, (key + ".value").c_str()),
+                                e = array_at(*w, (key + ".sem").c_str());
+            if (v.size() != t.size()) continue;  // a number this run has no windows of
+            if (e.size() != t.size()) e.clear();
+            // The legend on the top panel only (the key is drawn there); one run: no key.
+            panels[k].series.push_back(
+                {k == 0 ? legend : std::string(), t, std::move(v), std::move(e), true});
+            panels[k].series.back().style = style;
         }
     }
-    if (speed.series.empty()) return f;
-    f.panels = {std::move(speed), std::move(phi)};
-    f.key_panel = 1;
+    if (drawn == 0) return f;
+    for (Panel& p : panels)
+        if (!p.series.empty()) f.panels.push_back(std::move(p));
+    f.key_panel = drawn > 1 ? 0 : -1;
     f.caption =
         "The averaging window cut into dem.time_windows consecutive parts of equal length "
-        "(summary dem.windows): each part's wave speed (top), amplitude, plateau phi and plug "
-        "fraction (phi > 0.55, below) at the middle of its time span, with its standard error "
-        "(block bootstrap with the full window's correlation time; all realizations' k-th "
-        "parts together). A stationary wave gives level rows within their error bars; a "
-        "trend says the wave still develops, and towards what.";
+        "(summary dem.windows): each part's wave speed, amplitude, plateau phi and plug "
+        "fraction (the share of the wavelength with phi > 0.55) at the middle of its time span, "
+        "with its standard error (block bootstrap with the full window's correlation time; all "
+        "realizations' k-th parts together)" +
+        std::string(drawn > 1 ? ", one colour per point" : "") +
+        ". A stationary wave gives level rows within their error bars; a trend says the wave "
+        "still develops, and towards what.";
     return f;
 }
 

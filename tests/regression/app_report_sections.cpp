@@ -342,11 +342,11 @@ TEST(AppReportSweep, SetFiguresAgainstTheSweptKeyAndTheWavelength) {
                   std::string::npos);
         if (gnuplot()) {
             EXPECT_NE(std::find(rw.figures.begin(), rw.figures.end(), "sweep_windows"),
-                      rw.figures.end());
+                      rw.figures.end())
+                << test::read_text(d / "figures" / "sweep_windows.log");
             const std::string wd = test::read_text(d / "figures" / "sweep_windows.dat");
             // x = the window's middle, y = the speed, the error bar = its standard error.
-            EXPECT_NE(wd.find("# gas.stokes=14: speed\n450 0.5 0.01\n950 0.4 0.01\n"),
-                      std::string::npos)
+            EXPECT_NE(wd.find("# gas.stokes=14\n450 0.5 0.01\n950 0.4 0.01\n"), std::string::npos)
                 << wd;
         }
     }
