@@ -1,11 +1,13 @@
 #include "app/status_cmd.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
 #include "core/errors.hpp"
 #include "core/json.hpp"
+#include "core/scene.hpp"
 #include "dem/checkpoint.hpp"
 
 namespace bedwave::app {
@@ -14,9 +16,25 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// t_spinup (its maximum when "auto") + t_average (its maximum when "auto") of the run's scene:
+// DIR/scene.toml, or the parent's for a realization directory. -1 when none parses.
+double planned_end(const fs::path& d) {
+    for (const fs::path& f : {d / "scene.toml", d.parent_path() / "scene.toml"}) {
+        if (!fs::exists(f)) continue;
+        try {
+            const Scene s = parse_scene_file(f.string());
+            return (s.dem.t_spinup_auto ? s.dem.t_spinup_max : s.dem.t_spinup) + s.dem.t_average;
+        } catch (const std::exception&) {
+            return -1.0;
+        }
+    }
+    return -1.0;
+}
+
 RunStatus status_of(const fs::path& d) {
     RunStatus r;
     r.dir = d.string();
+    r.t_end_max = planned_end(d);
     if (fs::exists(d / "summary.json")) {
         try {
             const json::Value s = json::parse_file((d / "summary.json").string());
@@ -29,6 +47,11 @@ RunStatus status_of(const fs::path& d) {
     const fs::path ck = d / "checkpoint.bin";
     if (!fs::exists(ck)) return r;
     r.has_checkpoint = true;
+    std::error_code ec;
+    const auto written = fs::last_write_time(ck, ec);
+    if (!ec)
+        r.checkpoint_age_s =
+            std::chrono::duration<double>(fs::file_time_type::clock::now() - written).count();
     try {
         const dem::Checkpoint c =
             dem::parse_checkpoint(dem::read_checkpoint_bytes(ck.string()), ck.string());
@@ -80,7 +103,12 @@ int status_command(const std::string& dir) {
         if (!r.error.empty()) {
             std::printf("; checkpoint unreadable: %s", r.error.c_str());
         } else if (r.has_checkpoint) {
-            std::printf("; checkpoint at t = %.1f, %s", r.t, r.phase.c_str());
+            std::printf("; checkpoint at t = %.1f", r.t);
+            if (r.t_end_max > 0.0)
+                std::printf(" of at most %.0f (%.0f %%)", r.t_end_max, 100.0 * r.t / r.t_end_max);
+            if (r.checkpoint_age_s >= 0.0)
+                std::printf(", written %.0f min ago", r.checkpoint_age_s / 60.0);
+            std::printf(", %s", r.phase.c_str());
             if (r.t_average_start >= 0.0)
                 std::printf(" since t = %.1f (%.1f time units, %lld snapshots)", r.t_average_start,
                             r.t - r.t_average_start, r.snapshots);

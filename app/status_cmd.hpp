@@ -17,7 +17,12 @@ struct RunStatus {
     double t_average_start = -1.0;  // where averaging began (-1: still spinning up)
     long long snapshots = 0;        // averaged snapshots so far
     long long particles = 0;
-    std::string error;  // the checkpoint could not be read: why
+    // The latest the run can end: t_spinup (t_spinup_max when "auto") + t_average
+    // (t_average_max when "auto") of the scene.toml in the run's directory or its parent (a
+    // realization's); -1 when there is none.
+    double t_end_max = -1.0;
+    double checkpoint_age_s = -1.0;  // seconds since the checkpoint was written (alive?)
+    std::string error;               // the checkpoint could not be read: why
 };
 
 // Every run directory under dir (dir itself, and down to three levels: sweep points and their

@@ -42,6 +42,10 @@ TEST(AppStatus, CheckpointsSayWhereEachRealizationStands) {
         EXPECT_NEAR(runs[r].t_average_start, 8.0, 0.01);
         EXPECT_GT(runs[r].snapshots, 0);
         EXPECT_EQ(runs[r].particles, 81);
+        // The parent's scene.toml: t_spinup + t_average of tests/data/sweep_ensemble.toml.
+        EXPECT_DOUBLE_EQ(runs[r].t_end_max, 16.0);
+        EXPECT_GE(runs[r].checkpoint_age_s, 0.0);
+        EXPECT_LT(runs[r].checkpoint_age_s, 3600.0);
     }
     // Through the command line: exit 0; an empty directory is exit 2.
     const std::string ok = std::string(BEDWAVE_BINARY) + " status '" + d.string() + "' > /dev/null";
