@@ -3,7 +3,7 @@
 // LAMMPS input (pair_style gran/hooke/history), so bench/run_bench.sh can time both in one run.
 //
 //   dem_bench [--scene bench|tw|tw-plug] [--steps N] [--threads T] [--box LX,LY,LZ]
-//             [--checkpoint PATH] [--lammps-prefix PATH]
+//             [--checkpoint PATH] [--bond-number B] [--lammps-prefix PATH]
 //
 // "bench": 10 x 10 x 18, phi 0.44, k_n 2e5, e 0.9, mu 0.1, dt = 0.01 t_c, no gas, no gravity,
 //          initial temperature 1.
@@ -11,6 +11,7 @@
 // "tw-plug": the same from the plug start at dt = 0.01 t_c (cases/paper/lambda_18.toml's start).
 // The last line ends with a digest of the final state (bit-identity across builds).
 // --box changes the box (same phi: N scales with the volume), for thread scaling against N.
+// --bond-number B adds van der Waals cohesion (particles.bond_number; the bos set's Bo 1, 2).
 // --checkpoint PATH starts "tw-plug" from the engine state of a run's checkpoint.bin (a developed
 // wave of the same box, e.g. a realization of scripts/run_vfs_errors.sh's vfs 0.44 run): the
 // step as the paper's runs spend most of their time in it, not the plug's first steps.
@@ -119,6 +120,7 @@ void write_lammps(const std::string& prefix, const Engine& e, long long steps) {
 
 int main(int argc, char** argv) {
     std::string scene_name = "bench", lammps_prefix, box, checkpoint;
+    double bond_number = 0.0;
     long long steps = 20000;
     int threads = 1;
     for (int a = 1; a < argc; ++a) {
@@ -140,17 +142,21 @@ int main(int argc, char** argv) {
             box = next();
         else if (arg == "--checkpoint")
             checkpoint = next();
+        else if (arg == "--bond-number")
+            bond_number = std::atof(next().c_str());
         else if (arg == "--lammps-prefix")
             lammps_prefix = next();
         else {
-            std::fprintf(stderr,
-                         "usage: dem_bench [--scene bench|tw|tw-plug] [--steps N] [--threads T] "
-                         "[--box LX,LY,LZ] [--checkpoint PATH] [--lammps-prefix PATH]\n");
+            std::fprintf(
+                stderr,
+                "usage: dem_bench [--scene bench|tw|tw-plug] [--steps N] [--threads T] "
+                "[--box LX,LY,LZ] [--checkpoint PATH] [--bond-number B] [--lammps-prefix PATH]\n");
             return 2;
         }
     }
     try {
         Scene scene = make_scene(scene_name, threads);
+        scene.particles.bond_number = bond_number;
         if (!box.empty()) {
             double l[3];
             if (std::sscanf(box.c_str(), "%lf,%lf,%lf", &l[0], &l[1], &l[2]) != 3 ||
