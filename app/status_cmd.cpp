@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "core/errors.hpp"
 #include "core/json.hpp"
@@ -16,25 +17,30 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// t_spinup (its maximum when "auto") + t_average (its maximum when "auto") of the run's scene:
-// DIR/scene.toml, or the parent's for a realization directory. -1 when none parses.
-double planned_end(const fs::path& d) {
+// The longest the run's scene lets it go (derived.t_run: t_spinup, or t_spinup_max when "auto",
+// plus t_average, its maximum when "auto") from DIR/scene.toml, or the parent's for a
+// realization directory. -1 when none parses. Each scene file is parsed once per command.
+using EndCache = std::map<fs::path, double>;
+
+double planned_end(const fs::path& d, EndCache& cache) {
     for (const fs::path& f : {d / "scene.toml", d.parent_path() / "scene.toml"}) {
         if (!fs::exists(f)) continue;
+        if (const auto it = cache.find(f); it != cache.end()) return it->second;
+        double t = -1.0;
         try {
-            const Scene s = parse_scene_file(f.string());
-            return (s.dem.t_spinup_auto ? s.dem.t_spinup_max : s.dem.t_spinup) + s.dem.t_average;
+            t = parse_scene_file(f.string()).derived.t_run;
         } catch (const std::exception&) {
-            return -1.0;
         }
+        cache.emplace(f, t);
+        return t;
     }
     return -1.0;
 }
 
-RunStatus status_of(const fs::path& d) {
+RunStatus status_of(const fs::path& d, EndCache& cache) {
     RunStatus r;
     r.dir = d.string();
-    r.t_end_max = planned_end(d);
+    r.t_end_max = planned_end(d, cache);
     if (fs::exists(d / "summary.json")) {
         try {
             const json::Value s = json::parse_file((d / "summary.json").string());
@@ -71,13 +77,13 @@ bool is_run_dir(const fs::path& d) {
     return fs::exists(d / "checkpoint.bin") || fs::exists(d / "summary.json");
 }
 
-void collect(const fs::path& d, int depth, std::vector<RunStatus>& out) {
-    if (is_run_dir(d)) out.push_back(status_of(d));
+void collect(const fs::path& d, int depth, std::vector<RunStatus>& out, EndCache& cache) {
+    if (is_run_dir(d)) out.push_back(status_of(d, cache));
     if (depth == 0) return;
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(d, ec)) {
         if (!e.is_directory() || e.path().filename().string().rfind('.', 0) == 0) continue;
-        collect(e.path(), depth - 1, out);
+        collect(e.path(), depth - 1, out, cache);
     }
 }
 
@@ -85,7 +91,8 @@ void collect(const fs::path& d, int depth, std::vector<RunStatus>& out) {
 
 std::vector<RunStatus> find_run_status(const std::string& dir) {
     std::vector<RunStatus> out;
-    if (fs::is_directory(dir)) collect(dir, 3, out);
+    EndCache cache;
+    if (fs::is_directory(dir)) collect(dir, 3, out, cache);
     std::sort(out.begin(), out.end(),
               [](const RunStatus& a, const RunStatus& b) { return a.dir < b.dir; });
     return out;
@@ -104,7 +111,10 @@ int status_command(const std::string& dir) {
             std::printf("; checkpoint unreadable: %s", r.error.c_str());
         } else if (r.has_checkpoint) {
             std::printf("; checkpoint at t = %.1f", r.t);
-            if (r.t_end_max > 0.0)
+            // A complete run may have stopped early at its target error: no percentage then.
+            if (r.t_end_max > 0.0 && r.status == "complete")
+                std::printf(" (its scene allowed at most %.0f)", r.t_end_max);
+            else if (r.t_end_max > 0.0)
                 std::printf(" of at most %.0f (%.0f %%)", r.t_end_max, 100.0 * r.t / r.t_end_max);
             if (r.checkpoint_age_s >= 0.0)
                 std::printf(", written %.0f min ago", r.checkpoint_age_s / 60.0);

@@ -316,9 +316,8 @@ void derive(Scene& s) {
     }
     if (s.scene.has_stage("dem")) check_dem_fits_in_memory(s.box, d.particles);
     d.phi_actual = static_cast<double>(d.particles) * d.mass / V;
-    const double t_run =
-        (s.dem.t_spinup_auto ? s.dem.t_spinup_max : s.dem.t_spinup) + s.dem.t_average;
-    d.steps = static_cast<long long>(std::ceil(t_run / d.dt - 1e-9));
+    d.t_run = (s.dem.t_spinup_auto ? s.dem.t_spinup_max : s.dem.t_spinup) + s.dem.t_average;
+    d.steps = static_cast<long long>(std::ceil(d.t_run / d.dt - 1e-9));
     d.superficial_velocity_uniform =
         closures::uniform_superficial_velocity(d.phi_actual, s.gas.stokes);
     d.cohesion_cutoff = p.bond_number > 0.0 ? 100.0 * p.min_separation : 0.0;

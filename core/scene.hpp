@@ -183,7 +183,8 @@ struct Derived {
     double dt = 0.0;
     long long particles = 0;  // N = round(phi_avg V / (pi/6))
     double phi_actual = 0.0;  // N (pi/6) / V
-    long long steps = 0;      // (t_spinup + t_average)/dt (t_spinup_max when auto)
+    double t_run = 0.0;       // t_spinup + t_average, at most (t_spinup_max when auto)
+    long long steps = 0;      // t_run / dt, rounded up
     double superficial_velocity_uniform = 0.0;  // (St/18)(1-phi)^4.65
     double cohesion_cutoff = 0.0;               // s_cut = 100 delta (0 without cohesion)
 };

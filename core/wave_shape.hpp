@@ -31,6 +31,10 @@ inline double plateau_phi(std::span<const double> phi) {
     return plateau_phi(phi, *std::max_element(phi.begin(), phi.end()));
 }
 
+// The phi above which the averaged wave profile belongs to the plug (summary
+// dem.estimates.plug_fraction; the report's captions quote it).
+inline constexpr double kPlugFractionPhi = 0.55;
+
 // The share of one wavelength where phi > threshold, for a periodic profile on evenly spaced
 // points, phi piecewise linear between them: it moves continuously with the profile, so its
 // block bootstrap gives a standard error (a count of points above the threshold moves in steps

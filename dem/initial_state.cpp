@@ -179,7 +179,7 @@ ParticleState make_initial_state(const Scene& scene, const PeriodicBox& box, std
     } else if (kind == "plug") {
         // The slab is relaxed in its own periodic box of height H (so it is dense everywhere)
         // and then placed in the full box, where its top face borders the void.
-        const double h = static_cast<double>(n) * kMass / (box.lx * box.ly * kPlugPhi);
+        const double h = static_cast<double>(n) * kMass / (box.lx * box.ly * kPlugStartPhi);
         if (h > box.lz - 1.0) {  // the void must keep the slab's faces apart
             throw InputError("dem.initial_state", "\"plug\"",
                              "a slab at phi 0.60 that fits the box (phi_avg < 0.60)");

@@ -15,7 +15,7 @@
 namespace bedwave::dem {
 
 inline constexpr double kRelaxedOverlap = 1e-3;
-inline constexpr double kPlugPhi = 0.60;
+inline constexpr double kPlugStartPhi = 0.60;
 
 // dem.initial_state: "random" (uniform), "plug" (a slab at phi 0.60 in 0 <= z < H, void above),
 // "wave" (density proportional to 1 + 0.5 cos(2 pi z / L_z)). Velocities are Gaussian with

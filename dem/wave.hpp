@@ -40,6 +40,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/wave_shape.hpp"
 #include "dem/coarse.hpp"
 #include "dem/snapshot_sink.hpp"
 
@@ -115,14 +116,11 @@ struct WaveSummary {
     // Time means of the z-mean of the coarse-grained profiles (NaN when not requested).
     double box_phi = 0.0, box_temperature = 0.0, box_pressure = 0.0;
     // The share of the wavelength the plug fills: where the averaged co-travelling profile,
-    // linear between its points, has phi > kPlugPhi (core/wave_shape.hpp fraction_above;
+    // linear between its points, has phi > kPlugFractionPhi (core/wave_shape.hpp fraction_above;
     // issue 15 compares the one-wave states of the 18 box by it: 51 % from the plug start,
     // 35 % in a coarsened LAMMPS run).
     double plug_fraction = 0.0;
 };
-
-// The phi above which a point of the averaged profile belongs to the plug (plug_fraction).
-inline constexpr double kPlugPhi = 0.55;
 
 // Standard errors of the summary numbers (NaN where not available).
 struct WaveErrors {

@@ -360,7 +360,7 @@ void fill_summary(const Pool& pool, const WaveProfiles& prof, WaveSummary& sum) 
     sum.phi_min = *std::min_element(pm.begin(), pm.end());
     sum.amplitude = sum.phi_max - sum.phi_min;
     sum.phi_plateau = plateau_phi(pm, sum.phi_max);
-    sum.plug_fraction = fraction_above(pm, kPlugPhi);
+    sum.plug_fraction = fraction_above(pm, kPlugFractionPhi);
     double std_mean = 0.0;
     for (double s : prof.phi.std) std_mean += s;
     std_mean /= static_cast<double>(prof.phi.std.size());

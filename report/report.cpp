@@ -189,14 +189,6 @@ Table headline_table(const json::Value* dem, const json::Value* cmp) {
     return t;
 }
 
-std::vector<double> numbers(const json::Value* a) {
-    std::vector<double> v;
-    if (a && a->is_array())
-        for (const auto& x : *a)
-            v.push_back(x.is_number() || x.is_null() ? json::number_or_nan(x) : std::nan(""));
-    return v;
-}
-
 // Error against wall time (SPEC 2.6; summary dem.convergence): the sem of each headline
 // observable from 1/8, 1/4, 1/2 and all of the averaging window against the wall time, the
 // 1/sqrt(t) line through the last point and the target sem, extended to the projected wall

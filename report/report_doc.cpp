@@ -93,6 +93,14 @@ std::vector<std::string> H5Reader::list(const std::string& group) const {
     return in && in->is_group(group) ? in->list(group) : std::vector<std::string>{};
 }
 
+std::vector<double> numbers(const json::Value* a) {
+    std::vector<double> v;
+    if (a && a->is_array())
+        for (const auto& x : *a)
+            v.push_back(x.is_number() || x.is_null() ? json::number_or_nan(x) : std::nan(""));
+    return v;
+}
+
 bool has_data(const Figure& f) {
     for (const auto& s : f.series)
         if (!s.x.empty() && s.x.size() == s.y.size()) return true;

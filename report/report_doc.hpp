@@ -128,6 +128,10 @@ struct H5Reader {
 
 bool has_data(const Figure& f);
 
+// The numbers of a summary.json array (null: NaN, as summary.json writes a missing number;
+// anything else that is not a number: NaN); empty when a is null or not an array.
+std::vector<double> numbers(const json::Value* a);
+
 // The CSV text of a table (RFC 4180: a cell with a comma, quote or line break is quoted, its
 // quotes doubled), header first.
 std::string csv_text(const Table& t);

@@ -7,18 +7,15 @@
 #include <vector>
 
 #include "core/format.hpp"
+#include "core/wave_shape.hpp"
 #include "report/report_doc.hpp"
 
 namespace bedwave::report::detail {
 
 namespace {
 
-std::vector<double> array_at(const json::Value& v, const char* path) {
-    std::vector<double> out;
-    const json::Value* a = json::find_path(v, path);
-    if (a && a->is_array())
-        for (const auto& x : *a) out.push_back(json::number_or_nan(x));
-    return out;
+std::vector<double> array_at(const json::Value& v, const std::string& path) {
+    return numbers(json::find_path(v, path));
 }
 
 std::vector<double> mid_times(const json::Value& w) {
@@ -53,8 +50,7 @@ Figure windows_figure(const std::vector<std::pair<std::string, const json::Value
         const std::string style = "lc " + std::to_string(++colour) + " pt 7";
         for (std::size_t k = 0; k < std::size(kWindowQuantities); ++k) {
             const std::string key = kWindowQuantities[k].key;
-            std::vector<double> v = array_at(*w, (key + ".value").c_str()),
-                                e = array_at(*w, (key + ".sem").c_str());
+            std::vector<double> v = array_at(*w, key + ".value"), e = array_at(*w, key + ".sem");
             if (v.size() != t.size()) continue;  // a number this run has no windows of
             if (e.size() != t.size()) e.clear();
             // The legend on the top panel only (the key is drawn there); one run: no key.
@@ -70,7 +66,9 @@ Figure windows_figure(const std::vector<std::pair<std::string, const json::Value
     f.caption =
         "The averaging window cut into dem.time_windows consecutive parts of equal length "
         "(summary dem.windows): each part's wave speed, amplitude, plateau phi and plug "
-        "fraction (the share of the wavelength with phi > 0.55) at the middle of its time span, "
+        "fraction (the share of the wavelength with phi > " +
+        shortest(kPlugFractionPhi) +
+        ") at the middle of its time span, "
         "with its standard error (block bootstrap with the full window's correlation time; all "
         "realizations' k-th parts together)" +
         std::string(drawn > 1 ? ", one colour per point" : "") +
@@ -86,8 +84,8 @@ Table windows_table(const json::Value& w) {
         std::vector<std::string> row{std::to_string(k + 1),
                                      rounded(b[k], 4) + " - " + rounded(e[k], 4)};
         for (const char* key : {"speed", "amplitude", "phi_plateau", "phi_min", "plug_fraction"}) {
-            const std::vector<double> v = array_at(w, (std::string(key) + ".value").c_str()),
-                                      s = array_at(w, (std::string(key) + ".sem").c_str());
+            const std::vector<double> v = array_at(w, std::string(key) + ".value"),
+                                      s = array_at(w, std::string(key) + ".sem");
             row.push_back(k < v.size() ? with_error(v[k], k < s.size() ? s[k] : std::nan("")) : "");
         }
         t.rows.push_back(std::move(row));
@@ -99,8 +97,8 @@ std::string windows_drift_text(const json::Value& w) {
     std::string out;
     int drifting = 0, compared = 0;
     for (const char* key : {"speed", "amplitude", "phi_plateau", "plug_fraction"}) {
-        const std::vector<double> v = array_at(w, (std::string(key) + ".value").c_str()),
-                                  s = array_at(w, (std::string(key) + ".sem").c_str());
+        const std::vector<double> v = array_at(w, std::string(key) + ".value"),
+                                  s = array_at(w, std::string(key) + ".sem");
         if (v.size() < 2 || s.size() != v.size()) continue;
         const double a = v.front(), b = v.back(), sa = s.front(), sb = s.back();
         const double z = (b - a) / std::hypot(sa, sb);

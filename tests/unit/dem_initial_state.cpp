@@ -59,7 +59,7 @@ TEST(DemInitialState, PlugIsADenseSlabBelowAVoid) {
     scene.dem.initial_state = "plug";
     Engine eng(scene, 0);
     const auto& s = eng.state();
-    const double h = static_cast<double>(s.size()) * kMass / (36.0 * kPlugPhi);  // 9 here
+    const double h = static_cast<double>(s.size()) * kMass / (36.0 * kPlugStartPhi);  // 9 here
     for (double z : s.z) EXPECT_LT(z, h + 1e-9);
     EXPECT_LT(largest_overlap(s, eng.box()), kRelaxedOverlap);
 }

@@ -64,11 +64,11 @@ TEST(WaveObserver, SyntheticParticleWaveGivesSpeedProfileAndTemperature) {
         EXPECT_GT(r.profiles.pressure.mean[m], 0.0);  // repulsive contacts + kinetic part
     }
     EXPECT_NEAR(r.summary.box_phi, w.particles * (pi / 6) / 1800.0, 1e-12);
-    // The plug's share: the profile points above kPlugPhi, against the analytic profile's
+    // The plug's share: the profile points above kPlugFractionPhi, against the analytic profile's
     // (the 5e-3 noise can move the one or two points nearest each crossing).
     {
         std::size_t above = 0;
-        for (double xi : r.profiles.z) above += P_hat(xi, dz) > kPlugPhi;
+        for (double xi : r.profiles.z) above += P_hat(xi, dz) > bedwave::kPlugFractionPhi;
         const double n = static_cast<double>(r.profiles.z.size());
         EXPECT_GT(above, 0u);
         EXPECT_NEAR(r.summary.plug_fraction, static_cast<double>(above) / n, 4.0 / n);
