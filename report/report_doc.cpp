@@ -266,7 +266,11 @@ bool draw(const fs::path& figdir, const Figure& f, const std::string& png_termin
             } else {
                 body << "unset arrow 1\nunset label 1\n";
             }
-            if (f.key_panel >= 0) {
+            // pad_x: 5 % of the x range on each side in every panel (the shared x axis).
+            const char* xo = f.pad_x ? "graph 0.05, graph 0.05" : "0, 0";
+            if (f.key_panel < 0) {
+                if (f.pad_x) body << "set offsets " << xo << ", 0, 0\n";
+            } else {
                 if (k == f.key_panel) {
                     // Headroom above the data for the key (about 16 px a line in a 170 px
                     // panel), so that the opaque box hides none of the curves (it hid the
@@ -274,10 +278,10 @@ bool draw(const fs::path& figdir, const Figure& f, const std::string& png_termin
                     int entries = 0;
                     for (const Series& sr : p.series) entries += sr.label.empty() ? 0 : 1;
                     const double share = std::min(0.6, (16.0 * entries + 20.0) / 170.0);
-                    body << "set key inside top right opaque box\nset offsets 0, 0, graph "
+                    body << "set key inside top right opaque box\nset offsets " << xo << ", graph "
                          << share / (1.0 - share) << ", 0\n";
                 } else {
-                    body << "unset key\nset offsets 0, 0, 0, 0\n";
+                    body << "unset key\nset offsets " << xo << ", 0, 0\n";
                 }
             }
             // An empty panel still takes its place, so that the others keep theirs.

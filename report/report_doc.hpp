@@ -110,8 +110,8 @@ struct Figure {
     std::string caption = {};  // printed under the figure when not empty (what the error bars are)
     // Panels: the one panel (index) that shows the key, top right; -1: no key (one series).
     int key_panel = -1;
-    // Single plot: 5 % of the x range added on each side (points at the ends of a sweep keep
-    // their error bars in view).
+    // 5 % of the x range added on each side, in every panel of a stacked figure (points at
+    // the ends of a sweep, or the first and last time window, keep their error bars in view).
     bool pad_x = false;
 };
 

@@ -63,6 +63,7 @@ Figure windows_figure(const std::vector<std::pair<std::string, const json::Value
     for (Panel& p : panels)
         if (!p.series.empty()) f.panels.push_back(std::move(p));
     f.key_panel = drawn > 1 ? 0 : -1;
+    f.pad_x = true;  // the first and last windows' error bars away from the axes
     f.caption =
         "The averaging window cut into dem.time_windows consecutive parts of equal length "
         "(summary dem.windows): each part's wave speed, amplitude, plateau phi and plug "
