@@ -113,6 +113,18 @@ struct WaveSummary {
     int realizations_used = 0;
     int realizations_excluded = 0;                // their dominant mode differed from the majority
     double t_used_begin = 0.0, t_used_end = 0.0;  // span of the averaged snapshots
+    // What each realization showed, in order (combine_wave_results): the dominant mode of each
+    // of its averaging windows, the mode of the snapshots it offered (its trailing windows
+    // with its final mode), how many, and whether it was averaged (its mode is the
+    // majority's). An excluded realization ran into another state: the report says which.
+    struct RealizationModes {
+        std::vector<double> window_t_begin, window_t_end;
+        std::vector<int> window_modes;
+        int mode = 0;
+        std::size_t snapshots = 0;
+        bool used = false;
+    };
+    std::vector<RealizationModes> per_realization;
     // Time means of the z-mean of the coarse-grained profiles (NaN when not requested).
     double box_phi = 0.0, box_temperature = 0.0, box_pressure = 0.0;
     // The share of the wavelength the plug fills: where the averaged co-travelling profile,

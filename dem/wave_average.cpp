@@ -9,6 +9,7 @@
 #include <random>
 #include <span>
 #include <string>
+#include <utility>
 
 #include "core/errors.hpp"
 #include "core/statistics.hpp"
@@ -129,12 +130,19 @@ Segment choose_segment(const WaveAnalyzer& a) {
     return seg;
 }
 
-// The mode most realizations chose (ties: the first seen), 0 if none has snapshots.
+// The mode most realizations chose; a tie goes to the mode with more snapshots to average
+// (then to the first seen), 0 if none has snapshots. (With two realizations in two states, the
+// first seen used to win the tie: a realization that flickered between one and two voids and
+// offered its last 100 time units outvoted one that held one void for 1000, bos at Bo = 1.)
 int majority_mode(const std::vector<Segment>& segs) {
-    std::map<int, int> votes;
+    std::map<int, std::pair<int, std::size_t>> votes;  // mode -> (realizations, snapshots)
     for (const auto& s : segs)
-        if (!s.empty()) ++votes[s.mode];
-    int k = 0, best = 0;
+        if (!s.empty()) {
+            ++votes[s.mode].first;
+            votes[s.mode].second += s.last - s.first;
+        }
+    int k = 0;
+    std::pair<int, std::size_t> best{0, 0};
     for (const auto& s : segs)
         if (!s.empty() && votes[s.mode] > best) {
             best = votes[s.mode];
@@ -668,13 +676,23 @@ WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizat
     const int s_phi = pool.slot_of(F::phi);
     WaveSummary& sum = out.summary;
     std::vector<std::size_t> used;  // the realizations averaged, in order
+    std::vector<WaveSummary::RealizationModes> per;
     for (std::size_t r = 0; r < realizations.size(); ++r) {
         const Segment& seg = segs[r];
+        WaveSummary::RealizationModes& rm = per.emplace_back();
+        for (const ModeWindow& w : realizations[r]->average_windows()) {
+            rm.window_t_begin.push_back(w.t_begin);
+            rm.window_t_end.push_back(w.t_end);
+            rm.window_modes.push_back(w.mode);
+        }
+        rm.mode = seg.mode;
+        rm.snapshots = seg.empty() ? 0 : seg.last - seg.first;
         if (seg.empty()) continue;
         if (seg.mode != k) {
             ++sum.realizations_excluded;
             continue;
         }
+        rm.used = true;
         ++sum.realizations_used;
         sum.mode_changed = sum.mode_changed || seg.mode_changed;
         sum.count_disagrees = sum.count_disagrees || seg.count_disagrees;
@@ -687,6 +705,7 @@ WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizat
         out.phases.push_back(std::move(phase));
     }
     summarize(pool, ref.options().rdf, out.profiles, sum);
+    sum.per_realization = std::move(per);
     if (options.errors) add_errors(realizations, segs, used, out, pool.fold, options.reference);
     return out;
 }

@@ -120,6 +120,22 @@ json::Value wave_json(const dem::WaveSummary& s, const dem::WaveProfiles& p) {
     w["snapshots_used"] = static_cast<long long>(s.snapshots_used);
     w["realizations_used"] = s.realizations_used;
     w["realizations_excluded"] = s.realizations_excluded;
+    // Each realization's dominant mode per averaging window, the mode of what it offered, and
+    // whether it was averaged (dem/wave.hpp WaveSummary::per_realization).
+    json::Value per = json::Value::array();
+    for (const auto& r : s.per_realization) {
+        json::Value o = json::Value::object();
+        o["mode"] = r.mode;
+        o["used"] = r.used;
+        o["snapshots"] = static_cast<long long>(r.snapshots);
+        o["window_t_begin"] = json::Value(r.window_t_begin);
+        o["window_t_end"] = json::Value(r.window_t_end);
+        json::Value modes = json::Value::array();
+        for (int m : r.window_modes) modes.push_back(m);
+        o["window_modes"] = std::move(modes);
+        per.push_back(std::move(o));
+    }
+    w["per_realization"] = std::move(per);
     // Branch census: how much of the profile is compaction / dilation, and the largest
     // dimensionless rate on each (the paper's Fig. dudz: O(1), not small).
     int nc = 0, nd = 0;

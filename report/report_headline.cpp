@@ -429,6 +429,53 @@ std::string lambda_text(const StabilityRow& r) {
 
 }  // namespace
 
+namespace {
+
+// What the realizations showed when they were not all one state (dem.wave.per_realization,
+// realizations_excluded, mode_changed): which were averaged, with which mode, and which not.
+// Empty when every realization kept the mode that was averaged.
+std::string realization_modes_text(const json::Value& wave) {
+    const json::Value* per = json::find(wave, "per_realization");
+    const double excluded = json::number_at(wave, "realizations_excluded");
+    const json::Value* changed = json::find(wave, "mode_changed");
+    const bool mode_changed = changed && changed->is_boolean() && changed->get<bool>();
+    if (!per || !per->is_array() || per->empty() || (!(excluded > 0) && !mode_changed)) return "";
+    std::string t;
+    int used = 0;
+    std::string others;
+    for (std::size_t q = 0; q < per->size(); ++q) {
+        const json::Value& o = (*per)[q];
+        const json::Value* u = json::find(o, "used");
+        const bool yes = u && u->is_boolean() && u->get<bool>();
+        std::string modes;
+        if (const json::Value* w = json::find(o, "window_modes"); w && w->is_array())
+            for (const auto& m : *w) modes += (modes.empty() ? "" : ", ") + m.dump();
+        const std::string mode = rounded(json::number_at(o, "mode"), 3);
+        if (yes) {
+            ++used;
+        } else {
+            others += (others.empty() ? "" : "; ") + std::string("realization ") +
+                      std::to_string(q) + " ended with " + mode +
+                      (mode == "1" ? " wave" : " waves") + " in the box";
+        }
+        if (!modes.empty())
+            t += (t.empty() ? "" : "; ") + std::string("realization ") + std::to_string(q) + ": " +
+                 modes;
+    }
+    std::string out = "Not every realization showed the same state: " + std::to_string(used) +
+                      " of " + std::to_string(per->size()) +
+                      " averaged (the majority's number of waves in the box)";
+    if (!others.empty()) out += ", not " + others;
+    out += ". The waves in the box per averaging window were " + t + " (dem.wave.per_realization)";
+    if (mode_changed)
+        out +=
+            "; where it changed, only a realization's trailing windows with its final number "
+            "are averaged";
+    return out + ". ";
+}
+
+}  // namespace
+
 void add_headline_section(const json::Value& summary, const Scene* scene,
                           std::vector<Section>& secs) {
     Section s{"Verdict", {}};
@@ -463,7 +510,7 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
         if (r && r->is_number_integer())
             para += ", " + std::to_string(r->get<int>()) +
                     (r->get<int>() == 1 ? " realization" : " realizations");
-        para += ". ";
+        para += ". " + realization_modes_text(*wave);
         t.rows.push_back({"DEM wave speed (positive = rising)", vs(c), "dem.estimates.speed"});
         t.rows.push_back(
             {"DEM wave amplitude max phi - min phi", vs(a), "dem.estimates.amplitude"});

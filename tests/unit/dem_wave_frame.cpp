@@ -280,6 +280,21 @@ TEST(WaveFrame, RealizationsArePooledEachWithItsOwnPhase) {
     const auto r = combine_wave_results({&a, &b, &c});
     EXPECT_EQ(r.summary.realizations_used, 2);
     EXPECT_EQ(r.summary.realizations_excluded, 1);
+    // What each realization showed (summary dem.wave.per_realization): one wave in every
+    // window of a and b, averaged; two in every window of c, not averaged.
+    ASSERT_EQ(r.summary.per_realization.size(), 3u);
+    for (std::size_t q = 0; q < 3; ++q) {
+        SCOPED_TRACE(q);
+        const auto& pr = r.summary.per_realization[q];
+        const int mode = q < 2 ? 1 : 2;
+        EXPECT_EQ(pr.mode, mode);
+        EXPECT_EQ(pr.used, q < 2);
+        EXPECT_EQ(pr.snapshots, static_cast<std::size_t>(S));
+        ASSERT_FALSE(pr.window_modes.empty());
+        ASSERT_EQ(pr.window_t_begin.size(), pr.window_modes.size());
+        for (int m : pr.window_modes) EXPECT_EQ(m, mode);
+        EXPECT_DOUBLE_EQ(pr.window_t_begin.front(), 0.0);
+    }
     EXPECT_EQ(r.summary.snapshots_used, 2u * S);
     EXPECT_EQ(r.phases.size(), 2u);
     EXPECT_NEAR(r.summary.speed, 0.3, 1e-10);
@@ -288,6 +303,38 @@ TEST(WaveFrame, RealizationsArePooledEachWithItsOwnPhase) {
         EXPECT_NEAR(r.profiles.phi.mean[m], wave1(r.profiles.z[m]), 3e-4);
         EXPECT_NEAR(r.profiles.phi.std[m], 0.01 * std::sqrt(n / (n - 1)), 2e-4);
     }
+}
+
+TEST(WaveFrame, ATieOfStatesGoesToTheOneWithMoreSnapshots) {
+    // Two realizations in two states (bos at Bo = 1): x holds one void for three windows of
+    // 50 time units, then two in its last window, so it offers only that window (100
+    // snapshots of two voids); y holds one void throughout (400 snapshots). One realization
+    // each: the tie goes to the state with more snapshots, y's, not to the first seen.
+    const auto g = grid18();
+    WaveAnalyzer x(g, wave_mask, opts()), y(g, wave_mask, opts());
+    const int S = 400;
+    auto two = [](double z) { return 0.4 + 0.15 * std::cos(4 * pi * z / Lz); };
+    for (int q = 0; q < S; ++q) {
+        const double t = 0.5 * q;
+        if (q < 300) {
+            x.add(Phase::Average, t, snapshot(g, 0.3 * t + 2.0, wave1));
+        } else {
+            x.add(Phase::Average, t, snapshot(g, 0.3 * t, two));
+        }
+        y.add(Phase::Average, t, snapshot(g, 0.3 * t + 7.0, wave1));
+    }
+    const auto r = combine_wave_results({&x, &y});
+    EXPECT_EQ(r.summary.waves_in_box, 1);
+    EXPECT_EQ(r.summary.realizations_used, 1);
+    EXPECT_EQ(r.summary.realizations_excluded, 1);
+    EXPECT_EQ(r.summary.snapshots_used, static_cast<std::size_t>(S));
+    ASSERT_EQ(r.summary.per_realization.size(), 2u);
+    EXPECT_EQ(r.summary.per_realization[0].mode, 2);
+    EXPECT_FALSE(r.summary.per_realization[0].used);
+    EXPECT_EQ(r.summary.per_realization[0].snapshots, 100u);
+    EXPECT_EQ(r.summary.per_realization[0].window_modes, (std::vector<int>{1, 1, 1, 2}));
+    EXPECT_TRUE(r.summary.per_realization[1].used);
+    EXPECT_NEAR(r.summary.speed, 0.3, 1e-10);
 }
 
 // The plug fraction (dem.wave.plug_fraction): the share of the wavelength where the profile,
