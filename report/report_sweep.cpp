@@ -151,6 +151,36 @@ std::string path_text(const json::Value& s, const char* path) {
     return v ? value_text(*v) : "";
 }
 
+// "u of n" realizations averaged, with the number of waves of each one left out
+// (dem.wave.per_realization; older summaries: realizations_used and realizations_excluded).
+std::string realizations_text(const json::Value& s) {
+    const json::Value* per =
+        s.is_object() ? json::find_path(s, "dem.wave.per_realization") : nullptr;
+    if (per && per->is_array() && !per->empty()) {
+        int used = 0;
+        std::string others;
+        for (const auto& o : *per) {
+            const json::Value* u = json::find(o, "used");
+            if (u && u->is_boolean() && u->get<bool>()) {
+                ++used;
+            } else {
+                others += (others.empty() ? "" : ", ") + rounded(json::number_at(o, "mode"), 3);
+            }
+        }
+        std::string t = std::to_string(used) + " of " + std::to_string(per->size());
+        if (!others.empty()) t += " (left out: waves in box " + others + ")";
+        return t;
+    }
+    auto number = [&](const char* path) {
+        const json::Value* v = s.is_object() ? json::find_path(s, path) : nullptr;
+        return v && v->is_number() ? json::number_or_nan(*v) : std::nan("");
+    };
+    const double u = number("dem.wave.realizations_used"),
+                 x = number("dem.wave.realizations_excluded");
+    if (!std::isfinite(u)) return "";
+    return rounded(u, 3) + " of " + rounded(u + (std::isfinite(x) ? x : 0.0), 3);
+}
+
 double path_number(const json::Value& s, const char* path) {
     const json::Value* v = s.is_object() ? json::find_path(s, path) : nullptr;
     return v && (v->is_number() || v->is_null()) ? json::number_or_nan(*v) : std::nan("");
@@ -505,12 +535,12 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
             "the middle half of its phi range; closed loop: the first plain-KTGM set ktgm_<g0> "
             "started from the DEM profile). Wave numbers and mid-branch ratios are value ± "
             "standard error (dem.estimates, compare.sem) where the point has one.");
-        Table t{
-            {"index", "label", "status", "phi_avg", "DEM wave", "amplitude", "plateau phi", "speed",
-             "waves in box", "T comp/dil", "Tr(sigma)/3 comp/dil", "T comp/dil mid-branch",
-             "Tr(sigma)/3 comp/dil mid-branch", "median mu_b/sqrt(T) compaction",
-             "median mu_s/sqrt(T) dilation", "TFM wave", "TFM amplitude", "closed loop"},
-            {}};
+        Table t{{"index", "label", "status", "phi_avg", "DEM wave", "amplitude", "plateau phi",
+                 "speed", "waves in box", "realizations averaged", "T comp/dil",
+                 "Tr(sigma)/3 comp/dil", "T comp/dil mid-branch", "Tr(sigma)/3 comp/dil mid-branch",
+                 "median mu_b/sqrt(T) compaction", "median mu_s/sqrt(T) dilation", "TFM wave",
+                 "TFM amplitude", "closed loop"},
+                {}};
         for (const Point& p : pts) {
             const json::Value& sm = p.summary;
             std::string closed;
@@ -532,6 +562,7 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
                  rounded(p.phi_avg, 4), path_text(sm, "dem.wave.present"),
                  wave_number(sm, "amplitude"), wave_number(sm, "phi_plateau"),
                  wave_number(sm, "speed"), path_text(sm, "dem.wave.waves_in_box"),
+                 realizations_text(sm),
                  rounded(path_number(
                              sm, "compare.branches.compaction.compaction_over_dilation.T_median"),
                          4),

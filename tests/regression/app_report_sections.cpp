@@ -208,8 +208,32 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
     const fs::path d = test::fresh_dir("bedwave_report_sweep");
     make_run(d / "0_box.phi_avg=0.40", -0.05, false, false);
     make_run(d / "1_box.phi_avg=0.45", 0.0, false, false, 1.0);
+    {
+        // Point 1's two realizations ran into two states (dem.wave.per_realization): its
+        // headline and the sweep's row say which one was averaged and which was left out.
+        const fs::path sp = d / "1_box.phi_avg=0.45" / "summary.json";
+        json::Value sum = json::parse_file(sp.string());
+        json::Value& w = sum["dem"]["wave"];
+        w["realizations_used"] = 1;
+        w["realizations_excluded"] = 1;
+        w["mode_changed"] = false;
+        w["per_realization"] = json::Value::parse(
+            R"([{"mode": 1, "used": true, "snapshots": 400, "window_t_begin": [0, 50],
+                 "window_t_end": [50, 100], "window_modes": [1, 1]},
+                {"mode": 2, "used": false, "snapshots": 100, "window_t_begin": [0, 50],
+                 "window_t_end": [50, 100], "window_modes": [1, 2]}])");
+        json::write_file(sp.string(), sum);
+    }
     // Point 1 has its own report: the sweep links to it; point 0 links to its summary.json.
     report::write_report((d / "1_box.phi_avg=0.45").string());
+    {
+        const std::string md1 = test::read_text(d / "1_box.phi_avg=0.45" / "report.md");
+        EXPECT_NE(md1.find("Not every realization showed the same state: 1 of 2 averaged (the "
+                           "majority's number of waves in the box), not realization 1 ended with 2 "
+                           "waves in the box. The waves in the box per averaging window were "
+                           "realization 0: 1, 1; realization 1: 1, 2"),
+                  std::string::npos);
+    }
     ASSERT_TRUE(report::is_sweep_dir(d.string()));
     auto check = [&](const report::ReportResult& r, bool with_json) {
         EXPECT_EQ(r.points, 2u);
@@ -228,6 +252,7 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
         const std::string row = std::string("| 0 | box.phi_avg=0.40 | ") +
                                 (with_json ? "done" : "(no sweep.json)") + " | 0.4 |";
         EXPECT_NE(md.find(row), std::string::npos) << row;
+        EXPECT_NE(md.find("| 1 of 2 (left out: waves in box 2) |"), std::string::npos);
         EXPECT_TRUE(r.reference_problems.empty())
             << (r.reference_problems.empty() ? "" : r.reference_problems.front());
         if (!gnuplot()) return;
