@@ -462,11 +462,16 @@ std::string realization_modes_text(const json::Value& wave) {
             t += (t.empty() ? "" : "; ") + std::string("realization ") + std::to_string(q) + ": " +
                  modes;
     }
-    std::string out = "Not every realization showed the same state: " + std::to_string(used) +
-                      " of " + std::to_string(per->size()) +
-                      " averaged (the majority's number of waves in the box)";
-    if (!others.empty()) out += ", not " + others;
-    out += ". The waves in the box per averaging window were " + t + " (dem.wave.per_realization)";
+    std::string out;
+    if (excluded > 0) {
+        out = "Not every realization showed the same state: " + std::to_string(used) + " of " +
+              std::to_string(per->size()) + " averaged (the majority's number of waves in the box)";
+        if (!others.empty()) out += ", not " + others;
+        out += ". The waves in the box per averaging window were ";
+    } else {
+        out = "The number of waves in the box changed during the averaging window: per window ";
+    }
+    out += t + " (dem.wave.per_realization)";
     if (mode_changed)
         out +=
             "; where it changed, only a realization's trailing windows with its final number "

@@ -204,6 +204,29 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
     fs::remove_all(d);
 }
 
+// One realization whose number of waves changed during its averaging window (no other to
+// exclude): the headline says so, window by window, without "not every realization".
+TEST(AppReportHeadline, AModeChangeInOneRealizationIsSaid) {
+    const fs::path d = test::fresh_dir("bedwave_report_mode_change");
+    make_run(d, 0.0, false, false);
+    json::Value sum = json::parse_file((d / "summary.json").string());
+    json::Value& w = sum["dem"]["wave"];
+    w["realizations_used"] = 1;
+    w["realizations_excluded"] = 0;
+    w["mode_changed"] = true;
+    w["per_realization"] = json::Value::parse(
+        R"([{"mode": 2, "used": true, "snapshots": 100, "window_t_begin": [0, 50],
+             "window_t_end": [50, 100], "window_modes": [1, 2]}])");
+    json::write_file((d / "summary.json").string(), sum);
+    report::write_report(d.string());
+    const std::string md = test::read_text(d / "report.md");
+    EXPECT_NE(md.find("The number of waves in the box changed during the averaging window: per "
+                      "window realization 0: 1, 2 (dem.wave.per_realization); where it changed"),
+              std::string::npos);
+    EXPECT_EQ(md.find("Not every realization"), std::string::npos);
+    fs::remove_all(d);
+}
+
 TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
     const fs::path d = test::fresh_dir("bedwave_report_sweep");
     make_run(d / "0_box.phi_avg=0.40", -0.05, false, false);
