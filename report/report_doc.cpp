@@ -101,6 +101,20 @@ std::vector<double> numbers(const json::Value* a) {
     return v;
 }
 
+std::vector<RealizationState> realization_states(const json::Value* a) {
+    std::vector<RealizationState> out;
+    if (!a || !a->is_array()) return out;
+    for (const auto& o : *a) {
+        RealizationState& r = out.emplace_back();
+        const json::Value* u = json::find(o, "used");
+        r.used = u && u->is_boolean() && u->get<bool>();
+        r.mode = rounded(json::number_at(o, "mode"), 3);
+        if (const json::Value* w = json::find(o, "window_modes"); w && w->is_array())
+            for (const auto& m : *w) r.window_modes.push_back(m.dump());
+    }
+    return out;
+}
+
 bool has_data(const Figure& f) {
     for (const auto& s : f.series)
         if (!s.x.empty() && s.x.size() == s.y.size()) return true;

@@ -132,6 +132,16 @@ bool has_data(const Figure& f);
 // anything else that is not a number: NaN); empty when a is null or not an array.
 std::vector<double> numbers(const json::Value* a);
 
+// The realizations of a DEM wave as summary.json's dem.wave.per_realization lists them, in
+// order: whether each was averaged, the number of waves in the box it offered, and that number
+// per averaging window. Empty when a is null or not an array (summaries before session 10).
+struct RealizationState {
+    bool used = false;
+    std::string mode;                       // as the report prints it
+    std::vector<std::string> window_modes;  // likewise
+};
+std::vector<RealizationState> realization_states(const json::Value* a);
+
 // The CSV text of a table (RFC 4180: a cell with a comma, quote or line break is quoted, its
 // quotes doubled), header first.
 std::string csv_text(const Table& t);

@@ -427,37 +427,30 @@ std::string lambda_text(const StabilityRow& r) {
     return r.stable_all_k ? "none (stable for all k)" : "none in the k range";
 }
 
-}  // namespace
-
-namespace {
-
 // What the realizations showed when they were not all one state (dem.wave.per_realization,
 // realizations_excluded, mode_changed): which were averaged, with which mode, and which not.
 // Empty when every realization kept the mode that was averaged.
 std::string realization_modes_text(const json::Value& wave) {
-    const json::Value* per = json::find(wave, "per_realization");
+    const std::vector<RealizationState> per =
+        realization_states(json::find(wave, "per_realization"));
     const double excluded = json::number_at(wave, "realizations_excluded");
     const json::Value* changed = json::find(wave, "mode_changed");
     const bool mode_changed = changed && changed->is_boolean() && changed->get<bool>();
-    if (!per || !per->is_array() || per->empty() || (!(excluded > 0) && !mode_changed)) return "";
+    if (per.empty() || (!(excluded > 0) && !mode_changed)) return "";
     std::string t;
     int used = 0;
     std::string others;
-    for (std::size_t q = 0; q < per->size(); ++q) {
-        const json::Value& o = (*per)[q];
-        const json::Value* u = json::find(o, "used");
-        const bool yes = u && u->is_boolean() && u->get<bool>();
-        std::string modes;
-        if (const json::Value* w = json::find(o, "window_modes"); w && w->is_array())
-            for (const auto& m : *w) modes += (modes.empty() ? "" : ", ") + m.dump();
-        const std::string mode = rounded(json::number_at(o, "mode"), 3);
-        if (yes) {
+    for (std::size_t q = 0; q < per.size(); ++q) {
+        const RealizationState& r = per[q];
+        if (r.used) {
             ++used;
         } else {
             others += (others.empty() ? "" : "; ") + std::string("realization ") +
-                      std::to_string(q) + " ended with " + mode +
-                      (mode == "1" ? " wave" : " waves") + " in the box";
+                      std::to_string(q) + " ended with " + r.mode +
+                      (r.mode == "1" ? " wave" : " waves") + " in the box";
         }
+        std::string modes;
+        for (const std::string& m : r.window_modes) modes += (modes.empty() ? "" : ", ") + m;
         if (!modes.empty())
             t += (t.empty() ? "" : "; ") + std::string("realization ") + std::to_string(q) + ": " +
                  modes;
@@ -465,7 +458,7 @@ std::string realization_modes_text(const json::Value& wave) {
     std::string out;
     if (excluded > 0) {
         out = "Not every realization showed the same state: " + std::to_string(used) + " of " +
-              std::to_string(per->size()) + " averaged (the majority's number of waves in the box)";
+              std::to_string(per.size()) + " averaged (the majority's number of waves in the box)";
         if (!others.empty()) out += ", not " + others;
         out += ". The waves in the box per averaging window were ";
     } else {

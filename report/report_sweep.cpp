@@ -151,39 +151,34 @@ std::string path_text(const json::Value& s, const char* path) {
     return v ? value_text(*v) : "";
 }
 
-// "u of n" realizations averaged, with the number of waves of each one left out
-// (dem.wave.per_realization; older summaries: realizations_used and realizations_excluded).
-std::string realizations_text(const json::Value& s) {
-    const json::Value* per =
-        s.is_object() ? json::find_path(s, "dem.wave.per_realization") : nullptr;
-    if (per && per->is_array() && !per->empty()) {
-        int used = 0;
-        std::string others;
-        for (const auto& o : *per) {
-            const json::Value* u = json::find(o, "used");
-            if (u && u->is_boolean() && u->get<bool>()) {
-                ++used;
-            } else {
-                others += (others.empty() ? "" : ", ") + rounded(json::number_at(o, "mode"), 3);
-            }
-        }
-        std::string t = std::to_string(used) + " of " + std::to_string(per->size());
-        if (!others.empty()) t += " (left out: waves in box " + others + ")";
-        return t;
-    }
-    auto number = [&](const char* path) {
-        const json::Value* v = s.is_object() ? json::find_path(s, path) : nullptr;
-        return v && v->is_number() ? json::number_or_nan(*v) : std::nan("");
-    };
-    const double u = number("dem.wave.realizations_used"),
-                 x = number("dem.wave.realizations_excluded");
-    if (!std::isfinite(u)) return "";
-    return rounded(u, 3) + " of " + rounded(u + (std::isfinite(x) ? x : 0.0), 3);
-}
-
 double path_number(const json::Value& s, const char* path) {
     const json::Value* v = s.is_object() ? json::find_path(s, path) : nullptr;
     return v && (v->is_number() || v->is_null()) ? json::number_or_nan(*v) : std::nan("");
+}
+
+// "u of n" realizations averaged, with the number of waves of each one left out
+// (dem.wave.per_realization; older summaries: realizations_used and realizations_excluded).
+std::string realizations_text(const json::Value& s) {
+    const std::vector<RealizationState> per = realization_states(
+        s.is_object() ? json::find_path(s, "dem.wave.per_realization") : nullptr);
+    if (!per.empty()) {
+        int used = 0;
+        std::string others;
+        for (const RealizationState& r : per) {
+            if (r.used) {
+                ++used;
+            } else {
+                others += (others.empty() ? "" : ", ") + r.mode;
+            }
+        }
+        std::string t = std::to_string(used) + " of " + std::to_string(per.size());
+        if (!others.empty()) t += " (left out: waves in box " + others + ")";
+        return t;
+    }
+    const double u = path_number(s, "dem.wave.realizations_used"),
+                 x = path_number(s, "dem.wave.realizations_excluded");
+    if (!std::isfinite(u)) return "";
+    return rounded(u, 3) + " of " + rounded(u + (std::isfinite(x) ? x : 0.0), 3);
 }
 
 // The stress analyses of every point side by side (compare/stress_analyses.hpp): the paper's

@@ -204,20 +204,32 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
     fs::remove_all(d);
 }
 
+namespace {
+
+// Gives the run's summary.json the realizations' states (dem.wave.per_realization) and the
+// counts and flag that go with them.
+void set_realization_states(const fs::path& summary, int used, int excluded, bool mode_changed,
+                            const char* per_realization) {
+    json::Value sum = json::parse_file(summary.string());
+    json::Value& w = sum["dem"]["wave"];
+    w["realizations_used"] = used;
+    w["realizations_excluded"] = excluded;
+    w["mode_changed"] = mode_changed;
+    w["per_realization"] = json::Value::parse(per_realization);
+    json::write_file(summary.string(), sum);
+}
+
+}  // namespace
+
 // One realization whose number of waves changed during its averaging window (no other to
 // exclude): the headline says so, window by window, without "not every realization".
 TEST(AppReportHeadline, AModeChangeInOneRealizationIsSaid) {
     const fs::path d = test::fresh_dir("bedwave_report_mode_change");
     make_run(d, 0.0, false, false);
-    json::Value sum = json::parse_file((d / "summary.json").string());
-    json::Value& w = sum["dem"]["wave"];
-    w["realizations_used"] = 1;
-    w["realizations_excluded"] = 0;
-    w["mode_changed"] = true;
-    w["per_realization"] = json::Value::parse(
-        R"([{"mode": 2, "used": true, "snapshots": 100, "window_t_begin": [0, 50],
-             "window_t_end": [50, 100], "window_modes": [1, 2]}])");
-    json::write_file((d / "summary.json").string(), sum);
+    set_realization_states(d / "summary.json", 1, 0, true,
+                           R"([{"mode": 2, "used": true, "snapshots": 100,
+                                "window_t_begin": [0, 50], "window_t_end": [50, 100],
+                                "window_modes": [1, 2]}])");
     report::write_report(d.string());
     const std::string md = test::read_text(d / "report.md");
     EXPECT_NE(md.find("The number of waves in the box changed during the averaging window: per "
@@ -231,22 +243,15 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
     const fs::path d = test::fresh_dir("bedwave_report_sweep");
     make_run(d / "0_box.phi_avg=0.40", -0.05, false, false);
     make_run(d / "1_box.phi_avg=0.45", 0.0, false, false, 1.0);
-    {
-        // Point 1's two realizations ran into two states (dem.wave.per_realization): its
-        // headline and the sweep's row say which one was averaged and which was left out.
-        const fs::path sp = d / "1_box.phi_avg=0.45" / "summary.json";
-        json::Value sum = json::parse_file(sp.string());
-        json::Value& w = sum["dem"]["wave"];
-        w["realizations_used"] = 1;
-        w["realizations_excluded"] = 1;
-        w["mode_changed"] = false;
-        w["per_realization"] = json::Value::parse(
-            R"([{"mode": 1, "used": true, "snapshots": 400, "window_t_begin": [0, 50],
-                 "window_t_end": [50, 100], "window_modes": [1, 1]},
-                {"mode": 2, "used": false, "snapshots": 100, "window_t_begin": [0, 50],
-                 "window_t_end": [50, 100], "window_modes": [1, 2]}])");
-        json::write_file(sp.string(), sum);
-    }
+    // Point 1's two realizations ran into two states (dem.wave.per_realization): its headline
+    // and the sweep's row say which one was averaged and which was left out.
+    set_realization_states(d / "1_box.phi_avg=0.45" / "summary.json", 1, 1, false,
+                           R"([{"mode": 1, "used": true, "snapshots": 400,
+                                "window_t_begin": [0, 50], "window_t_end": [50, 100],
+                                "window_modes": [1, 1]},
+                               {"mode": 2, "used": false, "snapshots": 100,
+                                "window_t_begin": [0, 50], "window_t_end": [50, 100],
+                                "window_modes": [1, 2]}])");
     // Point 1 has its own report: the sweep links to it; point 0 links to its summary.json.
     report::write_report((d / "1_box.phi_avg=0.45").string());
     {
