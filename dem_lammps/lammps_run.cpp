@@ -461,39 +461,54 @@ void LammpsDem::restore(const Checkpoint& c) {
     if (k.ranks != lmp_.size())
         throw RunError("LAMMPS backend resume: checkpoint of " + std::to_string(k.ranks) +
                        " MPI ranks, this run has " + std::to_string(lmp_.size()));
-    const std::string path = shared_temp_path(lmp_, ".restart");
-    std::string why;
-    if (root()) {
-        try {
-            write_file_bytes_atomic(path, k.restart);
-        } catch (const std::exception& e) {
-            why = e.what();
-        }
-    }
-    if (bcast(why.empty() ? 1 : 0) == 0)
-        throw RunError("LAMMPS backend resume: " + (root() ? why : "rank 0 failed"));
-    k.restart = {};
     // The pair style read_restart makes must get the writer's instance number (see
     // dem_lammps/lammps_checkpoint.hpp); the counter then moves on from the larger value, so
     // pair styles made later in this process stay distinct.
     const int before = *counter;
-    lmp_.command("clear");
-    *counter = k.pair_instance_base;
-    try {
-        build("read_restart " + path, path, true);
-    } catch (...) {
+    // Reads the restart with the pair-instance counter at base; the history fix's k it gave
+    // (build removes the restart file: each read writes it again).
+    auto read_at = [&](int base) {
+        const std::string path = shared_temp_path(lmp_, ".restart");
+        std::string why;
+        if (root()) {
+            try {
+                write_file_bytes_atomic(path, k.restart);
+            } catch (const std::exception& e) {
+                why = e.what();
+            }
+        }
+        if (bcast(why.empty() ? 1 : 0) == 0)
+            throw RunError("LAMMPS backend resume: " + (root() ? why : "rank 0 failed"));
+        lmp_.command("clear");
+        *counter = base;
+        try {
+            build("read_restart " + path, path, true);
+        } catch (...) {
+            *counter = std::max(before, *counter);
+            throw;
+        }
         *counter = std::max(before, *counter);
-        throw;
+        return lammps_history_instance(lmp_.handle(), true);
+    };
+    int base = k.pair_instance_base;
+    int got = read_at(base);
+    if (k.history_instance >= 0 && got >= 0 && got != k.history_instance) {
+        // A checkpoint that a resumed run of an older bedwave wrote recorded that process's own
+        // counter, not the one its history fix was made with (pair_base_ was not carried over
+        // from the restore): the deck's offset from base to k is fixed, so the base that gives
+        // the writer's k follows. Read once more with it.
+        base += k.history_instance - got;
+        got = read_at(base);
     }
-    *counter = std::max(before, *counter);
-    if (k.history_instance >= 0 &&
-        lammps_history_instance(lmp_.handle(), true) != k.history_instance) {
+    if (k.history_instance >= 0 && got != k.history_instance) {
         throw RunError(
             "LAMMPS backend resume: the restarted pair style's history fix is not "
             "NEIGH_HISTORY_HH" +
             std::to_string(k.history_instance) +
             " as in the checkpoint: LAMMPS would drop the contact history");
     }
+    // A checkpoint this run writes records the base its history fix was made with.
+    pair_base_ = base;
     const auto* step =
         static_cast<const std::int64_t*>(lammps_extract_global(lmp_.handle(), "ntimestep"));
     if (step == nullptr || *step != k.steps)

@@ -12,9 +12,11 @@
 
 #include "app_lammps_test_util.hpp"
 #include "core/errors.hpp"
+#include "dem/checkpoint.hpp"
 #include "dem/observers.hpp"
 #include "dem/run.hpp"
 #include "dem_lammps/lammps_backend.hpp"
+#include "dem_lammps/lammps_checkpoint.hpp"
 #include "pipeline/dem_backend.hpp"
 
 using namespace bedwave;
@@ -315,6 +317,24 @@ void interrupt_and_resume(const Scene& s, dem::DemRunIo io,
     lammps_test::expect_same_result(rest, cont, (what + ", resumed").c_str());
 }
 
+// The small TW scene on the LAMMPS backend, a fresh scratch directory named after the test and
+// the process, and run options without an output directory (no checkpoints).
+struct RestartCase {
+    Scene s;
+    std::filesystem::path dir;
+    dem::DemRunIo none;
+};
+RestartCase restart_case(const std::string& name) {
+    RestartCase c{
+        small_tw_scene(1.0, 2.0),
+        std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid())),
+        {}};
+    c.s.dem.backend = "lammps";
+    std::filesystem::remove_all(c.dir);
+    c.none.quiet = true;
+    return c;
+}
+
 }  // namespace
 
 TEST(LammpsBackend, RestartEqualsContinuousRun) {
@@ -330,13 +350,7 @@ TEST(LammpsBackend, RestartEqualsContinuousRun) {
     // chaotic dynamics to 4e-2 in the state within 2000 steps (measured on a 150-particle deck
     // outside bedwave; docs/lammps_backend.md "Checkpoints" lists the other causes found).
     if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
-    Scene s = small_tw_scene(1.0, 2.0);
-    s.dem.backend = "lammps";
-    const auto dir = std::filesystem::temp_directory_path() /
-                     ("bedwave_lammps_restart_test_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
-    dem::DemRunIo none;  // no output directory: no checkpoints
-    none.quiet = true;
+    auto [s, dir, none] = restart_case("bedwave_lammps_restart_test");
     lammps_test::TrajectorySink cont_sink;
     const auto cont = dem::run_dem_lammps(s, none, &cont_sink);
     ASSERT_TRUE(cont.completed);
@@ -394,15 +408,9 @@ TEST(LammpsBackend, CohesiveRestartEqualsContinuousRun) {
     // this test fails when the resumed deck lacks it, measured by giving hybrid/overlay again
     // without limit_damping, with the pair-instance counter set so the history survived).
     if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
-    Scene s = small_tw_scene(1.0, 2.0);
-    s.dem.backend = "lammps";
+    auto [s, dir, none] = restart_case("bedwave_lammps_coh_restart_test");
     s.particles.bond_number = 1.0;
     s.particles.clamp_normal = true;
-    const auto dir = std::filesystem::temp_directory_path() /
-                     ("bedwave_lammps_coh_restart_test_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
-    dem::DemRunIo none;
-    none.quiet = true;
     lammps_test::TrajectorySink cont_sink;
     const auto cont = dem::run_dem_lammps(s, none, &cont_sink);
     ASSERT_TRUE(cont.completed);
@@ -412,5 +420,67 @@ TEST(LammpsBackend, CohesiveRestartEqualsContinuousRun) {
     io.output_dir = dir.string();
     lammps_test::TrajectorySink rest_sink;
     interrupt_and_resume(s, io, cont_sink, cont, "cohesive", rest_sink);
+    std::filesystem::remove_all(dir);
+}
+
+TEST(LammpsBackend, AResumedRunsCheckpointResumesWithTheContactHistory) {
+    // A checkpoint written by a run that was itself resumed must resume too, bit for bit. Each
+    // LAMMPS instance this process makes moves LAMMPS's pair-instance counter on, so every
+    // resume here constructs its pair style at another counter value than the writer did, as a
+    // new process resuming a run of a sweep does: the resumed run's checkpoint has to record
+    // the base its history fix was made with (from the checkpoint it resumed), not the counter
+    // of its own construction. Before that was so, the second resume was refused ("history fix
+    // is not NEIGH_HISTORY_HH<k>"), which stopped a paper run of the LAMMPS backend in session
+    // 11. A checkpoint with the wrong base written by such an older binary still resumes: the
+    // resume reads again at the base that gives the recorded history fix (checked here by
+    // writing the wrong base into a copy of the checkpoint).
+    if (!dem::lammps_backend_available()) GTEST_SKIP() << "built without LAMMPS";
+    const auto [s, dir, none] = restart_case("bedwave_lammps_restart2_test");
+    lammps_test::TrajectorySink cont_sink;
+    const auto cont = dem::run_dem_lammps(s, none, &cont_sink);
+    ASSERT_TRUE(cont.completed);
+    ASSERT_EQ(cont_sink.records.size(), 14u);
+
+    dem::DemRunIo io = none;
+    io.output_dir = (dir / "run").string();
+    lammps_test::TrajectorySink first_sink(6);
+    const auto first = dem::run_dem_lammps(s, io, &first_sink);
+    ASSERT_FALSE(first.completed);
+    ASSERT_TRUE(first.checkpoint_written);
+    // Resumed, then stopped again inside the third averaging interval (record 10 of 14).
+    io.resume = true;
+    lammps_test::TrajectorySink second_sink(10);
+    const auto second = dem::run_dem_lammps(s, io, &second_sink);
+    ASSERT_FALSE(second.completed);
+    ASSERT_TRUE(second.checkpoint_written);
+    ASSERT_EQ(second_sink.records.size(), 4u);
+    lammps_test::expect_same_trajectory(cont_sink, second_sink, "resumed once");
+
+    // The old binary's checkpoint: the same, with a pair-instance base that does not give the
+    // recorded history fix.
+    const std::string ckpt = io.output_dir + "/checkpoint.bin";
+    dem::Checkpoint c = dem::parse_checkpoint(dem::read_checkpoint_bytes(ckpt), ckpt);
+    dem::LammpsCheckpoint k = dem::LammpsCheckpoint::decode(c.backend_state);
+    ASSERT_GE(k.history_instance, 0);
+    // gran/hooke/history alone: its history fix has the number of the pair style itself, so the
+    // resumed run recorded the base of the first run's pair style.
+    EXPECT_EQ(k.pair_instance_base, k.history_instance);
+    k.pair_instance_base += 5;
+    c.backend_state = k.encode();
+    dem::DemRunIo old = io;
+    old.output_dir = (dir / "old").string();
+    std::filesystem::create_directories(old.output_dir);
+    dem::write_checkpoint(old.output_dir + "/checkpoint.bin", c);
+
+    for (const auto* run : {&io, &old}) {
+        const char* what = run == &io ? "resumed twice" : "resumed from a wrong base";
+        lammps_test::TrajectorySink rest_sink;
+        const auto rest = dem::run_dem_lammps(s, *run, &rest_sink);
+        ASSERT_TRUE(rest.completed) << what;
+        ASSERT_EQ(rest_sink.records.size(), 4u) << what;
+        EXPECT_EQ(rest_sink.records.front().index, 10) << what;
+        lammps_test::expect_same_trajectory(cont_sink, rest_sink, what);
+        lammps_test::expect_same_result(rest, cont, what);
+    }
     std::filesystem::remove_all(dir);
 }
