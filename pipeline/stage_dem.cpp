@@ -592,6 +592,12 @@ void stage_dem(StageContext& ctx) {
         js["realizations_choice"]["realizations"] = R;
         js["realizations_choice"]["cores"] = ctx.opt.realizations_cores;
         js["realizations_choice"]["reason"] = ctx.opt.realizations_choice;
+        // How many of this run's realizations stepped at once: --jobs workers, MPI ranks, or
+        // one after the other (also inside a sweep point, whose points may run side by side).
+        int at_once = 1;
+        if (ctx.opt.realizations == Distribution::Jobs) at_once = std::min(ctx.opt.jobs, R);
+        if (ctx.opt.realizations == Distribution::Mpi) at_once = std::min(mpi_world().size, R);
+        js["realizations_choice"]["at_once"] = std::max(1, at_once);
     }
     js["t_spinup_used"] = tspin;
     js["spinup_converged"] = spin_ok;

@@ -241,6 +241,14 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
         if (!opt.quiet)
             std::fprintf(stderr, "bedwave: --jobs %d: %s\n", jc.jobs, jc.reason.c_str());
     };
+    // "auto" would run `side_by_side` pieces at once, but --jobs given says how many: it wins.
+    auto jobs_given_note = [&](int side_by_side) -> std::string {
+        if (jobs_chosen || w.active || side_by_side <= opt.jobs) return {};
+        return " (--jobs " + std::to_string(opt.jobs) + " given: " +
+               (opt.jobs == 1 ? std::string("one after the other")
+                              : std::to_string(opt.jobs) + " at a time") +
+               ")";
+    };
     if (w.active && opt.jobs > 1) {
         throw InputError("--jobs", std::to_string(opt.jobs),
                          "1 under mpirun (the MPI ranks are the workers)");
@@ -253,11 +261,12 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
         const RealizationsChoice c =
             resolve_sweep_realizations(points, cores, w.active ? w.size : 1);
         if (c.realizations > 0) {
-            if (!w.active) opt.jobs = std::max(opt.jobs, c.jobs);
-            opt.realizations_choice = c.reason;
+            opt.realizations_choice = c.reason + jobs_given_note(c.jobs);
+            if (!w.active && jobs_chosen) opt.jobs = std::max(opt.jobs, c.jobs);
             opt.realizations_cores = static_cast<int>(cores);
             if (!opt.quiet) {
-                std::fprintf(stderr, "bedwave: dem.realizations = auto: %s\n", c.reason.c_str());
+                std::fprintf(stderr, "bedwave: dem.realizations = auto: %s\n",
+                             opt.realizations_choice.c_str());
             }
         }
         choose_jobs_here(points);
@@ -297,11 +306,12 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
             ov.push_back(parse_override(s));
             opt.worker.sets.push_back(s);
         }
-        if (!w.active) opt.jobs = std::max(opt.jobs, c.jobs);
-        opt.realizations_choice = c.reason;
+        opt.realizations_choice = c.reason + jobs_given_note(c.jobs);
+        if (!w.active && jobs_chosen) opt.jobs = std::max(opt.jobs, c.jobs);
         opt.realizations_cores = static_cast<int>(cores);
         if (!opt.quiet)
-            std::fprintf(stderr, "bedwave: dem.realizations = auto: %s\n", c.reason.c_str());
+            std::fprintf(stderr, "bedwave: dem.realizations = auto: %s\n",
+                         opt.realizations_choice.c_str());
         points = expand_sweep_file(path, ov);
     }
     const Scene& scene = points.front().scene;

@@ -20,6 +20,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/h5.hpp"
@@ -453,4 +454,46 @@ TEST(SweepCli, LammpsRunInterruptedBySigintResumesToTheUninterruptedResult) {
                                "/dem/timeseries/superficial_velocity", "/dem/profiles/phi"})
             EXPECT_EQ(ha.read(ds), hb.read(ds)) << c.name << " " << ds;
     }
+}
+
+// --jobs given wins over dem.realizations = "auto" (which on 2 cores would run the
+// realizations, or a sweep's points, side by side): --jobs 1 runs them one after the other, as
+// docs/scaleout.md says. Before, the auto choice raised --jobs 1 to 2, so two "--jobs 1"
+// queues of paper runs put four DEM processes on two cores.
+TEST(SweepCli, JobsGivenWinsOverTheAutoRealizations) {
+    const fs::path d = test::fresh_dir("jobs_given");
+    const Cleanup cleanup{d};
+    const std::string scene = (kData / "sweep_ensemble.toml").string();
+    const std::string aut = " --set 'dem.realizations=\"auto\"'";
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "one").string() + " --jobs 1" + aut, d / "e1"), 0)
+        << test::read_text(d / "e1");
+    const Value one = bedwave::json::parse_file((d / "one" / "summary.json").string());
+    const Value& c1 = one.at("dem").at("realizations_choice");
+    EXPECT_EQ(c1.at("at_once").get<std::int64_t>(), 1);
+    const unsigned cores = std::thread::hardware_concurrency();
+    if (cores >= 2) {
+        EXPECT_EQ(c1.at("realizations").get<std::int64_t>(), 2);
+        EXPECT_NE(c1.at("reason").get<std::string>().find("--jobs 1 given: one after the other"),
+                  std::string::npos)
+            << c1.at("reason").get<std::string>();
+        // Not given: the choice runs them side by side, with the same numbers.
+        ASSERT_EQ(run("run " + scene + " -o " + (d / "auto").string() + aut, d / "e2"), 0)
+            << test::read_text(d / "e2");
+        const Value two = bedwave::json::parse_file((d / "auto" / "summary.json").string());
+        EXPECT_EQ(two.at("dem").at("realizations_choice").at("at_once").get<std::int64_t>(), 2);
+        EXPECT_EQ(two.at("dem").at("estimates"), one.at("dem").at("estimates"));
+    }
+    // A sweep of two such points with --jobs 1: the serial runner, not two workers.
+    const fs::path sweep = d / "sweep.toml";
+    {
+        std::ofstream f(sweep);
+        f << test::read_text(kData / "sweep_ensemble.toml")
+          << "\n[sweep]\n\"box.phi_avg\" = [0.42, 0.44]\n";
+    }
+    ASSERT_EQ(
+        run("run " + sweep.string() + " -o " + (d / "sw").string() + " --jobs 1" + aut, d / "e3"),
+        0)
+        << test::read_text(d / "e3");
+    const Value sj = bedwave::json::parse_file((d / "sw" / "sweep.json").string());
+    EXPECT_EQ(sj.at("runner").get<std::string>(), "serial");
 }
