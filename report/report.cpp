@@ -220,10 +220,9 @@ Figure convergence_figure(const json::Value& conv) {
         slopes +=
             (slopes.empty() ? "" : ", ") + name + " " + rounded(number_at(o, "loglog_slope"), 2);
         const double pw = number_at(o, "projected_wall_s");
-        const json::Value* met = json::find(o, "target_met");
         projected += (projected.empty() ? "" : ", ") + name + " " +
-                     (met && met->is_boolean() && met->get<bool>() ? std::string("met already")
-                                                                   : rounded(pw, 2) + " s");
+                     (is_true(json::find(o, "target_met")) ? std::string("met already")
+                                                           : rounded(pw, 2) + " s");
         if (last == sem.size()) continue;
         const double w0 = wall.front(), wl = wall[last], sl = sem[last];
         double w1 = wl;
@@ -266,8 +265,7 @@ void add_errors_section(const json::Value* dem, const json::Value* cmp, FigureSi
                rounded(number_at(*e, "block_time"), 3) + " time units, tau_int = " +
                rounded(number_at(*e, "tau_int_time"), 3) + " time units, variance correction " +
                rounded(number_at(*e, "variance_correction"), 3) + ".");
-        const json::Value* lb = json::find(*e, "lower_bound");
-        if (lb && lb->is_boolean() && lb->get<bool>())
+        if (is_true(json::find(*e, "lower_bound")))
             s.text(
                 "WARNING: these standard errors are LOWER BOUNDS (dem.errors.lower_bound): the "
                 "averaging window is too short for the correlation time of the snapshot "

@@ -101,13 +101,20 @@ std::vector<double> numbers(const json::Value* a) {
     return v;
 }
 
+bool is_true(const json::Value* v) {
+    return v && v->is_boolean() && v->get<bool>();
+}
+
+bool is_true_at(const json::Value& v, const std::string& path) {
+    return v.is_object() && is_true(json::find_path(v, path));
+}
+
 std::vector<RealizationState> realization_states(const json::Value* a) {
     std::vector<RealizationState> out;
     if (!a || !a->is_array()) return out;
     for (const auto& o : *a) {
         RealizationState& r = out.emplace_back();
-        const json::Value* u = json::find(o, "used");
-        r.used = u && u->is_boolean() && u->get<bool>();
+        r.used = is_true(json::find(o, "used"));
         r.mode = rounded(json::number_at(o, "mode"), 3);
         if (const json::Value* w = json::find(o, "window_modes"); w && w->is_array())
             for (const auto& m : *w) r.window_modes.push_back(m.dump());

@@ -128,6 +128,11 @@ struct H5Reader {
 
 bool has_data(const Figure& f);
 
+// A summary.json flag: true only for a JSON true (null, a missing key or any other value is
+// false). is_true_at: the flag at a dotted path of v (false when v is not an object).
+bool is_true(const json::Value* v);
+bool is_true_at(const json::Value& v, const std::string& path);
+
 // The numbers of a summary.json array (null: NaN, as summary.json writes a missing number;
 // anything else that is not a number: NaN); empty when a is null or not an array.
 std::vector<double> numbers(const json::Value* a);

@@ -49,10 +49,7 @@ Verdict both(Verdict a, Verdict b) {
 // The claims of the appendix and of the cohesion section (SPEC 8) from the stress analyses
 // (compare/stress_analyses.hpp), each only when its analysis ran.
 void stress_claims(const json::Value& summary, std::vector<Claim>& out) {
-    auto applies = [&](const char* path) {
-        const json::Value* v = json::find_path(summary, path);
-        return v && v->is_boolean() && v->get<bool>();
-    };
+    auto applies = [&](const char* path) { return detail::is_true_at(summary, path); };
     if (applies("compare.burnett.applies")) {
         const Measured r = measured(summary, "compare.burnett.ratio_of_maxima");
         const Measured lr = measured(summary, "compare.burnett.log10_ratio_of_maxima");
@@ -434,8 +431,7 @@ std::string realization_modes_text(const json::Value& wave) {
     const std::vector<RealizationState> per =
         realization_states(json::find(wave, "per_realization"));
     const double excluded = json::number_at(wave, "realizations_excluded");
-    const json::Value* changed = json::find(wave, "mode_changed");
-    const bool mode_changed = changed && changed->is_boolean() && changed->get<bool>();
+    const bool mode_changed = is_true(json::find(wave, "mode_changed"));
     if (per.empty() || (!(excluded > 0) && !mode_changed)) return "";
     std::string t;
     int used = 0;
@@ -489,8 +485,7 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
     std::string para;
     Table t{{"", "value ± standard error", "where from"}, {}};
     if (wave) {
-        const json::Value* present = json::find(*wave, "present");
-        const bool yes = present && present->is_boolean() && present->get<bool>();
+        const bool yes = is_true(json::find(*wave, "present"));
         const Measured c = est("speed"), a = est("amplitude"), pl = est("phi_plateau");
         const double L = scene ? scene->box.size[2] : std::nan("");
         const double k = json::number_at(*wave, "waves_in_box");
@@ -513,8 +508,7 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
         t.rows.push_back(
             {"DEM wave amplitude max phi - min phi", vs(a), "dem.estimates.amplitude"});
         t.rows.push_back({"DEM plateau phi", vs(pl), "dem.estimates.phi_plateau"});
-        if (const json::Value* lb = json::find_path(summary, "dem.errors.lower_bound");
-            lb && lb->is_boolean() && lb->get<bool>())
+        if (is_true_at(summary, "dem.errors.lower_bound"))
             para +=
                 "The standard errors are lower bounds (the averaging window is short for its "
                 "correlation time: dem.errors.lower_bound). ";
@@ -566,9 +560,7 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
         } else {
             ktgm += "could not be evaluated at this state";
         }
-        const bool dem_wave = wave && json::find(*wave, "present") &&
-                              json::find(*wave, "present")->is_boolean() &&
-                              json::find(*wave, "present")->get<bool>();
+        const bool dem_wave = wave && is_true(json::find(*wave, "present"));
         if (dem_wave && unstable.empty() && !stable.empty())
             ktgm += ": it misses the instability the DEM shows";
         else if (dem_wave && !unstable.empty())

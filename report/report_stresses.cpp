@@ -20,11 +20,6 @@ std::string vs(const Measured& m) {
     return with_error(m.value, m.sem);
 }
 
-bool flag(const json::Value& summary, const std::string& path) {
-    const json::Value* v = json::find_path(summary, path);
-    return v && v->is_boolean() && v->get<bool>();
-}
-
 std::string text_at(const json::Value& summary, const std::string& path) {
     const json::Value* v = json::find_path(summary, path);
     return v && v->is_string() ? v->get<std::string>() : std::string();
@@ -81,7 +76,7 @@ Series line(std::string label, std::vector<double> x, std::vector<double> y, std
 void burnett_section(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
                      std::vector<Section>& secs) {
     const std::string B = "compare.burnett.";
-    if (!flag(summary, "compare.burnett.applies")) return;
+    if (!is_true_at(summary, "compare.burnett.applies")) return;
     Section s{"Normal-stress difference against the Burnett estimate", {}};
     const Measured est = measured(summary, B + "max_abs_estimate");
     const Measured mes = measured(summary, B + "max_abs_measured");
@@ -165,7 +160,7 @@ void burnett_section(const H5Reader& h5, const json::Value& summary, FigureSink&
 
 void shear_part(const H5Reader& h5, const json::Value& summary, FigureSink& sink, Section& s) {
     const std::string S = "compare.normal_stresses.shear.";
-    if (!flag(summary, "compare.normal_stresses.shear.applies")) {
+    if (!is_true_at(summary, "compare.normal_stresses.shear.applies")) {
         const std::string why = text_at(summary, S + "reason");
         if (!why.empty())
             s.text("The shear viscosity of a sheared bed is not computed: " + why + ".");
@@ -228,9 +223,9 @@ void shear_part(const H5Reader& h5, const json::Value& summary, FigureSink& sink
 void normal_stress_section(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
                            std::vector<Section>& secs) {
     const std::string N = "compare.normal_stresses.";
-    if (!flag(summary, "compare.normal_stresses.applies")) return;
+    if (!is_true_at(summary, "compare.normal_stresses.applies")) return;
     Section s{"Normal-stress differences", {}};
-    const bool sheared = flag(summary, "compare.normal_stresses.shear.applies");
+    const bool sheared = is_true_at(summary, "compare.normal_stresses.shear.applies");
     const Measured zc = measured(summary, N + "zz_minus_xx.compaction");
     const Measured yc = measured(summary, N + "xx_minus_yy.compaction");
     const Measured rc = measured(summary, N + "xx_yy_over_zz_xx.compaction");
@@ -286,7 +281,7 @@ void normal_stress_section(const H5Reader& h5, const json::Value& summary, Figur
 void tensile_section(const H5Reader& h5, const json::Value& summary, FigureSink& sink,
                      std::vector<Section>& secs) {
     const std::string T = "compare.tensile.";
-    if (!flag(summary, "compare.tensile.applies")) return;
+    if (!is_true_at(summary, "compare.tensile.applies")) return;
     const json::Value& node = *json::find_path(summary, "compare.tensile");
     Section s{"Tensile strength of the cohesive bed", {}};
     const Measured pmin = measured(summary, T + "min_pressure");
@@ -304,7 +299,7 @@ void tensile_section(const H5Reader& h5, const json::Value& summary, FigureSink&
                     ". Rumpf's tensile strength (9/8)((1 - eps)/eps) F_max/d^2, eps = 1 - phi, "
                     "is " +
                     vs(ru) + " at that phi and " + vs(rp) + " at the plateau phi " + vs(pp) + ". ";
-    if (!flag(summary, "compare.tensile.tensile")) {
+    if (!is_true_at(summary, "compare.tensile.tensile")) {
         t += "Tr(sigma)/3 never goes negative: the bed is not in tension in this run, so there "
              "is no tensile strength to compare with Rumpf's.";
     } else {

@@ -191,10 +191,7 @@ void add_stress_points(const std::vector<Point>& pts, std::vector<Section>& secs
         const Measured m = measured(sm, path);
         return m.known() ? with_error(m.value, m.sem) : std::string();
     };
-    auto applies = [](const json::Value& sm, const char* path) {
-        const json::Value* v = sm.is_object() ? json::find_path(sm, path) : nullptr;
-        return v && v->is_boolean() && v->get<bool>();
-    };
+    auto applies = [](const json::Value& sm, const char* path) { return is_true_at(sm, path); };
     const std::string Q = "compare.burnett.normalised_difference.compaction";
     Table t{
         {"index", "label", "e", "du_x/dy", "Bo", "(sigma_zz - sigma_xx)/(Tr(sigma)/3) compaction",
