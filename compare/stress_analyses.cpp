@@ -116,6 +116,28 @@ BurnettAnalysis burnett(const DemProfiles& p, const std::vector<int>& labels, do
     return b;
 }
 
+// The Burnett-order sigma_xx - sigma_yy of the imposed shear against the measured one (see the
+// header, 2.).
+void burnett_of_the_shear(ShearViscosityAnalysis& s, const DemProfiles& p,
+                          const std::vector<int>& labels, const std::vector<double>& xx_minus_yy,
+                          double C) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double phi = p.phi.mean[i];
+        const double est = phi > 0.0 && phi < 1.0
+                               ? closures::burnett_normal_stress_difference(phi, s.shear_rate, C)
+                               : kNoValue;
+        s.burnett_xx_yy.push_back(est);
+        s.burnett_xx_yy_ratio.push_back(est > 0.0 ? std::fabs(xx_minus_yy[i]) / est : kNoValue);
+    }
+    s.burnett_xx_yy_max = finite_max_abs(s.burnett_xx_yy);
+    s.xx_yy_max = finite_max_abs(xx_minus_yy);
+    s.burnett_xx_yy_ratio_of_maxima = s.xx_yy_max / s.burnett_xx_yy_max;
+    s.burnett_xx_yy_log10_ratio = log10_or_nan(s.burnett_xx_yy_ratio_of_maxima);
+    s.burnett_xx_yy_median_ratio = by_scope(
+        s.burnett_xx_yy_ratio, labels,
+        [](const std::vector<double>& x) { return finite_median(x); }, false);
+}
+
 ShearViscosityAnalysis shear_viscosity(const DemProfiles& p, const StressOptions& o) {
     ShearViscosityAnalysis s;
     s.shear_rate = o.shear_rate;
@@ -181,6 +203,7 @@ NormalStressAnalysis normal_stresses(const DemProfiles& p, const std::vector<int
     a.mean_xx_minus_yy = scope_means(a.xx_minus_yy, labels);
     a.xx_yy_over_zz_xx = abs_ratio(a.mean_xx_minus_yy, a.mean_zz_minus_xx);
     a.shear = shear_viscosity(p, o);
+    if (a.shear.applies) burnett_of_the_shear(a.shear, p, labels, a.xx_minus_yy, o.burnett_C);
     return a;
 }
 
@@ -278,6 +301,8 @@ std::vector<StressArray> stress_arrays(const StressAnalyses& a) {
             t.push_back({k + "mu_s", &m.mu_s, kViscosity});
             t.push_back({k + "ratio", &m.ratio, "1"});
         }
+        t.push_back({"normal_stresses/shear/burnett_xx_yy", &s.burnett_xx_yy, kStress});
+        t.push_back({"normal_stresses/shear/burnett_xx_yy_ratio", &s.burnett_xx_yy_ratio, "1"});
     }
     if (a.tensile.applies) t.push_back({"tensile/rumpf", &a.tensile.rumpf_profile, kStress});
     return t;
@@ -328,6 +353,12 @@ json::Value stress_numbers(const StressAnalyses& a) {
                 k["ratio_of_means"] = m.ratio_of_means;
                 k["median_ratio"] = m.median_ratio;
             }
+            json::Value& b = s["burnett_xx_yy"];
+            b["max_abs_estimate"] = n.shear.burnett_xx_yy_max;
+            b["max_abs_measured"] = n.shear.xx_yy_max;
+            b["ratio_of_maxima"] = n.shear.burnett_xx_yy_ratio_of_maxima;
+            b["log10_ratio_of_maxima"] = n.shear.burnett_xx_yy_log10_ratio;
+            b["median_ratio"] = scope_json(n.shear.burnett_xx_yy_median_ratio);
         }
     }
     if (a.tensile.applies) {
@@ -458,6 +489,9 @@ json::Value stress_summary(const StressAnalyses& a, const json::Value& sem) {
         } else {
             s["shear_rate"] = n.shear.shear_rate;
             s["mu_shear"] = "-sigma_xy / shear_rate (compression-positive stress)";
+            s["burnett_xx_yy_estimate"] =
+                "C phi lambda^2 (du_x/dy)^2 with the applied shear rate (compare.burnett's C "
+                "and lambda); ratio = |sigma_xx - sigma_yy| / estimate";
         }
         merge(s, sub(o, "shear"));
         for (const auto& m : n.shear.ktgm) s["ktgm"][m.g0_model]["points"] = m.points;

@@ -22,7 +22,12 @@
 //    (the stress is compression-positive, SPEC 2.5, so simple shear has sigma_xy = -mu du_x/dy)
 //    and its z-mean, against KTGM's mu_s at the local (phi, T) of every g0 model
 //    (compare/ktgm_eval.hpp): the ratio of the z-means over the points KTGM is valid at, and
-//    the median of the per-point ratio.
+//    the median of the per-point ratio. And the Burnett-order estimate of sigma_xx - sigma_yy
+//    that the imposed gradient gives, C phi lambda^2 (du_x/dy)^2 (the form of 1. with the
+//    applied shear rate for du_z/dz: the appendix attributes an xx - yy difference of the
+//    sheared bed to "Burnett order effects and/or collisional anisotropy"), against the
+//    measured |sigma_xx - sigma_yy|: the same numbers as 1. (maxima, their ratio and log10,
+//    the per-branch medians of the per-point ratio).
 // 3. Tensile strength (Bo > 0; paper Sec. on cohesion, Rumpf 1962, closures/rumpf.hpp): the
 //    most negative Tr(sigma)/3 of the averaged profile, where and at which phi; the measured
 //    strength -min Tr(sigma)/3 when it is negative ("tensile"), Rumpf's (9/8)(phi/(1 - phi))
@@ -101,6 +106,13 @@ struct ShearViscosityAnalysis {
     std::vector<double> mu_shear;  // -sigma_xy / shear_rate per point
     double mean_mu_shear = kNoValue;
     std::vector<KtgmShearViscosity> ktgm;  // in StressOptions::g0_models order
+    // C phi lambda^2 (du_x/dy)^2 per point (NaN where phi is outside (0, 1)) and
+    // |sigma_xx - sigma_yy| / it.
+    std::vector<double> burnett_xx_yy, burnett_xx_yy_ratio;
+    double burnett_xx_yy_max = kNoValue;  // max |estimate| over z
+    double xx_yy_max = kNoValue;          // max |sigma_xx - sigma_yy| over z
+    double burnett_xx_yy_ratio_of_maxima = kNoValue, burnett_xx_yy_log10_ratio = kNoValue;
+    ByScope burnett_xx_yy_median_ratio;
 };
 
 struct NormalStressAnalysis {

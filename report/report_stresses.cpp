@@ -198,6 +198,30 @@ void shear_part(const H5Reader& h5, const json::Value& summary, FigureSink& sink
         t.back() = '.';
     }
     s.text(t);
+    if (const Measured lr = measured(summary, S + "burnett_xx_yy.log10_ratio_of_maxima");
+        lr.known()) {
+        const std::string B = S + "burnett_xx_yy.";
+        std::string b =
+            "Is sigma_xx - sigma_yy a Burnett-order effect of the shear? The appendix's form with "
+            "the applied rate, C phi lambda^2 (du_x/dy)^2 (C and lambda as above), is at most " +
+            vs(measured(summary, B + "max_abs_estimate")) + " over z, the measured |sigma_xx - " +
+            "sigma_yy| at most " + vs(measured(summary, B + "max_abs_measured")) +
+            ": measured over estimate " + vs(measured(summary, B + "ratio_of_maxima")) +
+            " (log10 " + vs(lr) + "); per point, the median of |sigma_xx - sigma_yy| / estimate " +
+            "is " + vs(measured(summary, B + "median_ratio.compaction")) +
+            " on the compaction branch and " + vs(measured(summary, B + "median_ratio.dilation")) +
+            " on the dilation branch. ";
+        if (lr.above(1.0))
+            b += "At least an order of magnitude beyond two standard errors: the xx - yy "
+                 "difference is not Burnett order (the appendix's other candidate, collisional "
+                 "anisotropy, remains).";
+        else if (lr.below(1.0))
+            b += "Within an order of magnitude: with C known only to be of order unity, this run "
+                 "does not rule a Burnett-order xx - yy difference out.";
+        else
+            b += "Whether by an order of magnitude is not resolved.";
+        s.text(b);
+    }
     Figure f{"shear_viscosity",
              "shear viscosity of the sheared bed -sigma_xy/(du_x/dy) vs z, DEM and KTGM mu_s",
              "z / d_p (co-travelling)",

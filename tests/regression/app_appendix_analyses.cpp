@@ -88,6 +88,10 @@ void every_number_has_a_standard_error() {
     ASSERT_TRUE(json::at_path(s, N + "shear.applies").get<bool>());
     EXPECT_EQ(json::at_path(s, N + "shear.shear_rate").get<double>(), 0.2);
     expect_with_error(s, N + "shear.mean_mu_shear");
+    for (const char* k :
+         {"max_abs_estimate", "max_abs_measured", "ratio_of_maxima", "log10_ratio_of_maxima",
+          "median_ratio.compaction", "median_ratio.dilation"})
+        expect_with_error(s, N + "shear.burnett_xx_yy." + k);
     for (const char* m : {"carnahan-starling", "lun-savage"}) {
         const std::string k = N + "shear.ktgm." + m + ".";
         for (const char* q : {"mean_mu_s", "ratio_of_means", "median_ratio"})
@@ -131,7 +135,9 @@ void profiles_and_their_errors_in_results() {
           "/compare/burnett/estimate_sem", "/compare/burnett/measured_sem",
           "/compare/burnett/ratio_sem", "/compare/normal_stresses/zz_minus_xx_sem",
           "/compare/normal_stresses/xx_minus_yy_sem", "/compare/normal_stresses/shear/mu_shear_sem",
-          "/compare/normal_stresses/shear/ktgm/lun-savage/ratio_sem", "/compare/tensile/rumpf",
+          "/compare/normal_stresses/shear/ktgm/lun-savage/ratio_sem",
+          "/compare/normal_stresses/shear/burnett_xx_yy",
+          "/compare/normal_stresses/shear/burnett_xx_yy_ratio_sem", "/compare/tensile/rumpf",
           "/compare/tensile/rumpf_sem"}) {
         ASSERT_TRUE(h5.exists(p)) << p;
         EXPECT_EQ(h5.read(p).size(), n) << p;
@@ -155,6 +161,8 @@ void report_has_a_section_for_each() {
         EXPECT_NE(md.find(h), std::string::npos) << h;
     EXPECT_NE(md.find("A sheared bed keeps sigma_zz - sigma_xx much larger"), std::string::npos);
     EXPECT_NE(md.find("sigma_zz - sigma_xx is not a Burnett-order effect"), std::string::npos);
+    EXPECT_NE(md.find("Is sigma_xx - sigma_yy a Burnett-order effect of the shear?"),
+              std::string::npos);
     if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
         for (const char* f : {"burnett_estimate", "normal_stress_differences", "shear_viscosity",
                               "tensile_pressure"})

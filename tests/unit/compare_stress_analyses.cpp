@@ -422,3 +422,43 @@ TEST(StressAnalyses, SigmaXyFromResults) {
     EXPECT_DOUBLE_EQ(reps[1].sigma_xy.mean[3], 2.0 * xy[3]);
     std::filesystem::remove(path);
 }
+
+// The Burnett-order sigma_xx - sigma_yy of the imposed shear: at phi = 1/2 (lambda^2 = 1/648)
+// and du_x/dy = g the estimate is 0.5 g^2 / 648 at every point; with sigma_xx - sigma_yy = f
+// times it on the compaction branch and 3 f on the dilation branch, the medians are f and 3 f
+// and the ratio of the maxima 3 f. No shear: not computed.
+TEST(StressAnalyses, BurnettEstimateOfTheImposedShear) {
+    const Profile pr;
+    const double g = 0.2, f = 40.0, est = 0.5 * g * g / 648.0;
+    std::vector<double> sxx, syy;
+    for (double x : pr.z()) {
+        const bool compaction = std::cos(pr.k() * x) < 0.0;  // du_z/dz < 0
+        sxx.push_back(1.0 + (compaction ? f : 3.0 * f) * est);
+        syy.push_back(1.0);
+    }
+    DemProfiles p = pr.build(pr.constant(0.5), pr.constant(0.01), sxx, syy, pr.constant(1.0));
+    p.sigma_xy.mean.assign(p.size(), -0.01);
+    StressOptions o = options();
+    o.shear_rate = g;
+    const StressAnalyses a = analyse_stresses(p, o);
+    const ShearViscosityAnalysis& s = a.normal.shear;
+    ASSERT_TRUE(s.applies) << s.reason;
+    ASSERT_EQ(s.burnett_xx_yy.size(), p.size());
+    for (double e : s.burnett_xx_yy) EXPECT_NEAR(e, est, 1e-18);
+    EXPECT_NEAR(s.burnett_xx_yy_max, est, 1e-18);
+    EXPECT_NEAR(s.xx_yy_max, 3.0 * f * est, 1e-15);
+    EXPECT_NEAR(s.burnett_xx_yy_ratio_of_maxima, 3.0 * f, 1e-9);
+    EXPECT_NEAR(s.burnett_xx_yy_log10_ratio, std::log10(3.0 * f), 1e-9);
+    EXPECT_NEAR(s.burnett_xx_yy_median_ratio.compaction, f, 1e-9);
+    EXPECT_NEAR(s.burnett_xx_yy_median_ratio.dilation, 3.0 * f, 1e-9);
+    // In the summary numbers, under the shear analysis.
+    const json::Value v = stress_numbers(a);
+    EXPECT_NEAR(json::number_or_nan(
+                    json::at_path(v, "normal_stresses.shear.burnett_xx_yy.ratio_of_maxima")),
+                3.0 * f, 1e-9);
+    // C scales it, as it does compare.burnett's.
+    o.burnett_C = 2.0;
+    EXPECT_NEAR(analyse_stresses(p, o).normal.shear.burnett_xx_yy_ratio_of_maxima, 1.5 * f, 1e-9);
+    o.shear_rate = 0.0;
+    EXPECT_TRUE(analyse_stresses(p, o).normal.shear.burnett_xx_yy.empty());
+}
