@@ -293,12 +293,15 @@ bool draw(const fs::path& figdir, const Figure& f, const std::string& png_termin
                 if (f.pad_x) body << "set offsets " << xo << ", 0, 0\n";
             } else {
                 if (k == f.key_panel) {
-                    // Headroom above the data for the key (about 16 px a line in a 170 px
-                    // panel), so that the opaque box hides none of the curves (it hid the
-                    // T peak of the sweep profiles).
+                    // Headroom above the data for the key, so that the opaque box hides none
+                    // of the points or curves (it hid the T peak of the sweep profiles, and
+                    // the plug start's speeds in the windows figure): about 17 px a line plus
+                    // 30 px for the box, its gap and a marker's radius, as a share of this
+                    // panel's height in pixels.
                     int entries = 0;
                     for (const Series& sr : p.series) entries += sr.label.empty() ? 0 : 1;
-                    const double share = std::min(0.6, (16.0 * entries + 20.0) / 170.0);
+                    const double panel_px = h * height;
+                    const double share = std::min(0.65, (17.0 * entries + 30.0) / panel_px);
                     body << "set key inside top right opaque box\nset offsets " << xo << ", graph "
                          << share / (1.0 - share) << ", 0\n";
                 } else {
