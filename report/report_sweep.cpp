@@ -193,11 +193,11 @@ void add_stress_points(const std::vector<Point>& pts, std::vector<Section>& secs
     };
     auto applies = [](const json::Value& sm, const char* path) { return is_true_at(sm, path); };
     const std::string Q = "compare.burnett.normalised_difference.compaction";
-    Table t{
-        {"index", "label", "e", "du_x/dy", "Bo", "(sigma_zz - sigma_xx)/(Tr(sigma)/3) compaction",
-         "log10 measured/Burnett", "|xx - yy|/|zz - xx| compaction", "mu_shear", "tensile strength",
-         "log10 Rumpf/measured"},
-        {}};
+    Table t{{"index", "label", "e", "du_x/dy", "Bo",
+             "(sigma_zz - sigma_xx)/(Tr(sigma)/3) compaction", "log10 measured/Burnett",
+             "|xx - yy|/|zz - xx| compaction", "log10 measured/Burnett of xx - yy (shear)",
+             "mu_shear", "tensile strength", "log10 Rumpf/measured"},
+            {}};
     // The compaction-branch normalised difference at the lowest and the highest e.
     const Point *lo = nullptr, *hi = nullptr;
     for (const Point& p : pts) {
@@ -213,6 +213,8 @@ void add_stress_points(const std::vector<Point>& pts, std::vector<Section>& secs
              cohesive ? rounded(path_number(sm, "compare.tensile.bond_number"), 3) : "0",
              cell(sm, Q), cell(sm, "compare.burnett.log10_ratio_of_maxima"),
              cell(sm, "compare.normal_stresses.xx_yy_over_zz_xx.compaction"),
+             sheared ? cell(sm, "compare.normal_stresses.shear.burnett_xx_yy.log10_ratio_of_maxima")
+                     : "",
              sheared ? cell(sm, "compare.normal_stresses.shear.mean_mu_shear") : "",
              cohesive ? cell(sm, "compare.tensile.measured") : "",
              cohesive ? cell(sm, "compare.tensile.log10_ratio") : ""});

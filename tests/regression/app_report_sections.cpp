@@ -252,6 +252,16 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
                                {"mode": 2, "used": false, "snapshots": 100,
                                 "window_t_begin": [0, 50], "window_t_end": [50, 100],
                                 "window_modes": [1, 2]}])");
+    // Point 1 is sheared: its stress row carries the shear analyses' numbers.
+    {
+        const fs::path f = d / "1_box.phi_avg=0.45" / "summary.json";
+        json::Value sum = json::parse_file(f.string());
+        json::Value& sh = sum["compare"]["normal_stresses"]["shear"];
+        sh = json::Value::parse(R"({"applies": true, "shear_rate": 0.2,
+            "mean_mu_shear": {"value": 0.081, "sem": 0.006},
+            "burnett_xx_yy": {"log10_ratio_of_maxima": {"value": 1.71, "sem": 0.05}}})");
+        json::write_file(f.string(), sum);
+    }
     // Point 1 has its own report: the sweep links to it; point 0 links to its summary.json.
     report::write_report((d / "1_box.phi_avg=0.45").string());
     {
@@ -281,6 +291,10 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
                                 (with_json ? "done" : "(no sweep.json)") + " | 0.4 |";
         EXPECT_NE(md.find(row), std::string::npos) << row;
         EXPECT_NE(md.find("| 1 of 2 (left out: waves in box 2) |"), std::string::npos);
+        // The sheared point's Burnett test of xx - yy and its viscosity, side by side.
+        EXPECT_NE(md.find("| log10 measured/Burnett of xx - yy (shear) | mu_shear |"),
+                  std::string::npos);
+        EXPECT_NE(md.find("| 1.71 ± 0.05 | 0.081 ± 0.006 |"), std::string::npos);
         EXPECT_TRUE(r.reference_problems.empty())
             << (r.reference_problems.empty() ? "" : r.reference_problems.front());
         if (!gnuplot()) return;
