@@ -34,7 +34,9 @@ std::string headline(const std::filesystem::path& out) {
             h += "  wave present   " + std::string(yes ? "yes" : "no");
             const double k = number_at(*wave, "waves_in_box");
             if (std::isfinite(k)) {
-                h += " (" + shortest(k) + (k == 1 ? " wave" : " waves") +
+                // Without a wave the mode is that of the noise: said as such, not as waves.
+                h += std::string(yes ? " (" : " (the noise's dominant mode: ") + shortest(k) +
+                     (yes ? (k == 1 ? " wave" : " waves") : std::string()) +
                      " in the box, wavelength " + rounded(number_at(*wave, "wavelength"), 4) + ")";
             }
             h += "\n";

@@ -495,7 +495,11 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
                     ", amplitude " + vs(a) + ", plateau phi " + vs(pl);
         }
         if (std::isfinite(k)) {
-            para += " (" + rounded(k, 3) + (k == 1 ? " wave" : " waves") + " in the box";
+            // Without a wave the dominant mode is the noise's: said as such, with the amplitude
+            // that fell short of the threshold (three times the snapshots' spread).
+            para += yes ? " (" + rounded(k, 3) + (k == 1 ? " wave" : " waves") + " in the box"
+                        : " (amplitude " + vs(a) + "; the noise's dominant mode is " +
+                              rounded(k, 3) + " in the box";
             if (std::isfinite(L)) para += " of length " + rounded(L, 4);
             para += ")";
         }

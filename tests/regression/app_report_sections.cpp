@@ -239,6 +239,29 @@ TEST(AppReportHeadline, AModeChangeInOneRealizationIsSaid) {
     fs::remove_all(d);
 }
 
+// No wave (the homogenized sheared bed): the headline gives the amplitude that fell short and
+// calls the dominant mode the noise's, not "2 waves in the box".
+TEST(AppReportHeadline, NoWaveCallsTheModeTheNoises) {
+    const fs::path d = test::fresh_dir("bedwave_report_no_wave");
+    make_run(d, 0.0, false, false);
+    {
+        const fs::path f = d / "summary.json";
+        json::Value sum = json::parse_file(f.string());
+        sum["dem"]["wave"]["present"] = false;
+        sum["dem"]["wave"]["waves_in_box"] = 2;
+        sum["dem"]["estimates"]["amplitude"] =
+            json::Value::parse(R"({"value": 0.0083, "sem": 0.0006})");
+        json::write_file(f.string(), sum);
+    }
+    report::write_report(d.string());
+    const std::string md = test::read_text(d / "report.md");
+    EXPECT_NE(md.find("The DEM shows no wave (amplitude 0.0083 ± 0.0006; the noise's dominant "
+                      "mode is 2 in the box"),
+              std::string::npos);
+    EXPECT_EQ(md.find("The DEM shows no wave (2 waves"), std::string::npos);
+    fs::remove_all(d);
+}
+
 TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
     const fs::path d = test::fresh_dir("bedwave_report_sweep");
     make_run(d / "0_box.phi_avg=0.40", -0.05, false, false);

@@ -34,3 +34,20 @@ TEST(Headline, ValuesWithErrorsAndWarnings) {
     EXPECT_NE(h.find("lower bounds"), std::string::npos) << h;
     EXPECT_NE(h.find("not stationary"), std::string::npos) << h;
 }
+
+// No wave (a homogenized bed): the dominant mode is the noise's and is said so, not as "2
+// waves in the box".
+TEST(Headline, NoWaveSaysTheModeIsTheNoises) {
+    const fs::path d = fs::path(::testing::TempDir()) / "bedwave_headline_nowave";
+    fs::remove_all(d);
+    fs::create_directories(d);
+    std::ofstream(d / "summary.json") << R"({"dem": {
+        "wave": {"present": false, "waves_in_box": 2, "wavelength": 9.0},
+        "estimates": {"amplitude": {"value": 0.0083, "sem": 0.0006}}}})";
+    const std::string h = bedwave::pipeline::headline(d);
+    EXPECT_NE(h.find("wave present   no (the noise's dominant mode: 2 in the box, wavelength 9)"),
+              std::string::npos)
+        << h;
+    EXPECT_EQ(h.find("waves in the box"), std::string::npos) << h;
+    fs::remove_all(d);
+}
