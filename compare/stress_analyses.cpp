@@ -76,6 +76,27 @@ bool has(const ProfileField& f, std::size_t n) {
     return f.mean.size() == n;
 }
 
+// C phi lambda^2 rate^2 (closures/burnett.hpp), NaN where phi is outside (0, 1).
+double burnett_or_nan(double phi, double rate, double C) {
+    return phi > 0.0 && phi < 1.0 ? closures::burnett_normal_stress_difference(phi, rate, C)
+                                  : kNoValue;
+}
+
+AgainstEstimate against_estimate(const std::vector<double>& estimate,
+                                 const std::vector<double>& measured,
+                                 const std::vector<int>& labels) {
+    AgainstEstimate a;
+    for (std::size_t i = 0; i < estimate.size(); ++i)
+        a.ratio.push_back(estimate[i] > 0.0 ? std::fabs(measured[i]) / estimate[i] : kNoValue);
+    a.max_abs_estimate = finite_max_abs(estimate);
+    a.max_abs_measured = finite_max_abs(measured);
+    a.ratio_of_maxima = a.max_abs_measured / a.max_abs_estimate;
+    a.log10_ratio_of_maxima = log10_or_nan(a.ratio_of_maxima);
+    a.median_ratio = by_scope(
+        a.ratio, labels, [](const std::vector<double>& x) { return finite_median(x); }, false);
+    return a;
+}
+
 BurnettAnalysis burnett(const DemProfiles& p, const std::vector<int>& labels, double C) {
     BurnettAnalysis b;
     b.C = C;
@@ -89,53 +110,22 @@ BurnettAnalysis burnett(const DemProfiles& p, const std::vector<int>& labels, do
     b.applies = true;
     for (std::size_t i = 0; i < n; ++i) {
         const double phi = p.phi.mean[i];
-        double lambda = kNoValue, est = kNoValue;
-        if (phi > 0.0 && phi < 1.0) {
-            lambda = closures::mean_free_path(phi);
-            est = closures::burnett_normal_stress_difference(phi, p.dudz.mean[i], C);
-        }
         const double m = p.sigma_zz.mean[i] - p.sigma_xx.mean[i];
         const double pr = p.pressure.mean[i];
-        b.mean_free_path.push_back(lambda);
-        b.estimate.push_back(est);
+        b.mean_free_path.push_back(phi > 0.0 && phi < 1.0 ? closures::mean_free_path(phi)
+                                                          : kNoValue);
+        b.estimate.push_back(burnett_or_nan(phi, p.dudz.mean[i], C));
         b.measured.push_back(m);
         b.measured_over_pressure.push_back(pr != 0.0 ? m / pr : kNoValue);
-        b.ratio.push_back(est > 0.0 ? std::fabs(m) / est : kNoValue);
-        if (std::isfinite(b.ratio.back())) {
-            b.points_compaction += labels[i] < 0 ? 1 : 0;
-            b.points_dilation += labels[i] > 0 ? 1 : 0;
-        }
     }
-    b.max_abs_estimate = finite_max_abs(b.estimate);
-    b.max_abs_measured = finite_max_abs(b.measured);
-    b.ratio_of_maxima = b.max_abs_measured / b.max_abs_estimate;
-    b.log10_ratio_of_maxima = log10_or_nan(b.ratio_of_maxima);
-    b.median_ratio = by_scope(
-        b.ratio, labels, [](const std::vector<double>& x) { return finite_median(x); }, false);
+    static_cast<AgainstEstimate&>(b) = against_estimate(b.estimate, b.measured, labels);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(b.ratio[i])) continue;
+        b.points_compaction += labels[i] < 0 ? 1 : 0;
+        b.points_dilation += labels[i] > 0 ? 1 : 0;
+    }
     b.normalised_difference = scope_means(b.measured_over_pressure, labels);
     return b;
-}
-
-// The Burnett-order sigma_xx - sigma_yy of the imposed shear against the measured one (see the
-// header, 2.).
-void burnett_of_the_shear(ShearViscosityAnalysis& s, const DemProfiles& p,
-                          const std::vector<int>& labels, const std::vector<double>& xx_minus_yy,
-                          double C) {
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const double phi = p.phi.mean[i];
-        const double est = phi > 0.0 && phi < 1.0
-                               ? closures::burnett_normal_stress_difference(phi, s.shear_rate, C)
-                               : kNoValue;
-        s.burnett_xx_yy.push_back(est);
-        s.burnett_xx_yy_ratio.push_back(est > 0.0 ? std::fabs(xx_minus_yy[i]) / est : kNoValue);
-    }
-    s.burnett_xx_yy_max = finite_max_abs(s.burnett_xx_yy);
-    s.xx_yy_max = finite_max_abs(xx_minus_yy);
-    s.burnett_xx_yy_ratio_of_maxima = s.xx_yy_max / s.burnett_xx_yy_max;
-    s.burnett_xx_yy_log10_ratio = log10_or_nan(s.burnett_xx_yy_ratio_of_maxima);
-    s.burnett_xx_yy_median_ratio = by_scope(
-        s.burnett_xx_yy_ratio, labels,
-        [](const std::vector<double>& x) { return finite_median(x); }, false);
 }
 
 ShearViscosityAnalysis shear_viscosity(const DemProfiles& p, const StressOptions& o) {
@@ -203,7 +193,13 @@ NormalStressAnalysis normal_stresses(const DemProfiles& p, const std::vector<int
     a.mean_xx_minus_yy = scope_means(a.xx_minus_yy, labels);
     a.xx_yy_over_zz_xx = abs_ratio(a.mean_xx_minus_yy, a.mean_zz_minus_xx);
     a.shear = shear_viscosity(p, o);
-    if (a.shear.applies) burnett_of_the_shear(a.shear, p, labels, a.xx_minus_yy, o.burnett_C);
+    if (a.shear.applies) {
+        // The Burnett-order sigma_xx - sigma_yy of the imposed shear (see the header, 2.).
+        for (double phi : p.phi.mean)
+            a.shear.burnett_xx_yy.push_back(burnett_or_nan(phi, o.shear_rate, o.burnett_C));
+        a.shear.xx_yy_against_burnett =
+            against_estimate(a.shear.burnett_xx_yy, a.xx_minus_yy, labels);
+    }
     return a;
 }
 
@@ -302,10 +298,20 @@ std::vector<StressArray> stress_arrays(const StressAnalyses& a) {
             t.push_back({k + "ratio", &m.ratio, "1"});
         }
         t.push_back({"normal_stresses/shear/burnett_xx_yy", &s.burnett_xx_yy, kStress});
-        t.push_back({"normal_stresses/shear/burnett_xx_yy_ratio", &s.burnett_xx_yy_ratio, "1"});
+        t.push_back(
+            {"normal_stresses/shear/burnett_xx_yy_ratio", &s.xx_yy_against_burnett.ratio, "1"});
     }
     if (a.tensile.applies) t.push_back({"tensile/rumpf", &a.tensile.rumpf_profile, kStress});
     return t;
+}
+
+// The AgainstEstimate numbers of summary.json (their sems come from the replicas).
+void put_against_estimate(json::Value& o, const AgainstEstimate& a) {
+    o["max_abs_estimate"] = a.max_abs_estimate;
+    o["max_abs_measured"] = a.max_abs_measured;
+    o["ratio_of_maxima"] = a.ratio_of_maxima;
+    o["log10_ratio_of_maxima"] = a.log10_ratio_of_maxima;
+    o["median_ratio"] = scope_json(a.median_ratio);
 }
 
 std::string branch_text(int label) {
@@ -331,11 +337,7 @@ json::Value stress_numbers(const StressAnalyses& a) {
     if (a.burnett.applies) {
         const BurnettAnalysis& b = a.burnett;
         json::Value& o = v["burnett"];
-        o["max_abs_estimate"] = b.max_abs_estimate;
-        o["max_abs_measured"] = b.max_abs_measured;
-        o["ratio_of_maxima"] = b.ratio_of_maxima;
-        o["log10_ratio_of_maxima"] = b.log10_ratio_of_maxima;
-        o["median_ratio"] = scope_json(b.median_ratio);
+        put_against_estimate(o, b);
         o["normalised_difference"] = scope_json(b.normalised_difference);
     }
     if (a.normal.applies) {
@@ -353,12 +355,7 @@ json::Value stress_numbers(const StressAnalyses& a) {
                 k["ratio_of_means"] = m.ratio_of_means;
                 k["median_ratio"] = m.median_ratio;
             }
-            json::Value& b = s["burnett_xx_yy"];
-            b["max_abs_estimate"] = n.shear.burnett_xx_yy_max;
-            b["max_abs_measured"] = n.shear.xx_yy_max;
-            b["ratio_of_maxima"] = n.shear.burnett_xx_yy_ratio_of_maxima;
-            b["log10_ratio_of_maxima"] = n.shear.burnett_xx_yy_log10_ratio;
-            b["median_ratio"] = scope_json(n.shear.burnett_xx_yy_median_ratio);
+            put_against_estimate(s["burnett_xx_yy"], n.shear.xx_yy_against_burnett);
         }
     }
     if (a.tensile.applies) {

@@ -74,17 +74,26 @@ struct ByScope {
     double compaction = kNoValue, dilation = kNoValue, all = kNoValue;
 };
 
-struct BurnettAnalysis {
-    bool applies = false;
-    std::string reason;  // why not, when !applies
-    double C = 1.0;
-    // Per profile point (NaN where phi is outside (0, 1)).
-    std::vector<double> mean_free_path, estimate, measured, measured_over_pressure, ratio;
+// A measured stress difference against its Burnett-order estimate, point by point: |measured|
+// / estimate per point (NaN where the estimate is not > 0), the maxima over z of |estimate|
+// and of |measured|, their ratio (measured over estimate) and its log10, and the median of the
+// per-point ratio on each branch (all: of both).
+struct AgainstEstimate {
+    std::vector<double> ratio;
     double max_abs_estimate = kNoValue, max_abs_measured = kNoValue, ratio_of_maxima = kNoValue;
     // log10 of the ratio: its resamples spread over orders of magnitude with a long upper
     // tail, so whether it is "an order of magnitude" is judged on this scale.
     double log10_ratio_of_maxima = kNoValue;
-    ByScope median_ratio;           // over the points of each branch (all: of both)
+    ByScope median_ratio;
+};
+
+// sigma_zz - sigma_xx against C phi lambda^2 (du_z/dz)^2 (the AgainstEstimate numbers).
+struct BurnettAnalysis : AgainstEstimate {
+    bool applies = false;
+    std::string reason;  // why not, when !applies
+    double C = 1.0;
+    // Per profile point (NaN where phi is outside (0, 1)).
+    std::vector<double> mean_free_path, estimate, measured, measured_over_pressure;
     ByScope normalised_difference;  // z-mean of (sigma_zz - sigma_xx)/(Tr(sigma)/3)
     std::size_t points_compaction = 0, points_dilation = 0;
 };
@@ -106,13 +115,10 @@ struct ShearViscosityAnalysis {
     std::vector<double> mu_shear;  // -sigma_xy / shear_rate per point
     double mean_mu_shear = kNoValue;
     std::vector<KtgmShearViscosity> ktgm;  // in StressOptions::g0_models order
-    // C phi lambda^2 (du_x/dy)^2 per point (NaN where phi is outside (0, 1)) and
-    // |sigma_xx - sigma_yy| / it.
-    std::vector<double> burnett_xx_yy, burnett_xx_yy_ratio;
-    double burnett_xx_yy_max = kNoValue;  // max |estimate| over z
-    double xx_yy_max = kNoValue;          // max |sigma_xx - sigma_yy| over z
-    double burnett_xx_yy_ratio_of_maxima = kNoValue, burnett_xx_yy_log10_ratio = kNoValue;
-    ByScope burnett_xx_yy_median_ratio;
+    // C phi lambda^2 (du_x/dy)^2 per point (NaN where phi is outside (0, 1)), and the measured
+    // sigma_xx - sigma_yy against it.
+    std::vector<double> burnett_xx_yy;
+    AgainstEstimate xx_yy_against_burnett;
 };
 
 struct NormalStressAnalysis {

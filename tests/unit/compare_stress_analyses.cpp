@@ -445,12 +445,12 @@ TEST(StressAnalyses, BurnettEstimateOfTheImposedShear) {
     ASSERT_TRUE(s.applies) << s.reason;
     ASSERT_EQ(s.burnett_xx_yy.size(), p.size());
     for (double e : s.burnett_xx_yy) EXPECT_NEAR(e, est, 1e-18);
-    EXPECT_NEAR(s.burnett_xx_yy_max, est, 1e-18);
-    EXPECT_NEAR(s.xx_yy_max, 3.0 * f * est, 1e-15);
-    EXPECT_NEAR(s.burnett_xx_yy_ratio_of_maxima, 3.0 * f, 1e-9);
-    EXPECT_NEAR(s.burnett_xx_yy_log10_ratio, std::log10(3.0 * f), 1e-9);
-    EXPECT_NEAR(s.burnett_xx_yy_median_ratio.compaction, f, 1e-9);
-    EXPECT_NEAR(s.burnett_xx_yy_median_ratio.dilation, 3.0 * f, 1e-9);
+    EXPECT_NEAR(s.xx_yy_against_burnett.max_abs_estimate, est, 1e-18);
+    EXPECT_NEAR(s.xx_yy_against_burnett.max_abs_measured, 3.0 * f * est, 1e-15);
+    EXPECT_NEAR(s.xx_yy_against_burnett.ratio_of_maxima, 3.0 * f, 1e-9);
+    EXPECT_NEAR(s.xx_yy_against_burnett.log10_ratio_of_maxima, std::log10(3.0 * f), 1e-9);
+    EXPECT_NEAR(s.xx_yy_against_burnett.median_ratio.compaction, f, 1e-9);
+    EXPECT_NEAR(s.xx_yy_against_burnett.median_ratio.dilation, 3.0 * f, 1e-9);
     // In the summary numbers, under the shear analysis.
     const json::Value v = stress_numbers(a);
     EXPECT_NEAR(json::number_or_nan(
@@ -458,7 +458,8 @@ TEST(StressAnalyses, BurnettEstimateOfTheImposedShear) {
                 3.0 * f, 1e-9);
     // C scales it, as it does compare.burnett's.
     o.burnett_C = 2.0;
-    EXPECT_NEAR(analyse_stresses(p, o).normal.shear.burnett_xx_yy_ratio_of_maxima, 1.5 * f, 1e-9);
+    EXPECT_NEAR(analyse_stresses(p, o).normal.shear.xx_yy_against_burnett.ratio_of_maxima, 1.5 * f,
+                1e-9);
     o.shear_rate = 0.0;
     EXPECT_TRUE(analyse_stresses(p, o).normal.shear.burnett_xx_yy.empty());
 }
