@@ -35,8 +35,9 @@ std::string headline(const std::filesystem::path& out) {
             const double k = number_at(*wave, "waves_in_box");
             if (std::isfinite(k)) {
                 // Without a wave the mode is that of the noise: said as such, not as waves.
-                h += std::string(yes ? " (" : " (the noise's dominant mode: ") + shortest(k) +
-                     (yes ? (k == 1 ? " wave" : " waves") : std::string()) +
+                const std::string n = shortest(k);
+                h += " (" +
+                     (yes ? n + (k == 1 ? " wave" : " waves") : "the noise's dominant mode: " + n) +
                      " in the box, wavelength " + rounded(number_at(*wave, "wavelength"), 4) + ")";
             }
             h += "\n";

@@ -130,9 +130,7 @@ json::Value wave_json(const dem::WaveSummary& s, const dem::WaveProfiles& p) {
         o["snapshots"] = static_cast<long long>(r.snapshots);
         o["window_t_begin"] = json::Value(r.window_t_begin);
         o["window_t_end"] = json::Value(r.window_t_end);
-        json::Value modes = json::Value::array();
-        for (int m : r.window_modes) modes.push_back(m);
-        o["window_modes"] = std::move(modes);
+        o["window_modes"] = json::Value(r.window_modes);
         per.push_back(std::move(o));
     }
     w["per_realization"] = std::move(per);

@@ -241,13 +241,20 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
         if (!opt.quiet)
             std::fprintf(stderr, "bedwave: --jobs %d: %s\n", jc.jobs, jc.reason.c_str());
     };
-    // "auto" would run `side_by_side` pieces at once, but --jobs given says how many: it wins.
-    auto jobs_given_note = [&](int side_by_side) -> std::string {
-        if (jobs_chosen || w.active || side_by_side <= opt.jobs) return {};
-        return " (--jobs " + std::to_string(opt.jobs) + " given: " +
-               (opt.jobs == 1 ? std::string("one after the other")
-                              : std::to_string(opt.jobs) + " at a time") +
-               ")";
+    // dem.realizations = "auto" decided (c, on `cores`): recorded, logged, and its pieces side
+    // by side unless --jobs was given, which wins (and the reason then says so).
+    auto adopt_realizations = [&](const RealizationsChoice& c, unsigned cores) {
+        opt.realizations_choice = c.reason;
+        if (!jobs_chosen && !w.active && c.jobs > opt.jobs)
+            opt.realizations_choice += " (--jobs " + std::to_string(opt.jobs) + " given: " +
+                                       (opt.jobs == 1 ? std::string("one after the other")
+                                                      : std::to_string(opt.jobs) + " at a time") +
+                                       ")";
+        if (!w.active && jobs_chosen) opt.jobs = std::max(opt.jobs, c.jobs);
+        opt.realizations_cores = static_cast<int>(cores);
+        if (!opt.quiet)
+            std::fprintf(stderr, "bedwave: dem.realizations = auto: %s\n",
+                         opt.realizations_choice.c_str());
     };
     if (w.active && opt.jobs > 1) {
         throw InputError("--jobs", std::to_string(opt.jobs),
@@ -260,15 +267,7 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
         const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
         const RealizationsChoice c =
             resolve_sweep_realizations(points, cores, w.active ? w.size : 1);
-        if (c.realizations > 0) {
-            opt.realizations_choice = c.reason + jobs_given_note(c.jobs);
-            if (!w.active && jobs_chosen) opt.jobs = std::max(opt.jobs, c.jobs);
-            opt.realizations_cores = static_cast<int>(cores);
-            if (!opt.quiet) {
-                std::fprintf(stderr, "bedwave: dem.realizations = auto: %s\n",
-                             opt.realizations_choice.c_str());
-            }
-        }
+        if (c.realizations > 0) adopt_realizations(c, cores);
         choose_jobs_here(points);
         Distribution how = Distribution::Serial;
         if (w.active && w.size > 1) {
@@ -306,12 +305,7 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
             ov.push_back(parse_override(s));
             opt.worker.sets.push_back(s);
         }
-        opt.realizations_choice = c.reason + jobs_given_note(c.jobs);
-        if (!w.active && jobs_chosen) opt.jobs = std::max(opt.jobs, c.jobs);
-        opt.realizations_cores = static_cast<int>(cores);
-        if (!opt.quiet)
-            std::fprintf(stderr, "bedwave: dem.realizations = auto: %s\n",
-                         opt.realizations_choice.c_str());
+        adopt_realizations(c, cores);
         points = expand_sweep_file(path, ov);
     }
     const Scene& scene = points.front().scene;

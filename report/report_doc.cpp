@@ -106,7 +106,7 @@ bool is_true(const json::Value* v) {
 }
 
 bool is_true_at(const json::Value& v, const std::string& path) {
-    return v.is_object() && is_true(json::find_path(v, path));
+    return is_true(json::find_path(v, path));  // nullptr when v is not an object
 }
 
 std::vector<RealizationState> realization_states(const json::Value* a) {

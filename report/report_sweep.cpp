@@ -191,7 +191,6 @@ void add_stress_points(const std::vector<Point>& pts, std::vector<Section>& secs
         const Measured m = measured(sm, path);
         return m.known() ? with_error(m.value, m.sem) : std::string();
     };
-    auto applies = [](const json::Value& sm, const char* path) { return is_true_at(sm, path); };
     const std::string Q = "compare.burnett.normalised_difference.compaction";
     Table t{{"index", "label", "e", "du_x/dy", "Bo",
              "(sigma_zz - sigma_xx)/(Tr(sigma)/3) compaction", "log10 measured/Burnett",
@@ -202,10 +201,10 @@ void add_stress_points(const std::vector<Point>& pts, std::vector<Section>& secs
     const Point *lo = nullptr, *hi = nullptr;
     for (const Point& p : pts) {
         const json::Value& sm = p.summary;
-        if (!applies(sm, "compare.burnett.applies")) continue;
+        if (!is_true_at(sm, "compare.burnett.applies")) continue;
         const double e = path_number(sm, "compare.restitution");
-        const bool sheared = applies(sm, "compare.normal_stresses.shear.applies");
-        const bool cohesive = applies(sm, "compare.tensile.applies");
+        const bool sheared = is_true_at(sm, "compare.normal_stresses.shear.applies");
+        const bool cohesive = is_true_at(sm, "compare.tensile.applies");
         t.rows.push_back(
             {p.index >= 0 ? std::to_string(p.index) : "", p.label, rounded(e, 3),
              sheared ? rounded(path_number(sm, "compare.normal_stresses.shear.shear_rate"), 3)
