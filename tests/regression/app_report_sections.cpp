@@ -206,17 +206,25 @@ TEST(AppReportSections, TwoFluidAndClosedLoop) {
 
 namespace {
 
+// Reads a run's summary.json, lets edit change it, and writes it back.
+template <class Edit>
+void edit_summary(const fs::path& summary, Edit edit) {
+    json::Value sum = json::parse_file(summary.string());
+    edit(sum);
+    json::write_file(summary.string(), sum);
+}
+
 // Gives the run's summary.json the realizations' states (dem.wave.per_realization) and the
 // counts and flag that go with them.
 void set_realization_states(const fs::path& summary, int used, int excluded, bool mode_changed,
                             const char* per_realization) {
-    json::Value sum = json::parse_file(summary.string());
-    json::Value& w = sum["dem"]["wave"];
-    w["realizations_used"] = used;
-    w["realizations_excluded"] = excluded;
-    w["mode_changed"] = mode_changed;
-    w["per_realization"] = json::Value::parse(per_realization);
-    json::write_file(summary.string(), sum);
+    edit_summary(summary, [&](json::Value& sum) {
+        json::Value& w = sum["dem"]["wave"];
+        w["realizations_used"] = used;
+        w["realizations_excluded"] = excluded;
+        w["mode_changed"] = mode_changed;
+        w["per_realization"] = json::Value::parse(per_realization);
+    });
 }
 
 }  // namespace
@@ -244,15 +252,12 @@ TEST(AppReportHeadline, AModeChangeInOneRealizationIsSaid) {
 TEST(AppReportHeadline, NoWaveCallsTheModeTheNoises) {
     const fs::path d = test::fresh_dir("bedwave_report_no_wave");
     make_run(d, 0.0, false, false);
-    {
-        const fs::path f = d / "summary.json";
-        json::Value sum = json::parse_file(f.string());
+    edit_summary(d / "summary.json", [](json::Value& sum) {
         sum["dem"]["wave"]["present"] = false;
         sum["dem"]["wave"]["waves_in_box"] = 2;
         sum["dem"]["estimates"]["amplitude"] =
             json::Value::parse(R"({"value": 0.0083, "sem": 0.0006})");
-        json::write_file(f.string(), sum);
-    }
+    });
     report::write_report(d.string());
     const std::string md = test::read_text(d / "report.md");
     EXPECT_NE(md.find("The DEM shows no wave (amplitude 0.0083 ± 0.0006; the noise's dominant "
@@ -276,15 +281,11 @@ TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
                                 "window_t_begin": [0, 50], "window_t_end": [50, 100],
                                 "window_modes": [1, 2]}])");
     // Point 1 is sheared: its stress row carries the shear analyses' numbers.
-    {
-        const fs::path f = d / "1_box.phi_avg=0.45" / "summary.json";
-        json::Value sum = json::parse_file(f.string());
-        json::Value& sh = sum["compare"]["normal_stresses"]["shear"];
-        sh = json::Value::parse(R"({"applies": true, "shear_rate": 0.2,
-            "mean_mu_shear": {"value": 0.081, "sem": 0.006},
+    edit_summary(d / "1_box.phi_avg=0.45" / "summary.json", [](json::Value& sum) {
+        sum["compare"]["normal_stresses"]["shear"] = json::Value::parse(R"({"applies": true,
+            "shear_rate": 0.2, "mean_mu_shear": {"value": 0.081, "sem": 0.006},
             "burnett_xx_yy": {"log10_ratio_of_maxima": {"value": 1.71, "sem": 0.05}}})");
-        json::write_file(f.string(), sum);
-    }
+    });
     // Point 1 has its own report: the sweep links to it; point 0 links to its summary.json.
     report::write_report((d / "1_box.phi_avg=0.45").string());
     {
