@@ -155,6 +155,19 @@ std::string csv_text(const Table& t) {
     return o;
 }
 
+namespace {}  // namespace
+
+std::string series_colour(std::size_t k) {
+    // Ten colours told apart in print and by most colour vision (Okabe-Ito's eight less its
+    // yellow, then three darker ones), so that a sweep of up to ten points needs no repeat.
+    static const char* const colours[] = {"#0072b2", "#d55e00", "#009e73", "#cc79a7", "#e69f00",
+                                          "#56b4e9", "#000000", "#8c564b", "#6a3d9a", "#808000"};
+    std::string s = "lc rgb '";
+    s += colours[k % (sizeof colours / sizeof colours[0])];
+    s += "'";
+    return s;
+}
+
 namespace {
 
 // [lo, hi] of the finite y values of the series, padded by 20 % of the span; false if none.
@@ -186,7 +199,9 @@ std::string plot_command(std::ostream& dat, const std::string& name,
                          const std::vector<Series>& series, bool log_x, bool log_y, int* block) {
     std::ostringstream plot;
     bool first = true;
+    std::size_t unstyled = 0;  // the series without a style, in order: series_colour(k)
     for (const auto& s : series) {
+        const std::string style = s.style.empty() ? series_colour(unstyled++) : s.style;
         if (s.x.empty() || s.x.size() != s.y.size()) continue;
         dat << "# " << s.label << "\n";
         const bool errs = s.err.size() == s.x.size();
@@ -217,9 +232,8 @@ std::string plot_command(std::ostream& dat, const std::string& name,
         if (errs && s.band) {
             // The band first (no key entry), then the line over it with the series' style.
             plot << src << " using 1:($2-$3):($2+$3) with filledcurves fs transparent solid 0.3 "
-                 << "noborder " << (s.style.empty() ? "lc 'gray'" : s.style)
-                 << " notitle, \\\n     " << src << " using 1:2 with lines lw 2"
-                 << (s.style.empty() ? "" : " " + s.style) << title;
+                 << "noborder " << style << " notitle, \\\n     " << src
+                 << " using 1:2 with lines lw 2 " << style << title;
         } else {
             plot << src
                  // A sparse line (a few sweep points, a short branch) gets markers at its points.
@@ -227,8 +241,8 @@ std::string plot_command(std::ostream& dat, const std::string& name,
                           : (s.lines ? (written < 20 && s.markers ? " using 1:2 with linespoints"
                                                                   : " using 1:2 with lines")
                                      : " using 1:2 with points"))
-                 << (s.lines && !errs && s.style.find("lw ") == std::string::npos ? " lw 2" : "")
-                 << (s.style.empty() ? "" : " " + s.style) << title;
+                 << (s.lines && !errs && style.find("lw ") == std::string::npos ? " lw 2" : "")
+                 << " " << style << title;
         }
         ++*block;
     }

@@ -68,6 +68,11 @@ void flatten(const json::Value& v, const std::string& prefix, Table& t);
 // Number member (NaN when missing or null): core/json.hpp.
 using json::number_at;
 
+// The colour ("lc rgb '#...'") a figure gives its k-th series (0-based) that has no style of
+// its own; ten apart, then repeating. Series of one figure keep their colours from panel to
+// panel, since each panel counts its own series in the same order.
+std::string series_colour(std::size_t k);
+
 struct Series {
     Series(std::string label_, std::vector<double> x_, std::vector<double> y_,
            std::vector<double> err_ = {}, bool lines_ = false)
