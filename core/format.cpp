@@ -12,6 +12,9 @@ std::string rounded(double x, int sig) {
 std::string with_error(double value, double sem) {
     if (!std::isfinite(value)) return "n/a";
     if (!(std::isfinite(sem) && sem > 0.0)) return rounded(value, 4) + " ± n/a";
+    // An error at round-off (a flat profile's plateau: every sample the same number) would
+    // round the value to its 16th digit: six digits and the error as it is.
+    if (sem < 1e-9 * std::fabs(value)) return fmt::format("{:.6g} ± {:.1g}", value, sem);
     int lead = static_cast<int>(std::floor(std::log10(sem)));
     // The error rounded to its digits can gain a digit (0.0996 -> 0.10): decide on the rounded
     // error, so that 0.0996 keeps two digits like 0.10 does.

@@ -24,7 +24,9 @@ std::string rounded(double x, int sig);
 // "0.407 ± 0.003", 0.61056 +- 0.00146 -> "0.6106 ± 0.0015"). An error of 10 or more rounds the
 // value to tens, hundreds, ... (12345 +- 340 -> "12300 ± 300"); an error that rounds up a
 // digit is judged after rounding (0.0996 -> "± 0.10"). A missing error (NaN, 0) prints the
-// value to 4 significant digits and "± n/a". The one helper for every "value ± error" text.
+// value to 4 significant digits and "± n/a"; an error below 1e-9 of the value (round-off) prints
+// the value to 6 and the error to one ("0.440114 ± 5e-16"). The one helper for every "value ±
+// error" text.
 std::string with_error(double value, double sem);
 
 }  // namespace bedwave

@@ -77,3 +77,12 @@ TEST(Format, ValueRoundedToItsError) {
     EXPECT_EQ(bedwave::with_error(17.0, 14.0), "17 ± 14");
     EXPECT_EQ(bedwave::with_error(0.5, 0.0), "0.5 ± n/a");
 }
+
+// A flat profile's plateau (the homogenized sheared bed at du_x/dy = 0.7): every sample the
+// same phi, a bootstrap sem of round-off. It printed "0.4401138597112369 ± 0.0000000000000005".
+TEST(Format, AnErrorAtRoundOffKeepsSixDigits) {
+    EXPECT_EQ(bedwave::with_error(0.4401138597112369, 5.0e-16), "0.440114 ± 5e-16");
+    EXPECT_EQ(bedwave::with_error(-2.5, 1.0e-12), "-2.5 ± 1e-12");
+    // Just above the bound the usual rule applies.
+    EXPECT_EQ(bedwave::with_error(1.0, 2.0e-9), "1.0000000000 ± 0.0000000020");
+}
