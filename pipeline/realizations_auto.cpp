@@ -41,6 +41,15 @@ RealizationsChoice resolve_sweep_realizations(std::vector<SweepPoint>& points, u
                                               int mpi_ranks) {
     RealizationsChoice sweep;
     sweep.realizations = 0;
+    // The reasons in order of first appearance, each once; the points that run one thread each
+    // share one reason per (realizations, jobs), with the range of their particle counts (a
+    // sweep of box sizes said it once per size).
+    struct Reason {
+        std::string text;  // empty for a one-thread group: written from the fields below
+        int realizations = 0, jobs = 0;
+        long long fewest = 0, most = 0;
+    };
+    std::vector<Reason> reasons;
     for (SweepPoint& p : points) {
         Scene& s = p.scene;
         if (!s.dem.realizations_auto || !s.scene.has_stage("dem")) continue;
@@ -49,16 +58,6 @@ RealizationsChoice resolve_sweep_realizations(std::vector<SweepPoint>& points, u
             c.reason = "1 realization: under mpirun each sweep point runs on one rank";
         } else {
             c = choose_realizations(s, cores, 1);
-            if (c.one_thread) {
-                // Said as it runs in a sweep: the points side by side, not the realizations.
-                c.reason = std::to_string(c.realizations) +
-                           " realizations per point, one after the other on one thread, and " +
-                           std::to_string(c.jobs) + " points side by side on " +
-                           std::to_string(cores) + " cores: at " +
-                           std::to_string(s.derived.particles) +
-                           " particles threads do not pay (below " +
-                           std::to_string(kThreadsPayParticles) + "), realizations do";
-            }
         }
         s.dem.realizations = c.realizations;
         s.dem.realizations_auto = false;
@@ -66,8 +65,34 @@ RealizationsChoice resolve_sweep_realizations(std::vector<SweepPoint>& points, u
         sweep.realizations = std::max(sweep.realizations, c.realizations);
         sweep.jobs = std::max(sweep.jobs, c.jobs);
         sweep.one_thread = sweep.one_thread || c.one_thread;
-        if (sweep.reason.find(c.reason) == std::string::npos)
-            sweep.reason += (sweep.reason.empty() ? "" : "; ") + c.reason;
+        const long long n = s.derived.particles;
+        const auto same = [&](const Reason& r) {
+            return c.one_thread
+                       ? r.text.empty() && r.realizations == c.realizations && r.jobs == c.jobs
+                       : r.text == c.reason;
+        };
+        if (auto it = std::find_if(reasons.begin(), reasons.end(), same); it != reasons.end()) {
+            it->fewest = std::min(it->fewest, n);
+            it->most = std::max(it->most, n);
+        } else {
+            reasons.push_back(
+                {c.one_thread ? std::string() : c.reason, c.realizations, c.jobs, n, n});
+        }
+    }
+    for (const Reason& r : reasons) {
+        std::string text = r.text;
+        if (text.empty()) {
+            // Said as it runs in a sweep: the points side by side, not the realizations.
+            const std::string count =
+                r.fewest == r.most ? std::to_string(r.most)
+                                   : std::to_string(r.fewest) + " - " + std::to_string(r.most);
+            text = std::to_string(r.realizations) +
+                   " realizations per point, one after the other on one thread, and " +
+                   std::to_string(r.jobs) + " points side by side on " + std::to_string(cores) +
+                   " cores: at " + count + " particles threads do not pay (below " +
+                   std::to_string(kThreadsPayParticles) + "), realizations do";
+        }
+        sweep.reason += (sweep.reason.empty() ? "" : "; ") + text;
     }
     return sweep;
 }

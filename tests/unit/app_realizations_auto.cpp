@@ -99,6 +99,32 @@ TEST(RealizationsAuto, EverySweepPointGetsItsOwnChoice) {
     EXPECT_EQ(fixed[1].scene.dem.realizations, 3);
 }
 
+// A sweep of box sizes that all run one thread each says its reason once, with the range of
+// the particle counts (the boVFs log said it three times, once per phi_avg).
+TEST(RealizationsAuto, ASweepSaysEachReasonOnceWithTheRangeOfParticles) {
+    using bedwave::pipeline::resolve_sweep_realizations;
+    auto points = bedwave::expand_sweep_string(
+        "[scene]\nname = \"a\"\nstages = [\"dem\"]\n[box]\nsize = [10.0, 10.0, 18.0]\n"
+        "[dem]\nrealizations = \"auto\"\n[sweep]\n\"box.phi_avg\" = [0.40, 0.44, 0.48]\n",
+        {}, "a.toml");
+    ASSERT_EQ(points.size(), 3u);
+    const auto c = resolve_sweep_realizations(points, 2, 1);
+    const std::string range = std::to_string(points[0].scene.derived.particles) + " - " +
+                              std::to_string(points[2].scene.derived.particles) + " particles";
+    EXPECT_NE(c.reason.find(range), std::string::npos) << c.reason;
+    EXPECT_EQ(c.reason.find("; "), std::string::npos) << c.reason;  // one reason
+    EXPECT_EQ(c.reason.find("realizations per point"), c.reason.rfind("realizations per point"));
+    // One point: its count alone.
+    auto one = bedwave::expand_sweep_string(
+        "[scene]\nname = \"a\"\nstages = [\"dem\"]\n[dem]\nrealizations = \"auto\"\n"
+        "[sweep]\n\"gas.stokes\" = [55.0, 28.0]\n",
+        {}, "a.toml");
+    const auto o = resolve_sweep_realizations(one, 2, 1);
+    const std::string alone = "at " + std::to_string(one[0].scene.derived.particles);
+    EXPECT_NE(o.reason.find(alone + " particles"), std::string::npos) << o.reason;
+    EXPECT_EQ(o.reason.find(" - "), std::string::npos) << o.reason;
+}
+
 // --jobs not given (issue 17 item 2): independent pieces side by side where each runs on one
 // thread, one after the other where threads pay or LAMMPS runs them.
 TEST(JobsAuto, PiecesSideBySideWhereEachRunsOnOneThread) {
