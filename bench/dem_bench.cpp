@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
     std::string scene_name = "bench", lammps_prefix, box, checkpoint;
     double bond_number = 0.0;
     long long steps = 20000;
-    int threads = 1;
+    int threads = 1, coupling_steps = 1;
     for (int a = 1; a < argc; ++a) {
         const std::string arg = argv[a];
         auto next = [&]() -> std::string {
@@ -146,17 +146,23 @@ int main(int argc, char** argv) {
             bond_number = std::atof(next().c_str());
         else if (arg == "--lammps-prefix")
             lammps_prefix = next();
+        else if (arg == "--coupling-steps")
+            coupling_steps = std::atoi(next().c_str());
         else {
             std::fprintf(
                 stderr,
                 "usage: dem_bench [--scene bench|tw|tw-plug] [--steps N] [--threads T] "
-                "[--box LX,LY,LZ] [--checkpoint PATH] [--bond-number B] [--lammps-prefix PATH]\n");
+                "[--box LX,LY,LZ] [--checkpoint PATH] [--bond-number B] [--lammps-prefix PATH] "
+                "[--coupling-steps K]\n");
             return 2;
         }
     }
     try {
         Scene scene = make_scene(scene_name, threads);
         scene.particles.bond_number = bond_number;
+        if (coupling_steps < 1)
+            throw bedwave::InputError("--coupling-steps", std::to_string(coupling_steps), ">= 1");
+        scene.dem.coupling_steps = coupling_steps;  // dem.coupling_steps (gas every K steps)
         if (!box.empty()) {
             double l[3];
             if (std::sscanf(box.c_str(), "%lf,%lf,%lf", &l[0], &l[1], &l[2]) != 3 ||

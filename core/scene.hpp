@@ -64,9 +64,13 @@ struct DemConfig {
     double snapshot_interval = 0.5;  // observers and time series every this many time units
     unsigned long long seed = 1;
     double initial_temperature = 0.1;
-    double coupling_dz = 1.5;              // coupling grid spacing (rounded to fit Lz)
-    std::string coupling_filter = "hat";   // "hat" | "gaussian"
-    double coupling_width = 0.75;          // Gaussian standard deviation (grid spacing width/4)
+    double coupling_dz = 1.5;             // coupling grid spacing (rounded to fit Lz)
+    std::string coupling_filter = "hat";  // "hat" | "gaussian"
+    double coupling_width = 0.75;         // Gaussian standard deviation (grid spacing width/4)
+    // The gas passes every this many steps; between them the force is formed from the last
+    // drag coefficients and u_s(z_p) with the particle's current velocity (CFD-DEM's coupling
+    // interval). 1: every step (the paper's; bit-identical to before the key).
+    int coupling_steps = 1;
     int threads = 0;                       // 0 = auto (all cores, at least 1000 particles each)
     std::string initial_state = "random";  // "random" | "plug" | "wave"
     int realizations = 1;                  // independent seeds averaged together

@@ -307,6 +307,25 @@ std::vector<Section> make_schema() {
                                    at_most_box_fraction("dem.coupling_width", s.dem.coupling_width,
                                                         s, 4, "");
                            }),
+          integer("coupling_steps", d(&D::coupling_steps), integers(1, 1000),
+                  "the gas passes every this many steps (between them the drag uses the last "
+                  "coefficients and u_s(z_p) with the current velocity); 1 = every step; must "
+                  "divide the steps of dem.snapshot_interval; native backend only")
+              .constrained("divides the steps of dem.snapshot_interval",
+                           [](const Scene& s) {
+                               const int k = s.dem.coupling_steps;
+                               if (!s.scene.has_stage("dem") || k == 1) return;
+                               // A snapshot (where checkpoints are written) then ends a gas
+                               // cycle, so a resumed run starts with the gas passes.
+                               const long long snap = std::max<long long>(
+                                   1, std::llround(s.dem.snapshot_interval / s.derived.dt));
+                               if (snap % k != 0)
+                                   throw InputError("dem.coupling_steps", std::to_string(k),
+                                                    "a divisor of " + std::to_string(snap) +
+                                                        ", the steps of dem.snapshot_interval = " +
+                                                        shortest(s.dem.snapshot_interval) +
+                                                        " at dt = " + shortest(s.derived.dt));
+                           }),
           integer("threads", d(&D::threads), integers(0, 1024),
                   "0 = auto: all cores, but at least 1000 particles per thread (small boxes "
                   "run as fast on one); any count gives bit-identical results"),

@@ -45,6 +45,10 @@ class Backend {
     // this many, and checks for a stop signal between pieces. A backend whose segments change
     // the trajectory (LAMMPS re-evaluates the forces at the start of each `run`) says "no limit".
     virtual long long max_advance() const = 0;
+    // Whether a checkpoint written now resumes bit for bit: the native engine between two gas
+    // passes (dem.coupling_steps > 1) holds coefficients that a checkpoint does not carry, so a
+    // stop signal there waits for the next cycle's end (at most one snapshot interval).
+    virtual bool resumable_now() const { return true; }
     // Makes the state of the last collect step readable here (LAMMPS: collective gathers to
     // every rank; native: nothing). The driver calls it at every stop before reading.
     virtual void gather() {}

@@ -135,6 +135,7 @@ void Engine::setup(const Scene& scene, std::size_t n) {
     st_.box = PeriodicBox{b.size[0], b.size[1], b.size[2], b.shear_rate, 0.0};
     gravity_ = b.gravity;
     gas_on_ = scene.gas.enabled;
+    gas_every_ = std::max(1, scene.dem.coupling_steps);
     threads_ = scene.dem.threads > 0 ? scene.dem.threads : omp_get_max_threads();
     threads_ = std::max(1, threads_);
     // dem.threads = 0 (auto): at least kAutoParticlesPerThread particles per thread. Measured
@@ -339,6 +340,7 @@ bool Engine::one_step(int tid, Local& L, bool pairs) {
     }
     ++L.step;
     const int par = static_cast<int>(L.step & 1);
+    const bool gas_now = gas_every_ == 1 || (L.step - 1) % gas_every_ == 0;
 
     if (tid == 0) flag_step_[par] = L.step;
     {
@@ -440,7 +442,7 @@ bool Engine::one_step(int tid, Local& L, bool pairs) {
     }
     // The gas deposit needs only this thread's particles: done here, the barrier below also
     // completes the grid (a renumbering after it carries the per-particle filter weights).
-    if constexpr (P::gas) gas_deposit<P>(tid, L.box);
+    if constexpr (P::gas) gas_deposit<P>(tid, L.box, gas_now);
 #pragma omp barrier
     // Every thread takes the same decisions from the same flags. The displacement bound since
     // a build is the sum over steps of the largest speed times dt (no per-particle arrays; it
@@ -473,14 +475,16 @@ bool Engine::one_step(int tid, Local& L, bool pairs) {
             L.moved_in += move;
         }
     }
-    compute_forces<P, Collect, true>(tid, par, L.box, pairs);
+    compute_forces<P, Collect, true>(tid, par, L.box, pairs, gas_now);
     return true;
 }
 
 // The gas deposit of this thread's chunks (with shear, of the peculiar velocity: the gas shares
 // the Lees-Edwards mean flow, so the drag acts on v - u_mean).
+// deposit false (a step between gas passes): only the peculiar velocity, which the gas force
+// uses.
 template <class P>
-void Engine::gas_deposit(int tid, const PeriodicBox& box) {
+void Engine::gas_deposit(int tid, const PeriodicBox& box, bool deposit) {
     const double* gvx = s_.vx.data();
     if constexpr (P::shear) {
         const std::size_t b = block_[static_cast<std::size_t>(tid)],
@@ -488,6 +492,7 @@ void Engine::gas_deposit(int tid, const PeriodicBox& box) {
         for (std::size_t p = b; p < e; ++p) pvx_[p] = s_.vx[p] - box.mean_flow_x(s_.y[p]);
         gvx = pvx_.data();
     }
+    if (!deposit) return;
     for (int c = first_chunk(tid); c < first_chunk(tid + 1); ++c) {
         const auto cu = static_cast<std::size_t>(c);
         gas_.deposit(chunk_[cu], chunk_[cu + 1], c, s_.z.data(), gvx, s_.vy.data(), s_.vz.data());
@@ -498,7 +503,7 @@ void Engine::gas_deposit(int tid, const PeriodicBox& box) {
 // (pairs from the contact list, gravity, gas), and with Kick the second half-kick. box: the
 // thread's own copy (st_.box is written back only after the region).
 template <class P, bool Collect, bool Kick>
-void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pairs) {
+void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pairs, bool gas_now) {
     const std::size_t n = s_.size();
     const std::size_t b = block_[static_cast<std::size_t>(tid)],
                       e = block_[static_cast<std::size_t>(tid) + 1];
@@ -516,12 +521,14 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
             gas_deposit<P>(tid, box);
 #pragma omp barrier
         }
-        gas_.finish_grid(chunks(), tid);
-        for (int c = c0; c < c1; ++c)
-            if (!gas_.particle_pass(chunk_[static_cast<std::size_t>(c)],
-                                    chunk_[static_cast<std::size_t>(c) + 1], c, tid, gvx,
-                                    s.vy.data(), s.vz.data()))
-                gas_bad = true;
+        if (gas_now) {
+            gas_.finish_grid(chunks(), tid);
+            for (int c = c0; c < c1; ++c)
+                if (!gas_.particle_pass(chunk_[static_cast<std::size_t>(c)],
+                                        chunk_[static_cast<std::size_t>(c) + 1], c, tid, gvx,
+                                        s.vy.data(), s.vz.data()))
+                    gas_bad = true;
+        }
     }
 
     // Pair loop over this thread's rows of the contact list (PotentialPair<ContactEvaluator>).
@@ -669,7 +676,9 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
     fl.gas_bad = gas_bad;
     if constexpr (P::gas) {
 #pragma omp barrier
-        gas_.solve_superficial_velocity(chunks(), tid, static_cast<double>(n) * kMass * gravity_);
+        if (gas_now)
+            gas_.solve_superficial_velocity(chunks(), tid,
+                                            static_cast<double>(n) * kMass * gravity_);
         gas_.add_forces(b, e, tid, gvx, s.vy.data(), s.vz.data(), fxa, fya, fza);
     }
     // Gravity, then the second half-kick with F(t + dt). Other threads read this thread's

@@ -74,6 +74,9 @@ class Engine {
     const NeighborList& neighbors() const { return nl_; }
     const ContactList& contacts() const { return cl_; }
     bool gas_enabled() const { return gas_on_; }
+    // The next step runs the gas passes (always with dem.coupling_steps = 1): a checkpoint
+    // written here resumes bit for bit.
+    bool between_gas_cycles() const { return !gas_on_ || st_.step % gas_every_ == 0; }
     const GasCoupling& gas() const { return gas_; }
 
     // Statistics of the current state (dem/diagnostics.hpp box_stats); pressure/stress/potential
@@ -130,11 +133,15 @@ class Engine {
     template <class Physics, bool Collect>
     bool one_step(int tid, Local& L, bool pairs);
     template <class Physics, bool Collect, bool Kick>
-    void compute_forces(int tid, int parity, const PeriodicBox& box, bool pairs);
+    // gas_now: the gas passes run (deposit, grid, particle pass, U_s); otherwise the gas force
+    // is formed from the coefficients and u_s(z_p) of the last step that ran them
+    // (dem.coupling_steps > 1).
+    void compute_forces(int tid, int parity, const PeriodicBox& box, bool pairs,
+                        bool gas_now = true);
     template <class Physics>
     void initial_forces_impl();
     template <class Physics>
-    void gas_deposit(int tid, const PeriodicBox& box);
+    void gas_deposit(int tid, const PeriodicBox& box, bool deposit = true);
 
     using RunFn = void (Engine::*)(long long, bool, bool);
     using InitFn = void (Engine::*)();
@@ -155,6 +162,9 @@ class Engine {
     std::vector<ContactList::HistoryEntry> sorted_history_;
     GasCoupling gas_;
     bool gas_on_ = true;
+    // dem.coupling_steps: the gas passes run at steps 1, 1 + k, 1 + 2k, ... (step counted from
+    // 1), so a run resumed at a multiple of k (every snapshot, the run checks) resumes at one.
+    long long gas_every_ = 1;
     double gravity_ = 1.0;
     double dt_ = 0.0;
     double v_bound2_ = 0.0;  // blow-up: |v| dt > 0.1 d_p in one step

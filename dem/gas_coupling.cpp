@@ -202,6 +202,12 @@ void GasCoupling::permute_particles(const std::vector<std::size_t>& order) {
         k0_[q] = k0[order[q]];
         for (std::size_t m = 0; m < nw; ++m) w_[q * nw + m] = w[order[q] * nw + m];
     }
+    // The particle pass's results too: a step between gas passes (dem.coupling_steps > 1)
+    // forms the force from them. (In a step with the passes they are overwritten after this.)
+    for (auto* v : {&phi_p_, &ux_p_, &uy_p_, &uz_p_, &c_p_, &q_p_}) {
+        const ParticleArray copy = *v;
+        for (std::size_t q = 0; q < order.size(); ++q) (*v)[q] = copy[order[q]];
+    }
 }
 
 void GasCoupling::finish_grid(int slots, int tid) {

@@ -74,8 +74,8 @@ class GasCoupling {
         return std::vector<double>(nodes_.begin(), nodes_.begin() + k_);
     }
     double phi_at_particle(std::size_t p) const { return phi_p_[p]; }
-    // Renumbers the per-particle filter data of the last deposit: new index q holds old
-    // particle order[q] (the engine's spatial sort between deposit and particle pass).
+    // Renumbers the per-particle filter data of the last deposit and the results of the last
+    // particle pass: new index q holds old particle order[q] (the engine's spatial sort).
     void permute_particles(const std::vector<std::size_t>& order);
 
     // For callers that own the particles elsewhere (the LAMMPS backend, dem_lammps/): the

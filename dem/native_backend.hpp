@@ -20,6 +20,7 @@ class NativeBackend final : public Backend {
     long long steps_done() const override { return eng_.steps_done(); }
     void advance(long long n, bool collect, bool pairs) override { eng_.step(n, collect, pairs); }
     long long max_advance() const override { return 1000; }
+    bool resumable_now() const override { return eng_.between_gas_cycles(); }
 
     const ParticleState& state() const override { return eng_.state(); }
     const std::vector<PairForce>& pair_forces() const override { return eng_.pair_forces(); }

@@ -211,7 +211,7 @@ DemRunResult run_dem(Backend& b, const Scene& scene, const DemRunIo& io, Snapsho
                 observer_wall += seconds_since(s0);
             }
             stop_signal = b.max_over_ranks(g_stop_signal);
-            if (stop_signal != 0 && b.steps_done() < next) break;
+            if (stop_signal != 0 && b.steps_done() < next && b.resumable_now()) break;
         }
         if (b.steps_done() < next) {  // interrupted between snapshots
             break;

@@ -25,6 +25,11 @@ void check_lammps_scene(const Scene& scene, const DemRunIo& io) {
                          "\"native\" (this bedwave was built without LAMMPS: install the Debian "
                          "packages liblammps-dev and lammps, and reconfigure)");
     }
+    if (scene.dem.coupling_steps != 1 && scene.gas.enabled) {
+        throw InputError("dem.coupling_steps", std::to_string(scene.dem.coupling_steps),
+                         "1 with dem.backend = \"lammps\" (its fix external runs the gas passes "
+                         "every step; the coupling interval is the native engine's)");
+    }
     if (scene.particles.bond_number > 0.0) {
         // Throws InputError on particles.min_separation when the table would be too large.
         (void)CohesionTable::design(ContactParams::derive(scene.particles));

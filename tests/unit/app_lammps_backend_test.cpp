@@ -114,6 +114,10 @@ TEST(LammpsBackend, RefusesWhatItCannotExpressByName) {
     dem::DemRunIo out;
     out.output_dir = "/tmp/unused";
     EXPECT_NO_THROW(dem::check_lammps_scene(ck, out));
+    // The gas coupling interval is the native engine's (fix external runs the gas every step).
+    Scene every = s;
+    every.dem.coupling_steps = 4;
+    expect_refused(every, io, "dem.coupling_steps", "native");
     // The same refusals through the dispatcher (before any MPI or LAMMPS work).
     coh.dem.backend = "lammps";
     EXPECT_THROW(pipeline::run_dem_backend(coh, io, nullptr), InputError);

@@ -17,6 +17,9 @@
 namespace bedwave::dem {
 namespace {
 
+using test::bit_equal;
+using test::by_id;
+
 // A small fluidized bed with everything on: friction, cohesion, gas, gravity. The large
 // variant (~600 particles) is above the size where the engine renumbers particles in space.
 Scene full_scene(int threads, bool large = false) {
@@ -30,24 +33,12 @@ Scene full_scene(int threads, bool large = false) {
     return s;
 }
 
-// Particle arrays reordered by id (the engine renumbers particles in space at list rebuilds).
-std::vector<double> by_id(const ParticleState& s, const ParticleArray& v) {
-    std::vector<double> out(v.size());
-    for (std::size_t k = 0; k < v.size(); ++k) out[s.id[k]] = v[k];
-    return out;
-}
-
 double max_abs_diff(const ParticleState& a, const ParticleState& b,
                     ParticleArray ParticleState::*field) {
     const auto va = by_id(a, a.*field), vb = by_id(b, b.*field);
     double m = 0.0;
     for (std::size_t i = 0; i < va.size(); ++i) m = std::max(m, std::fabs(va[i] - vb[i]));
     return m;
-}
-
-bool bit_equal(const ParticleState& a, const ParticleState& b) {
-    return a.id == b.id && a.x == b.x && a.y == b.y && a.z == b.z && a.vx == b.vx && a.vy == b.vy &&
-           a.vz == b.vz && a.wx == b.wx && a.wy == b.wy && a.wz == b.wz;
 }
 
 TEST(DemInvariance, OneTwoAndThreeThreadsGiveBitIdenticalTrajectories) {

@@ -37,4 +37,17 @@ inline ParticleState pair_state(double L, double gap, double v_n, double v_t, do
     return p;
 }
 
+// Particle arrays reordered by id (the engine renumbers particles in space at list rebuilds).
+inline std::vector<double> by_id(const ParticleState& s, const ParticleArray& v) {
+    std::vector<double> out(v.size());
+    for (std::size_t k = 0; k < v.size(); ++k) out[s.id[k]] = v[k];
+    return out;
+}
+
+// Two states equal bit for bit, numbering included.
+inline bool bit_equal(const ParticleState& a, const ParticleState& b) {
+    return a.id == b.id && a.x == b.x && a.y == b.y && a.z == b.z && a.vx == b.vx && a.vy == b.vy &&
+           a.vz == b.vz && a.wx == b.wx && a.wy == b.wy && a.wz == b.wz;
+}
+
 }  // namespace bedwave::dem::test
