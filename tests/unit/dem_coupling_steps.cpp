@@ -209,12 +209,11 @@ TEST(DemCouplingSteps, AnIntervalThatDoesNotDivideTheSnapshotStepsIsRefusedByNam
     // A divisor is taken, and 0 is out of range.
     int good = 2;
     while (snap % good != 0) ++good;
-    EXPECT_EQ(parse_scene_string(base + "coupling_steps = " + std::to_string(good) + "\n", {},
-                                 "a.toml")
-                  .dem.coupling_steps,
-              good);
-    EXPECT_THROW((void)parse_scene_string(base + "coupling_steps = 0\n", {}, "a.toml"),
-                 InputError);
+    EXPECT_EQ(
+        parse_scene_string(base + "coupling_steps = " + std::to_string(good) + "\n", {}, "a.toml")
+            .dem.coupling_steps,
+        good);
+    EXPECT_THROW((void)parse_scene_string(base + "coupling_steps = 0\n", {}, "a.toml"), InputError);
 }
 
 }  // namespace bedwave::dem
