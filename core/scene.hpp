@@ -67,9 +67,9 @@ struct DemConfig {
     double coupling_dz = 1.5;             // coupling grid spacing (rounded to fit Lz)
     std::string coupling_filter = "hat";  // "hat" | "gaussian"
     double coupling_width = 0.75;         // Gaussian standard deviation (grid spacing width/4)
-    // The gas passes every this many steps; between them the force is formed from the last
-    // drag coefficients and u_s(z_p) with the particle's current velocity (CFD-DEM's coupling
-    // interval). 1: every step (the paper's; bit-identical to before the key).
+    // The gas passes every this many steps (CFD-DEM's coupling interval); between them the
+    // drag coefficients and u_s(z_p) are held and U_s is solved with the current velocities
+    // (the total gas force stays N m g). 1: every step (the paper's; as before the key).
     int coupling_steps = 1;
     int threads = 0;                       // 0 = auto (all cores, at least 1000 particles each)
     std::string initial_state = "random";  // "random" | "plug" | "wave"

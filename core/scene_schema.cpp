@@ -308,9 +308,10 @@ std::vector<Section> make_schema() {
                                                         s, 4, "");
                            }),
           integer("coupling_steps", d(&D::coupling_steps), integers(1, 1000),
-                  "the gas passes every this many steps (between them the drag uses the last "
-                  "coefficients and u_s(z_p) with the current velocity); 1 = every step; must "
-                  "divide the steps of dem.snapshot_interval; native backend only")
+                  "the gas passes every this many steps (between them the drag coefficients "
+                  "and u_s(z_p) are held, U_s is solved with the current velocities, so the "
+                  "total gas force stays N m g); 1 = every step; must divide the steps of "
+                  "dem.snapshot_interval; native backend only")
               .constrained("divides the steps of dem.snapshot_interval",
                            [](const Scene& s) {
                                const int k = s.dem.coupling_steps;

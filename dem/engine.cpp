@@ -528,6 +528,11 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
                                         chunk_[static_cast<std::size_t>(c) + 1], c, tid, gvx,
                                         s.vy.data(), s.vz.data()))
                     gas_bad = true;
+        } else {
+            for (int c = c0; c < c1; ++c)
+                gas_.held_pass(chunk_[static_cast<std::size_t>(c)],
+                               chunk_[static_cast<std::size_t>(c) + 1], c, gvx, s.vy.data(),
+                               s.vz.data());
         }
     }
 
@@ -676,9 +681,7 @@ void Engine::compute_forces(int tid, int parity, const PeriodicBox& box, bool pa
     fl.gas_bad = gas_bad;
     if constexpr (P::gas) {
 #pragma omp barrier
-        if (gas_now)
-            gas_.solve_superficial_velocity(chunks(), tid,
-                                            static_cast<double>(n) * kMass * gravity_);
+        gas_.solve_superficial_velocity(chunks(), tid, static_cast<double>(n) * kMass * gravity_);
         gas_.add_forces(b, e, tid, gvx, s.vy.data(), s.vz.data(), fxa, fya, fza);
     }
     // Gravity, then the second half-kick with F(t + dt). Other threads read this thread's

@@ -133,9 +133,9 @@ class Engine {
     template <class Physics, bool Collect>
     bool one_step(int tid, Local& L, bool pairs);
     template <class Physics, bool Collect, bool Kick>
-    // gas_now: the gas passes run (deposit, grid, particle pass, U_s); otherwise the gas force
-    // is formed from the coefficients and u_s(z_p) of the last step that ran them
-    // (dem.coupling_steps > 1).
+    // gas_now: the gas passes run (deposit, grid, particle pass); otherwise the coefficients
+    // and u_s(z_p) of the last step that ran them are held (dem.coupling_steps > 1), and U_s is
+    // solved from them with the current velocities, so the total gas force stays N m g.
     void compute_forces(int tid, int parity, const PeriodicBox& box, bool pairs,
                         bool gas_now = true);
     template <class Physics>

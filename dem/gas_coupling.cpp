@@ -341,6 +341,34 @@ bool GasCoupling::particle_pass_impl(std::size_t b, std::size_t e, int slot, int
     return ok;
 }
 
+void GasCoupling::held_pass(std::size_t b, std::size_t e, int slot, const double* vx,
+                            const double* vy, const double* vz) {
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0;
+    const double* __restrict ux = ux_p_.data();
+    const double* __restrict uy = uy_p_.data();
+    const double* __restrict uz = uz_p_.data();
+    const double* __restrict cp = c_p_.data();
+    const double* __restrict qp = q_p_.data();
+    for (std::size_t p = b; p < e; ++p) {
+        const double c = cp[p], q = qp[p];
+        s0 += c * (ux[p] - vx[p]);
+        s1 += c * (uy[p] - vy[p]);
+        s2 += c * (uz[p] - vz[p]);
+        s3 += q * ux[p];
+        s4 += q * uy[p];
+        s5 += q * uz[p];
+        s6 += q;
+    }
+    double* out = partial_.data() + static_cast<std::size_t>(8 * slot);
+    out[0] = s0;
+    out[1] = s1;
+    out[2] = s2;
+    out[3] = s3;
+    out[4] = s4;
+    out[5] = s5;
+    out[6] = s6;
+}
+
 void GasCoupling::solve_superficial_velocity(int slots, int tid, double n_weight) {
     // Every thread sums the partials in the same order (equal results in every copy).
     double s[7] = {0, 0, 0, 0, 0, 0, 0};

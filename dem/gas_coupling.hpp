@@ -58,6 +58,11 @@ class GasCoupling {
     // the balance into `slot`. Returns false if some phi_p >= 1 (the caller reports it).
     bool particle_pass(std::size_t b, std::size_t e, int slot, int tid, const double* vx,
                        const double* vy, const double* vz);
+    // Pass 3 between gas passes (dem.coupling_steps > 1, range [b, e)): the seven balance sums
+    // from the held c_p, q_p and u_s(z_p) of the last particle pass with the current velocity,
+    // so that pass 4 makes the total gas force exactly (0, 0, N m g) at every step.
+    void held_pass(std::size_t b, std::size_t e, int slot, const double* vx, const double* vy,
+                   const double* vz);
     // Pass 4 (every thread, after a barrier): U_s from the discrete balance (slots summed in
     // order) into this thread's copy (thread 0 publishes it). n_weight = N m g.
     void solve_superficial_velocity(int slots, int tid, double n_weight);

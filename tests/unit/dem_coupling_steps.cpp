@@ -1,7 +1,8 @@
 // dem.coupling_steps = k (CFD-DEM's coupling interval): the gas passes run every k steps, and
-// between them the gas force is formed from the last drag coefficients and u_s(z_p) with the
-// particle's current velocity. What must hold: threads and restarts stay bit-exact (the cycle
-// is counted from the step number, and a stop signal waits for a cycle's end); the difference
+// between them the drag coefficients and u_s(z_p) of the last pass are held while U_s is solved
+// with the current velocities. What must hold: the total gas force stays N m g, so the
+// momentum is conserved as with k = 1; threads and restarts stay bit-exact (the cycle is
+// counted from the step number, and a stop signal waits for a cycle's end); the difference
 // from the every-step gas (k = 1, the paper's) is first order in k; and a k that does not
 // divide the snapshot steps, or the LAMMPS backend, is refused by name.
 #include <gtest/gtest.h>
@@ -80,13 +81,42 @@ TEST(DemCouplingSteps, ThreadsAndAnEngineRestartStayBitExact) {
     }
 }
 
+TEST(DemCouplingSteps, TheTotalMomentumIsConservedAsWithTheEveryStepGas) {
+    // Gas (exactly N m g in total) against gravity, contacts in pairs: the total momentum of
+    // the particles stays where it started, to round-off, at every step, held or not.
+    // Measured: at most 3.7e-14 (172 particles, 228 steps, every k); tolerance 1e-11 N. With
+    // U_s held as well (the first version), it moved by 3.4e-5 within 25 steps at k = 4, and
+    // the mean superficial velocity of the 18-box wave fell by 1 % (3 standard errors) at k =
+    // 27 (docs/numerics.md).
+    for (int k : {1, 4, 16}) {
+        Engine e(gas_scene(k), 0);
+        auto momentum = [&] {
+            std::array<double, 3> p{0, 0, 0};
+            for (std::size_t i = 0; i < e.size(); ++i) {
+                p[0] += e.state().vx[i];
+                p[1] += e.state().vy[i];
+                p[2] += e.state().vz[i];
+            }
+            return p;
+        };
+        const auto p0 = momentum();
+        for (int chunk = 0; chunk < 8; ++chunk) {
+            e.step(25 + chunk);  // ends inside cycles and at their ends
+            const auto p = momentum();
+            for (int d = 0; d < 3; ++d)
+                EXPECT_NEAR(p[d], p0[d], 1e-11 * static_cast<double>(e.size()))
+                    << "k " << k << " component " << d << " after chunk " << chunk;
+        }
+    }
+}
+
 TEST(DemCouplingSteps, TheDifferenceFromTheEveryStepGasIsFirstOrderInTheInterval) {
     // From one state, 200 steps (4 collision times) with the gas every 1, 2, 4, 8, 16 steps.
     // Held between passes are u_s(z_p), phi_p, the drag coefficients and U_s, which change on
     // the scale of the particles' drift over the coupling grid and of their drag time (St
     // (1 - phi)^3.65 / 18, about 0.5 here, against k dt <= 16 x 7.2e-5): so the velocity
     // difference from k = 1 is small and grows in proportion to k - 1 (a first-order hold).
-    // Measured: 3.3e-5, 9.8e-5, 2.3e-4, 5.0e-4 for k = 2, 4, 8, 16, ratios 3.0, 2.3, 2.2
+    // Measured: 3.3e-5, 1.0e-4, 2.3e-4, 5.1e-4 for k = 2, 4, 8, 16, ratios 3.0, 2.3, 2.2
     // against (k - 1) ratios 3, 2.33, 2.14. Tolerance on the ratios: [1.4, 3.5], for the
     // collisions' amplification of the difference. Not longer: by step 400 a contact that
     // starts one step apart (a discrete event) gives every k > 1 the same 2.6e-3.
