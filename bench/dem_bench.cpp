@@ -180,7 +180,18 @@ int main(int argc, char** argv) {
             if (c.dt != eng.dt() || c.engine.particles.size() != eng.size())
                 throw bedwave::InputError("--checkpoint", checkpoint,
                                           "a native checkpoint of the tw-plug scene (same N, dt)");
-            eng.restore(c.engine);
+            if (const long long k = coupling_steps, off = c.engine.step % k; k > 1 && off != 0) {
+                // The engine resumes only at a gas cycle's end: step there with the gas every
+                // step, then hand the state over.
+                Scene every = scene;
+                every.dem.coupling_steps = 1;
+                Engine lead(every, 0);
+                lead.restore(c.engine);
+                lead.step(k - off);
+                eng.restore(lead.save());
+            } else {
+                eng.restore(c.engine);
+            }
         }
         const double init_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_init).count();

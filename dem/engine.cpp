@@ -761,6 +761,15 @@ void Engine::restore(const Snapshot& snap) {
         throw RunError("checkpoint holds " + std::to_string(snap.particles.size()) +
                        " particles, the scene " + std::to_string(s_.size()));
     }
+    // A run with dem.coupling_steps = k writes checkpoints only at a cycle's end; one written
+    // inside a cycle (another k, or 1 and a stop signal) has no held coefficients to go on with.
+    if (gas_on_ && snap.step % gas_every_ != 0) {
+        throw RunError(
+            "checkpoint at step " + std::to_string(snap.step) +
+            " lies inside a gas cycle of dem.coupling_steps = " + std::to_string(gas_every_) +
+            " (not a multiple of it): resume with the dem.coupling_steps it was "
+            "written with");
+    }
     s_ = snap.particles;
     fx_ = snap.fx;
     fy_ = snap.fy;

@@ -75,9 +75,17 @@ TEST(DemCouplingSteps, ThreadsAndAnEngineRestartStayBitExact) {
         second.restore(snap);
         second.step(300);
         EXPECT_TRUE(bit_equal(a.state(), second.state())) << "k " << k;
-        // Not at a cycle's end: the engine says so (the driver then steps on before it stops).
+        // Not at a cycle's end: the engine says so (the driver then steps on before it stops),
+        // and a state saved there (as an every-step run would) is refused by name.
         first.step(1);
         EXPECT_FALSE(first.between_gas_cycles());
+        Engine third(one, 0);
+        try {
+            third.restore(first.save());
+            ADD_FAILURE() << "a state inside a gas cycle was restored";
+        } catch (const RunError& e) {
+            EXPECT_NE(std::string(e.what()).find("dem.coupling_steps"), std::string::npos);
+        }
     }
 }
 
