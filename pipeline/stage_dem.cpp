@@ -529,6 +529,10 @@ void stage_dem(StageContext& ctx) {
     js["steps"] = steps;
     js["dt"] = r0.dt;
     js["t_collision"] = r0.t_collision;
+    // The gas coupling interval (dem.coupling_steps; 1: the gas every step, the paper's) and
+    // the time between two gas passes it gives.
+    js["coupling_steps"] = scene.dem.coupling_steps;
+    js["gas_dt"] = r0.dt * static_cast<double>(scene.dem.coupling_steps);
     js["wall_s"] = wall;
     js["observer_wall_s"] = observer_wall;
     js["particle_steps_per_s"] =

@@ -516,6 +516,12 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
             para +=
                 "The standard errors are lower bounds (the averaging window is short for its "
                 "correlation time: dem.errors.lower_bound). ";
+        // Not the paper's coupling: said where the numbers are.
+        if (const json::Value* every = dem ? json::find(*dem, "coupling_steps") : nullptr;
+            every && every->is_number_integer() && every->get<int>() > 1)
+            para += "The gas was coupled every " + std::to_string(every->get<int>()) +
+                    " steps (dem.coupling_steps; the drag coefficients held between, U_s "
+                    "solved every step), not every step as in the paper. ";
     }
     // KTGM's linear stability.
     const std::vector<std::string> models = compared_g0_models(summary);

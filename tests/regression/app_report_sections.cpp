@@ -267,6 +267,23 @@ TEST(AppReportHeadline, NoWaveCallsTheModeTheNoises) {
     fs::remove_all(d);
 }
 
+// A run whose gas was coupled every k > 1 steps says so in its headline; one with the gas
+// every step (the paper's, dem.coupling_steps = 1) says nothing about it.
+TEST(AppReportHeadline, AGasCouplingIntervalIsSaid) {
+    const fs::path d = test::fresh_dir("bedwave_report_coupling_steps");
+    make_run(d, 0.0, false, false);
+    edit_summary(d / "summary.json", [](json::Value& sum) { sum["dem"]["coupling_steps"] = 1; });
+    report::write_report(d.string());
+    EXPECT_EQ(test::read_text(d / "report.md").find("The gas was coupled every"),
+              std::string::npos);
+    edit_summary(d / "summary.json", [](json::Value& sum) { sum["dem"]["coupling_steps"] = 30; });
+    report::write_report(d.string());
+    EXPECT_NE(test::read_text(d / "report.md")
+                  .find("The gas was coupled every 30 steps (dem.coupling_steps"),
+              std::string::npos);
+    fs::remove_all(d);
+}
+
 TEST(AppReportSweep, TwoPointSweepWithAndWithoutSweepJson) {
     const fs::path d = test::fresh_dir("bedwave_report_sweep");
     make_run(d / "0_box.phi_avg=0.40", -0.05, false, false);

@@ -52,6 +52,9 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
         EXPECT_TRUE(d.contains(k)) << k;
     }
     EXPECT_EQ(d.at("particles").get<std::int64_t>(), 504);  // round(0.44 * 600 / (pi/6))
+    // The gas every step unless the scene says otherwise (dem.coupling_steps).
+    EXPECT_EQ(d.at("coupling_steps").get<std::int64_t>(), 1);
+    EXPECT_EQ(d.at("gas_dt").get<double>(), d.at("dt").get<double>());
     for (const char* k : {"phi", "temperature", "pressure"}) {
         EXPECT_TRUE(d.at("box_average").contains(k)) << k;
     }
