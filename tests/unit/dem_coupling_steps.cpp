@@ -57,6 +57,8 @@ TEST(DemCouplingSteps, ThreadsAndAnEngineRestartStayBitExact) {
     for (int k : {3, 4}) {
         Scene one = gas_scene(k, 1, true), two = gas_scene(k, 2, true);
         one.dem.initial_temperature = two.dem.initial_temperature = 20.0;  // renumberings
+        // k = 3 under Lees-Edwards shear: the held steps take the peculiar velocity too.
+        if (k == 3) one.box.shear_rate = two.box.shear_rate = 0.3;
         Engine a(one, 0), b(two, 0);
         a.step(600);
         b.step(600);
