@@ -69,6 +69,32 @@ void GasCoupling::configure(const Scene& scene, const PeriodicBox& box, std::siz
 namespace {
 constexpr int kTableIntervals = 8192;  // on phi in [0, kTableMax]
 constexpr double kTableMax = 0.98;
+
+// The seven partial sums of the discrete balance, Sum c (u - v) [3], Sum q u [3], Sum q, as
+// named scalars (an array of seven went to the stack: a store-to-load chain per particle),
+// added in one fixed order, and stored to a slot's eight doubles (one cache line). The particle
+// pass and the held pass between gas passes both use it.
+struct BalanceSums {
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0;
+    void add(double c, double q, double ux, double uy, double uz, double vx, double vy, double vz) {
+        s0 += c * (ux - vx);
+        s1 += c * (uy - vy);
+        s2 += c * (uz - vz);
+        s3 += q * ux;
+        s4 += q * uy;
+        s5 += q * uz;
+        s6 += q;
+    }
+    void store(double* out) const {
+        out[0] = s0;
+        out[1] = s1;
+        out[2] = s2;
+        out[3] = s3;
+        out[4] = s4;
+        out[5] = s5;
+        out[6] = s6;
+    }
+};
 }  // namespace
 
 void GasCoupling::build_table() {
@@ -259,12 +285,11 @@ bool GasCoupling::particle_pass(std::size_t b, std::size_t e, int slot, int tid,
 template <bool Hat, bool FiniteRe>
 bool GasCoupling::particle_pass_impl(std::size_t b, std::size_t e, int slot, int tid,
                                      const double* vx, const double* vy, const double* vz) {
-    // Partial sums: Sum c (u - v) [3], Sum q u [3], Sum q: seven scalars, so that they stay in
-    // registers (an array of seven went to the stack, a store-to-load chain per particle), and
-    // raw restrict pointers, so that the stores below do not make the compiler reload the
-    // vectors' data pointers in every iteration. Same operations in the same order as before:
-    // the trajectory is bit-identical (dem_bench state_digest, docs/performance.md).
-    double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0;
+    // Partial sums in BalanceSums (scalars that stay in registers), and raw restrict pointers,
+    // so that the stores below do not make the compiler reload the vectors' data pointers in
+    // every iteration. Same operations in the same order as before: the trajectory is
+    // bit-identical (dem_bench state_digest, docs/performance.md).
+    BalanceSums sums;
     bool ok = true;
     const std::size_t nw = Hat ? 2 : static_cast<std::size_t>(nw_);
     const int nodes = k_;
@@ -322,51 +347,23 @@ bool GasCoupling::particle_pass_impl(std::size_t b, std::size_t e, int slot, int
         uz_out[p] = uz;
         c_out[p] = c;
         q_out[p] = q;
-        s0 += c * (ux - vx[p]);
-        s1 += c * (uy - vy[p]);
-        s2 += c * (uz - vz[p]);
-        s3 += q * ux;
-        s4 += q * uy;
-        s5 += q * uz;
-        s6 += q;
+        sums.add(c, q, ux, uy, uz, vx[p], vy[p], vz[p]);
     }
-    double* out = partial_.data() + static_cast<std::size_t>(8 * slot);
-    out[0] = s0;
-    out[1] = s1;
-    out[2] = s2;
-    out[3] = s3;
-    out[4] = s4;
-    out[5] = s5;
-    out[6] = s6;
+    sums.store(partial_.data() + static_cast<std::size_t>(8 * slot));
     return ok;
 }
 
 void GasCoupling::held_pass(std::size_t b, std::size_t e, int slot, const double* vx,
                             const double* vy, const double* vz) {
-    double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0;
+    BalanceSums sums;
     const double* __restrict ux = ux_p_.data();
     const double* __restrict uy = uy_p_.data();
     const double* __restrict uz = uz_p_.data();
     const double* __restrict cp = c_p_.data();
     const double* __restrict qp = q_p_.data();
-    for (std::size_t p = b; p < e; ++p) {
-        const double c = cp[p], q = qp[p];
-        s0 += c * (ux[p] - vx[p]);
-        s1 += c * (uy[p] - vy[p]);
-        s2 += c * (uz[p] - vz[p]);
-        s3 += q * ux[p];
-        s4 += q * uy[p];
-        s5 += q * uz[p];
-        s6 += q;
-    }
-    double* out = partial_.data() + static_cast<std::size_t>(8 * slot);
-    out[0] = s0;
-    out[1] = s1;
-    out[2] = s2;
-    out[3] = s3;
-    out[4] = s4;
-    out[5] = s5;
-    out[6] = s6;
+    for (std::size_t p = b; p < e; ++p)
+        sums.add(cp[p], qp[p], ux[p], uy[p], uz[p], vx[p], vy[p], vz[p]);
+    sums.store(partial_.data() + static_cast<std::size_t>(8 * slot));
 }
 
 void GasCoupling::solve_superficial_velocity(int slots, int tid, double n_weight) {
