@@ -223,10 +223,7 @@ TEST(DemCouplingSteps, AStopSignalInsideAGasCycleWaitsForItsEndAndResumesBitExac
     SampleInterrupt rest(-1);
     const DemRunResult resumed = run_dem(scene, DemRunIo{dir.string(), true, 0, true}, &rest);
     ASSERT_TRUE(resumed.completed);
-    EXPECT_EQ(resumed.steps, cont.steps);
-    EXPECT_EQ(resumed.timeseries.temperature, cont.timeseries.temperature);
-    EXPECT_EQ(resumed.timeseries.superficial_velocity, cont.timeseries.superficial_velocity);
-    EXPECT_EQ(resumed.box_average.temperature, cont.box_average.temperature);
+    test::expect_same_run(resumed, cont);
     std::filesystem::remove_all(dir);
 }
 

@@ -145,13 +145,7 @@ TEST(DemInvariance, RunDemCheckpointOnSigintAndResumeIsBitExact) {
     const DemRunResult resumed = run_dem(scene, DemRunIo{dir.string(), true, 0, true}, &rest);
     ASSERT_TRUE(resumed.completed);
     EXPECT_EQ(rest.count_, 12);  // the sink's state came back with the checkpoint
-    EXPECT_EQ(resumed.timeseries.t, cont.timeseries.t);
-    EXPECT_EQ(resumed.timeseries.temperature, cont.timeseries.temperature);
-    EXPECT_EQ(resumed.timeseries.pressure, cont.timeseries.pressure);
-    EXPECT_EQ(resumed.timeseries.superficial_velocity, cont.timeseries.superficial_velocity);
-    EXPECT_EQ(resumed.superficial_velocity, cont.superficial_velocity);
-    EXPECT_EQ(resumed.box_average.temperature, cont.box_average.temperature);
-    EXPECT_EQ(resumed.steps, cont.steps);
+    test::expect_same_run(resumed, cont);
     std::filesystem::remove_all(dir);
 }
 

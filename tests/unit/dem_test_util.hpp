@@ -1,11 +1,14 @@
 // Helpers shared by the dem_* tests: small scenes and hand-placed particle states.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
 
 #include "core/scene.hpp"
 #include "dem/engine.hpp"
+#include "dem/run.hpp"
 #include "dem/state.hpp"
 
 namespace bedwave::dem::test {
@@ -48,6 +51,18 @@ inline std::vector<double> by_id(const ParticleState& s, const ParticleArray& v)
 inline bool bit_equal(const ParticleState& a, const ParticleState& b) {
     return a.id == b.id && a.x == b.x && a.y == b.y && a.z == b.z && a.vx == b.vx && a.vy == b.vy &&
            a.vz == b.vz && a.wx == b.wx && a.wy == b.wy && a.wz == b.wz;
+}
+
+// A resumed run_dem equals the continuous one bit for bit: its box time series, the means over
+// the window and the step count.
+inline void expect_same_run(const DemRunResult& resumed, const DemRunResult& cont) {
+    EXPECT_EQ(resumed.timeseries.t, cont.timeseries.t);
+    EXPECT_EQ(resumed.timeseries.temperature, cont.timeseries.temperature);
+    EXPECT_EQ(resumed.timeseries.pressure, cont.timeseries.pressure);
+    EXPECT_EQ(resumed.timeseries.superficial_velocity, cont.timeseries.superficial_velocity);
+    EXPECT_EQ(resumed.superficial_velocity, cont.superficial_velocity);
+    EXPECT_EQ(resumed.box_average.temperature, cont.box_average.temperature);
+    EXPECT_EQ(resumed.steps, cont.steps);
 }
 
 }  // namespace bedwave::dem::test
