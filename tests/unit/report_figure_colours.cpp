@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -43,11 +44,19 @@ std::vector<std::string> colours_in(const fs::path& gp) {
     return out;
 }
 
-fs::path scratch(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("bedwave_colours_" + name);
+// Draws f with a report's figure sink in a fresh scratch directory and returns the colours its
+// gnuplot file names; nullopt when gnuplot is not on PATH.
+std::optional<std::vector<std::string>> drawn_colours(const Figure& f) {
+    const fs::path d = fs::temp_directory_path() / ("bedwave_colours_" + f.name);
     fs::remove_all(d);
     fs::create_directories(d);
-    return d;
+    FigureSink sink = make_sink(d, false, nullptr);
+    if (!sink.gnuplot_found) return std::nullopt;
+    Section s;
+    if (!sink.add(s, f)) ADD_FAILURE() << "figure " << f.name << " not drawn";
+    std::vector<std::string> c = colours_in(d / "figures" / (f.name + ".gp"));
+    fs::remove_all(d);
+    return c;
 }
 
 }  // namespace
@@ -62,9 +71,6 @@ TEST(ReportFigureColours, TenSeriesGetTenColoursThenTheyRepeat) {
 }
 
 TEST(ReportFigureColours, EachBandSeriesOfASweepHasItsOwnColourForBandAndLine) {
-    const fs::path d = scratch("sweep");
-    FigureSink sink = make_sink(d, false, nullptr);
-    if (!sink.gnuplot_found) GTEST_SKIP() << "gnuplot not on PATH";
     Figure f;
     f.name = "six";
     f.xlabel = "x";
@@ -74,9 +80,9 @@ TEST(ReportFigureColours, EachBandSeriesOfASweepHasItsOwnColourForBandAndLine) {
     Series styled("model", {0.0, 2.0}, {0.0, 0.0}, {}, true);
     styled.style = "lc rgb '#123456' dt 2";
     f.series.insert(f.series.begin() + 2, styled);
-    Section s;
-    ASSERT_TRUE(sink.add(s, f));
-    const std::vector<std::string> c = colours_in(d / "figures" / "six.gp");
+    const auto drawn = drawn_colours(f);
+    if (!drawn) GTEST_SKIP() << "gnuplot not on PATH";
+    const std::vector<std::string>& c = *drawn;
     // Band and line per unstyled series, the styled one once: 6 x 2 + 1.
     ASSERT_EQ(c.size(), 13u);
     std::set<std::string> lines;
@@ -91,13 +97,9 @@ TEST(ReportFigureColours, EachBandSeriesOfASweepHasItsOwnColourForBandAndLine) {
         i += 2;
     }
     EXPECT_EQ(lines.size(), 6u);
-    fs::remove_all(d);
 }
 
 TEST(ReportFigureColours, AStackedFigureKeepsASeriesColourFromPanelToPanel) {
-    const fs::path d = scratch("stacked");
-    FigureSink sink = make_sink(d, false, nullptr);
-    if (!sink.gnuplot_found) GTEST_SKIP() << "gnuplot not on PATH";
     Figure f;
     f.name = "stacked";
     f.xlabel = "z";
@@ -108,13 +110,12 @@ TEST(ReportFigureColours, AStackedFigureKeepsASeriesColourFromPanelToPanel) {
         f.panels.push_back(panel);
     }
     f.key_panel = 0;
-    Section s;
-    ASSERT_TRUE(sink.add(s, f));
-    const std::vector<std::string> c = colours_in(d / "figures" / "stacked.gp");
+    const auto drawn = drawn_colours(f);
+    if (!drawn) GTEST_SKIP() << "gnuplot not on PATH";
+    const std::vector<std::string>& c = *drawn;
     ASSERT_EQ(c.size(), 3u * 5u * 2u);
     for (std::size_t p = 1; p < 3; ++p)
         for (std::size_t j = 0; j < 10; ++j) EXPECT_EQ(c[p * 10 + j], c[j]) << "panel " << p;
     // The fifth point is not drawn in the first one's colour.
     EXPECT_NE(c[8], c[0]);
-    fs::remove_all(d);
 }
