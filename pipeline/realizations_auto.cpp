@@ -45,7 +45,8 @@ RealizationsChoice resolve_sweep_realizations(std::vector<SweepPoint>& points, u
     // share one reason per (realizations, jobs), with the range of their particle counts (a
     // sweep of box sizes said it once per size).
     struct Reason {
-        std::string text;  // empty for a one-thread group: written from the fields below
+        bool grouped = false;  // a one-thread group: its text is written from the fields below
+        std::string text;      // otherwise the point's own reason
         int realizations = 0, jobs = 0;
         long long fewest = 0, most = 0;
     };
@@ -67,21 +68,20 @@ RealizationsChoice resolve_sweep_realizations(std::vector<SweepPoint>& points, u
         sweep.one_thread = sweep.one_thread || c.one_thread;
         const long long n = s.derived.particles;
         const auto same = [&](const Reason& r) {
-            return c.one_thread
-                       ? r.text.empty() && r.realizations == c.realizations && r.jobs == c.jobs
-                       : r.text == c.reason;
+            return c.one_thread ? r.grouped && r.realizations == c.realizations && r.jobs == c.jobs
+                                : !r.grouped && r.text == c.reason;
         };
         if (auto it = std::find_if(reasons.begin(), reasons.end(), same); it != reasons.end()) {
             it->fewest = std::min(it->fewest, n);
             it->most = std::max(it->most, n);
         } else {
-            reasons.push_back(
-                {c.one_thread ? std::string() : c.reason, c.realizations, c.jobs, n, n});
+            reasons.push_back({c.one_thread, c.one_thread ? std::string() : c.reason,
+                               c.realizations, c.jobs, n, n});
         }
     }
     for (const Reason& r : reasons) {
         std::string text = r.text;
-        if (text.empty()) {
+        if (r.grouped) {
             // Said as it runs in a sweep: the points side by side, not the realizations.
             const std::string count =
                 r.fewest == r.most ? std::to_string(r.most)
