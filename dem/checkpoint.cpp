@@ -111,6 +111,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
         w.vec(c.sink_state);
         w.vec(std::vector<char>(c.backend.begin(), c.backend.end()));
         w.vec(c.backend_state);
+        w.pod(c.coupling_steps);
         o.write(kTrailer, sizeof kTrailer);
         o.flush();
         if (!o) throw RunError("error while writing checkpoint " + tmp);
@@ -136,8 +137,8 @@ Checkpoint parse_checkpoint(const std::vector<std::uint8_t>& bytes, const std::s
     if (!i || std::memcmp(magic, kMagic, sizeof magic) != 0) r.fail("not a bedwave DEM checkpoint");
     std::uint32_t version = 0;
     r.pod(version);
-    if (version != kCheckpointVersion && version != 2)
-        r.fail("format version " + std::to_string(version) + ", this build reads 2 and " +
+    if (version < 2 || version > kCheckpointVersion)
+        r.fail("format version " + std::to_string(version) + ", this build reads 2 to " +
                std::to_string(kCheckpointVersion));
     Checkpoint c;
     r.pod(c.particles);
@@ -173,6 +174,7 @@ Checkpoint parse_checkpoint(const std::vector<std::uint8_t>& bytes, const std::s
         c.backend.assign(name.begin(), name.end());
         r.vec(c.backend_state);
     }
+    if (version >= 4) r.pod(c.coupling_steps);
     char trailer[8];
     i.read(trailer, sizeof trailer);
     if (!i || std::memcmp(trailer, kTrailer, sizeof trailer) != 0) r.fail("missing end marker");

@@ -18,8 +18,9 @@
 namespace bedwave::dem {
 
 // 2: particle ids, list bookkeeping; 3: the backend's name and state (version 2 is still read:
-// a native checkpoint, empty backend_state).
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+// a native checkpoint, empty backend_state); 4: dem.coupling_steps (versions 2 and 3 are read
+// as 1, the only value their writers had or the paper runs used with them).
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 
 struct Checkpoint {
     // Fingerprint: a resume must match these exactly.
@@ -27,8 +28,9 @@ struct Checkpoint {
     double dt = 0.0;
     std::uint64_t seed = 0;
     std::int32_t realization = 0;
-    std::int32_t threads = 0;        // the LAMMPS backend: its MPI rank count
-    std::string backend = "native";  // Backend::name() of the writer
+    std::int32_t threads = 0;         // the LAMMPS backend: its MPI rank count
+    std::string backend = "native";   // Backend::name() of the writer
+    std::int32_t coupling_steps = 1;  // dem.coupling_steps: the gas every k steps
     // Driver state.
     std::int32_t phase = 0;  // 0 spin-up, 1 averaging
     std::int64_t average_start_step = -1;

@@ -111,6 +111,7 @@ DemRunResult run_dem(Backend& b, const Scene& scene, const DemRunIo& io, Snapsho
     st.seed = d.seed;
     st.realization = io.realization;
     st.threads = b.threads();
+    st.coupling_steps = d.coupling_steps;
     if (!res.spinup_converged) st.spinup_converged = 0;
 
     st.backend = b.name();
@@ -135,6 +136,13 @@ DemRunResult run_dem(Backend& b, const Scene& scene, const DemRunIo& io, Snapsho
                            " belongs to another run (particles, dt, seed, realization or thread "
                            "count differ; with LAMMPS the thread count is the MPI rank count); a "
                            "bit-exact resume needs the same scene and threads");
+        }
+        if (c.coupling_steps != st.coupling_steps) {
+            // Another k would go on with a different coupling unrecorded in the run's outputs.
+            throw RunError("checkpoint " + ckpt_path + " was written with dem.coupling_steps = " +
+                           std::to_string(c.coupling_steps) + "; this run has " +
+                           std::to_string(st.coupling_steps) +
+                           ": resume with the same value, or start the run again");
         }
         b.restore(c);
         if (sink) sink->restore_state(c.sink_state);

@@ -4,18 +4,22 @@
 // momentum is conserved as with k = 1; threads and restarts stay bit-exact (the cycle is
 // counted from the step number, and a stop signal waits for a cycle's end); the difference
 // from the every-step gas (k = 1, the paper's) is first order in k; and a k that does not
-// divide the snapshot steps, or the LAMMPS backend, is refused by name.
+// divide the snapshot steps, or the LAMMPS backend, or a resume with another k, is refused by
+// name.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <csignal>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <string>
 
 #include "core/errors.hpp"
 #include "core/scene.hpp"
+#include "dem/checkpoint.hpp"
 #include "dem/engine.hpp"
 #include "dem/run.hpp"
 #include "dem/snapshot_sink.hpp"
@@ -220,6 +224,21 @@ TEST(DemCouplingSteps, AStopSignalInsideAGasCycleWaitsForItsEndAndResumesBitExac
     EXPECT_EQ(part.steps % k, 0) << "stopped at step " << part.steps << ", k " << k;
     ASSERT_TRUE(std::filesystem::exists(dir / "checkpoint.bin"));
 
+    // A resume with another k (here the every-step gas) is refused by name, before anything is
+    // overwritten: it would go on with a coupling that the run's outputs do not record.
+    {
+        Scene other = scene;
+        other.dem.coupling_steps = 1;
+        SampleInterrupt none(-1);
+        try {
+            (void)run_dem(other, DemRunIo{dir.string(), true, 0, true}, &none);
+            FAIL() << "a checkpoint of k = " << k << " resumed with k = 1";
+        } catch (const RunError& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find("dem.coupling_steps = " + std::to_string(k)), std::string::npos)
+                << what;
+        }
+    }
     SampleInterrupt rest(-1);
     const DemRunResult resumed = run_dem(scene, DemRunIo{dir.string(), true, 0, true}, &rest);
     ASSERT_TRUE(resumed.completed);
@@ -251,6 +270,37 @@ TEST(DemCouplingSteps, AnIntervalThatDoesNotDivideTheSnapshotStepsIsRefusedByNam
             .dem.coupling_steps,
         good);
     EXPECT_THROW((void)parse_scene_string(base + "coupling_steps = 0\n", {}, "a.toml"), InputError);
+}
+
+// The checkpoint carries k (format 4), and a format-3 checkpoint (before k existed: the
+// paper runs of sessions 11 - 13 were written so) is read as k = 1.
+TEST(DemCouplingSteps, TheCheckpointCarriesTheIntervalAndAnOlderOneReadsAsOne) {
+    const auto dir = std::filesystem::temp_directory_path() / "bedwave_coupling_steps_format";
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / "checkpoint.bin").string();
+    Checkpoint c;
+    c.particles = 7;
+    c.dt = 0.25;
+    c.seed = 11;
+    c.coupling_steps = 3;
+    c.sink_state = {1, 2, 3};
+    write_checkpoint(path, c);
+    std::vector<std::uint8_t> bytes = read_checkpoint_bytes(path);
+    EXPECT_EQ(parse_checkpoint(bytes, path).coupling_steps, 3);
+    // Format 3: the same bytes without k (the 4 bytes before the 8-byte end marker), version 3.
+    ASSERT_GT(bytes.size(), 8u + 4u + 12u);
+    std::uint32_t version = 0;
+    std::memcpy(&version, bytes.data() + 8, sizeof version);
+    ASSERT_EQ(version, kCheckpointVersion);
+    version = 3;
+    std::memcpy(bytes.data() + 8, &version, sizeof version);
+    bytes.erase(bytes.end() - 12, bytes.end() - 8);
+    const Checkpoint old = parse_checkpoint(bytes, path);
+    EXPECT_EQ(old.coupling_steps, 1);
+    EXPECT_EQ(old.particles, 7u);
+    EXPECT_EQ(old.seed, 11u);
+    EXPECT_EQ(old.sink_state, c.sink_state);
+    std::filesystem::remove_all(dir);
 }
 
 }  // namespace bedwave::dem
