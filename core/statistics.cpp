@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace bedwave::stats {
 
@@ -154,6 +155,50 @@ double sem_independent(std::span<const double> v) {
     double s = 0.0;
     for (double x : v) s += (x - m) * (x - m);
     return std::sqrt(s / static_cast<double>(R - 1) / static_cast<double>(R));
+}
+
+double chi2_survival(double x, int dof) {
+    if (dof < 1 || std::isnan(x)) return nan_value;
+    if (x <= 0.0) return 1.0;
+    // Q(x; 2m) = e^{-x/2} Sum_{k<m} (x/2)^k / k!;
+    // Q(x; 2m+1) = erfc(sqrt(x/2)) + e^{-x/2} Sum_{k=1}^{m} x^{k-1/2} / (1 3 5 ... (2k-1))
+    // sqrt(2/pi).
+    const double h = 0.5 * x;
+    double sum = 0.0;
+    if (dof % 2 == 0) {
+        double term = 1.0;
+        for (int k = 0; k < dof / 2; ++k) {
+            if (k > 0) term *= h / k;
+            sum += term;
+        }
+        return std::exp(-h) * sum;
+    }
+    double term = std::sqrt(x) * std::sqrt(2.0 / std::numbers::pi);  // k = 1
+    for (int k = 1; k <= (dof - 1) / 2; ++k) {
+        if (k > 1) term *= x / (2.0 * k - 1.0);
+        sum += term;
+    }
+    return std::erfc(std::sqrt(h)) + std::exp(-h) * sum;
+}
+
+Consistency consistency(std::span<const double> x, std::span<const double> s) {
+    Consistency c{static_cast<int>(x.size()) - 1, nan_value, nan_value, nan_value};
+    if (x.size() < 2 || s.size() != x.size()) return c;
+    double w_sum = 0.0, wx = 0.0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+        if (!std::isfinite(x[k]) || !std::isfinite(s[k]) || !(s[k] > 0.0)) return c;
+        const double w = 1.0 / (s[k] * s[k]);
+        w_sum += w;
+        wx += w * x[k];
+    }
+    const double mean = wx / w_sum;
+    double chi2 = 0.0;
+    for (std::size_t k = 0; k < x.size(); ++k)
+        chi2 += (x[k] - mean) * (x[k] - mean) / (s[k] * s[k]);
+    c.chi2 = chi2;
+    c.p_value = chi2_survival(chi2, c.dof);
+    c.birge_ratio = std::sqrt(chi2 / c.dof);
+    return c;
 }
 
 std::size_t block_length(double tau, std::size_t n, std::size_t min_blocks, bool& short_blocks) {

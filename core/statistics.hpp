@@ -85,6 +85,25 @@ double bootstrap_sem(std::span<const double> resampled);
 // Standard error of the mean of independent values (realizations): sd/sqrt(R). NaN for R < 2.
 double sem_independent(std::span<const double> values);
 
+// Do R independent estimates x_k +- s_k of one number agree within their errors? chi2 =
+// Sum_k ((x_k - xbar)/s_k)^2, xbar the inverse-variance mean, with R - 1 degrees of freedom;
+// p_value = P(chi2_{R-1} >= chi2) (chi2_survival). The Birge ratio sqrt(chi2/(R - 1)) is the
+// factor by which the errors would have to grow for the spread to be typical (the Particle
+// Data Group's scale factor). A small p_value (bedwave flags p < kConsistencyP) says that the
+// errors understate the spread between independent runs: a drift, or two states, or an error
+// estimated from too few correlation times. All NaN for R < 2 or any value or error missing
+// or <= 0.
+struct Consistency {
+    int dof = 0;  // R - 1
+    double chi2 = 0.0, p_value = 0.0, birge_ratio = 0.0;
+};
+Consistency consistency(std::span<const double> values, std::span<const double> sems);
+inline constexpr double kConsistencyP = 1e-3;
+
+// P(X >= x) for X ~ chi-square with dof >= 1 degrees of freedom, in closed form (a finite sum
+// with erfc for odd dof); 1 for x <= 0.
+double chi2_survival(double x, int dof);
+
 // Blocks of L samples see only part of the correlation: the variance of a mean estimated from
 // independent-looking blocks is 2 tau_L s^2/n with tau_L = 1/2 + Sum_{t=1}^{L-1} (1 - t/L)
 // rho(t), against the true 2 tau_int s^2/n. This returns tau_int/tau_L >= 1 (rho beyond the

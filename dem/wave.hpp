@@ -180,7 +180,13 @@ inline constexpr HeadlineNumber kWaveNumbers[] = {
 struct WaveErrorInfo {
     WaveErrors sem;      // block bootstrap over the blocks of all used realizations
     WaveErrors between;  // sd/sqrt(R) of the per-realization values (R >= 2)
-    int blocks = 0;      // B (0: too few snapshots, no errors)
+    // Each used realization's own value (its blocks alone, in the common frame) and error (R >=
+    // 2): the speed's from its own phase increments; the others are the bootstrap error scaled
+    // to its share of the snapshots, sem sqrt(N / n_r), which holds when the realizations are
+    // statistically alike, the hypothesis that stats::consistency then tests.
+    std::vector<WaveSummary> realization_values;
+    std::vector<WaveErrors> realization_sem;
+    int blocks = 0;  // B (0: too few snapshots, no errors)
     std::size_t block_snapshots = 0;
     double block_time = 0.0;    // block_snapshots * snapshot interval
     double tau_int = 0.0;       // the largest tau_int, in snapshots

@@ -520,6 +520,90 @@ void profile_errors(const std::vector<WaveProfiles>& reps, WaveProfiles& prof) {
 // The block bootstrap (WaveErrorInfo) and, with >= 2 realizations, their spread. Recomputes
 // the pool block by block; the headline result `out` itself is not touched (its numbers stay
 // those of the one-pass pool), only its errors, sems and replicas are filled in.
+// Blocks: contiguous runs of L snapshots inside each used realization (remainder to the last).
+void make_blocks(const std::vector<const WaveAnalyzer*>& realizations,
+                 const std::vector<Segment>& segs, const std::vector<std::size_t>& used,
+                 const std::vector<std::vector<PhasePoint>>& phases, const FoldGrid& fold,
+                 std::size_t L, std::vector<Pool>& blocks, std::vector<PhaseSums>& phase_blocks) {
+    const WaveAnalyzer& ref = *realizations.front();
+    for (std::size_t i = 0; i < used.size(); ++i) {
+        const Segment& seg = segs[used[i]];
+        const std::size_t n = seg.last - seg.first;
+        const std::size_t nb = std::max<std::size_t>(1, n / L);
+        const std::size_t first_block = blocks.size();
+        for (std::size_t b = 0; b < nb; ++b) {
+            blocks.emplace_back(ref, fold);
+            phase_blocks.push_back(PhaseSums{i, 0, 0, 0, 0, 0});
+        }
+        const auto& rec = realizations[used[i]]->average_records();
+        const auto& ph = phases[i];
+        for (std::size_t q = 0; q < n; ++q) {
+            const std::size_t b = first_block + std::min(q / L, nb - 1);
+            blocks[b].add_snapshot(rec[seg.first + q], ph[q].theta);
+            phase_blocks[b].add(ph[q].t - ph.front().t,
+                                ph[q].theta_unwrapped - ph.front().theta_unwrapped);
+        }
+    }
+}
+
+// Each used realization's own error, for the consistency check (WaveErrorInfo::
+// realization_sem). Not the pooled bootstrap: resampling blocks across realizations counts
+// their difference as noise, which hides the very difference the check looks for (a 0.48 run
+// combined with a 0.44 one passed it that way). A stratified bootstrap instead: every
+// realization resamples its own blocks only, so the error is the within-realization one, sem_w
+// of the pooled numbers. The blocks are those of the pooled bootstrap (L snapshots) or shorter,
+// so that the shortest realization has kMinStratumBlocks, with the short-block variance
+// correction for L_w. Under the hypothesis tested (alike realizations) a realization of n_r of
+// the N snapshots has sem_w sqrt(N / n_r). The speed's error is its own phase increments'.
+constexpr std::size_t kMinStratumBlocks = 4;
+void realization_errors(const std::vector<const WaveAnalyzer*>& realizations,
+                        const std::vector<Segment>& segs, const std::vector<std::size_t>& used,
+                        const std::vector<std::vector<PhasePoint>>& phases, const FoldGrid& fold,
+                        std::size_t L, const stats::SeriesError& slowest,
+                        const std::vector<double>& speed_sem, WaveErrorInfo& info) {
+    const WaveAnalyzer& ref = *realizations.front();
+    const std::size_t R = used.size();
+    std::size_t n_min = std::numeric_limits<std::size_t>::max(), n_all = 0;
+    for (const std::size_t u : used) {
+        n_min = std::min(n_min, segs[u].last - segs[u].first);
+        n_all += segs[u].last - segs[u].first;
+    }
+    const std::size_t Lw = std::max<std::size_t>(1, std::min(L, n_min / kMinStratumBlocks));
+    WaveErrors within;
+    if (n_min >= 2 * kMinStratumBlocks) {
+        std::vector<Pool> blocks;
+        std::vector<PhaseSums> phase_blocks;
+        make_blocks(realizations, segs, used, phases, fold, Lw, blocks, phase_blocks);
+        const std::size_t B = blocks.size();
+        std::vector<std::vector<std::size_t>> own(R);
+        for (std::size_t b = 0; b < B; ++b) own[phase_blocks[b].realization].push_back(b);
+        std::mt19937_64 rng(0x7374726174756dULL + B);
+        std::vector<int> count(B);
+        std::vector<WaveSummary> reps;
+        for (int j = 0; j < kBootstrapResamples; ++j) {
+            count.assign(B, 0);
+            for (const auto& o : own) {
+                std::uniform_int_distribution<std::size_t> pick(0, o.size() - 1);
+                for (std::size_t q = 0; q < o.size(); ++q) ++count[o[pick(rng)]];
+            }
+            WaveProfiles prof;
+            WaveSummary sum;
+            summarize(pooled(ref, fold, blocks, phase_blocks, count, R), ref.options().rdf, prof,
+                      sum);
+            reps.push_back(std::move(sum));
+        }
+        within = summary_errors(reps, stats::bootstrap_sem,
+                                std::sqrt(stats::block_variance_correction(slowest, Lw)));
+    }
+    for (std::size_t i = 0; i < R; ++i) {
+        const auto n = static_cast<double>(segs[used[i]].last - segs[used[i]].first);
+        WaveErrors& e = info.realization_sem.emplace_back();
+        for (const auto& w : kWaveNumbers)
+            e.*w.sem = within.*w.sem * std::sqrt(static_cast<double>(n_all) / n);
+        e.speed = i < speed_sem.size() ? speed_sem[i] : std::nan("");
+    }
+}
+
 void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
                 const std::vector<Segment>& segs, const std::vector<std::size_t>& used,
                 WaveResult& out, const FoldGrid& fold, const WaveErrorInfo* reference) {
@@ -555,27 +639,9 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
     info.block_snapshots = L;
     info.variance_correction = stats::block_variance_correction(h.slowest, L);
     info.block_time = static_cast<double>(L) * ref.options().snapshot_interval;
-    // Blocks: contiguous runs of L snapshots inside each realization (remainder to the last).
     std::vector<Pool> blocks;
     std::vector<PhaseSums> phase_blocks;
-    for (std::size_t i = 0; i < used.size(); ++i) {
-        const Segment& seg = segs[used[i]];
-        const std::size_t n = seg.last - seg.first;
-        const std::size_t nb = std::max<std::size_t>(1, n / L);
-        const std::size_t first_block = blocks.size();
-        for (std::size_t b = 0; b < nb; ++b) {
-            blocks.emplace_back(ref, fold);
-            phase_blocks.push_back(PhaseSums{i, 0, 0, 0, 0, 0});
-        }
-        const auto& rec = realizations[used[i]]->average_records();
-        const auto& ph = out.phases[i];
-        for (std::size_t q = 0; q < n; ++q) {
-            const std::size_t b = first_block + std::min(q / L, nb - 1);
-            blocks[b].add_snapshot(rec[seg.first + q], ph[q].theta);
-            phase_blocks[b].add(ph[q].t - ph.front().t,
-                                ph[q].theta_unwrapped - ph.front().theta_unwrapped);
-        }
-    }
+    make_blocks(realizations, segs, used, out.phases, fold, L, blocks, phase_blocks);
     const std::size_t B = blocks.size();
     info.short_blocks = short_blocks || B < static_cast<std::size_t>(kMinResampleBlocks);
     if (B < 2) return;
@@ -611,6 +677,7 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
     // (jackknife) error was 1.6x too small (tests/verification/dem_error_honesty.cpp). The value
     // stays the least-squares slope; for a phase that drifts like a random walk both estimate the
     // same mean velocity.
+    std::vector<double> speed_sem;  // each realization's, when every one has its increments
     {
         double var = 0.0, n_all = 0.0;
         std::vector<std::pair<double, double>> per;  // (increments, sem of mean increment / dt)
@@ -627,9 +694,15 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
         }
         for (const auto& [n, sem] : per) var += (n / n_all) * (n / n_all) * sem * sem;
         if (!per.empty()) info.sem.speed = fold.lambda / two_pi * std::sqrt(var);
+        if (per.size() == used.size())
+            for (const auto& [n, sem] : per) speed_sem.push_back(fold.lambda / two_pi * sem);
     }
-    // Between realizations: each realization's own summary, sd/sqrt(R).
+    // Between realizations: each realization's own summary, sd/sqrt(R), and its own error
+    // (the full window only: a part's realizations are not tested).
     if (used.size() >= 2) {
+        if (!reference)
+            realization_errors(realizations, segs, used, out.phases, fold, L, h.slowest, speed_sem,
+                               info);
         std::vector<WaveSummary> per;
         for (std::size_t i = 0; i < used.size(); ++i) {
             std::vector<int> only(B, 0);
@@ -641,6 +714,7 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
             per.push_back(std::move(sum));
         }
         info.between = summary_errors(per, stats::sem_independent);
+        info.realization_values = std::move(per);
     }
 }
 

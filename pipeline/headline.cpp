@@ -4,6 +4,7 @@
 
 #include "core/format.hpp"
 #include "core/json.hpp"
+#include "report/headline.hpp"
 
 namespace bedwave::pipeline {
 
@@ -60,6 +61,12 @@ std::string headline(const std::filesystem::path& out) {
                      rounded(number_at(*e, "tau_int_time"), 3) +
                      " time units): the errors are lower bounds\n";
             }
+        }
+        if (const std::string bad = report::inconsistent_realizations(*dem); !bad.empty()) {
+            h += "  WARNING: the realizations disagree beyond their standard errors on " + bad +
+                 " (dem.realization_consistency): the errors understate the spread between "
+                 "independent runs; dem.estimates.<name>.sem_scaled is the error that spread "
+                 "supports\n";
         }
         if (const json::Value* st = json::find_path(*dem, "stationarity.stationary")) {
             if (st->is_boolean() && !st->get<bool>()) {

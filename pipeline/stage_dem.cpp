@@ -196,6 +196,48 @@ json::Value wave_estimates(const dem::WaveResult& w) {
     return e;
 }
 
+// Do the realizations agree within their own errors (summary "dem.realization_consistency")?
+// Per number stats::consistency over the realizations' own values and errors, flagged at p <
+// stats::kConsistencyP; `sem_scaled` (in dem.estimates) is the error grown by the Birge ratio
+// where it exceeds 1, the error that the spread between the realizations supports.
+json::Value realization_consistency(const dem::WaveErrorInfo& e, json::Value& estimates) {
+    json::Value o = json::Value::object();
+    const std::size_t R = e.realization_values.size();
+    o["realizations_tested"] = static_cast<long long>(R);  // 0 below 2: nothing to test
+    o["method"] =
+        "chi2 = Sum ((x_r - xbar)/sem_r)^2 over the realizations' own values, R - 1 dof; the "
+        "speed's sem_r from its own phase increments, the others' the bootstrap sem times "
+        "sqrt(N / n_r) (core/statistics.hpp consistency)";
+    o["threshold_p"] = stats::kConsistencyP;
+    bool all = true;
+    json::Value bad = json::Value::array();
+    for (const auto& n : dem::kWaveNumbers) {
+        std::vector<double> x, s;
+        for (std::size_t r = 0; r < R; ++r) {
+            x.push_back(e.realization_values[r].*n.value);
+            s.push_back(e.realization_sem[r].*n.sem);
+        }
+        const stats::Consistency c = stats::consistency(x, s);
+        json::Value& v = o["numbers"][n.name];
+        v["chi2"] = c.chi2;
+        v["dof"] = c.dof;
+        v["p_value"] = c.p_value;
+        v["birge_ratio"] = c.birge_ratio;
+        const bool ok = !(c.p_value < stats::kConsistencyP);  // NaN (R < 2): nothing to test
+        v["consistent"] = ok;
+        if (!ok) {
+            all = false;
+            bad.push_back(n.name);
+        }
+        const double sem = e.sem.*n.sem;
+        estimates[n.name]["sem_scaled"] =
+            std::isfinite(c.birge_ratio) ? sem * std::max(1.0, c.birge_ratio) : sem;
+    }
+    o["consistent"] = all;
+    o["inconsistent"] = std::move(bad);
+    return o;
+}
+
 json::Value errors_json(const dem::WaveErrorInfo& e, double snapshot_interval) {
     json::Value o = json::Value::object();
     o["method"] =
@@ -554,6 +596,7 @@ void stage_dem(StageContext& ctx) {
     // correlation time.
     json::Value est = wave_estimates(wave);
     const SeriesEstimate us = average_series(runs, &dem::DemTimeSeries::superficial_velocity);
+    js["realization_consistency"] = realization_consistency(wave.errors, est);
     est["superficial_velocity"] = estimate(us.mean, us.sem, std::nan(""));
     js["estimates"] = est;
     js["errors"] = errors_json(wave.errors, scene.dem.snapshot_interval);

@@ -88,4 +88,10 @@ std::vector<KtgmDistance> ktgm_distance(const json::Value& summary);
 // The g0 models of the comparison, in summary order.
 std::vector<std::string> compared_g0_models(const json::Value& summary);
 
+// The numbers on which the realizations disagree beyond their standard errors
+// (dem.realization_consistency, p < stats::kConsistencyP), each with its chi2, dof and Birge
+// ratio: "speed (chi2 12.9, 1 dof, Birge ratio 3.6)"; "" when they agree or nothing was tested.
+// `dem` is summary.json's "dem" object.
+std::string inconsistent_realizations(const json::Value& dem);
+
 }  // namespace bedwave::report

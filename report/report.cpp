@@ -278,6 +278,14 @@ void add_errors_section(const json::Value* dem, const json::Value* cmp, FigureSi
             "(dem.stationarity.stationary = false: the second half differs from the first "
             "by more than 3 standard errors). Its means depend on the window, whatever "
             "their standard errors say.");
+    if (const std::string bad = dem ? inconsistent_realizations(*dem) : std::string(); !bad.empty())
+        s.text("WARNING: the REALIZATIONS DISAGREE beyond their standard errors on " + bad +
+               " (dem.realization_consistency, p < " +
+               shortest(number_at(dem->at("realization_consistency"), "threshold_p")) +
+               "). The errors understate the spread between independent runs (a drift, two "
+               "states, or an error estimated from too few correlation times); "
+               "dem.estimates.<name>.sem_scaled, the error grown by the Birge ratio, is the one "
+               "that spread supports.");
     Table t = headline_table(dem, cmp);
     if (!t.rows.empty())
         s.add(std::move(t), "standard_errors",

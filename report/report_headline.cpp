@@ -407,6 +407,21 @@ std::vector<KtgmDistance> ktgm_distance(const json::Value& summary) {
     return out;
 }
 
+std::string inconsistent_realizations(const json::Value& dem) {
+    const json::Value* numbers = json::find_path(dem, "realization_consistency.numbers");
+    if (!numbers || !numbers->is_object()) return "";
+    std::string out;
+    for (const auto& [name, v] : numbers->items()) {
+        const json::Value* ok = json::find(v, "consistent");
+        if (!ok || !ok->is_boolean() || ok->get<bool>()) continue;
+        if (!out.empty()) out += ", ";
+        out += name + " (chi2 " + rounded(json::number_at(v, "chi2"), 3) + ", " +
+               shortest(json::number_at(v, "dof")) + " dof, Birge ratio " +
+               rounded(json::number_at(v, "birge_ratio"), 2) + ")";
+    }
+    return out;
+}
+
 }  // namespace bedwave::report
 
 namespace bedwave::report::detail {

@@ -58,6 +58,16 @@ TEST(ShortWave, OneRisingVoidAndTheOutputContract) {
     for (const char* k : {"phi", "temperature", "pressure"}) {
         EXPECT_TRUE(d.at("box_average").contains(k)) << k;
     }
+    // One realization: the consistency check has nothing to test, says so with NaNs (null) and
+    // passes; sem_scaled is the sem.
+    const auto& rc = d.at("realization_consistency");
+    EXPECT_EQ(rc.at("realizations_tested").get<std::int64_t>(), 0);
+    EXPECT_TRUE(rc.at("consistent").get<bool>());
+    EXPECT_TRUE(rc.at("numbers").at("speed").at("p_value").is_null());
+    for (const char* k : {"speed", "amplitude", "phi_plateau"})
+        EXPECT_EQ(d.at("estimates").at(k).at("sem_scaled").get<double>(),
+                  d.at("estimates").at(k).at("sem").get<double>())
+            << k;
     const auto& w = d.at("wave");
     for (const char* k : {"present", "speed", "amplitude", "phi_plateau", "phi_min", "waves_in_box",
                           "wavelength", "mode_spectrum", "mode_changed"}) {

@@ -35,6 +35,35 @@ TEST(Headline, ValuesWithErrorsAndWarnings) {
     EXPECT_NE(h.find("not stationary"), std::string::npos) << h;
 }
 
+// Realizations that disagree beyond their errors (dem.realization_consistency) get a loud line
+// that names the number, its chi2 and the Birge ratio; agreeing ones get none.
+TEST(Headline, RealizationsThatDisagreeAreSaidLoudly) {
+    const fs::path d = fs::path(::testing::TempDir()) / "bedwave_headline_consistency";
+    fs::remove_all(d);
+    fs::create_directories(d);
+    auto write = [&](bool speed_ok) {
+        std::ofstream(d / "summary.json") << R"({"dem": {"realizations": 2,
+            "estimates": {"speed": {"value": 0.56, "sem": 0.0005, "sem_scaled": 0.0018}},
+            "realization_consistency": {"threshold_p": 0.001, "consistent": )"
+                                          << (speed_ok ? "true" : "false") << R"(, "numbers": {
+              "speed": {"chi2": 12.9, "dof": 1, "p_value": 3.3e-4, "birge_ratio": 3.59,
+                        "consistent": )" << (speed_ok ? "true" : "false")
+                                          << R"(},
+              "amplitude": {"chi2": 0.4, "dof": 1, "p_value": 0.53, "birge_ratio": 0.63,
+                            "consistent": true}}}}})";
+    };
+    write(false);
+    std::string h = bedwave::pipeline::headline(d);
+    EXPECT_NE(h.find("WARNING: the realizations disagree beyond their standard errors on speed "
+                     "(chi2 12.9, 1 dof, Birge ratio 3.6)"),
+              std::string::npos)
+        << h;
+    EXPECT_EQ(h.find("amplitude ("), std::string::npos) << h;
+    write(true);
+    h = bedwave::pipeline::headline(d);
+    EXPECT_EQ(h.find("disagree"), std::string::npos) << h;
+}
+
 // No wave (a homogenized bed): the dominant mode is the noise's and is said so, not as "2
 // waves in the box".
 TEST(Headline, NoWaveSaysTheModeIsTheNoises) {

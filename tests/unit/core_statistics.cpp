@@ -184,3 +184,62 @@ TEST(Statistics, ASlowComponentUnderFastNoiseIsNotMissed) {
     EXPECT_GT(e.sem / exact, 0.75) << e.sem << " vs " << exact;
     EXPECT_LT(e.sem / exact, 1.3) << e.sem << " vs " << exact;
 }
+
+TEST(Statistics, Chi2SurvivalIsTheTabulatedTail) {
+    // The 0.1 % and 5 % points of chi-square tables (Abramowitz and Stegun 26.4), to the 4 - 5
+    // digits they are printed with, and the closed forms Q(x; 2) = e^{-x/2}, Q(x; 1) =
+    // erfc(sqrt(x/2)).
+    EXPECT_NEAR(st::chi2_survival(10.828, 1), 1e-3, 1e-6);
+    EXPECT_NEAR(st::chi2_survival(3.841, 1), 0.05, 2e-5);
+    EXPECT_NEAR(st::chi2_survival(7.815, 3), 0.05, 2e-5);
+    EXPECT_NEAR(st::chi2_survival(24.322, 7), 1e-3, 1e-6);
+    EXPECT_NEAR(st::chi2_survival(18.307, 10), 0.05, 2e-5);
+    EXPECT_DOUBLE_EQ(st::chi2_survival(3.0, 2), std::exp(-1.5));
+    EXPECT_DOUBLE_EQ(st::chi2_survival(0.7, 1), std::erfc(std::sqrt(0.35)));
+    EXPECT_EQ(st::chi2_survival(0.0, 4), 1.0);
+    EXPECT_TRUE(std::isnan(st::chi2_survival(1.0, 0)));
+}
+
+TEST(Statistics, ConsistencyOfTwoValuesIsTheirZSquared) {
+    // Two values: xbar is the inverse-variance mean and chi2 = (x1 - x2)^2 / (s1^2 + s2^2).
+    const std::vector<double> x{1.0, 1.1}, s{0.03, 0.04};
+    const st::Consistency c = st::consistency(x, s);
+    EXPECT_EQ(c.dof, 1);
+    EXPECT_NEAR(c.chi2, 0.01 / (0.0009 + 0.0016), 1e-12);
+    EXPECT_NEAR(c.p_value, std::erfc(std::sqrt(0.5 * c.chi2)), 1e-15);
+    EXPECT_NEAR(c.birge_ratio, 2.0, 1e-12);
+    // Nothing to test: one value, or an error missing.
+    EXPECT_TRUE(
+        std::isnan(st::consistency(std::vector<double>{1.0}, std::vector<double>{0.1}).chi2));
+    EXPECT_TRUE(std::isnan(st::consistency(x, std::vector<double>{0.03, 0.0}).p_value));
+}
+
+TEST(Statistics, ConsistencyFlagsAsOftenAsItsThresholdAndCatchesAShift) {
+    // R = 3 independent AR(1) series of unequal lengths (4096, 8192, 16384; rho 0.9, so 200 -
+    // 900 tau_int), each with its own series_error: for correct errors the p-values are
+    // uniform, so p < 0.05 in 5 % of 2000 trials (sd 0.5 %). The sems' own errors (10 - 15 %
+    // here) fatten chi2's tail a little; the band 3.5 - 7 % allows for that and is still 3 sd
+    // from 8.5 %. (With 1024 samples for the shortest, 100 tau_int, the rate was 7.5 %: a
+    // consistency check on short windows flags a little more often than its threshold says.)
+    // A shift of the shortest series by 5 of its errors must be flagged at p < 1e-3 in most
+    // trials: chi2 is then non-central chi-square (2 dof, non-centrality 25 x 6/7 = 21.4), above
+    // its 1e-3 point (13.8) with probability 0.84; the bound 0.75 is 10 sd of the fraction below
+    // that.
+    std::mt19937_64 rng(19);
+    const int K = 2000;
+    int low = 0, caught = 0;
+    for (int k = 0; k < K; ++k) {
+        std::vector<double> x, s;
+        for (std::size_t n : {4096u, 8192u, 16384u}) {
+            const auto e = st::series_error(ar1(n, 0.9, rng));
+            x.push_back(e.mean);
+            s.push_back(e.sem);
+        }
+        if (st::consistency(x, s).p_value < 0.05) ++low;
+        x[0] += 5.0 * s[0];
+        if (st::consistency(x, s).p_value < st::kConsistencyP) ++caught;
+    }
+    EXPECT_GT(static_cast<double>(low) / K, 0.035);
+    EXPECT_LT(static_cast<double>(low) / K, 0.07);
+    EXPECT_GT(static_cast<double>(caught) / K, 0.75);
+}
