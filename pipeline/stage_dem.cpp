@@ -219,6 +219,8 @@ json::Value realization_consistency(const dem::WaveErrorInfo& e, json::Value& es
         }
         const stats::Consistency c = stats::consistency(x, s);
         json::Value& v = o["numbers"][n.name];
+        v["values"] = json::Value(x);
+        v["sems"] = json::Value(s);
         v["chi2"] = c.chi2;
         v["dof"] = c.dof;
         v["p_value"] = c.p_value;

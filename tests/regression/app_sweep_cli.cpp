@@ -273,6 +273,19 @@ TEST(SweepCli, DistributedRealizationsEqualTheSerialEnsemble) {
     // Both realizations contribute, so the pooling is really exercised.
     EXPECT_EQ(ref.at("dem").at("wave").at("realizations_used").get<std::int64_t>(), 2);
     EXPECT_EQ(ref.at("dem").at("realizations").get<std::int64_t>(), 2);
+    // Their consistency check (dem.realization_consistency): each number's chi2 is the one of
+    // the values and errors it lists, inverse-variance weighted.
+    const Value& rc = ref.at("dem").at("realization_consistency");
+    EXPECT_EQ(rc.at("realizations_tested").get<std::int64_t>(), 2);
+    for (const auto& [name, v] : rc.at("numbers").items()) {
+        const auto x = v.at("values").get<std::vector<double>>();
+        const auto s = v.at("sems").get<std::vector<double>>();
+        ASSERT_EQ(x.size(), 2u) << name;
+        ASSERT_EQ(s.size(), 2u) << name;
+        if (!(s[0] > 0.0 && s[1] > 0.0)) continue;  // e.g. a plug fraction of 0 in this tiny box
+        const double chi2 = (x[0] - x[1]) * (x[0] - x[1]) / (s[0] * s[0] + s[1] * s[1]);
+        EXPECT_NEAR(v.at("chi2").get<double>(), chi2, 1e-12 * (1.0 + chi2)) << name;
+    }
     bedwave::H5In a((d / "serial" / "results.h5").string());
     const auto fields = a.list("/dem/profiles");
     ASSERT_GT(fields.size(), 10u);
