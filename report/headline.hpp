@@ -27,6 +27,10 @@ namespace bedwave::report {
 struct Measured {
     double value = std::numeric_limits<double>::quiet_NaN();
     double sem = std::numeric_limits<double>::quiet_NaN();
+    // sem is dem.estimates' sem_scaled, larger than the plain sem: the run's realizations
+    // disagree beyond their errors (dem.realization_consistency), and the error is grown to
+    // their spread.
+    bool scaled = false;
     bool known() const { return value == value; }
     // |value - ref| > 2 sem: resolved from ref (false without a finite sem).
     bool differs_from(double ref) const;
@@ -37,7 +41,8 @@ struct Measured {
 };
 
 // summary.json at `path` (dotted): an object {value, sem} there (dem.estimates.<name>, the
-// stress analyses compare.burnett, compare.normal_stresses, compare.tensile) gives both; any
+// stress analyses compare.burnett, compare.normal_stresses, compare.tensile) gives both, the
+// sem being sem_scaled where that is given and larger (Measured::scaled); any
 // other "compare.<path>" gives the value and its sem at compare.sem.<path>; anything else the
 // value alone.
 Measured measured(const json::Value& summary, const std::string& path);

@@ -129,6 +129,10 @@ Measured measured(const json::Value& summary, const std::string& path) {
     if (const json::Value* e = json::find_path(summary, path); e && e->is_object()) {
         m.value = json::number_at(*e, "value");
         m.sem = json::number_at(*e, "sem");
+        if (const double s = json::number_at(*e, "sem_scaled"); s > m.sem) {
+            m.sem = s;
+            m.scaled = true;
+        }
         return m;
     }
     if (path.rfind("dem.estimates.", 0) == 0) return m;

@@ -308,7 +308,7 @@ void compare_field(const Point& p, const std::string& branch, const std::string&
 std::string wave_number(const json::Value& sm, const char* name) {
     const Measured m =
         sm.is_object() ? measured(sm, std::string("dem.estimates.") + name) : Measured{};
-    if (m.known()) return with_error(m.value, m.sem);
+    if (m.known()) return with_error(m.value, m.sem) + (m.scaled ? " *" : "");
     return rounded(path_number(sm, (std::string("dem.wave.") + name).c_str()), 4);
 }
 
@@ -527,7 +527,10 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
             "ratios at equal phi, the median over the branch's points and the geometric mean over "
             "the middle half of its phi range; closed loop: the first plain-KTGM set ktgm_<g0> "
             "started from the DEM profile). Wave numbers and mid-branch ratios are value ± "
-            "standard error (dem.estimates, compare.sem) where the point has one.");
+            "standard error (dem.estimates, compare.sem) where the point has one. A wave number "
+            "marked * has its error grown by the Birge ratio (dem.estimates.<name>.sem_scaled): "
+            "that point's realizations disagree beyond their own errors "
+            "(dem.realization_consistency); the figures draw the same errors.");
         Table t{{"index", "label", "status", "phi_avg", "DEM wave", "amplitude", "plateau phi",
                  "speed", "waves in box", "realizations averaged", "T comp/dil",
                  "Tr(sigma)/3 comp/dil", "T comp/dil mid-branch", "Tr(sigma)/3 comp/dil mid-branch",

@@ -67,6 +67,16 @@ TEST(ReportHeadline, MeasuredReadsTheValueAndItsSem) {
     EXPECT_FALSE(report::measured(s, "compare.branches.nothing").known());
     EXPECT_TRUE(c.differs_from(0.44));     // 0.0054 > 2 x 0.0009
     EXPECT_FALSE(c.differs_from(0.4445));  // 0.0009 < 2 x 0.0009
+    EXPECT_FALSE(c.scaled);
+    // Realizations that disagree: the error grown by the Birge ratio (sem_scaled) is the one
+    // judged with, and said to be; a sem_scaled equal to the sem changes nothing.
+    s["dem"]["estimates"]["speed"]["sem_scaled"] = 0.004;
+    const report::Measured g = report::measured(s, "dem.estimates.speed");
+    EXPECT_DOUBLE_EQ(g.sem, 0.004);
+    EXPECT_TRUE(g.scaled);
+    EXPECT_FALSE(g.differs_from(0.44));  // 0.0054 < 2 x 0.004
+    s["dem"]["estimates"]["speed"]["sem_scaled"] = 0.0009;
+    EXPECT_FALSE(report::measured(s, "dem.estimates.speed").scaled);
 }
 
 TEST(ReportHeadline, ClaimsHoldFailOrStayUnresolvedByTwoStandardErrors) {
