@@ -37,6 +37,26 @@ double planned_end(const fs::path& d, EndCache& cache) {
     return -1.0;
 }
 
+// realization_<i> of a run with a summary.json: the end of that realization's last averaging
+// window there, or -1.
+double finished_at(const fs::path& d) {
+    const std::string name = d.filename().string();
+    const std::string prefix = "realization_";
+    const fs::path summary = d.parent_path() / "summary.json";
+    if (name.rfind(prefix, 0) != 0 || !fs::exists(summary)) return -1.0;
+    try {
+        const std::size_t i = std::stoul(name.substr(prefix.size()));
+        const json::Value s = json::parse_file(summary.string());
+        const json::Value* per = json::find_path(s, "dem.wave.per_realization");
+        if (!per || !per->is_array() || i >= per->size()) return -1.0;
+        const json::Value* ends = json::find(per->at(i), "window_t_end");
+        if (!ends || !ends->is_array() || ends->empty()) return -1.0;
+        return ends->back().get<double>();
+    } catch (const std::exception&) {
+        return -1.0;
+    }
+}
+
 RunStatus status_of(const fs::path& d, EndCache& cache) {
     RunStatus r;
     r.dir = d.string();
@@ -50,6 +70,7 @@ RunStatus status_of(const fs::path& d, EndCache& cache) {
             r.status = "(unreadable summary.json)";
         }
     }
+    r.finished_t = finished_at(d);
     const fs::path ck = d / "checkpoint.bin";
     if (!fs::exists(ck)) return r;
     r.has_checkpoint = true;
@@ -106,6 +127,13 @@ int status_command(const std::string& dir) {
                          "summary.json in it or in its subdirectories)");
     }
     for (const RunStatus& r : runs) {
+        if (r.finished_t >= 0.0) {
+            std::printf(
+                "%s: finished, averaged to t = %.1f (the run's summary.json); %lld "
+                "particles\n",
+                r.dir.c_str(), r.finished_t, r.particles);
+            continue;
+        }
         std::printf("%s: %s", r.dir.c_str(), r.status.empty() ? "(no summary)" : r.status.c_str());
         if (!r.error.empty()) {
             std::printf("; checkpoint unreadable: %s", r.error.c_str());

@@ -22,7 +22,11 @@ struct RunStatus {
     // realization's); -1 when there is none.
     double t_end_max = -1.0;
     double checkpoint_age_s = -1.0;  // seconds since the checkpoint was written (alive?)
-    std::string error;               // the checkpoint could not be read: why
+    // A realization directory of a run whose summary.json exists: where that realization's
+    // averaging ended (dem.wave.per_realization[i].window_t_end, its last window), which its
+    // last checkpoint (t) need not be; -1 otherwise.
+    double finished_t = -1.0;
+    std::string error;  // the checkpoint could not be read: why
 };
 
 // Every run directory under dir (dir itself, and down to three levels: sweep points and their

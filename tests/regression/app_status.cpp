@@ -46,7 +46,11 @@ TEST(AppStatus, CheckpointsSayWhereEachRealizationStands) {
         EXPECT_DOUBLE_EQ(runs[r].t_end_max, 16.0);
         EXPECT_GE(runs[r].checkpoint_age_s, 0.0);
         EXPECT_LT(runs[r].checkpoint_age_s, 3600.0);
+        // The run is complete: the realization ended at t = 16 (its last averaging window),
+        // whatever its last checkpoint says.
+        EXPECT_NEAR(runs[r].finished_t, 16.0, 0.01);
     }
+    EXPECT_LT(runs[0].finished_t, 0.0);  // not a realization
     // Through the command line: exit 0; an empty directory is exit 2.
     const std::string ok = std::string(BEDWAVE_BINARY) + " status '" + d.string() + "' > /dev/null";
     const int s1 = std::system(ok.c_str());
