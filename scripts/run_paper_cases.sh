@@ -20,7 +20,9 @@
 # (Edit this file by writing a new one and renaming it over: a running bash reads it as it
 # goes.) BEDWAVE_BIN=path runs another binary (a copy keeps a long
 # run safe from rebuilds). `bedwave status runs/paper/<set>` shows how far a set is.
-# docs/reproduction.md says what each set showed.
+# docs/reproduction.md says what each set showed. Finished points are archived to docs/data/paper/
+# (scripts/paper_archive.sh: their summary.json and scene.toml) and restored from there first,
+# so a new machine does not run them again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=()
@@ -38,6 +40,8 @@ B=${BEDWAVE_BIN:-./build/app/bedwave}
 [[ -x $B ]] || bash scripts/build.sh
 for n in "${names[@]}"; do
   out="runs/paper/$n"
+  # Finished points archived by an earlier machine (docs/data/paper/$n) count as done.
+  bash scripts/paper_archive.sh restore "$n"
   resume=()
   [[ -d $out ]] && resume=(--resume)
   echo "== $n -> $out ($(date -u +%FT%TZ))"
@@ -56,6 +60,9 @@ for n in "${names[@]}"; do
     done
   fi
   [[ -d $out && ! -f $out/summary.json ]] && "$B" report "$out" "${branches[@]}" || true
+  # Every finished point's summary.json and scene.toml into docs/data/paper/$n (commit them):
+  # runs/ does not outlive its machine.
+  bash scripts/paper_archive.sh save "$n" || true
   # The wall time of this invocation (a resumed set adds up its lines): docs/performance.md.
   echo "$n $(( $(date +%s) - t0 )) s wall, $(nproc) cores, ended $(date -u +%FT%TZ)" |
     tee -a runs/paper/wall_times.txt
