@@ -154,6 +154,14 @@ std::vector<SweepPoint> expand(const std::string& text, const std::vector<Overri
         sweep_tbl = *sw->as_table();
         root.erase("sweep");
         flatten_sweep(sweep_tbl, "", axes);
+        // A --set of a swept key would be overwritten by every point without a word.
+        for (const auto& o : overrides)
+            for (const auto& ax : axes)
+                if (o.key == ax.first)
+                    throw InputError("--set " + o.key, o.value,
+                                     "a key that [sweep] does not sweep: every point sets " +
+                                         o.key + " to its value of " + show(*ax.second) +
+                                         "; change the list in the scene's [sweep] instead");
         if (const toml::node* m = sweep_tbl.get("mode")) {
             const auto mode = m->value<std::string>();
             if (!mode || (*mode != "product" && *mode != "zip")) {

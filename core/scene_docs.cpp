@@ -22,7 +22,8 @@ row there (and the prose in core/scene_docs.cpp), then `bedwave scene-docs > doc
 A scene is a TOML file. Every key has a default (below); unknown keys, wrong types and values
 out of range are errors that name the key, the value and the allowed range (exit code 2).
 `bedwave run SCENE --set section.key=value` overrides any key (the value is read as TOML, a bare
-word as a string: `--set dem.coupling_filter=gaussian`, `--set box.size=[10,10,6]`).
+word as a string: `--set dem.coupling_filter=gaussian`, `--set box.size=[10,10,6]`), except a
+key that the scene's `[sweep]` sweeps: that is refused by name (every point would overwrite it).
 The effective scene, with every key and the `[derived]` values, is written to `OUT/scene.toml`
 and can be run again as it is (`[derived]` is recomputed, never read).
 

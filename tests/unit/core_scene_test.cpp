@@ -241,6 +241,25 @@ TEST(Scene, SweepErrorsNameThePoint) {
     EXPECT_THROW(expand_sweep_string("[sweep]\n\"box.phi_avg\" = 0.4\n"), InputError);
 }
 
+// A --set of a swept key would be overwritten by every point: refused, naming the key, the
+// value and the sweep's list; a --set of any other key applies to every point.
+TEST(Scene, ASetOfASweptKeyIsRefusedByName) {
+    const std::string toml = "[sweep]\n\"dem.seed\" = [1, 2]\n";
+    try {
+        (void)expand_sweep_string(toml, {{"dem.seed", "9"}});
+        FAIL() << "a --set of the swept dem.seed was taken";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("--set dem.seed"), std::string::npos) << what;
+        EXPECT_NE(what.find("9"), std::string::npos) << what;
+        EXPECT_NE(what.find("[1, 2]"), std::string::npos) << what;
+    }
+    const auto pts = expand_sweep_string(toml, {{"box.phi_avg", "0.4"}});
+    ASSERT_EQ(pts.size(), 2u);
+    EXPECT_DOUBLE_EQ(pts[1].scene.box.phi_avg, 0.4);
+    EXPECT_EQ(pts[1].scene.dem.seed, 2u);
+}
+
 TEST(Scene, FileRoundTripAndMissingFile) {
     const std::string path = ::testing::TempDir() + "/scene_test.toml";
     {
