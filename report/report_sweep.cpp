@@ -56,6 +56,8 @@ struct ExternalBranch {
     std::string name;  // the directory's name
     double phi_avg = std::nan("");
     std::vector<double> lambda, amplitude, speed, phi_plateau;
+    std::vector<double> stable;      // 1 stable, 0 unstable, -1 not computed (per point)
+    double lambda_c = std::nan("");  // the Hopf point (summary tfm.stability), NaN if absent
 };
 
 ExternalBranch load_branch(const std::string& dir) {
@@ -69,6 +71,15 @@ ExternalBranch load_branch(const std::string& dir) {
         b.amplitude = h.get("/tfm/continuation/amplitude");
         b.speed = h.get("/tfm/continuation/speed");
         b.phi_plateau = h.get("/tfm/continuation/phi_plateau");
+        b.stable = h.get("/tfm/continuation/stable");
+    }
+    if (fs::exists(d / "summary.json")) {
+        try {
+            const json::Value sm = json::parse_file((d / "summary.json").string());
+            if (const json::Value* v = json::find_path(sm, "tfm.stability.lambda_critical"))
+                b.lambda_c = json::number_or_nan(*v);
+        } catch (const std::exception&) {
+        }
     }
     if (b.lambda.empty() || b.lambda.size() != b.amplitude.size()) {
         throw InputError("--branches", '"' + dir + '"',
@@ -368,6 +379,82 @@ double single_swept_value(const Point& p, std::string* key) {
 // numeric key) or, when the points' wavelengths differ, against the wavelength with one
 // series per phi_avg and the two-fluid continuation branch of that phi_avg where a point
 // has /tfm/continuation (the paper's amps figure). Empty figures when neither applies.
+// The branch's amplitudes at wavelength L: every crossing of L (a branch that folds crosses it
+// more than once), linear between its points, each with the stability of the nearer point.
+struct BranchAt {
+    double amplitude;
+    double stable;  // 1, 0, -1 as /tfm/continuation/stable
+};
+std::vector<BranchAt> branch_at(const ExternalBranch& b, double L) {
+    std::vector<BranchAt> out;
+    for (std::size_t i = 0; i + 1 < b.lambda.size(); ++i) {
+        const double l0 = b.lambda[i], l1 = b.lambda[i + 1];
+        if (!((l0 - L) * (l1 - L) <= 0.0) || l0 == l1) continue;
+        if (l1 == L && i + 2 < b.lambda.size()) continue;  // counted once, at the next segment
+        const double w = (L - l0) / (l1 - l0);
+        const std::size_t near = w < 0.5 ? i : i + 1;
+        out.push_back({b.amplitude[i] + w * (b.amplitude[i + 1] - b.amplitude[i]),
+                       near < b.stable.size() ? b.stable[near] : -1.0});
+    }
+    return out;
+}
+
+// The paper's amps comparison as numbers: each DEM point against the two-fluid branch of its
+// phi_avg at the point's own wavelength (the measured one: a box may hold two waves). The
+// difference is in DEM standard errors (sem_scaled where the realizations disagree).
+Table branch_comparison_table(const std::vector<Point>& pts,
+                              const std::vector<ExternalBranch>& external) {
+    Table t{
+        {"phi_avg", "box length", "DEM wavelength", "waves in box", "DEM amplitude",
+         "two-fluid amplitude at that wavelength", "DEM / two-fluid", "DEM - two-fluid (DEM sems)"},
+        {}};
+    for (const Point& p : pts) {
+        if (!p.summary.is_object()) continue;
+        const auto b = std::find_if(external.begin(), external.end(), [&](const ExternalBranch& e) {
+            return std::abs(e.phi_avg - p.phi_avg) < 1e-9;
+        });
+        if (b == external.end()) continue;
+        const Measured m = measured(p.summary, "dem.estimates.amplitude");
+        const double L = path_number(p.summary, "dem.wave.wavelength");
+        if (!m.known() || !std::isfinite(L)) continue;
+        const std::vector<BranchAt> at = branch_at(*b, L);
+        std::string tfm, ratio, diff;
+        for (const BranchAt& a : at) {
+            if (!tfm.empty()) tfm += "; ";
+            tfm += rounded(a.amplitude, 3) + (a.stable == 1.0   ? " (stable)"
+                                              : a.stable == 0.0 ? " (unstable)"
+                                                                : "");
+        }
+        if (at.empty()) {
+            const auto [lo, hi] = std::minmax_element(b->lambda.begin(), b->lambda.end());
+            tfm = "none: the branch spans wavelength " + rounded(*lo, 3) + " - " + rounded(*hi, 3);
+            if (std::isfinite(b->lambda_c) && L < *lo)
+                tfm +=
+                    "; the uniform state is stable there (lambda_c = " + rounded(b->lambda_c, 4) +
+                    ")";
+        } else {
+            // Against the stable crossing of largest amplitude, else the largest.
+            const BranchAt* best = nullptr;
+            for (const BranchAt& a : at)
+                if (!best || (a.stable == 1.0 && best->stable != 1.0) ||
+                    ((a.stable == 1.0) == (best->stable == 1.0) && a.amplitude > best->amplitude))
+                    best = &a;
+            ratio = best->amplitude > 0.0
+                        ? with_error(m.value / best->amplitude, m.sem / best->amplitude)
+                        : "";
+            diff = std::isfinite(m.sem) && m.sem > 0.0
+                       ? rounded((m.value - best->amplitude) / m.sem, 3)
+                       : "";
+        }
+        const double waves = path_number(p.summary, "dem.wave.waves_in_box");
+        const bool counted = std::isfinite(waves);
+        t.rows.push_back({rounded(p.phi_avg, 4), counted ? rounded(L * waves, 4) : "",
+                          rounded(L, 4), counted ? shortest(waves) : "",
+                          with_error(m.value, m.sem) + (m.scaled ? " *" : ""), tfm, ratio, diff});
+    }
+    return t;
+}
+
 std::vector<Figure> wave_number_figures(const std::vector<Point>& pts,
                                         const std::vector<ExternalBranch>& external) {
     std::vector<Figure> out;
@@ -652,6 +739,19 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         std::vector<ExternalBranch> external;
         for (const auto& b : options.branches) external.push_back(load_branch(b));
         for (const Figure& f : wave_number_figures(pts, external)) sink.add(s, f);
+        if (Table bt = branch_comparison_table(pts, external); !bt.rows.empty()) {
+            s.text(
+                "Each DEM point against the two-fluid branch of its phi_avg (--branches), at the "
+                "point's measured wavelength: the branch's amplitude at every crossing of that "
+                "wavelength (a folded branch crosses it more than once), and the DEM's "
+                "difference from its stable crossing in DEM standard errors (* : grown by the "
+                "Birge ratio, the realizations disagree). Where no branch reaches the "
+                "wavelength and it lies below the Hopf point, the two-fluid model has only the "
+                "uniform state: a finite DEM amplitude there is the paper's imperfect "
+                "bifurcation.");
+            s.add(std::move(bt), "sweep_dem_vs_branches",
+                  "DEM amplitudes against the two-fluid branches", true);
+        }
         for (const Figure* f : {&T, &P, &R, &MS, &MB}) sink.add(s, *f);
         // Wave numbers against phi_avg: DEM, the tfm stage, and the closed loop's plain sets
         // (when the sweep varies phi_avg: one x value draws nothing).

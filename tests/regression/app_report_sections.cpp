@@ -475,6 +475,10 @@ TEST(AppReportSweep, SetFiguresAgainstTheSweptKeyAndTheWavelength) {
     // the DEM's; refused for a run without a continuation, and for a single-run report.
     const fs::path tfm = test::fresh_dir("bedwave_report_sweep_branch");
     make_run(tfm / "iso", 0.0, true, false);
+    {  // its scene, for the branch's phi_avg (the DEM points are compared with their own)
+        H5Out out((tfm / "iso" / "results.h5").string(), H5Mode::ReadWrite);
+        out.set_attribute("/", "scene", std::string("[box]\nphi_avg = 0.45\n"));
+    }
     report::ReportOptions opt;
     opt.branches = {(tfm / "iso").string()};
     const report::ReportResult r3 = report::write_report(d.string(), opt);
@@ -483,6 +487,24 @@ TEST(AppReportSweep, SetFiguresAgainstTheSweptKeyAndTheWavelength) {
         EXPECT_NE(w.find("# two-fluid iso phi_avg = "), std::string::npos) << w;
         EXPECT_NE(w.find("4 0.01\n6 0.1\n9 0.2\n\n\n# two-fluid iso"), std::string::npos) << w;
         EXPECT_FALSE(r3.figures.empty());
+    }
+    // ... and compared in numbers at each point's own wavelength: both lie beyond the branch.
+    {
+        const std::string md = test::read_text(d / "report.md");
+        EXPECT_NE(md.find("Each DEM point against the two-fluid branch of its phi_avg"),
+                  std::string::npos);
+        EXPECT_NE(md.find("none: the branch spans wavelength 4 - 9"), std::string::npos) << md;
+    }
+    // A point at wavelength 7.5: the branch there is 0.1 + 0.5 x 0.1 = 0.15 (linear between its
+    // points), so the DEM's 0.2 +- 0.004 is 1.33 +- 0.027 times it and 12.5 of its errors above.
+    set_estimates(d / "0_gas.stokes=55", 0.2, 0.004, 7.5);
+    (void)report::write_report(d.string(), opt);
+    {
+        const std::string md = test::read_text(d / "report.md");
+        EXPECT_NE(md.find("| 7.5 |  | " + with_error(0.2, 0.004) + " | 0.15 | " +
+                          with_error(0.2 / 0.15, 0.004 / 0.15) + " | 12.5 |"),
+                  std::string::npos)
+            << md;
     }
     opt.branches = {(d / "1_gas.stokes=14").string()};  // a DEM run: no /tfm/continuation
     EXPECT_THROW(report::write_report(d.string(), opt), InputError);
