@@ -645,6 +645,8 @@ void stage_dem(StageContext& ctx) {
         if (ctx.opt.realizations == Distribution::Jobs) at_once = std::min(ctx.opt.jobs, R);
         if (ctx.opt.realizations == Distribution::Mpi) at_once = std::min(mpi_world().size, R);
         js["realizations_choice"]["at_once"] = std::max(1, at_once);
+    } else if (ctx.earlier_realizations_choice.is_object()) {
+        js["realizations_choice"] = ctx.earlier_realizations_choice;
     }
     js["t_spinup_used"] = tspin;
     js["spinup_converged"] = spin_ok;

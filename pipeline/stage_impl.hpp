@@ -28,6 +28,10 @@ struct StageContext {
     json::Value summary;  // summary.json, flushed after every stage
     H5Out results;        // OUT/results.h5
     std::optional<TfmFinal> tfm_final;
+    // --resume: dem.realizations_choice of the summary this run replaces, kept when this run
+    // makes no choice of its own (a point rebuilt from its effective scene, where "auto" was
+    // already resolved to a number).
+    json::Value earlier_realizations_choice = nullptr;
 
     // Opens OUT/results.h5 (truncating unless resuming) and stores the scene and version.
     void open_results();

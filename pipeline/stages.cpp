@@ -171,6 +171,14 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     write_text_atomic(out / "scene.toml", write_scene_toml(scene));
 
     StageContext ctx{scene, opt, out, json::Value::object(), {}, {}};
+    if (opt.resume && fs::exists(out / "summary.json")) {
+        try {
+            const json::Value old = json::parse_file((out / "summary.json").string());
+            if (const json::Value* c = json::find_path(old, "dem.realizations_choice"))
+                ctx.earlier_realizations_choice = *c;
+        } catch (const std::exception&) {  // unreadable: nothing to keep
+        }
+    }
     for (const auto& [k, v] : kept.items()) ctx.summary[k] = v;
     ctx.summary["scene"] = scene.scene.name;
     ctx.summary["version"] = version();

@@ -495,6 +495,14 @@ TEST(SweepCli, JobsGivenWinsOverTheAutoRealizations) {
         const Value two = bedwave::json::parse_file((d / "auto" / "summary.json").string());
         EXPECT_EQ(two.at("dem").at("realizations_choice").at("at_once").get<std::int64_t>(), 2);
         EXPECT_EQ(two.at("dem").at("estimates"), one.at("dem").at("estimates"));
+        // Rebuilt in place from its effective scene (realizations = 2 there), with --resume:
+        // the summary keeps the choice that was made, and its numbers.
+        const std::string again = "run " + (d / "auto" / "scene.toml").string() + " -o " +
+                                  (d / "auto").string() + " --resume";
+        ASSERT_EQ(run(again, d / "e2b"), 0) << test::read_text(d / "e2b");
+        const Value re = bedwave::json::parse_file((d / "auto" / "summary.json").string());
+        EXPECT_EQ(re.at("dem").at("realizations_choice"), two.at("dem").at("realizations_choice"));
+        EXPECT_EQ(re.at("dem").at("estimates"), two.at("dem").at("estimates"));
     }
     // A sweep of two such points with --jobs 1: the serial runner, not two workers.
     const fs::path sweep = d / "sweep.toml";
