@@ -198,8 +198,9 @@ json::Value wave_estimates(const dem::WaveResult& w) {
 
 // Do the realizations agree within their own errors (summary "dem.realization_consistency")?
 // Per number stats::consistency over the realizations' own values and errors, flagged at p <
-// stats::kConsistencyP; `sem_scaled` (in dem.estimates) is the error grown by the Birge ratio
-// where it exceeds 1, the error that the spread between the realizations supports.
+// stats::kConsistencyP; `sem_scaled` (in dem.estimates) is, for a flagged number, the error
+// grown by the Birge ratio, the error that the spread between the realizations supports (the
+// sem itself otherwise).
 json::Value realization_consistency(const dem::WaveErrorInfo& e, json::Value& estimates) {
     json::Value o = json::Value::object();
     const std::size_t R = e.realization_values.size();
@@ -232,8 +233,9 @@ json::Value realization_consistency(const dem::WaveErrorInfo& e, json::Value& es
             bad.push_back(n.name);
         }
         const double sem = e.sem.*n.sem;
-        estimates[n.name]["sem_scaled"] =
-            std::isfinite(c.birge_ratio) ? sem * std::max(1.0, c.birge_ratio) : sem;
+        // Grown only where flagged: with R = 2 the Birge ratio of agreeing realizations is
+        // above 1 a third of the time by chance, and would inflate errors that are right.
+        estimates[n.name]["sem_scaled"] = ok ? sem : sem * std::max(1.0, c.birge_ratio);
     }
     o["consistent"] = all;
     o["inconsistent"] = std::move(bad);
