@@ -490,21 +490,22 @@ TEST(AppReportSweep, SetFiguresAgainstTheSweptKeyAndTheWavelength) {
     }
     // ... and compared in numbers at each point's own wavelength: both lie beyond the branch.
     {
-        const std::string md = test::read_text(d / "report.md");
-        EXPECT_NE(md.find("Each DEM point against the two-fluid branch of its phi_avg"),
+        const std::string beyond = test::read_text(d / "report.md");
+        EXPECT_NE(beyond.find("Each DEM point against the two-fluid branch of its phi_avg"),
                   std::string::npos);
-        EXPECT_NE(md.find("none: the branch spans wavelength 4 - 9"), std::string::npos) << md;
+        EXPECT_NE(beyond.find("none: the branch spans wavelength 4 - 9"), std::string::npos)
+            << beyond;
     }
     // A point at wavelength 7.5: the branch there is 0.1 + 0.5 x 0.1 = 0.15 (linear between its
     // points), so the DEM's 0.2 +- 0.004 is 1.33 +- 0.027 times it and 12.5 of its errors above.
     set_estimates(d / "0_gas.stokes=55", 0.2, 0.004, 7.5);
     (void)report::write_report(d.string(), opt);
     {
-        const std::string md = test::read_text(d / "report.md");
-        EXPECT_NE(md.find("| 7.5 |  | " + with_error(0.2, 0.004) + " | 0.15 | " +
+        const std::string on = test::read_text(d / "report.md");
+        EXPECT_NE(on.find("| 7.5 |  | " + with_error(0.2, 0.004) + " | 0.15 | " +
                           with_error(0.2 / 0.15, 0.004 / 0.15) + " | 12.5 |"),
                   std::string::npos)
-            << md;
+            << on;
     }
     opt.branches = {(d / "1_gas.stokes=14").string()};  // a DEM run: no /tfm/continuation
     EXPECT_THROW(report::write_report(d.string(), opt), InputError);
