@@ -487,6 +487,15 @@ std::vector<Figure> wave_number_figures(const std::vector<Point>& pts,
         f.pad_x = true;
         std::vector<std::pair<double, Series>> groups;  // by phi_avg
         std::vector<double> with_branch;
+        // One colour per phi_avg: the DEM series and the two-fluid branches of a phi_avg share
+        // it (the first phi_avg seen gets series_colour(0), ...; an unknown phi_avg a new one).
+        std::vector<double> colour_phis;
+        auto colour_of = [&](double g) {
+            std::size_t i = 0;
+            while (i < colour_phis.size() && !(std::abs(colour_phis[i] - g) < 1e-9)) ++i;
+            if (i == colour_phis.size()) colour_phis.push_back(g);
+            return series_colour(i);
+        };
         for (const Point& p : pts) {
             const Measured m = measured(p.summary, std::string("dem.estimates.") + name);
             std::string k;
@@ -504,6 +513,7 @@ std::vector<Figure> wave_number_figures(const std::vector<Point>& pts,
                                {},
                                true}});
                 it = groups.end() - 1;
+                it->second.style = colour_of(g);
             }
             it->second.x.push_back(x);
             it->second.y.push_back(m.value);
@@ -522,6 +532,7 @@ std::vector<Figure> wave_number_figures(const std::vector<Point>& pts,
                              {},
                              true};
                     b.markers = false;
+                    b.style = colour_of(g);
                     f.series.push_back(std::move(b));
                     with_branch.push_back(g);
                 }
@@ -540,7 +551,7 @@ std::vector<Figure> wave_number_figures(const std::vector<Point>& pts,
                          {},
                          true};
                 b.markers = false;
-                b.style = "dt 2";
+                b.style = "dt 2 " + colour_of(e.phi_avg);
                 f.series.push_back(std::move(b));
             }
         }

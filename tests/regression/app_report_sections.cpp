@@ -487,6 +487,18 @@ TEST(AppReportSweep, SetFiguresAgainstTheSweptKeyAndTheWavelength) {
         EXPECT_NE(w.find("# two-fluid iso phi_avg = "), std::string::npos) << w;
         EXPECT_NE(w.find("4 0.01\n6 0.1\n9 0.2\n\n\n# two-fluid iso"), std::string::npos) << w;
         EXPECT_FALSE(r3.figures.empty());
+        // The branch of the DEM's phi_avg is drawn in the DEM series' colour.
+        const std::string gp = test::read_text(d / "figures" / "sweep_amplitude_vs_wavelength.gp");
+        auto line_with = [&](const std::string& title) {
+            const auto at = gp.find("title '" + title + "'");
+            if (at == std::string::npos) return std::string();
+            const auto from = gp.rfind('\n', at);
+            return gp.substr(from == std::string::npos ? 0 : from, at - from);
+        };
+        const std::string dem_line = line_with("DEM phi_avg = 0.45");
+        const std::string branch_line = line_with("two-fluid iso phi_avg = 0.45");
+        EXPECT_NE(dem_line.find("lc rgb '#0072b2'"), std::string::npos) << gp;
+        EXPECT_NE(branch_line.find("lc rgb '#0072b2'"), std::string::npos) << gp;
     }
     // ... and compared in numbers at each point's own wavelength: both lie beyond the branch.
     {
