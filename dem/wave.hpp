@@ -181,9 +181,11 @@ struct WaveErrorInfo {
     WaveErrors sem;      // block bootstrap over the blocks of all used realizations
     WaveErrors between;  // sd/sqrt(R) of the per-realization values (R >= 2)
     // Each used realization's own value (its blocks alone, in the common frame) and error (R >=
-    // 2): the speed's from its own phase increments; the others are the bootstrap error scaled
-    // to its share of the snapshots, sem sqrt(N / n_r), which holds when the realizations are
-    // statistically alike, the hypothesis that stats::consistency then tests.
+    // 2): the speed's from its own phase increments; the others are the within-realization
+    // error of a stratified bootstrap (each realization resamples its own blocks) scaled to
+    // its share of the snapshots, sqrt(N / n_r), which holds when the realizations are
+    // statistically alike, the hypothesis that stats::consistency then tests (realization_errors
+    // in dem/wave_average.cpp). Empty for the parts of a window (CombineOptions::reference).
     std::vector<WaveSummary> realization_values;
     std::vector<WaveErrors> realization_sem;
     int blocks = 0;  // B (0: too few snapshots, no errors)

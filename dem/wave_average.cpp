@@ -3,6 +3,7 @@
 // statistics, then derive du_z/dz, the branches and the summary.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -517,9 +518,26 @@ void profile_errors(const std::vector<WaveProfiles>& reps, WaveProfiles& prof) {
     }
 }
 
-// The block bootstrap (WaveErrorInfo) and, with >= 2 realizations, their spread. Recomputes
-// the pool block by block; the headline result `out` itself is not touched (its numbers stay
-// those of the one-pass pool), only its errors, sems and replicas are filled in.
+// kBootstrapResamples pooled results of the blocks, each a resample drawn by draw(count, rng)
+// into the zeroed block counts, from the fixed seed (the same run gives the same errors);
+// keep(profiles, summary) takes each.
+template <class Draw, class Keep>
+void resample_blocks(const WaveAnalyzer& ref, const FoldGrid& fold, const std::vector<Pool>& blocks,
+                     const std::vector<PhaseSums>& phase_blocks, std::size_t realizations,
+                     std::uint64_t seed, Draw draw, Keep keep) {
+    std::mt19937_64 rng(seed);
+    std::vector<int> count(blocks.size());
+    for (int j = 0; j < kBootstrapResamples; ++j) {
+        count.assign(blocks.size(), 0);
+        draw(count, rng);
+        WaveProfiles prof;
+        WaveSummary sum;
+        summarize(pooled(ref, fold, blocks, phase_blocks, count, realizations), ref.options().rdf,
+                  prof, sum);
+        keep(std::move(prof), std::move(sum));
+    }
+}
+
 // Blocks: contiguous runs of L snapshots inside each used realization (remainder to the last).
 void make_blocks(const std::vector<const WaveAnalyzer*>& realizations,
                  const std::vector<Segment>& segs, const std::vector<std::size_t>& used,
@@ -577,21 +595,16 @@ void realization_errors(const std::vector<const WaveAnalyzer*>& realizations,
         const std::size_t B = blocks.size();
         std::vector<std::vector<std::size_t>> own(R);
         for (std::size_t b = 0; b < B; ++b) own[phase_blocks[b].realization].push_back(b);
-        std::mt19937_64 rng(0x7374726174756dULL + B);
-        std::vector<int> count(B);
         std::vector<WaveSummary> reps;
-        for (int j = 0; j < kBootstrapResamples; ++j) {
-            count.assign(B, 0);
-            for (const auto& o : own) {
-                std::uniform_int_distribution<std::size_t> pick(0, o.size() - 1);
-                for (std::size_t q = 0; q < o.size(); ++q) ++count[o[pick(rng)]];
-            }
-            WaveProfiles prof;
-            WaveSummary sum;
-            summarize(pooled(ref, fold, blocks, phase_blocks, count, R), ref.options().rdf, prof,
-                      sum);
-            reps.push_back(std::move(sum));
-        }
+        resample_blocks(
+            ref, fold, blocks, phase_blocks, R, 0x7374726174756dULL + B,
+            [&](std::vector<int>& count, std::mt19937_64& rng) {
+                for (const auto& o : own) {
+                    std::uniform_int_distribution<std::size_t> pick(0, o.size() - 1);
+                    for (std::size_t q = 0; q < o.size(); ++q) ++count[o[pick(rng)]];
+                }
+            },
+            [&](WaveProfiles&&, WaveSummary&& sum) { reps.push_back(std::move(sum)); });
         within = summary_errors(reps, stats::bootstrap_sem,
                                 std::sqrt(stats::block_variance_correction(slowest, Lw)));
     }
@@ -604,6 +617,9 @@ void realization_errors(const std::vector<const WaveAnalyzer*>& realizations,
     }
 }
 
+// The block bootstrap (WaveErrorInfo) and, with >= 2 realizations, their spread. Recomputes
+// the pool block by block; the headline result `out` itself is not touched (its numbers stay
+// those of the one-pass pool), only its errors, sems and replicas are filled in.
 void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
                 const std::vector<Segment>& segs, const std::vector<std::size_t>& used,
                 WaveResult& out, const FoldGrid& fold, const WaveErrorInfo* reference) {
@@ -646,22 +662,18 @@ void add_errors(const std::vector<const WaveAnalyzer*>& realizations,
     info.short_blocks = short_blocks || B < static_cast<std::size_t>(kMinResampleBlocks);
     if (B < 2) return;
     info.blocks = static_cast<int>(B);
-    // Block-bootstrap replicas: B blocks drawn with replacement, kBootstrapResamples times, from
-    // a fixed seed (the same run gives the same errors).
-    std::mt19937_64 rng(0x62656477617665ULL + B);
+    // Block-bootstrap replicas: B blocks drawn with replacement, kBootstrapResamples times.
     std::uniform_int_distribution<std::size_t> pick(0, B - 1);
-    std::vector<int> count(B);
-    for (int j = 0; j < kBootstrapResamples; ++j) {
-        count.assign(B, 0);
-        for (std::size_t i = 0; i < B; ++i) ++count[pick(rng)];
-        WaveProfiles prof;
-        WaveSummary sum;
-        summarize(pooled(ref, fold, blocks, phase_blocks, count, used.size()), ref.options().rdf,
-                  prof, sum);
-        for (auto& named : prof.fields()) named.second->std.clear();  // replicas: means only
-        out.replicas.push_back(std::move(prof));
-        out.replica_summaries.push_back(std::move(sum));
-    }
+    resample_blocks(
+        ref, fold, blocks, phase_blocks, used.size(), 0x62656477617665ULL + B,
+        [&](std::vector<int>& count, std::mt19937_64& rng) {
+            for (std::size_t i = 0; i < B; ++i) ++count[pick(rng)];
+        },
+        [&](WaveProfiles&& prof, WaveSummary&& sum) {
+            for (auto& named : prof.fields()) named.second->std.clear();  // replicas: means only
+            out.replicas.push_back(std::move(prof));
+            out.replica_summaries.push_back(std::move(sum));
+        });
     // Short blocks miss part of the correlation: every block error is scaled by the slowest
     // series' sqrt(tau_int/tau_L) (1 when the blocks are long).
     const double c = std::sqrt(info.variance_correction);

@@ -207,8 +207,9 @@ json::Value realization_consistency(const dem::WaveErrorInfo& e, json::Value& es
     o["realizations_tested"] = static_cast<long long>(R);  // 0 below 2: nothing to test
     o["method"] =
         "chi2 = Sum ((x_r - xbar)/sem_r)^2 over the realizations' own values, R - 1 dof; the "
-        "speed's sem_r from its own phase increments, the others' the bootstrap sem times "
-        "sqrt(N / n_r) (core/statistics.hpp consistency)";
+        "speed's sem_r from its own phase increments, the others' the within-realization sem "
+        "of a stratified block bootstrap times sqrt(N / n_r) (core/statistics.hpp "
+        "consistency, dem/wave_average.cpp realization_errors)";
     o["threshold_p"] = stats::kConsistencyP;
     bool all = true;
     json::Value bad = json::Value::array();

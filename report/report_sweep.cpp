@@ -375,10 +375,6 @@ double single_swept_value(const Point& p, std::string* key) {
     return x;
 }
 
-// Wave amplitude, plateau and speed with their standard errors against the swept key (one
-// numeric key) or, when the points' wavelengths differ, against the wavelength with one
-// series per phi_avg and the two-fluid continuation branch of that phi_avg where a point
-// has /tfm/continuation (the paper's amps figure). Empty figures when neither applies.
 // The branch's amplitudes at wavelength L: every crossing of L (a branch that folds crosses it
 // more than once), linear between its points, each with the stability of the nearer point.
 struct BranchAt {
@@ -450,11 +446,15 @@ Table branch_comparison_table(const std::vector<Point>& pts,
         const bool counted = std::isfinite(waves);
         t.rows.push_back({rounded(p.phi_avg, 4), counted ? rounded(L * waves, 4) : "",
                           rounded(L, 4), counted ? shortest(waves) : "",
-                          with_error(m.value, m.sem) + (m.scaled ? " *" : ""), tfm, ratio, diff});
+                          wave_number(p.summary, "amplitude"), tfm, ratio, diff});
     }
     return t;
 }
 
+// Wave amplitude, plateau and speed with their standard errors against the swept key (one
+// numeric key) or, when the points' wavelengths differ, against the wavelength with one
+// series per phi_avg and the two-fluid continuation branch of that phi_avg where a point
+// has /tfm/continuation (the paper's amps figure). Empty figures when neither applies.
 std::vector<Figure> wave_number_figures(const std::vector<Point>& pts,
                                         const std::vector<ExternalBranch>& external) {
     std::vector<Figure> out;
