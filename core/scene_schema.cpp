@@ -264,8 +264,9 @@ std::vector<Section> make_schema() {
                  "averaging window; \"auto\": average until the relative standard error of "
                  "speed, amplitude and plateau is at most `target_error` (each of R "
                  "realizations to `target_error` sqrt(R)), checked every `t_average_check`, "
-                 "between `t_average_min` and `t_average_max`; summary `dem.t_average_auto` "
-                 "says whether it got there (native backend only)")
+                 "between `t_average_min` and `t_average_max` (a pattern that does not travel, "
+                 "`dem.wave.travelling` false, is not held to it on its speed); summary "
+                 "`dem.t_average_auto` says whether it got there (native backend only)")
               .or_word("auto", d(&D::t_average_auto)),
           number("t_average_min", d(&D::t_average_min), closed(0, 1e7),
                  "with t_average = \"auto\": the least averaging time")

@@ -54,12 +54,7 @@ bool WaveObserver::spinup_complete(double /*t*/) {
 }
 
 bool WaveObserver::averaging_complete(double /*t*/) {
-    const WaveResult w = analyzer_.result();
-    if (!w.summary.present || w.errors.blocks < kMinResampleBlocks || !w.errors.converged)
-        return false;
-    for (const auto& h : kHeadlineNumbers)
-        if (!(w.errors.sem.*h.sem <= target_ * std::abs(w.summary.*h.value))) return false;
-    return true;
+    return averaging_target_met(analyzer_.result(), target_);
 }
 
 std::vector<std::uint8_t> WaveObserver::save_state() const {

@@ -37,7 +37,8 @@ class WaveObserver : public SnapshotSink {
     // dem.t_average = "auto": the relative standard error of speed, amplitude and plateau of
     // this realization alone is at most dem.target_error * sqrt(dem.realizations) (R pooled
     // realizations then reach the target together), with a wave present, at least
-    // kMinResampleBlocks blocks, and every headline series long enough for its tau_int.
+    // kMinResampleBlocks blocks, and every headline series long enough for its tau_int; the
+    // speed of a pattern that does not travel is not held to it (dem::averaging_target_met).
     bool averaging_complete(double t) override;
     std::vector<std::uint8_t> save_state() const override;
     void restore_state(const std::vector<std::uint8_t>& bytes) override;

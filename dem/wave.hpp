@@ -315,4 +315,30 @@ ModeWindow decide_mode(const std::vector<WaveAnalyzer::Record>& r, std::size_t f
 WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizations,
                                 const CombineOptions& options = {});
 
+// Did the wave travel? A pattern of voids that stands still is not a travelling wave: a
+// defluidized bed whose packing froze with a modulation in it (issue 15: at phi_avg 0.54 the
+// 10 x 10 x 6 box came to rest with box T 8.7e-9 and speed 5e-6, against T 1.1e-3 and speed
+// 0.27 at L_z 4.5), and its "speed" is creep, not a wave speed. Travel = |c| D / lambda, in
+// wavelengths, over D, the mean time span of a used realization's phase series, with its
+// error from the speed's. The wave travels unless it is resolved to have moved less than
+// kMinTravelledWavelengths: travel + 2 sem < 0.5. Half a wavelength, so that the averages in
+// the co-travelling frame have seen the wave at every phase of the box; the waves measured so
+// far travel hundreds (speed 0.27 - 0.56 over 200 - 1000 time units on lambda 4.5 - 24).
+inline constexpr double kMinTravelledWavelengths = 0.5;
+struct WaveTravel {
+    double wavelengths = std::numeric_limits<double>::quiet_NaN();
+    double wavelengths_sem = std::numeric_limits<double>::quiet_NaN();
+    double duration = std::numeric_limits<double>::quiet_NaN();  // D
+    bool travelling = false;  // a wave is present (WaveSummary::present) and it travelled
+};
+WaveTravel wave_travel(const WaveResult& w);
+
+// dem.t_average = "auto": have the headline numbers met their target (a relative standard
+// error <= target)? Never before kMinResampleBlocks blocks and converged errors, and never
+// without a wave. A wave present but not travelling (wave_travel) has no speed to resolve
+// relative to itself (it is zero within its error): its speed is not held to the target, the
+// amplitude and the plateau are. Deterministic in the result, so a resumed run stops at the
+// same step.
+bool averaging_target_met(const WaveResult& w, double target);
+
 }  // namespace bedwave::dem

@@ -796,4 +796,35 @@ WaveResult combine_wave_results(const std::vector<const WaveAnalyzer*>& realizat
     return out;
 }
 
+WaveTravel wave_travel(const WaveResult& w) {
+    WaveTravel out;
+    double span = 0.0;
+    int n = 0;
+    for (const auto& series : w.phases) {
+        if (series.size() < 2) continue;
+        span += series.back().t - series.front().t;
+        ++n;
+    }
+    if (n == 0 || !(w.summary.wavelength > 0.0)) return out;
+    out.duration = span / n;
+    const double per_speed = out.duration / w.summary.wavelength;
+    out.wavelengths = std::abs(w.summary.speed) * per_speed;
+    out.wavelengths_sem = w.errors.sem.speed * per_speed;
+    const double reach =
+        out.wavelengths + (std::isfinite(out.wavelengths_sem) ? 2.0 * out.wavelengths_sem : 0.0);
+    out.travelling = w.summary.present && !(reach < kMinTravelledWavelengths);
+    return out;
+}
+
+bool averaging_target_met(const WaveResult& w, double target) {
+    if (!w.summary.present || w.errors.blocks < kMinResampleBlocks || !w.errors.converged)
+        return false;
+    const bool standing = !wave_travel(w).travelling;
+    for (const auto& h : kHeadlineNumbers) {
+        if (standing && h.value == &WaveSummary::speed) continue;
+        if (!(w.errors.sem.*h.sem <= target * std::abs(w.summary.*h.value))) return false;
+    }
+    return true;
+}
+
 }  // namespace bedwave::dem

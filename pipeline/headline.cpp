@@ -32,7 +32,9 @@ std::string headline(const std::filesystem::path& out) {
         if (wave) {
             const json::Value* present = json::find(*wave, "present");
             const bool yes = present && present->is_boolean() && present->get<bool>();
-            h += "  wave present   " + std::string(yes ? "yes" : "no");
+            // A pattern that did not travel: at rest, said here and in a WARNING below.
+            const bool resting = yes && !report::standing_pattern(*dem).empty();
+            h += "  wave present   " + std::string(resting ? "at rest" : yes ? "yes" : "no");
             const double k = number_at(*wave, "waves_in_box");
             if (std::isfinite(k)) {
                 // Without a wave the mode is that of the noise: said as such, not as waves.
@@ -61,6 +63,10 @@ std::string headline(const std::filesystem::path& out) {
                      rounded(number_at(*e, "tau_int_time"), 3) +
                      " time units): the errors are lower bounds\n";
             }
+        }
+        if (const std::string st = report::standing_pattern(*dem); !st.empty()) {
+            h += "  WARNING: no travelling wave: the bed is at rest, a frozen pattern (" + st +
+                 "; dem.wave.travelling = false); its numbers describe a static packing\n";
         }
         if (const std::string bad = report::inconsistent_realizations(*dem); !bad.empty()) {
             h += "  WARNING: the realizations disagree beyond their standard errors on " + bad +

@@ -596,6 +596,12 @@ void stage_dem(StageContext& ctx) {
     js["box_average"]["temperature"] = bT;
     js["box_average"]["pressure"] = bp;
     js["wave"] = wave_json(wave.summary, wave.profiles);
+    // Did it travel (dem/wave.hpp wave_travel)? A pattern that stood still is a bed at rest.
+    const dem::WaveTravel travel = dem::wave_travel(wave);
+    js["wave"]["travelling"] = travel.travelling;
+    js["wave"]["travelled_wavelengths"] = travel.wavelengths;
+    js["wave"]["travelled_wavelengths_sem"] = travel.wavelengths_sem;
+    js["wave"]["travel_duration"] = travel.duration;
     // Standard errors (issue 13): the wave's numbers by the block bootstrap, U_s by the
     // windowed tau_int of its series; "lower_bound" when the window is short for its
     // correlation time.

@@ -99,4 +99,10 @@ std::vector<std::string> compared_g0_models(const json::Value& summary);
 // `dem` is summary.json's "dem" object.
 std::string inconsistent_realizations(const json::Value& dem);
 
+// A wave pattern that did not travel (dem.wave.travelling = false with a wave present,
+// dem/wave.hpp wave_travel): "it moved 0.0020 ± 0.0007 of a wavelength in 1300 time units
+// (speed 0.0000046 ± 0.0000016), box T 8.7e-9 ± 3.6e-9"; "" when it travelled, when there is no
+// wave, or for a summary written before the key existed. `dem` is summary.json's "dem" object.
+std::string standing_pattern(const json::Value& dem);
+
 }  // namespace bedwave::report

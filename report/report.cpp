@@ -278,6 +278,11 @@ void add_errors_section(const json::Value* dem, const json::Value* cmp, FigureSi
             "(dem.stationarity.stationary = false: the second half differs from the first "
             "by more than 3 standard errors). Its means depend on the window, whatever "
             "their standard errors say.");
+    if (const std::string st = dem ? standing_pattern(*dem) : std::string(); !st.empty())
+        s.text("WARNING: NO TRAVELLING WAVE: the bed is AT REST, a frozen pattern of voids (" + st +
+               "; dem.wave.travelling = false, dem/wave.hpp wave_travel: a pattern resolved to "
+               "move less than half a wavelength in its averaging window). The profiles below "
+               "are those of a static packing, not of a wave in its co-travelling frame.");
     if (const std::string bad = dem ? inconsistent_realizations(*dem) : std::string(); !bad.empty())
         s.text("WARNING: the REALIZATIONS DISAGREE beyond their standard errors on " + bad +
                " (dem.realization_consistency, p < " +

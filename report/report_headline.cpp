@@ -171,6 +171,10 @@ std::vector<std::string> compared_g0_models(const json::Value& summary) {
 
 std::vector<Claim> evaluate_claims(const json::Value& summary) {
     std::vector<Claim> out;
+    // A bed at rest (a frozen pattern, dem.wave.travelling = false) has no wave and no
+    // branches of one: it touches none of the claims, which are about travelling waves.
+    if (const json::Value* dem = json::find(summary, "dem"); dem && !standing_pattern(*dem).empty())
+        return out;
     const std::string C = "compare.branches.compaction.";
     // 1. Waves rise as plugs.
     if (const json::Value* present = json::find_path(summary, "dem.wave.present");
@@ -426,6 +430,30 @@ std::string inconsistent_realizations(const json::Value& dem) {
     return out;
 }
 
+std::string standing_pattern(const json::Value& dem) {
+    const json::Value* wave = json::find(dem, "wave");
+    if (!wave || !detail::is_true(json::find(*wave, "present"))) return "";
+    const json::Value* moving = json::find(*wave, "travelling");
+    if (!moving || !moving->is_boolean() || moving->get<bool>()) return "";
+    auto est = [&](const char* name) {
+        const json::Value* e = json::find_path(dem, std::string("estimates.") + name);
+        return e ? with_error(json::number_at(*e, "value"), json::number_at(*e, "sem"))
+                 : rounded(json::number_at(*wave, name), 3);
+    };
+    return "it moved " +
+           with_error(json::number_at(*wave, "travelled_wavelengths"),
+                      json::number_at(*wave, "travelled_wavelengths_sem")) +
+           " of a wavelength in " + rounded(json::number_at(*wave, "travel_duration"), 4) +
+           " time units (speed " + est("speed") + "), box T " + [&] {
+               // Two digits in exponent form: the T of a packing at rest is ~1e-8.
+               const json::Value* e = json::find_path(dem, "estimates.box_temperature");
+               const double v =
+                   e ? json::number_at(*e, "value") : json::number_at(*wave, "box_temperature");
+               const double u = e ? json::number_at(*e, "sem") : std::nan("");
+               return rounded(v, 2) + (std::isfinite(u) ? " ± " + rounded(u, 1) : "");
+           }();
+}
+
 }  // namespace bedwave::report
 
 namespace bedwave::report::detail {
@@ -508,8 +536,16 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
         const Measured c = est("speed"), a = est("amplitude"), pl = est("phi_plateau");
         const double L = scene ? scene->box.size[2] : std::nan("");
         const double k = json::number_at(*wave, "waves_in_box");
-        para += yes ? "The DEM shows a travelling wave" : "The DEM shows no wave";
-        if (yes) {
+        const std::string standing = dem ? standing_pattern(*dem) : std::string();
+        para += !yes               ? "The DEM shows no wave"
+                : standing.empty() ? "The DEM shows a travelling wave"
+                                   : "The DEM shows NO TRAVELLING WAVE: the bed is at rest, a "
+                                     "frozen pattern (" +
+                                         standing +
+                                         "; dem.wave.travelling = false), not a wave. Its "
+                                         "numbers describe a static packing: amplitude " +
+                                         vs(a) + ", plateau phi " + vs(pl);
+        if (yes && standing.empty()) {
             para += ": speed " + vs(c) + (c.value > 0 ? " (rising)" : " (falling)") +
                     ", amplitude " + vs(a) + ", plateau phi " + vs(pl);
         }
@@ -590,7 +626,12 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
             ktgm += "could not be evaluated at this state";
         }
         const bool dem_wave = wave && is_true(json::find(*wave, "present"));
-        if (dem_wave && unstable.empty() && !stable.empty())
+        const bool at_rest = dem_wave && dem && !standing_pattern(*dem).empty();
+        if (at_rest)
+            ktgm +=
+                " (a bed at rest is not the fluidized uniform state of this analysis: not "
+                "compared)";
+        else if (dem_wave && unstable.empty() && !stable.empty())
             ktgm += ": it misses the instability the DEM shows";
         else if (dem_wave && !unstable.empty())
             ktgm += unstable.size() == stab->rows.size()
@@ -626,7 +667,13 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
                            d.best + " " + vs(d.best_error) + side(d.best_signed),
                            d.worst + " " + vs(d.worst_error) + side(d.worst_signed)});
     }
-    if (!dist.empty()) {
+    const bool resting = dem && !standing_pattern(*dem).empty();
+    if (resting && !dist.empty())
+        para +=
+            "The branch comparison below sets KTGM against the branches of a static packing, "
+            "which it does not describe; it is no test of the closures. Being at rest, the bed "
+            "touches none of the paper's claims. ";
+    if (!dist.empty() && !resting) {
         const auto best = std::min_element(
             dist.begin(), dist.end(),
             [](const auto& a, const auto& b) { return a.best_error.value < b.best_error.value; });

@@ -167,6 +167,13 @@ double path_number(const json::Value& s, const char* path) {
     return v && (v->is_number() || v->is_null()) ? json::number_or_nan(*v) : std::nan("");
 }
 
+// A point whose wave pattern stood still (dem.wave.travelling = false): a bed at rest, kept out
+// of the figures and the branch comparison of wave numbers.
+bool at_rest(const json::Value& s) {
+    const json::Value* dem = s.is_object() ? json::find(s, "dem") : nullptr;
+    return dem && !standing_pattern(*dem).empty();
+}
+
 // "u of n" realizations averaged, with the number of waves of each one left out
 // (dem.wave.per_realization; older summaries: realizations_used and realizations_excluded).
 std::string realizations_text(const json::Value& s) {
@@ -413,6 +420,17 @@ Table branch_comparison_table(const std::vector<Point>& pts,
         const Measured m = measured(p.summary, "dem.estimates.amplitude");
         const double L = path_number(p.summary, "dem.wave.wavelength");
         if (!m.known() || !std::isfinite(L)) continue;
+        const double waves = path_number(p.summary, "dem.wave.waves_in_box");
+        const bool counted = std::isfinite(waves);
+        if (at_rest(p.summary)) {
+            t.rows.push_back({rounded(p.phi_avg, 4), counted ? rounded(L * waves, 4) : "",
+                              rounded(L, 4), counted ? shortest(waves) : "",
+                              wave_number(p.summary, "amplitude"),
+                              "not compared: the DEM bed is at rest (a frozen pattern, "
+                              "dem.wave.travelling = false)",
+                              "", ""});
+            continue;
+        }
         const std::vector<BranchAt> at = branch_at(*b, L);
         std::string tfm, ratio, diff;
         for (const BranchAt& a : at) {
@@ -442,8 +460,6 @@ Table branch_comparison_table(const std::vector<Point>& pts,
                        ? rounded((m.value - best->amplitude) / m.sem, 3)
                        : "";
         }
-        const double waves = path_number(p.summary, "dem.wave.waves_in_box");
-        const bool counted = std::isfinite(waves);
         t.rows.push_back({rounded(p.phi_avg, 4), counted ? rounded(L * waves, 4) : "",
                           rounded(L, 4), counted ? shortest(waves) : "",
                           wave_number(p.summary, "amplitude"), tfm, ratio, diff});
@@ -501,7 +517,7 @@ std::vector<Figure> wave_number_figures(const std::vector<Point>& pts,
             std::string k;
             const double x = by_wavelength ? path_number(p.summary, "dem.wave.wavelength")
                                            : single_swept_value(p, &k);
-            if (!m.known() || !std::isfinite(x)) continue;
+            if (!m.known() || !std::isfinite(x) || at_rest(p.summary)) continue;
             const double g = by_wavelength ? p.phi_avg : 0.0;
             auto it = std::find_if(groups.begin(), groups.end(),
                                    [&](const auto& q) { return std::abs(q.first - g) < 1e-9; });
@@ -653,7 +669,8 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
             if (!p.failure.empty()) status += ": " + p.failure;
             t.rows.push_back(
                 {p.index >= 0 ? std::to_string(p.index) : "", p.label, status,
-                 rounded(p.phi_avg, 4), path_text(sm, "dem.wave.present"),
+                 rounded(p.phi_avg, 4),
+                 at_rest(sm) ? "at rest (not travelling)" : path_text(sm, "dem.wave.present"),
                  wave_number(sm, "amplitude"), wave_number(sm, "phi_plateau"),
                  wave_number(sm, "speed"), path_text(sm, "dem.wave.waves_in_box"),
                  realizations_text(sm),
@@ -749,6 +766,16 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         }
         std::vector<ExternalBranch> external;
         for (const auto& b : options.branches) external.push_back(load_branch(b));
+        std::string resting;
+        for (const Point& p : pts)
+            if (at_rest(p.summary))
+                resting += (resting.empty() ? "" : ", ") + std::string("point ") +
+                           (p.index >= 0 ? std::to_string(p.index) : p.dir) + " (" + p.label + ")";
+        if (!resting.empty())
+            s.text("Left out of the wave figures and the branch comparison: " + resting +
+                   ", whose bed came to rest (a frozen pattern that did not travel, "
+                   "dem.wave.travelling = false): its profile is in the profile figure, but a "
+                   "static packing has no wave speed or wave amplitude.");
         for (const Figure& f : wave_number_figures(pts, external)) sink.add(s, f);
         if (Table bt = branch_comparison_table(pts, external); !bt.rows.empty()) {
             s.text(
@@ -779,7 +806,7 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
             for (const Point& p : pts) {
                 if (!p.summary.is_object() || !std::isfinite(p.phi_avg)) continue;
                 const double yd = path_number(p.summary, (std::string("dem.wave.") + key).c_str());
-                if (std::isfinite(yd)) {
+                if (std::isfinite(yd) && !at_rest(p.summary)) {
                     dem.x.push_back(p.phi_avg);
                     dem.y.push_back(yd);
                 }

@@ -80,3 +80,36 @@ TEST(Headline, NoWaveSaysTheModeIsTheNoises) {
     EXPECT_EQ(h.find("waves in the box"), std::string::npos) << h;
     fs::remove_all(d);
 }
+
+// A pattern that did not travel (the amps set's 10 x 10 x 6 box at phi_avg 0.54): a bed at rest,
+// said on the first line and in a WARNING, not as a wave with a tiny speed.
+TEST(Headline, ABedAtRestIsNotCalledAWave) {
+    const fs::path d = fs::path(::testing::TempDir()) / "bedwave_headline_at_rest";
+    fs::remove_all(d);
+    fs::create_directories(d);
+    auto write = [&](bool travelling) {
+        std::ofstream(d / "summary.json")
+            << R"({"dem": {"wave": {"present": true, "waves_in_box": 2, "wavelength": 3.0,
+                 "travelling": )"
+            << (travelling ? "true" : "false") << R"(, "travelled_wavelengths": 0.0015,
+                 "travelled_wavelengths_sem": 0.0005, "travel_duration": 999.7},
+            "estimates": {"speed": {"value": 4.6e-6, "sem": 1.6e-6},
+                          "box_temperature": {"value": 8.7e-9, "sem": 3.6e-9}}}})";
+    };
+    write(false);
+    std::string h = bedwave::pipeline::headline(d);
+    EXPECT_NE(h.find("wave present   at rest (2 waves in the box, wavelength 3)"),
+              std::string::npos)
+        << h;
+    EXPECT_NE(h.find("WARNING: no travelling wave: the bed is at rest, a frozen pattern (it moved "
+                     "0.0015 ± 0.0005 of a wavelength in 999.7 time units (speed "
+                     "0.0000046 ± 0.0000016), box T 8.7e-09 ± 4e-09"),
+              std::string::npos)
+        << h;
+    // The same numbers with the key true (or absent, a summary written before it): a wave.
+    write(true);
+    h = bedwave::pipeline::headline(d);
+    EXPECT_NE(h.find("wave present   yes"), std::string::npos) << h;
+    EXPECT_EQ(h.find("at rest"), std::string::npos) << h;
+    fs::remove_all(d);
+}

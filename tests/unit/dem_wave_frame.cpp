@@ -260,6 +260,62 @@ TEST(WaveFrame, NoiseWithoutAWaveIsNotAWave) {
     EXPECT_LT(r.summary.amplitude, 0.03);
 }
 
+// A pattern that stands still (the amps set's 6 box at phi_avg 0.54 froze with two voids in it)
+// is not a travelling wave: it travelled 0 wavelengths, and dem.t_average = "auto" does not hold
+// its speed (zero within its error) to a relative target it can never meet, so that such a run
+// stops on its amplitude and plateau instead of running to t_average_max. A wave that moves is
+// judged as before, its speed included. The threshold is half a wavelength in the window
+// (kMinTravelledWavelengths), resolved beyond two standard errors.
+TEST(WaveFrame, APatternThatStandsStillDoesNotTravel) {
+    const auto g = grid18();
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> noise(0.0, 0.01), jitter(0.0, 0.05);
+    const int S = 400;  // 199.5 time units
+    auto run = [&](double c) {
+        WaveAnalyzer a(g, wave_mask, opts());
+        for (int q = 0; q < S; ++q) {
+            const double t = 0.5 * q;
+            auto p = snapshot(g, c * t + jitter(rng), wave1);
+            for (double& v : p.field(F::phi)) v += noise(rng);
+            for (double& v : p.field(F::T)) v += 0.01 * noise(rng);  // a box T that fluctuates
+            a.add(Phase::Average, t, p);
+        }
+        return a.result();
+    };
+    auto rel = [](double sem, double v) { return sem / std::abs(v); };
+    const auto rest = run(0.0);
+    ASSERT_TRUE(rest.summary.present);
+    ASSERT_GE(rest.errors.blocks, kMinResampleBlocks);
+    const WaveTravel tr = wave_travel(rest);
+    EXPECT_DOUBLE_EQ(tr.duration, 0.5 * (S - 1));
+    EXPECT_LT(tr.wavelengths + 2.0 * tr.wavelengths_sem, kMinTravelledWavelengths);
+    EXPECT_FALSE(tr.travelling);
+    // Its speed's relative error is far above any target; amplitude and plateau are resolved.
+    const double target = 0.01;
+    EXPECT_GT(rel(rest.errors.sem.speed, rest.summary.speed), 1.0);
+    EXPECT_LT(rel(rest.errors.sem.amplitude, rest.summary.amplitude), target);
+    EXPECT_LT(rel(rest.errors.sem.phi_plateau, rest.summary.phi_plateau), target);
+    EXPECT_TRUE(averaging_target_met(rest, target));
+
+    // A wave at 0.36 travels 0.36 * 199.5 / 18 = 3.99 wavelengths; its speed is held: a target
+    // just below its relative error is not met.
+    const auto moving = run(0.36);
+    const WaveTravel tm = wave_travel(moving);
+    EXPECT_NEAR(tm.wavelengths, 0.36 * 0.5 * (S - 1) / Lz, 1e-3);
+    EXPECT_NEAR(tm.wavelengths_sem, moving.errors.sem.speed * 0.5 * (S - 1) / Lz, 1e-15);
+    EXPECT_TRUE(tm.travelling);
+    const double rs = rel(moving.errors.sem.speed, moving.summary.speed);
+    EXPECT_FALSE(averaging_target_met(moving, 0.99 * rs));
+    // ... and one above every headline number's relative error is.
+    const double all = std::max({rs, rel(moving.errors.sem.amplitude, moving.summary.amplitude),
+                                 rel(moving.errors.sem.phi_plateau, moving.summary.phi_plateau)});
+    EXPECT_TRUE(averaging_target_met(moving, 1.01 * all));
+
+    // Slow waves either side of the threshold: 0.3 and 0.7 wavelengths in the window.
+    EXPECT_FALSE(wave_travel(run(0.3 * Lz / (0.5 * (S - 1)))).travelling);
+    EXPECT_TRUE(wave_travel(run(0.7 * Lz / (0.5 * (S - 1)))).travelling);
+}
+
 TEST(WaveFrame, RealizationsArePooledEachWithItsOwnPhase) {
     // Two realizations of the same wave with different phases and opposite offsets +-0.01:
     // the pooled mean is the wave and the pooled std is 0.01 sqrt(N/(N-1)). A third

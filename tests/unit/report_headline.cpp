@@ -118,6 +118,30 @@ TEST(ReportHeadline, ClaimsHoldFailOrStayUnresolvedByTwoStandardErrors) {
     }
 }
 
+// A bed at rest (dem.wave.travelling = false: a frozen pattern, the amps set's 6 box) touches
+// none of the claims, and standing_pattern says how little it moved; a wave that travelled (or a
+// summary written before the key) is judged as before.
+TEST(ReportHeadline, ABedAtRestTouchesNoClaim) {
+    json::Value s = summary_with(13.4, 0.11, 4.6e-6, 1.6e-6);
+    EXPECT_EQ(report::evaluate_claims(s).size(), 2u);
+    EXPECT_EQ(report::standing_pattern(s["dem"]), "");
+    s["dem"]["wave"]["travelling"] = true;
+    EXPECT_EQ(report::evaluate_claims(s).size(), 2u);
+    EXPECT_EQ(report::standing_pattern(s["dem"]), "");
+    s["dem"]["wave"]["travelling"] = false;
+    s["dem"]["wave"]["travelled_wavelengths"] = 0.0015;
+    s["dem"]["wave"]["travelled_wavelengths_sem"] = 0.0005;
+    s["dem"]["wave"]["travel_duration"] = 999.7;
+    EXPECT_TRUE(report::evaluate_claims(s).empty());
+    EXPECT_EQ(report::standing_pattern(s["dem"]),
+              "it moved 0.0015 ± 0.0005 of a wavelength in 999.7 time units (speed "
+              "0.0000046 ± 0.0000016), box T n/a");
+    // No wave at all is "no wave", not "at rest".
+    s["dem"]["wave"]["present"] = false;
+    EXPECT_EQ(report::standing_pattern(s["dem"]), "");
+    EXPECT_EQ(find(report::evaluate_claims(s), "Waves rise")->verdict, Verdict::fails);
+}
+
 // The vfs 0.52 case (docs/reproduction.md): the median T ratio over the points, 20 +- 10, sits on
 // the steep rise to the plug and resolves nothing; the geometric mean over the middle of the
 // branch, 6.25 +- 0.04, decides the claim, and the number shows both.
