@@ -72,7 +72,8 @@ std::string headline(const std::filesystem::path& out) {
             h += "  WARNING: the realizations disagree beyond their standard errors on " + bad +
                  " (dem.realization_consistency): the errors understate the spread between "
                  "independent runs; dem.estimates.<name>.sem_scaled is the error that spread "
-                 "supports\n";
+                 "supports (more realizations: rerun with --resume --set "
+                 "dem.realizations=N)\n";
         }
         if (const json::Value* st = json::find_path(*dem, "stationarity.stationary")) {
             if (st->is_boolean() && !st->get<bool>()) {

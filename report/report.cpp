@@ -290,7 +290,9 @@ void add_errors_section(const json::Value* dem, const json::Value* cmp, FigureSi
                "). The errors understate the spread between independent runs (a drift, two "
                "states, or an error estimated from too few correlation times); "
                "dem.estimates.<name>.sem_scaled, the error grown by the Birge ratio, is the one "
-               "that spread supports.");
+               "that spread supports. More realizations pin it down: `bedwave run DIR/scene.toml "
+               "--out DIR --resume --set dem.realizations=N` continues the finished ones from "
+               "their checkpoints and adds the rest (seeds (dem.seed, r) whatever N).");
     Table t = headline_table(dem, cmp);
     if (!t.rows.empty())
         s.add(std::move(t), "standard_errors",

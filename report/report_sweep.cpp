@@ -407,10 +407,10 @@ std::vector<BranchAt> branch_at(const ExternalBranch& b, double L) {
 // difference is in DEM standard errors (sem_scaled where the realizations disagree).
 Table branch_comparison_table(const std::vector<Point>& pts,
                               const std::vector<ExternalBranch>& external) {
-    Table t{
-        {"phi_avg", "box length", "DEM wavelength", "waves in box", "DEM amplitude",
-         "two-fluid amplitude at that wavelength", "DEM / two-fluid", "DEM - two-fluid (DEM sems)"},
-        {}};
+    Table t{{"phi_avg", "box length", "DEM wavelength", "waves in box", "DEM amplitude",
+             "two-fluid uniform state there", "two-fluid amplitude at that wavelength",
+             "DEM / two-fluid", "DEM - two-fluid (DEM sems)"},
+            {}};
     for (const Point& p : pts) {
         if (!p.summary.is_object()) continue;
         const auto b = std::find_if(external.begin(), external.end(), [&](const ExternalBranch& e) {
@@ -422,10 +422,18 @@ Table branch_comparison_table(const std::vector<Point>& pts,
         if (!m.known() || !std::isfinite(L)) continue;
         const double waves = path_number(p.summary, "dem.wave.waves_in_box");
         const bool counted = std::isfinite(waves);
+        // The linear stability of the two-fluid uniform state at the DEM's wavelength: unstable
+        // above the Hopf point lambda_c. A finite DEM amplitude where it is stable is the
+        // paper's "finite amplitudes at small wavelengths".
+        const std::string uniform =
+            !std::isfinite(b->lambda_c) ? ""
+            : L < b->lambda_c
+                ? "linearly stable (lambda < lambda_c = " + rounded(b->lambda_c, 4) + ")"
+                : "unstable (lambda > lambda_c = " + rounded(b->lambda_c, 4) + ")";
         if (at_rest(p.summary)) {
             t.rows.push_back({rounded(p.phi_avg, 4), counted ? rounded(L * waves, 4) : "",
                               rounded(L, 4), counted ? shortest(waves) : "",
-                              wave_number(p.summary, "amplitude"),
+                              wave_number(p.summary, "amplitude"), uniform,
                               "not compared: the DEM bed is at rest (a frozen pattern, "
                               "dem.wave.travelling = false)",
                               "", ""});
@@ -442,10 +450,7 @@ Table branch_comparison_table(const std::vector<Point>& pts,
         if (at.empty()) {
             const auto [lo, hi] = std::minmax_element(b->lambda.begin(), b->lambda.end());
             tfm = "none: the branch spans wavelength " + rounded(*lo, 3) + " - " + rounded(*hi, 3);
-            if (std::isfinite(b->lambda_c) && L < *lo)
-                tfm +=
-                    "; the uniform state is stable there (lambda_c = " + rounded(b->lambda_c, 4) +
-                    ")";
+            if (std::isfinite(b->lambda_c) && L < *lo) tfm += "; only the uniform state";
         } else {
             // Against the stable crossing of largest amplitude, else the largest.
             const BranchAt* best = nullptr;
@@ -462,7 +467,7 @@ Table branch_comparison_table(const std::vector<Point>& pts,
         }
         t.rows.push_back({rounded(p.phi_avg, 4), counted ? rounded(L * waves, 4) : "",
                           rounded(L, 4), counted ? shortest(waves) : "",
-                          wave_number(p.summary, "amplitude"), tfm, ratio, diff});
+                          wave_number(p.summary, "amplitude"), uniform, tfm, ratio, diff});
     }
     return t;
 }

@@ -514,10 +514,41 @@ TEST(AppReportSweep, SetFiguresAgainstTheSweptKeyAndTheWavelength) {
     (void)report::write_report(d.string(), opt);
     {
         const std::string on = test::read_text(d / "report.md");
-        EXPECT_NE(on.find("| 7.5 |  | " + with_error(0.2, 0.004) + " | 0.15 | " +
+        EXPECT_NE(on.find("| 7.5 |  | " + with_error(0.2, 0.004) +
+                          " | unstable (lambda > lambda_c = 2.5) | 0.15 | " +
                           with_error(0.2 / 0.15, 0.004 / 0.15) + " | 12.5 |"),
                   std::string::npos)
             << on;
+    }
+    // A point whose bed came to rest (dem.wave.travelling = false) is not a wave: it is left
+    // out of the wave figures and not compared with the branch, and the report says which.
+    {
+        const fs::path p0 = d / "0_gas.stokes=55";
+        json::Value sum = json::parse_file((p0 / "summary.json").string());
+        sum["dem"]["wave"]["present"] = true;
+        sum["dem"]["wave"]["travelling"] = false;
+        sum["dem"]["wave"]["travelled_wavelengths"] = 0.002;
+        sum["dem"]["wave"]["travelled_wavelengths_sem"] = 0.001;
+        sum["dem"]["wave"]["travel_duration"] = 1000.0;
+        json::write_file((p0 / "summary.json").string(), sum);
+        (void)report::write_report(d.string(), opt);
+        const std::string rest = test::read_text(d / "report.md");
+        EXPECT_NE(rest.find("| 7.5 |  | " + with_error(0.2, 0.004) +
+                            " | unstable (lambda > lambda_c = 2.5) | not compared: the DEM bed "
+                            "is at rest"),
+                  std::string::npos)
+            << rest;
+        EXPECT_NE(rest.find("Left out of the wave figures and the branch comparison: point 0 "
+                            "(gas.stokes=55)"),
+                  std::string::npos)
+            << rest;
+        EXPECT_NE(rest.find("| at rest (not travelling) |"), std::string::npos) << rest;
+        if (gnuplot()) {
+            const std::string w =
+                test::read_text(d / "figures" / "sweep_amplitude_vs_wavelength.dat");
+            EXPECT_EQ(w.find("7.5 0.2 0.004"), std::string::npos) << w;
+            EXPECT_NE(w.find("36 0.15 0.003"), std::string::npos) << w;
+        }
     }
     opt.branches = {(d / "1_gas.stokes=14").string()};  // a DEM run: no /tfm/continuation
     EXPECT_THROW(report::write_report(d.string(), opt), InputError);

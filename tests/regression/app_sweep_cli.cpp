@@ -310,6 +310,47 @@ TEST(SweepCli, DistributedRealizationsEqualTheSerialEnsemble) {
     }
 }
 
+// Realizations that disagree (dem.realization_consistency) call for more of them. A finished run
+// grows its ensemble in place: `--resume --set dem.realizations=3` continues realizations 0
+// and 1 from their checkpoints (each realization's seed is (dem.seed, r), whatever R), runs
+// realization 2, and gives what a fresh 3-realization run gives (timings aside).
+TEST(SweepCli, MoreRealizationsByResumeEqualTheLargerEnsemble) {
+    const fs::path d = test::fresh_dir("ensemble_grow");
+    const Cleanup cleanup{d};
+    const std::string scene =
+        (kData / "sweep_ensemble.toml").string() + " --jobs 1 --set dem.checkpoint_interval=4";
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "grown").string(), d / "e1"), 0)
+        << test::read_text(d / "e1");
+    ASSERT_EQ(
+        run("run " + scene + " -o " + (d / "grown").string() + " --resume --set dem.realizations=3",
+            d / "e2"),
+        0)
+        << test::read_text(d / "e2");
+    ASSERT_EQ(run("run " + scene + " -o " + (d / "fresh").string() + " --set dem.realizations=3",
+                  d / "e3"),
+              0)
+        << test::read_text(d / "e3");
+    const Value grown =
+        without_timings(bedwave::json::parse_file((d / "grown" / "summary.json").string()));
+    const Value fresh =
+        without_timings(bedwave::json::parse_file((d / "fresh" / "summary.json").string()));
+    EXPECT_EQ(grown.at("dem").at("realizations").get<std::int64_t>(), 3);
+    EXPECT_EQ(
+        grown.at("dem").at("realization_consistency").at("realizations_tested").get<std::int64_t>(),
+        3);
+    EXPECT_TRUE(grown == fresh) << bedwave::json::dump(grown) << "\nvs\n"
+                                << bedwave::json::dump(fresh);
+    bedwave::H5In a((d / "grown" / "results.h5").string()),
+        b((d / "fresh" / "results.h5").string());
+    for (const char* f : {"/dem/profiles/phi", "/dem/profiles/T", "/dem/profiles/phi_sem",
+                          "/dem/realizations/2/timeseries/temperature"})
+        EXPECT_EQ(a.read(f), b.read(f)) << f;
+    // The resume said it continued realizations 0 and 1 and started realization 2.
+    const std::string log = test::read_text(d / "e2");
+    EXPECT_NE(log.find("realization 2 starts from t = 0"), std::string::npos) << log;
+    EXPECT_EQ(log.find("realization 0 starts from t = 0"), std::string::npos) << log;
+}
+
 // dem.t_average = "auto" with the realizations in workers: how long each averaged and whether
 // it reached the target travel back to the parent (they did not: a --jobs run reported
 // t_average_used 0 and "stopped at the maximum" whatever happened).
