@@ -3,6 +3,9 @@
 # continuum, compare, report; anything else links the whole app library). Areas with extra needs (MPI runs, data files) add them in
 # tests/<area>.cmake, included at the end.
 include(GoogleTest)
+# The 8 independent DEM runs of the error-honesty tests take about 80 s of two cores; both of its
+# tests read them, so they run in one process (ctest -R dem_error_honesty).
+set(BEDWAVE_ONE_PROCESS_TESTS dem_error_honesty)
 set(BEDWAVE_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 foreach(kind unit verification regression)
   file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/*.cpp)
@@ -32,7 +35,14 @@ foreach(kind unit verification regression)
     target_compile_definitions(${target} PRIVATE
       BEDWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       BEDWAVE_BINARY="$<TARGET_FILE:bedwave>")
-    gtest_discover_tests(${target} PROPERTIES LABELS ${kind} DISCOVERY_TIMEOUT 60)
+    if(name IN_LIST BEDWAVE_ONE_PROCESS_TESTS)
+      # Its tests share one expensive set of runs (a static cache inside the process): one
+      # ctest entry runs them all in one process instead of the runs once per test.
+      add_test(NAME ${name} COMMAND ${target})
+      set_tests_properties(${name} PROPERTIES LABELS ${kind})
+    else()
+      gtest_discover_tests(${target} PROPERTIES LABELS ${kind} DISCOVERY_TIMEOUT 60)
+    endif()
   endforeach()
 endforeach()
 file(GLOB _extra CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
