@@ -182,7 +182,8 @@ double chi2_survival(double x, int dof) {
 }
 
 Consistency consistency(std::span<const double> x, std::span<const double> s) {
-    Consistency c{static_cast<int>(x.size()) - 1, nan_value, nan_value, nan_value};
+    Consistency c{
+        static_cast<int>(x.size()) - 1, nan_value, nan_value, nan_value, nan_value, nan_value};
     if (x.size() < 2 || s.size() != x.size()) return c;
     double w_sum = 0.0, wx = 0.0;
     for (std::size_t k = 0; k < x.size(); ++k) {
@@ -198,6 +199,8 @@ Consistency consistency(std::span<const double> x, std::span<const double> s) {
     c.chi2 = chi2;
     c.p_value = chi2_survival(chi2, c.dof);
     c.birge_ratio = std::sqrt(chi2 / c.dof);
+    c.internal_sem = 1.0 / std::sqrt(w_sum);
+    c.scaled_sem = c.birge_ratio * c.internal_sem;
     return c;
 }
 

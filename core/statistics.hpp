@@ -91,11 +91,15 @@ double sem_independent(std::span<const double> values);
 // factor by which the errors would have to grow for the spread to be typical (the Particle
 // Data Group's scale factor). A small p_value (bedwave flags p < kConsistencyP) says that the
 // errors understate the spread between independent runs: a drift, or two states, or an error
-// estimated from too few correlation times. All NaN for R < 2 or any value or error missing
+// estimated from too few correlation times. internal_sem = (Sum_k 1/s_k^2)^(-1/2) is the
+// error of xbar that the s_k claim, and scaled_sem = birge_ratio x internal_sem the one the
+// spread supports (the PDG's scaled error of a weighted mean; for R equal errors it is the
+// standard deviation of the x_k over sqrt(R)). All NaN for R < 2 or any value or error missing
 // or <= 0.
 struct Consistency {
     int dof = 0;  // R - 1
     double chi2 = 0.0, p_value = 0.0, birge_ratio = 0.0;
+    double internal_sem = 0.0, scaled_sem = 0.0;
 };
 Consistency consistency(std::span<const double> values, std::span<const double> sems);
 inline constexpr double kConsistencyP = 1e-3;

@@ -199,8 +199,9 @@ json::Value wave_estimates(const dem::WaveResult& w) {
 // Do the realizations agree within their own errors (summary "dem.realization_consistency")?
 // Per number stats::consistency over the realizations' own values and errors, flagged at p <
 // stats::kConsistencyP; `sem_scaled` (in dem.estimates) is, for a flagged number, the error
-// grown by the Birge ratio, the error that the spread between the realizations supports (the
-// sem itself otherwise).
+// that the spread between the realizations supports, the Birge ratio times the error the
+// realizations' own errors give their mean (stats::Consistency::scaled_sem), and never below
+// the sem; the sem itself otherwise.
 json::Value realization_consistency(const dem::WaveErrorInfo& e, json::Value& estimates) {
     json::Value o = json::Value::object();
     const std::size_t R = e.realization_values.size();
@@ -236,7 +237,10 @@ json::Value realization_consistency(const dem::WaveErrorInfo& e, json::Value& es
         const double sem = e.sem.*n.sem;
         // Grown only where flagged: with R = 2 the Birge ratio of agreeing realizations is
         // above 1 a third of the time by chance, and would inflate errors that are right.
-        estimates[n.name]["sem_scaled"] = ok ? sem : sem * std::max(1.0, c.birge_ratio);
+        // (Session 13 scaled the pooled sem instead. The pooled bootstrap resamples blocks across
+        // the realizations and so already holds part of their spread, which the Birge ratio
+        // then counted again: 0.0075 against this 0.0049 on the amps L_z 4.5 amplitude.)
+        estimates[n.name]["sem_scaled"] = ok ? sem : std::max(sem, c.scaled_sem);
     }
     o["consistent"] = all;
     o["inconsistent"] = std::move(bad);

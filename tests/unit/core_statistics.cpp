@@ -208,6 +208,15 @@ TEST(Statistics, ConsistencyOfTwoValuesIsTheirZSquared) {
     EXPECT_NEAR(c.chi2, 0.01 / (0.0009 + 0.0016), 1e-12);
     EXPECT_NEAR(c.p_value, std::erfc(std::sqrt(0.5 * c.chi2)), 1e-15);
     EXPECT_NEAR(c.birge_ratio, 2.0, 1e-12);
+    // The error the errors claim for xbar, and the one the spread supports.
+    EXPECT_NEAR(c.internal_sem, 0.024, 1e-12);  // (1/0.03^2 + 1/0.04^2)^(-1/2)
+    EXPECT_NEAR(c.scaled_sem, 0.048, 1e-12);
+    // With equal errors the scaled error is the spread's own: sd(x)/sqrt(R), whatever the errors.
+    const std::vector<double> y{0.1956, 0.1858, 0.2006, 0.1966}, e(4, 0.0008);
+    double m = 0.0, v = 0.0;
+    for (double q : y) m += q / 4.0;
+    for (double q : y) v += (q - m) * (q - m) / 3.0;
+    EXPECT_NEAR(st::consistency(y, e).scaled_sem, std::sqrt(v / 4.0), 1e-15);
     // Nothing to test: one value, or an error missing.
     EXPECT_TRUE(
         std::isnan(st::consistency(std::vector<double>{1.0}, std::vector<double>{0.1}).chi2));
