@@ -134,6 +134,11 @@ int main(int argc, char** argv) {
                     "sweeps: copy a point from a finished run of the same scene (name aside) "
                     "under DIR, DIR/*/ or DIR/*/*/ instead of running it (repeatable)")
         ->check(CLI::ExistingDirectory);
+    std::vector<long> points;
+    run->add_option("--points", points,
+                    "sweeps: run only these points (indices, as in sweep.json), in this order, "
+                    "e.g. --points 12,14; the others are left as they are")
+        ->delimiter(',');
     int jobs = 0;
     run->add_option("--jobs,-j", jobs,
                     "local worker processes for the sweep points (or, for one scene, its DEM "
@@ -228,6 +233,7 @@ int main(int argc, char** argv) {
             opt.quiet = quiet;
             opt.jobs = jobs;
             opt.reuse = reuse;
+            opt.points = points;
             opt.worker.scene_path = scene_path;
             opt.worker.sets = sets;
             if (role.point >= 0 || role.realization >= 0) {

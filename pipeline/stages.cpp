@@ -269,6 +269,10 @@ int run_scene_file(const std::string& path, const std::vector<Override>& overrid
                          "1 under mpirun (the MPI ranks are the workers)");
     }
     if (w.rank > 0) opt.quiet = true;
+    if (points.size() < 2 && !opt.points.empty()) {
+        throw InputError("--points", std::to_string(opt.points.front()),
+                         "nothing: this scene has no [sweep] (one run)");
+    }
 
     if (points.size() > 1) {
         // dem.realizations = "auto" per point; its cores go to points side by side.

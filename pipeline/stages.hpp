@@ -44,6 +44,10 @@ struct RunOptions {
     // the same scene (its name aside) under DIR, DIR/*/ or DIR/*/*/ before anything runs
     // (pipeline/sweep_runner.hpp, reuse_complete_runs).
     std::vector<std::string> reuse;
+    // --points i,j,... (sweeps): run only these points of the sweep, in this order (the user's
+    // priorities: the decisive points of a long set first); the others keep what they have and
+    // are "not-selected" in sweep.json unless finished. Empty: every point, in index order.
+    std::vector<long> points;
 };
 
 // True when the scene's engine is itself parallel over MPI_COMM_WORLD (tfm.integrator =

@@ -98,19 +98,21 @@ void write_sweep_json(const fs::path& base, const std::vector<SweepPoint>& point
     js["runner"] = runner_name(how);
     js["workers"] = workers;
     js["wall_s"] = wall;
-    int done = 0, failed = 0, skipped = 0, pending = 0;
+    int done = 0, failed = 0, skipped = 0, pending = 0, unselected = 0;
     js["points"] = json::Value::array();
     for (const auto& r : recs) {
         done += r.status == "done";
         failed += r.status == "failed";
         skipped += r.status == "skipped-done";
         pending += r.status == "pending";
+        unselected += r.status == "not-selected";
         js["points"].push_back(to_json(r));
     }
     js["counts"]["done"] = done;
     js["counts"]["failed"] = failed;
     js["counts"]["skipped-done"] = skipped;
     if (pending > 0) js["counts"]["pending"] = pending;
+    if (unselected > 0) js["counts"]["not-selected"] = unselected;
     write_text_atomic(base / "sweep.json", json::dump(js) + "\n");
 }
 
@@ -257,6 +259,30 @@ int point_worker_main(const std::vector<SweepPoint>& points, std::size_t i, cons
     return 0;
 }
 
+std::vector<std::size_t> selected_points(const std::vector<long>& chosen, std::size_t n) {
+    std::vector<std::size_t> order;
+    if (chosen.empty()) {
+        for (std::size_t i = 0; i < n; ++i) order.push_back(i);
+        return order;
+    }
+    std::vector<bool> seen(n, false);
+    for (const long i : chosen) {
+        if (i < 0 || static_cast<std::size_t>(i) >= n || seen[static_cast<std::size_t>(i)]) {
+            std::string list;
+            for (const long j : chosen) {
+                if (!list.empty()) list += ',';
+                list += std::to_string(j);
+            }
+            throw InputError("--points", list,
+                             "indices of this sweep's points in [0, " + std::to_string(n - 1) +
+                                 "] (sweep.json \"index\"), each at most once");
+        }
+        seen[static_cast<std::size_t>(i)] = true;
+        order.push_back(static_cast<std::size_t>(i));
+    }
+    return order;
+}
+
 int run_sweep(const std::vector<SweepPoint>& points, const fs::path& base, const RunOptions& opt,
               Distribution how) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -264,6 +290,8 @@ int run_sweep(const std::vector<SweepPoint>& points, const fs::path& base, const
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
     const std::size_t n = points.size();
+    // --points: these, in this order (checked before anything is written); else all.
+    const std::vector<std::size_t> order = selected_points(opt.points, n);
     std::vector<PointRecord> recs;
     for (std::size_t i = 0; i < n; ++i) recs.push_back(blank_record(points[i], i));
     const StopGuard stop_guard;  // Ctrl-C / SIGTERM: finish what runs, write sweep.json, stop
@@ -272,9 +300,22 @@ int run_sweep(const std::vector<SweepPoint>& points, const fs::path& base, const
     if (root) fs::create_directories(base);
     if (root && !opt.reuse.empty()) reuse_complete_runs(points, base, opt.reuse);
     int workers = 1;
+    // The points --points left out: finished ones say so, the others are not run this time.
+    if (order.size() < n) {
+        std::vector<bool> in(n, false);
+        for (const std::size_t i : order) in[i] = true;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (in[i]) continue;
+            recs[i].status = point_is_complete(base / recs[i].dir, points[i].scene)
+                                 ? "skipped-done"
+                                 : "not-selected";
+            recs[i].worker = -1;
+        }
+    }
 
     if (how == Distribution::Serial) {
-        for (std::size_t i = 0; i < n && StopGuard::signal_received() == 0; ++i) {
+        for (std::size_t k = 0; k < order.size() && StopGuard::signal_received() == 0; ++k) {
+            const std::size_t i = order[k];
             recs[i] = run_point(points[i], i, base, opt);
             write_sweep_json(base, points, recs, how, workers, elapsed());
         }
@@ -282,8 +323,10 @@ int run_sweep(const std::vector<SweepPoint>& points, const fs::path& base, const
         workers = w.size;
         mpi_barrier();  // base exists before any rank writes into it
         json::Value mine = json::Value::array();
-        for (std::size_t i = static_cast<std::size_t>(w.rank);
-             i < n && StopGuard::signal_received() == 0; i += static_cast<std::size_t>(w.size)) {
+        for (std::size_t k = static_cast<std::size_t>(w.rank);
+             k < order.size() && StopGuard::signal_received() == 0;
+             k += static_cast<std::size_t>(w.size)) {
+            const std::size_t i = order[k];
             PointRecord r = run_point(points[i], i, base, opt);
             r.worker = w.rank;
             mine.push_back(to_json(r));
@@ -303,7 +346,7 @@ int run_sweep(const std::vector<SweepPoint>& points, const fs::path& base, const
         fs::create_directories(rec_dir);
         std::vector<std::vector<std::string>> tasks;
         std::vector<std::size_t> task_point;
-        for (std::size_t i = 0; i < n; ++i) {
+        for (const std::size_t i : order) {
             if (point_is_complete(base / recs[i].dir, points[i].scene)) {
                 recs[i].status = "skipped-done";
                 recs[i].worker = -1;  // decided by the parent, no worker started
@@ -342,15 +385,22 @@ int run_sweep(const std::vector<SweepPoint>& points, const fs::path& base, const
     int failed = 0;
     if (root) {
         write_sweep_json(base, points, recs, how, workers, elapsed());
-        int skipped = 0, pending = 0;
+        int skipped = 0, pending = 0, unselected = 0;
         for (const auto& r : recs) {
             failed += r.status == "failed";
             skipped += r.status == "skipped-done";
             pending += r.status == "pending";
+            unselected += r.status == "not-selected";
+        }
+        std::string left_out;
+        if (unselected > 0) {
+            left_out = ", ";
+            left_out += std::to_string(unselected);
+            left_out += " not selected (--points)";
         }
         std::fprintf(stderr,
-                     "bedwave: %zu sweep points, %d failed, %d skipped (finished before)%s\n", n,
-                     failed, skipped, failed > 0 ? "; see sweep.json" : "");
+                     "bedwave: %zu sweep points, %d failed, %d skipped (finished before)%s%s\n", n,
+                     failed, skipped, left_out.c_str(), failed > 0 ? "; see sweep.json" : "");
         if (pending > 0) {
             std::fprintf(stderr,
                          "bedwave: stopped by a signal: %d points not run; the same command "

@@ -13,7 +13,8 @@
 //                "worker" (rank or worker slot; -1: not run, skipped by the parent)}, ...]}
 // status: "done" (ran and finished), "failed" (failure says why), "skipped-done" (a previous
 // run finished it: summary.json "status" is "complete" and scene.toml is this invocation's
-// effective scene, apart from the version line), "pending" (only in an intermediate file).
+// effective scene, apart from the version line), "not-selected" (--points left it out of this
+// invocation, and it is not finished), "pending" (only in an intermediate file).
 #pragma once
 
 #include <cstddef>
@@ -31,8 +32,9 @@ namespace bedwave::pipeline {
 struct PointRecord {
     std::size_t index = 0;
     std::string label;
-    std::string dir;                 // relative to the sweep's OUT
-    std::string status = "pending";  // "done" | "failed" | "skipped-done" | "pending"
+    std::string dir;  // relative to the sweep's OUT
+    std::string status =
+        "pending";  // "done" | "failed" | "skipped-done" | "not-selected" | "pending"
     std::string failure;
     double wall_s = 0.0;
     int worker = 0;

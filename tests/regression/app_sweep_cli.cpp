@@ -213,6 +213,74 @@ TEST(SweepCli, RestartSkipsFinishedPointsAndRerunsTheOthers) {
               4);
 }
 
+// --points i,j: only these points, in this order (a long set's decisive points first); the
+// others are "not-selected" (or "skipped-done" when finished) and a later full run finishes
+// them, with every point as a plain run gives it. Bad lists are refused by name before anything
+// runs (exit 2).
+TEST(SweepCli, PointsRunsTheChosenPointsInTheirOrder) {
+    const fs::path d = test::fresh_dir("points");
+    const Cleanup cleanup{d};
+    const fs::path out = d / "out", ref = d / "ref";
+    const std::string scene = (kData / "sweep_tfm4.toml").string();
+    for (const std::string jobs : {"1", "2"}) {
+        SCOPED_TRACE(jobs);
+        fs::remove_all(out);
+        ASSERT_EQ(run("run " + scene + " -o " + out.string() + " --jobs " + jobs + " --points 2,0",
+                      d / "e1"),
+                  0)
+            << test::read_text(d / "e1");
+        auto st = statuses(out);
+        ASSERT_EQ(st.size(), 4u);
+        auto status_of = [&](std::size_t i) { return st[i].substr(st[i].find('|') + 1); };
+        EXPECT_EQ(status_of(0), "done");
+        EXPECT_EQ(status_of(1), "not-selected");
+        EXPECT_EQ(status_of(2), "done");
+        EXPECT_EQ(status_of(3), "not-selected");
+        const Value sj = bedwave::json::parse_file((out / "sweep.json").string());
+        EXPECT_EQ(sj.at("counts").at("not-selected").get<std::int64_t>(), 2);
+        EXPECT_FALSE(fs::exists(out / st[1].substr(0, st[1].find('|')) / "summary.json"));
+        EXPECT_NE(test::read_text(d / "e1").find("2 not selected (--points)"), std::string::npos);
+        // Point 3 alone: 0 and 2 are finished, 1 still not run.
+        ASSERT_EQ(run("run " + scene + " -o " + out.string() + " --points 3", d / "e2"), 0)
+            << test::read_text(d / "e2");
+        st = statuses(out);
+        EXPECT_EQ(status_of(0), "skipped-done");
+        EXPECT_EQ(status_of(1), "not-selected");
+        EXPECT_EQ(status_of(2), "skipped-done");
+        EXPECT_EQ(status_of(3), "done");
+        // The rest: the whole sweep equals one run of it.
+        ASSERT_EQ(run("run " + scene + " -o " + out.string(), d / "e3"), 0)
+            << test::read_text(d / "e3");
+        st = statuses(out);
+        EXPECT_EQ(status_of(1), "done");
+    }
+    ASSERT_EQ(run("run " + scene + " -o " + ref.string(), d / "e4"), 0)
+        << test::read_text(d / "e4");
+    for (const auto& s : statuses(ref)) {
+        const std::string dir = s.substr(0, s.find('|'));
+        EXPECT_TRUE(
+            without_timings(bedwave::json::parse_file((out / dir / "summary.json").string())) ==
+            without_timings(bedwave::json::parse_file((ref / dir / "summary.json").string())))
+            << dir;
+    }
+    // Refused by name: out of range, twice, and a scene without a sweep.
+    for (const std::string bad : {"4", "1,1", "-1"}) {
+        EXPECT_EQ(
+            run("run " + scene + " -o " + (d / "bad").string() + " --points " + bad, d / "e5"), 2)
+            << bad;
+        const std::string err = test::read_text(d / "e5");
+        EXPECT_NE(err.find("--points"), std::string::npos) << err;
+        EXPECT_NE(err.find("[0, 3]"), std::string::npos) << err;
+    }
+    EXPECT_FALSE(fs::exists(d / "bad" / "sweep.json"));
+    EXPECT_EQ(run("run " + (kData / "sweep_ensemble.toml").string() + " -o " +
+                      (d / "one").string() + " --points 0",
+                  d / "e6"),
+              2);
+    EXPECT_NE(test::read_text(d / "e6").find("no [sweep]"), std::string::npos)
+        << test::read_text(d / "e6");
+}
+
 TEST(SweepCli, FailingPointIsReportedAndTheOthersFinish) {
     const fs::path d = test::fresh_dir("fail");
     const Cleanup cleanup{d};
