@@ -2,7 +2,10 @@
 # Runs every scene of cases/paper/ (the paper's DEM figures) with the comparison and the report:
 # HOURS (about 30 - 60 min per 10 x 10 x 18 point on two cores). Not part of CI.
 #
-#   scripts/run_paper_cases.sh [--jobs K] [NAME ...]     (default: every scene)
+#   scripts/run_paper_cases.sh [--jobs K] [--points I,J,...] [NAME ...]     (default: every scene)
+#
+# --points runs only those points of the (sweep) sets named, in that order: the decisive points
+# of a long set first (bedwave run --points; the rest stay "not-selected" until a run without it).
 #
 # Every point runs 2 realizations (dem.realizations = "auto" on 2 cores: in a sweep two points
 # side by side, each its realizations one after the other). Each is sized by its error: t_average =
@@ -26,10 +29,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=()
+points=()
 names=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --jobs) jobs=(--jobs "$2"); shift 2 ;;
+    --points) points=(--points "$2"); shift 2 ;;
     *) names+=("$1"); shift ;;
   esac
 done
@@ -47,7 +52,7 @@ for n in "${names[@]}"; do
   echo "== $n -> $out ($(date -u +%FT%TZ))"
   mkdir -p runs/paper
   t0=$(date +%s)
-  "$B" run "cases/paper/$n.toml" --out "$out" "${jobs[@]}" "${resume[@]}" --reuse runs/paper \
+  "$B" run "cases/paper/$n.toml" --out "$out" "${jobs[@]}" "${points[@]}" "${resume[@]}" --reuse runs/paper \
       --set 'scene.stages=["dem","compare","report"]' || echo "== $n: some points failed (see $out/sweep.json)"
   branches=()
   if [[ $n == amps ]]; then
