@@ -613,9 +613,18 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         return hi - lo > 1e-9;
     }();
     // The legend name of a point: its phi_avg, or its label when the sweep varies something
-    // else (four points at one phi_avg named "phi_avg = 0.44" name nothing).
+    // else too (four points at one phi_avg named "phi_avg = 0.44" name nothing; the amps set
+    // varies phi_avg and the box, three points per phi_avg).
+    const bool phi_names_points = [&] {
+        for (std::size_t i = 0; i < pts.size(); ++i)
+            for (std::size_t j = i + 1; j < pts.size(); ++j)
+                if (std::abs(pts[i].phi_avg - pts[j].phi_avg) <= 1e-9) return false;
+        return true;
+    }();
     for (Point& p : pts)
-        p.legend = !phi_varies && !p.label.empty() ? p.label : "phi_avg = " + rounded(p.phi_avg, 4);
+        p.legend = (!phi_varies || !phi_names_points) && !p.label.empty()
+                       ? p.label
+                       : "phi_avg = " + rounded(p.phi_avg, 4);
     ReportResult res;
     res.points = pts.size();
     std::vector<Section> secs;

@@ -406,6 +406,30 @@ void set_windows(const fs::path& d, double speed2) {
 // no figure against the one phi_avg. A sweep of wavelengths (the amps and lambda sets): the
 // amplitude against the wavelength, with the two-fluid continuation branch of a point that has
 // one.
+// The figures name a point by its phi_avg only where that names it: in a sweep of phi_avg and
+// something else (the amps set: six boxes per phi_avg) by its label.
+TEST(AppReportSweep, PointsSharingAPhiAvgAreNamedByTheirLabels) {
+    const fs::path d = test::fresh_dir("bedwave_report_sweep_legend");
+    make_run(d / "0_phi=0.40,L=4.5", -0.05, false, false);
+    make_run(d / "1_phi=0.45,L=4.5", 0.0, false, false);
+    make_run(d / "2_phi=0.45,L=12", 0.0, false, false);
+    (void)report::write_report(d.string());
+    if (gnuplot()) {
+        const std::string prof = test::read_text(d / "figures" / "sweep_profiles.dat");
+        for (const char* name : {"# phi=0.40,L=4.5", "# phi=0.45,L=4.5", "# phi=0.45,L=12"})
+            EXPECT_NE(prof.find(name), std::string::npos) << name << "\n" << prof.substr(0, 400);
+        EXPECT_EQ(prof.find("# phi_avg = 0.45"), std::string::npos);
+    }
+    // Distinct phi_avg: named by it.
+    fs::remove_all(d / "2_phi=0.45,L=12");
+    (void)report::write_report(d.string());
+    if (gnuplot()) {
+        const std::string prof = test::read_text(d / "figures" / "sweep_profiles.dat");
+        EXPECT_NE(prof.find("# phi_avg = 0.45"), std::string::npos) << prof.substr(0, 400);
+    }
+    fs::remove_all(d);
+}
+
 TEST(AppReportSweep, SetFiguresAgainstTheSweptKeyAndTheWavelength) {
     const fs::path d = test::fresh_dir("bedwave_report_sweep_key");
     make_run(d / "0_gas.stokes=55", 0.0, true, false);
