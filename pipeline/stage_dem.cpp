@@ -606,6 +606,21 @@ void stage_dem(StageContext& ctx) {
     js["wave"]["travelled_wavelengths"] = travel.wavelengths;
     js["wave"]["travelled_wavelengths_sem"] = travel.wavelengths_sem;
     js["wave"]["travel_duration"] = travel.duration;
+    // A realization left out of the average (it ran into another number of waves) is a state
+    // of its own: its own wave numbers, each with its block-bootstrap sem, beside its modes
+    // (the amps set's 12 box at phi_avg 0.56 held two waves of 6 in one realization and one
+    // of 12 in the other).
+    json::Value& per = js["wave"]["per_realization"];
+    for (std::size_t r = 0; r < wave.summary.per_realization.size() && r < obs.size(); ++r) {
+        if (wave.summary.per_realization[r].used || r >= per.size()) continue;
+        const dem::WaveResult own = dem::combine_realizations({obs[r]});
+        json::Value alone = wave_estimates(own);
+        alone["waves_in_box"] = own.summary.waves_in_box;
+        alone["wavelength"] = own.summary.wavelength;
+        alone["present"] = own.summary.present;
+        alone["travelling"] = dem::wave_travel(own).travelling;
+        per[r]["alone"] = std::move(alone);
+    }
     // Standard errors (issue 13): the wave's numbers by the block bootstrap, U_s by the
     // windowed tau_int of its series; "lower_bound" when the window is short for its
     // correlation time.
