@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -417,6 +418,36 @@ TEST(SweepCli, MoreRealizationsByResumeEqualTheLargerEnsemble) {
     const std::string log = test::read_text(d / "e2");
     EXPECT_NE(log.find("realization 2 starts from t = 0"), std::string::npos) << log;
     EXPECT_EQ(log.find("realization 0 starts from t = 0"), std::string::npos) << log;
+}
+
+// A realization that ran into another number of waves is left out of the average, and its own
+// state is analysed alone (dem.wave.per_realization[r].alone). With seed 3 the tiny box's
+// realization 1 ends with two waves, realization 0 with one.
+TEST(SweepCli, ARealizationLeftOutIsAnalysedAlone) {
+    const fs::path d = test::fresh_dir("ensemble_alone");
+    const Cleanup cleanup{d};
+    ASSERT_EQ(run("run " + (kData / "sweep_ensemble.toml").string() + " -o " + d.string() +
+                      " --jobs 1 --set dem.seed=3",
+                  d / "e1"),
+              0)
+        << test::read_text(d / "e1");
+    const Value w = bedwave::json::parse_file((d / "summary.json").string()).at("dem").at("wave");
+    const Value& per = w.at("per_realization");
+    ASSERT_EQ(per.size(), 2u);
+    EXPECT_TRUE(per.at(0).at("used").get<bool>());
+    EXPECT_FALSE(per.at(0).contains("alone"));
+    ASSERT_FALSE(per.at(1).at("used").get<bool>());
+    const Value& alone = per.at(1).at("alone");
+    // Its own mode, not the average's: the analysis is of realization 1.
+    EXPECT_EQ(alone.at("waves_in_box").get<std::int64_t>(),
+              per.at(1).at("mode").get<std::int64_t>());
+    EXPECT_NE(alone.at("waves_in_box").get<std::int64_t>(),
+              w.at("waves_in_box").get<std::int64_t>());
+    for (const char* k : {"speed", "amplitude", "phi_plateau"}) {
+        EXPECT_TRUE(std::isfinite(alone.at(k).at("value").get<double>())) << k;
+        EXPECT_GT(alone.at(k).at("sem").get<double>(), 0.0) << k;
+    }
+    EXPECT_NE(alone.at("amplitude").at("value").get<double>(), w.at("amplitude").get<double>());
 }
 
 // dem.t_average = "auto" with the realizations in workers: how long each averaged and whether
