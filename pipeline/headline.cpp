@@ -28,13 +28,15 @@ std::string headline(const std::filesystem::path& out) {
     const json::Value s = json::parse_file(path.string());
     std::string h;
     if (const json::Value* dem = json::find(s, "dem")) {
+        // A wave pattern that did not travel: at rest, said on the first line and in a WARNING.
+        const std::string standing = report::standing_pattern(*dem);
         const json::Value* wave = json::find(*dem, "wave");
         if (wave) {
             const json::Value* present = json::find(*wave, "present");
             const bool yes = present && present->is_boolean() && present->get<bool>();
-            // A pattern that did not travel: at rest, said here and in a WARNING below.
-            const bool resting = yes && !report::standing_pattern(*dem).empty();
-            h += "  wave present   " + std::string(resting ? "at rest" : yes ? "yes" : "no");
+            h += "  wave present   " + std::string(!standing.empty() ? "at rest"
+                                                   : yes             ? "yes"
+                                                                     : "no");
             const double k = number_at(*wave, "waves_in_box");
             if (std::isfinite(k)) {
                 // Without a wave the mode is that of the noise: said as such, not as waves.
@@ -64,8 +66,9 @@ std::string headline(const std::filesystem::path& out) {
                      " time units): the errors are lower bounds\n";
             }
         }
-        if (const std::string st = report::standing_pattern(*dem); !st.empty()) {
-            h += "  WARNING: no travelling wave: the bed is at rest, a frozen pattern (" + st +
+        if (!standing.empty()) {
+            h += "  WARNING: no travelling wave: the bed is at rest, a frozen pattern (" +
+                 standing +
                  "; dem.wave.travelling = false); its numbers describe a static packing\n";
         }
         if (const std::string bad = report::inconsistent_realizations(*dem); !bad.empty()) {

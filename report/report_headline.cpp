@@ -522,6 +522,8 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
     Section s{"Verdict", {}};
     const json::Value* dem = json::find(summary, "dem");
     const json::Value* wave = dem ? json::find(*dem, "wave") : nullptr;
+    // A wave pattern that did not travel (standing_pattern): a bed at rest, said as such below.
+    const std::string standing = dem ? standing_pattern(*dem) : std::string();
     auto est = [&](const char* name) {
         std::string p = "dem.estimates.";
         p += name;
@@ -536,7 +538,6 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
         const Measured c = est("speed"), a = est("amplitude"), pl = est("phi_plateau");
         const double L = scene ? scene->box.size[2] : std::nan("");
         const double k = json::number_at(*wave, "waves_in_box");
-        const std::string standing = dem ? standing_pattern(*dem) : std::string();
         para += !yes               ? "The DEM shows no wave"
                 : standing.empty() ? "The DEM shows a travelling wave"
                                    : "The DEM shows NO TRAVELLING WAVE: the bed is at rest, a "
@@ -626,8 +627,7 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
             ktgm += "could not be evaluated at this state";
         }
         const bool dem_wave = wave && is_true(json::find(*wave, "present"));
-        const bool at_rest = dem_wave && dem && !standing_pattern(*dem).empty();
-        if (at_rest)
+        if (!standing.empty())
             ktgm +=
                 " (a bed at rest is not the fluidized uniform state of this analysis: not "
                 "compared)";
@@ -667,7 +667,7 @@ void add_headline_section(const json::Value& summary, const Scene* scene,
                            d.best + " " + vs(d.best_error) + side(d.best_signed),
                            d.worst + " " + vs(d.worst_error) + side(d.worst_signed)});
     }
-    const bool resting = dem && !standing_pattern(*dem).empty();
+    const bool resting = !standing.empty();
     if (resting && !dist.empty())
         para +=
             "The branch comparison below sets KTGM against the branches of a static packing, "

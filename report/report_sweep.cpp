@@ -38,6 +38,9 @@ struct Point {
     std::optional<H5In> h5;
     double phi_avg = std::nan("");
     std::string legend;  // the point's name in the figures' keys
+    // Its wave pattern stood still (dem.wave.travelling = false): a bed at rest, kept out of
+    // the figures and the branch comparison of wave numbers.
+    bool at_rest = false;
 };
 
 // box.phi_avg of the effective scene stored in results.h5 (attribute "scene"), NaN when the
@@ -139,6 +142,8 @@ void load(const fs::path& d, Point& p) {
     const fs::path pd = d / p.dir;
     if (fs::exists(pd / "summary.json"))
         p.summary = json::parse_file((pd / "summary.json").string());
+    if (const json::Value* dem = p.summary.is_object() ? json::find(p.summary, "dem") : nullptr)
+        p.at_rest = !standing_pattern(*dem).empty();
     if (fs::exists(pd / "results.h5")) {
         try {
             p.h5.emplace((pd / "results.h5").string());
@@ -165,13 +170,6 @@ std::string path_text(const json::Value& s, const char* path) {
 double path_number(const json::Value& s, const char* path) {
     const json::Value* v = s.is_object() ? json::find_path(s, path) : nullptr;
     return v && (v->is_number() || v->is_null()) ? json::number_or_nan(*v) : std::nan("");
-}
-
-// A point whose wave pattern stood still (dem.wave.travelling = false): a bed at rest, kept out
-// of the figures and the branch comparison of wave numbers.
-bool at_rest(const json::Value& s) {
-    const json::Value* dem = s.is_object() ? json::find(s, "dem") : nullptr;
-    return dem && !standing_pattern(*dem).empty();
 }
 
 // "u of n" realizations averaged, with the number of waves of each one left out
@@ -430,7 +428,7 @@ Table branch_comparison_table(const std::vector<Point>& pts,
             : L < b->lambda_c
                 ? "linearly stable (lambda < lambda_c = " + rounded(b->lambda_c, 4) + ")"
                 : "unstable (lambda > lambda_c = " + rounded(b->lambda_c, 4) + ")";
-        if (at_rest(p.summary)) {
+        if (p.at_rest) {
             t.rows.push_back({rounded(p.phi_avg, 4), counted ? rounded(L * waves, 4) : "",
                               rounded(L, 4), counted ? shortest(waves) : "",
                               wave_number(p.summary, "amplitude"), uniform,
@@ -522,7 +520,7 @@ std::vector<Figure> wave_number_figures(const std::vector<Point>& pts,
             std::string k;
             const double x = by_wavelength ? path_number(p.summary, "dem.wave.wavelength")
                                            : single_swept_value(p, &k);
-            if (!m.known() || !std::isfinite(x) || at_rest(p.summary)) continue;
+            if (!m.known() || !std::isfinite(x) || p.at_rest) continue;
             const double g = by_wavelength ? p.phi_avg : 0.0;
             auto it = std::find_if(groups.begin(), groups.end(),
                                    [&](const auto& q) { return std::abs(q.first - g) < 1e-9; });
@@ -684,7 +682,7 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
             t.rows.push_back(
                 {p.index >= 0 ? std::to_string(p.index) : "", p.label, status,
                  rounded(p.phi_avg, 4),
-                 at_rest(sm) ? "at rest (not travelling)" : path_text(sm, "dem.wave.present"),
+                 p.at_rest ? "at rest (not travelling)" : path_text(sm, "dem.wave.present"),
                  wave_number(sm, "amplitude"), wave_number(sm, "phi_plateau"),
                  wave_number(sm, "speed"), path_text(sm, "dem.wave.waves_in_box"),
                  realizations_text(sm),
@@ -782,7 +780,7 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
         for (const auto& b : options.branches) external.push_back(load_branch(b));
         std::string resting;
         for (const Point& p : pts)
-            if (at_rest(p.summary))
+            if (p.at_rest)
                 resting += (resting.empty() ? "" : ", ") + std::string("point ") +
                            (p.index >= 0 ? std::to_string(p.index) : p.dir) + " (" + p.label + ")";
         if (!resting.empty())
@@ -820,7 +818,7 @@ ReportResult write_sweep_report(const std::string& dir, const ReportOptions& opt
             for (const Point& p : pts) {
                 if (!p.summary.is_object() || !std::isfinite(p.phi_avg)) continue;
                 const double yd = path_number(p.summary, (std::string("dem.wave.") + key).c_str());
-                if (std::isfinite(yd) && !at_rest(p.summary)) {
+                if (std::isfinite(yd) && !p.at_rest) {
                     dem.x.push_back(p.phi_avg);
                     dem.y.push_back(yd);
                 }
